@@ -1,0 +1,76 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.25)
+project(quadcert VERSION 0.1.0 LANGUAGES CXX)
+
+option(QUADCERT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(QUADCERT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(QUADCERT_WERROR "Treat warnings as errors" OFF)
+option(QUADCERT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Dependencies)
+
+add_library(qc_warnings INTERFACE)
+target_compile_options(qc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                             -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false positives of -Wrestrict inside libstdc++'s std::string operator+
+  # (GCC bug 105329); they are not in project code.
+  target_compile_options(qc_warnings INTERFACE -Wno-restrict)
+endif()
+if(QUADCERT_WERROR)
+  target_compile_options(qc_warnings INTERFACE -Werror)
+endif()
+if(QUADCERT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+
+# The library: every .cc under src/ except the program's entry point.
+file(GLOB_RECURSE QC_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+list(FILTER QC_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(quadcert_lib STATIC ${QC_LIB_SOURCES})
+target_include_directories(quadcert_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(quadcert_lib PUBLIC
+  QUADCERT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
+  QUADCERT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(quadcert_lib
+  PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+         Threads::Threads
+  PRIVATE qc_warnings)
+if(TARGET NLopt::nlopt_cxx)
+  target_link_libraries(quadcert_lib PUBLIC NLopt::nlopt_cxx)
+elseif(TARGET NLopt::nlopt)
+  target_link_libraries(quadcert_lib PUBLIC NLopt::nlopt)
+endif()
+target_link_libraries(quadcert_lib PUBLIC PkgConfig::IPOPT)
+if(GNUPLOT_EXECUTABLE)
+  target_compile_definitions(quadcert_lib PUBLIC QUADCERT_GNUPLOT="${GNUPLOT_EXECUTABLE}")
+else()
+  target_compile_definitions(quadcert_lib PUBLIC QUADCERT_GNUPLOT="gnuplot")
+endif()
+
+# The program: only argument parsing and dispatch.
+file(GLOB QC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cc)
+add_executable(quadcert ${QC_CLI_SOURCES})
+target_link_libraries(quadcert PRIVATE quadcert_lib CLI11::CLI11 qc_warnings)
+
+if(QUADCERT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(proofs)
+endif()
+if(QUADCERT_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,52 @@
+# SPDX-License-Identifier: MIT
+# Every dependency is a Debian 12 package; a missing one stops the build with
+# the name of the package that provides it.
+include_guard(GLOBAL)
+find_package(PkgConfig QUIET)
+
+macro(qc_require_package found debian_package what)
+  if(NOT ${found})
+    message(FATAL_ERROR
+      "quadcert needs ${what}. Install it with:  apt-get install ${debian_package}")
+  endif()
+endmacro()
+
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+qc_require_package(Eigen3_FOUND libeigen3-dev "Eigen 3.4")
+
+find_package(Boost 1.74 QUIET)
+qc_require_package(Boost_FOUND libboost-dev "Boost (Odeint, Interval)")
+
+find_package(nlohmann_json 3 QUIET)
+qc_require_package(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
+
+find_package(tomlplusplus 3 QUIET)
+qc_require_package(tomlplusplus_FOUND libtomlplusplus-dev "toml++")
+
+find_package(CLI11 QUIET)
+qc_require_package(CLI11_FOUND libcli11-dev "CLI11")
+
+find_package(NLopt QUIET)
+qc_require_package(NLopt_FOUND libnlopt-cxx-dev "NLopt (C++ API)")
+
+if(PkgConfig_FOUND)
+  pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+  pkg_check_modules(GINAC QUIET IMPORTED_TARGET ginac)
+endif()
+qc_require_package(IPOPT_FOUND coinor-libipopt-dev "Ipopt")
+qc_require_package(GINAC_FOUND libginac-dev "GiNaC")
+
+if(QUADCERT_BUILD_TESTS)
+  find_package(GTest QUIET)
+  qc_require_package(GTest_FOUND "libgtest-dev libgmock-dev" "GoogleTest")
+endif()
+if(QUADCERT_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  qc_require_package(benchmark_FOUND libbenchmark-dev "Google Benchmark")
+endif()
+
+find_program(GNUPLOT_EXECUTABLE gnuplot)
+if(NOT GNUPLOT_EXECUTABLE)
+  message(WARNING "gnuplot not found (apt-get install gnuplot-nox): quadcert will write "
+                  "CSV and JSON but report that PNG plots could not be rendered.")
+endif()

@@ -1,0 +1,10 @@
+// SPDX-License-Identifier: MIT
+// PLACEHOLDER until the report helper lands the real command.
+#include "cli/commands.h"
+#include <stdexcept>
+namespace qc::cli {
+void register_estimator_bench(CLI::App& app, int& exit_code) {
+  auto* sub = app.add_subcommand("estimator-bench", "Run the closed-loop simulator (not yet wired)");
+  sub->callback([&exit_code] { exit_code = kExitFailure; throw std::runtime_error("estimator-bench: not wired yet"); });
+}
+}  // namespace qc::cli

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// The arctan-saturated position virtual control, equations (9) and (10) of the paper, and the
+/// project's z law of the same form (shared/paper-notes.md §3: the paper does not give it).
+///
+///   τ = -m·atan(k·x̃1 + l·x̃2) - n·atan(l·x̃2) + ẍ^d                 (9), (10)
+///
+/// with x̃1 = x - x^d, x̃2 = ẋ - ẋ^d. |τ - ẍ^d| < (m + n)·π/2 for every state: the saturation
+/// bound. The error system (7)-(8) under (9) is x̃1' = x̃2, x̃2' = τ - ẍ^d (the paper prints (8)
+/// with a single dot on x^d: erratum E1 in proofs/errata.md).
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "core/scalar.h"
+
+namespace qc {
+
+/// Gains of one position axis: m_i, n_i, k_i, l_i of (9)/(10). Table 1 for x and y.
+struct PositionAxisGains {
+  double m = 5.0;
+  double n = 0.5;
+  double k = 2.3;
+  double l = 7.5;
+  /// Throws InvalidInput unless every gain is finite and > 0 (Theorem 1's hypothesis).
+  void validate(const std::string& prefix) const;
+  /// The saturation bound (m + n)·π/2 on |τ - ẍ^d|. [m/s²]
+  double saturation_bound() const { return (m + n) * kPi / 2.0; }
+};
+
+/// Gains of the three position axes; defaults: Table 1 (x, y) and the notes' z law.
+struct PositionGains {
+  std::array<PositionAxisGains, 3> axis{PositionAxisGains{5.0, 0.5, 2.3, 7.5},
+                                        PositionAxisGains{5.0, 0.5, 2.3, 7.6},
+                                        PositionAxisGains{5.0, 0.5, 2.3, 7.5}};
+  void validate(const std::string& prefix = "position") const;
+};
+
+/// Virtual control (9)/(10): `e1` = position error x̃1 [m], `e2` = velocity error x̃2 [m/s],
+/// `accel_ref` = ẍ^d [m/s²]. Returns τ [m/s²].
+template <class S>
+S position_virtual_control(const PositionAxisGains& g, const S& e1, const S& e2,
+                           double accel_ref) {
+  using std::atan;
+  return -g.m * atan(g.k * e1 + g.l * e2) - g.n * atan(g.l * e2) + accel_ref;
+}
+
+}  // namespace qc

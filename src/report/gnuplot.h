@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// Renders PNG plots by running gnuplot as a program on a script.
+
+#include <filesystem>
+#include <string>
+
+namespace qc {
+
+/// Result of one gnuplot run.
+struct PlotResult {
+  bool rendered = false;      ///< the PNG exists and gnuplot exited with 0
+  std::string message;        ///< gnuplot's error output when not rendered
+};
+
+/// True when a gnuplot program can be run.
+bool gnuplot_available();
+
+/// Runs gnuplot on `script` (which must `set output` to `png_path`, relative paths being
+/// relative to `workdir`). The PNG is rendered to a temporary name and renamed when complete:
+/// the script's `set output` must use the placeholder `@OUTPUT@`, replaced here.
+PlotResult render_png(const std::string& script, const std::filesystem::path& png_path,
+                      const std::filesystem::path& workdir);
+
+/// Quotes a path for a gnuplot string literal.
+std::string gnuplot_quote(const std::filesystem::path& p);
+
+}  // namespace qc

@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: MIT
+#include "sim/closed_loop.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "control/flight_controller.h"
+#include "core/error.h"
+#include "model/plant.h"
+#include "sim/integrator.h"
+
+namespace qc {
+
+namespace {
+
+/// Times at which the summary metrics start (the paper's "after 3 s"; the "after 10 s"
+/// for the RMS; the ESO error after the initial transient of 1 s).
+constexpr double kClaimStartS = 3.0;
+constexpr double kRmsStartS = 10.0;
+constexpr double kEsoSettleS = 1.0;
+constexpr double kRadToDeg = 180.0 / kPi;
+
+double tilt_rad(double roll, double pitch) {
+  return std::acos(std::clamp(std::cos(roll) * std::cos(pitch), -1.0, 1.0));
+}
+
+std::unique_ptr<AttitudeController> make_attitude(const Scenario& s) {
+  if (s.controller == AttitudeControllerKind::kAdrc) {
+    return make_adrc_attitude(s.adrc, s.sample_period_s);
+  }
+  return make_pid_attitude(s.pid, s.sample_period_s);
+}
+
+/// Accumulates the metrics over all samples.
+class MetricsAccumulator {
+ public:
+  explicit MetricsAccumulator(double sample_period_s) : period_s_(sample_period_s) {}
+
+  void add(const SampleRecord& r) {
+    auto& m = metrics_;
+    ++m.samples;
+    double e2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double e = r.state[kX + i] - r.ref_position_m[i];
+      e2 += e * e;
+    }
+    const double e = std::sqrt(e2);
+    // The 3 s sample is the first one at or after 3 s (within half a period).
+    if (!have_3s_ && r.t_s >= kClaimStartS - 0.5 * period_s_) {
+      m.position_error_at_3s_m = e;
+      have_3s_ = true;
+    }
+    if (r.t_s >= kClaimStartS - 0.5 * period_s_) {
+      m.max_position_error_after_3s_m = std::fmax(nan_to(m.max_position_error_after_3s_m), e);
+      const double axis_err = std::fmax(std::abs(r.state[kX] - r.ref_position_m[0]),
+                                        std::abs(r.state[kY] - r.ref_position_m[1]));
+      m.max_xy_axis_error_after_3s_m = std::fmax(nan_to(m.max_xy_axis_error_after_3s_m), axis_err);
+      ++n_after_3_;
+      for (int i = 0; i < 3; ++i) {
+        const double d = r.target_angle_rad[i] - r.state[kPhi + i];
+        sum_angle2_[i] += (i == 2 ? std::remainder(d, 2.0 * kPi) : d) *
+                          (i == 2 ? std::remainder(d, 2.0 * kPi) : d);
+      }
+    }
+    if (r.t_s >= kRmsStartS - 0.5 * period_s_) {
+      sum_e2_after_10_ += e2;
+      ++n_after_10_;
+    }
+    m.max_tilt_deg = std::fmax(m.max_tilt_deg, tilt_rad(r.state[kPhi], r.state[kTheta]) * kRadToDeg);
+    m.max_target_tilt_deg =
+        std::fmax(m.max_target_tilt_deg,
+                  tilt_rad(r.target_angle_rad[0], r.target_angle_rad[1]) * kRadToDeg);
+    if (r.saturated) ++saturated_;
+    for (int i = 0; i < 3; ++i) {
+      m.max_abs_f[i] = std::fmax(m.max_abs_f[i], std::abs(r.f_true[i]));
+      sum_torque2_[i] += r.torque_cmd_Nm[i] * r.torque_cmd_Nm[i];
+      if (r.t_s >= kEsoSettleS - 0.5 * period_s_) {
+        const double d = r.z2[i] - r.f_true[i];
+        sum_eso2_[i] += d * d;
+        if (i == 0) ++n_after_1_;
+      }
+    }
+    last_ = r;
+    have_last_ = true;
+  }
+
+  /// Acceleration error needs consecutive samples' velocities: added by the caller.
+  void add_accel_error(double t_s, double err2) {
+    if (t_s >= kClaimStartS) {
+      sum_accel2_ += err2;
+      ++n_accel_;
+    }
+  }
+
+  void add_vertical_command(double v) {
+    metrics_.min_vertical_accel_command_m_s2 = std::fmin(metrics_.min_vertical_accel_command_m_s2, v);
+  }
+
+  SimulationMetrics finish() const {
+    SimulationMetrics m = metrics_;
+    if (m.samples > 0) m.rotor_saturation_fraction = double(saturated_) / double(m.samples);
+    if (n_after_10_ > 0) m.rms_position_error_after_10s_m = std::sqrt(sum_e2_after_10_ / double(n_after_10_));
+    for (int i = 0; i < 3; ++i) {
+      m.rms_angle_error_rad[i] =
+          n_after_3_ > 0 ? std::sqrt(sum_angle2_[i] / double(n_after_3_)) : std::nan("");
+      m.rms_eso_error_after_1s[i] =
+          n_after_1_ > 0 ? std::sqrt(sum_eso2_[i] / double(n_after_1_)) : std::nan("");
+      m.rms_torque_Nm[i] = m.samples > 0 ? std::sqrt(sum_torque2_[i] / double(m.samples)) : std::nan("");
+    }
+    if (n_accel_ > 0) m.rms_accel_error_m_s2 = std::sqrt(sum_accel2_ / double(n_accel_));
+    return m;
+  }
+
+ private:
+  static double nan_to(double v) { return std::isnan(v) ? -std::numeric_limits<double>::infinity() : v; }
+  double period_s_;
+  SimulationMetrics metrics_{};
+  bool have_3s_ = false;
+  long n_after_3_ = 0, n_after_10_ = 0, n_after_1_ = 0, n_accel_ = 0, saturated_ = 0;
+  double sum_e2_after_10_ = 0.0, sum_accel2_ = 0.0;
+  std::array<double, 3> sum_angle2_{}, sum_eso2_{}, sum_torque2_{};
+  SampleRecord last_{};
+  bool have_last_ = false;
+};
+
+/// Empty when the state is inside the bounds, else the reason.
+std::string check_bounds(const DivergenceBounds& b, const PlantState<double>& x,
+                         const std::array<double, 3>& ref) {
+  for (int i = 0; i < kStateSize; ++i) {
+    if (!std::isfinite(x[i])) return "state component " + std::to_string(i) + " is not finite";
+  }
+  double e2 = 0.0;
+  for (int i = 0; i < 3; ++i) e2 += (x[kX + i] - ref[i]) * (x[kX + i] - ref[i]);
+  if (std::sqrt(e2) > b.max_position_error_m) {
+    return "position error " + std::to_string(std::sqrt(e2)) + " m exceeds bounds.max_position_error_m = " +
+           std::to_string(b.max_position_error_m);
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(x[kPhiDot + i]) > b.max_rate_rad_s) {
+      return std::string(axis_name(i)) + " rate " + std::to_string(x[kPhiDot + i]) +
+             " rad/s exceeds bounds.max_rate_rad_s = " + std::to_string(b.max_rate_rad_s);
+    }
+  }
+  const double tilt_deg = tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg;
+  if (tilt_deg > b.max_tilt_deg) {
+    return "tilt " + std::to_string(tilt_deg) + " deg exceeds bounds.max_tilt_deg = " +
+           std::to_string(b.max_tilt_deg);
+  }
+  return {};
+}
+
+}  // namespace
+
+VehicleParams true_vehicle(const Scenario& scenario) {
+  VehicleParams v = scenario.vehicle;
+  v.mass_kg *= scenario.disturbance.mismatch.mass_scale;
+  for (int i = 0; i < 3; ++i) v.inertia_kg_m2[i] *= scenario.disturbance.mismatch.inertia_scale[i];
+  return v;
+}
+
+SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options) {
+  scenario.validate();
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double T = scenario.sample_period_s;
+  const long n_samples = std::lround(scenario.duration_s / T);
+  const VehicleParams plant_params = true_vehicle(scenario);
+
+  FlightControllerParams fcp;
+  fcp.position = scenario.position;
+  fcp.nominal_mass_kg = scenario.vehicle.mass_kg;
+  fcp.gravity_m_s2 = scenario.vehicle.gravity_m_s2;
+  fcp.target_angle_form = scenario.target_angle_form;
+  FlightController controller(fcp, make_attitude(scenario));
+  ReferenceGenerator reference(scenario.reference);
+  DisturbanceModel disturbance(scenario.disturbance, T);
+
+  PlantState<double> x{};
+  for (int i = 0; i < 3; ++i) {
+    x[kX + i] = scenario.initial.position_m[i];
+    x[kVx + i] = scenario.initial.velocity_m_s[i];
+    x[kPhi + i] = scenario.initial.angle_rad[i];
+    x[kPhiDot + i] = scenario.initial.rate_rad_s[i];
+  }
+
+  SimulationResult result;
+  if (options.keep_log) {
+    result.log.reserve(static_cast<std::size_t>(n_samples / scenario.output.decimation + 2));
+  }
+  MetricsAccumulator metrics(T);
+  HeldInputPlant plant{&plant_params, &disturbance, {}};
+  std::array<double, 3> previous_velocity{};
+  const long progress_every = std::max(1L, n_samples / 100);
+
+  for (long k = 0; k < n_samples; ++k) {
+    const double t = double(k) * T;
+    const FlightReference ref = reference.at(t);
+    const std::string reason = check_bounds(scenario.bounds, x, ref.position_m);
+    if (!reason.empty()) {
+      result.diverged = true;
+      result.diverged_at_s = t;
+      result.diverged_reason = reason;
+      break;
+    }
+    disturbance.advance_to_sample();
+
+    FlightMeasurement meas;
+    for (int i = 0; i < 3; ++i) {
+      meas.position_m[i] = x[kX + i];
+      meas.velocity_m_s[i] = x[kVx + i];
+      meas.angle_rad[i] = x[kPhi + i] + disturbance.angle_noise_rad()[i];
+      meas.rate_rad_s[i] = x[kPhiDot + i] + disturbance.rate_noise_rad_s()[i];
+    }
+    const FlightCommand cmd = controller.step(meas, ref);
+    const Allocation alloc = allocate(plant_params.rotors, cmd.wrench);
+    plant.input.wrench = alloc.applied;
+    plant.input.gyro_speed_rad_s = alloc.gyro_speed_rad_s;
+
+    // True total disturbance f[k] (notes §3).
+    PlantState<double> dx{};
+    plant(x, dx, t);
+    SampleRecord r;
+    r.t_s = t;
+    r.state = x;
+    r.ref_position_m = ref.position_m;
+    r.ref_velocity_m_s = ref.velocity_m_s;
+    r.ref_accel_m_s2 = ref.accel_m_s2;
+    r.virtual_accel = cmd.virtual_accel;
+    r.thrust_cmd_N = cmd.wrench.thrust_N;
+    r.target_angle_rad = cmd.target_angle_rad;
+    r.ext_force_N = disturbance.force_N(t);
+    r.ext_torque_Nm = disturbance.torque_Nm(t);
+    r.measured_angle_rad = meas.angle_rad;
+    r.measured_rate_rad_s = meas.rate_rad_s;
+    for (int i = 0; i < 3; ++i) {
+      r.rate_ref_rad_s[i] = cmd.axis[i].rate_ref_rad_s;
+      r.z1[i] = cmd.axis[i].z1;
+      r.z2[i] = cmd.axis[i].z2;
+      r.torque_cmd_Nm[i] = cmd.axis[i].torque_Nm;
+      r.torque_applied_Nm[i] = alloc.applied.torque_Nm[i];
+      r.f_true[i] = dx[kPhiDot + i] - scenario.adrc[i].eso.b0 * cmd.axis[i].torque_Nm;
+    }
+    r.thrust_applied_N = alloc.applied.thrust_N;
+    r.rotor_speed_rad_s = alloc.speed_rad_s;
+    r.saturated = alloc.saturated;
+
+    metrics.add(r);
+    metrics.add_vertical_command(cmd.virtual_accel[2] + scenario.vehicle.gravity_m_s2);
+    double accel_err2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double d = dx[kVx + i] - ref.accel_m_s2[i];
+      accel_err2 += d * d;
+    }
+    metrics.add_accel_error(t, accel_err2);
+    previous_velocity = {x[kVx], x[kVy], x[kVz]};
+    if (options.observer) options.observer(r);
+    if (options.keep_log && k % scenario.output.decimation == 0) result.log.push_back(r);
+    if (options.progress && k % progress_every == 0) options.progress(double(k) / double(n_samples));
+
+    try {
+      integrate_interval(scenario.integrator, plant, x, t, T);
+    } catch (const NumericalFailure& e) {
+      result.diverged = true;
+      result.diverged_at_s = t;
+      result.diverged_reason = e.what();
+      break;
+    }
+    result.simulated_s = double(k + 1) * T;
+  }
+  result.metrics = metrics.finish();
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace qc

@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// Disturbances of the simulator, each optional (zero by default) and seeded:
+///  - external force in the earth frame [N]: constant; sinusoid A·sin(2πf t + phase);
+///    1-cosine gust ½A(1 - cos(2π(t - t0)/T_g)) on [t0, t0 + T_g]; turbulence of the Dryden
+///    form (below);
+///  - external torque about each axis [N·m]: constant and sinusoid;
+///  - Gaussian noise on the measured angles [rad] and rates [rad/s];
+///  - mismatch of mass and inertia: the plant's values are the nominal ones times a scale,
+///    the controller keeps the nominal values.
+///
+/// Turbulence: per axis, a force with the first-order (longitudinal) Dryden spectrum
+/// Φ(ω) = σ²·(2τ/π)/(1 + τ²ω²), τ = L/V the correlation time, i.e. a Gauss-Markov process
+/// w' = -w/τ + noise, sampled exactly at the controller's period T and held between samples:
+/// w[k+1] = a·w[k] + σ·sqrt(1 - a²)·n[k], a = exp(-T/τ), n[k] ~ N(0, 1), w[0] ~ N(0, σ²).
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <string>
+
+namespace qc {
+
+struct ForceDisturbanceParams {
+  std::array<double, 3> constant_N{};
+  std::array<double, 3> sine_amplitude_N{};
+  double sine_frequency_hz = 0.0;
+  double sine_phase_rad = 0.0;
+  std::array<double, 3> gust_amplitude_N{};
+  double gust_start_s = 0.0;
+  double gust_duration_s = 1.0;
+  std::array<double, 3> turbulence_intensity_N{};   ///< σ per axis [N]
+  double turbulence_correlation_time_s = 1.0;       ///< τ = L/V [s]
+};
+
+struct TorqueDisturbanceParams {
+  std::array<double, 3> constant_Nm{};
+  std::array<double, 3> sine_amplitude_Nm{};
+  double sine_frequency_hz = 0.0;
+};
+
+struct NoiseParams {
+  std::array<double, 3> angle_std_rad{};
+  std::array<double, 3> rate_std_rad_s{};
+};
+
+struct MismatchParams {
+  double mass_scale = 1.0;                           ///< plant mass = nominal × scale
+  std::array<double, 3> inertia_scale{1.0, 1.0, 1.0};
+};
+
+struct DisturbanceParams {
+  ForceDisturbanceParams force{};
+  TorqueDisturbanceParams torque{};
+  NoiseParams noise{};
+  MismatchParams mismatch{};
+  std::uint64_t seed = 1;  ///< seeds turbulence and noise (reported in the summary)
+  void validate(const std::string& prefix = "disturbance") const;
+  /// True when no force, torque or noise is configured (mismatch aside).
+  bool none() const;
+};
+
+/// The disturbance signals along one run. Deterministic for a given seed.
+class DisturbanceModel {
+ public:
+  DisturbanceModel(const DisturbanceParams& params, double sample_period_s);
+  /// Advances the sampled parts (turbulence, noise) to sample k; call once per sample, in order.
+  void advance_to_sample();
+  /// External force at time t (continuous parts at t, turbulence held from the last sample).
+  std::array<double, 3> force_N(double t_s) const;
+  std::array<double, 3> torque_Nm(double t_s) const;
+  const std::array<double, 3>& angle_noise_rad() const { return angle_noise_; }
+  const std::array<double, 3>& rate_noise_rad_s() const { return rate_noise_; }
+
+ private:
+  DisturbanceParams params_;
+  double sample_period_s_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  bool started_ = false;
+  std::array<double, 3> turbulence_{};
+  std::array<double, 3> angle_noise_{};
+  std::array<double, 3> rate_noise_{};
+};
+
+}  // namespace qc

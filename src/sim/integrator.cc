@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+#include "sim/integrator.h"
+
+#include <boost/numeric/odeint.hpp>
+
+#include "core/error.h"
+
+namespace qc {
+
+namespace odeint = boost::numeric::odeint;
+
+void HeldInputPlant::operator()(const PlantState<double>& x, PlantState<double>& dxdt,
+                                double t) const {
+  PlantInput<double> in = input;
+  if (disturbance != nullptr) {
+    in.force_N = disturbance->force_N(t);
+    in.torque_Nm = disturbance->torque_Nm(t);
+  }
+  plant_rhs(*vehicle, x, in, dxdt);
+}
+
+void integrate_interval(const IntegratorOptions& options, const HeldInputPlant& plant,
+                        PlantState<double>& x, double t_s, double dt_s) {
+  if (options.method == IntegratorMethod::kRk4) {
+    odeint::runge_kutta4<PlantState<double>> stepper;
+    const double h = dt_s / options.substeps;
+    for (int i = 0; i < options.substeps; ++i) stepper.do_step(plant, x, t_s + i * h, h);
+    return;
+  }
+  auto stepper = odeint::make_controlled(options.abs_tol, options.rel_tol,
+                                         odeint::runge_kutta_dopri5<PlantState<double>>());
+  try {
+    odeint::integrate_adaptive(stepper, plant, x, t_s, t_s + dt_s, dt_s);
+  } catch (const std::exception& e) {
+    throw NumericalFailure(std::string("dopri5 integration failed: ") + e.what());
+  }
+}
+
+}  // namespace qc

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// Integrates the plant over one sample period with the controller's outputs held (zero-order
+/// hold), with Boost.Odeint: fixed-step RK4 with `substeps` steps (default), or the
+/// error-controlled Dormand-Prince 5(4) stepper.
+
+#include "model/plant.h"
+#include "scenario/scenario.h"
+#include "sim/disturbance.h"
+
+namespace qc {
+
+/// The plant as an Odeint system: operator()(x, dxdt, t) with the held input and the
+/// time-varying external force and torque.
+struct HeldInputPlant {
+  const VehicleParams* vehicle;
+  const DisturbanceModel* disturbance;  ///< may be null: no external force or torque
+  PlantInput<double> input;             ///< wrench and Ω_r held over the interval
+  void operator()(const PlantState<double>& x, PlantState<double>& dxdt, double t) const;
+};
+
+/// Advances `x` from t to t + dt. Throws NumericalFailure if the adaptive stepper fails.
+void integrate_interval(const IntegratorOptions& options, const HeldInputPlant& plant,
+                        PlantState<double>& x, double t_s, double dt_s);
+
+}  // namespace qc

@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: MIT
+# One test program per test file: tests/<folder>/<name>_test.cc tests src/<folder>/<name>.
+include(GoogleTest)
+file(GLOB_RECURSE QC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(test_source IN LISTS QC_TEST_SOURCES)
+  get_filename_component(test_name ${test_source} NAME_WE)
+  get_filename_component(test_dir ${test_source} DIRECTORY)
+  get_filename_component(test_folder ${test_dir} NAME)
+  set(target "${test_folder}_${test_name}")
+  add_executable(${target} ${test_source})
+  target_link_libraries(${target} PRIVATE quadcert_lib GTest::gtest GTest::gtest_main qc_warnings)
+  target_compile_definitions(${target} PRIVATE
+    QUADCERT_BINARY="$<TARGET_FILE:quadcert>"
+    QUADCERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(${target} quadcert)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
