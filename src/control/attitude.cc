@@ -39,7 +39,8 @@ std::array<AdrcAxisParams, 3> table2_adrc_params() {
 }
 
 void PidAxisParams::validate(const std::string& prefix) const {
-  angle.validate(prefix + ".angle");
+  require_positive(prefix + ".angle_kp", angle.kp);
+  require_non_negative(prefix + ".angle_td", angle.td);
   require_positive(prefix + ".rate_kp", rate_kp);
   require_non_negative(prefix + ".rate_ki", rate_ki);
   require_non_negative(prefix + ".rate_kd", rate_kd);
