@@ -40,6 +40,11 @@ find_package(Threads REQUIRED)
 # The library: every .cc under src/ except the program's entry point.
 file(GLOB_RECURSE QC_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 list(FILTER QC_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+# Developer option: leave folders out of a local build while they are being rewritten.
+set(QUADCERT_DEV_EXCLUDE "" CACHE STRING "Regex of library sources to leave out (development only)")
+if(QUADCERT_DEV_EXCLUDE)
+  list(FILTER QC_LIB_SOURCES EXCLUDE REGEX "${QUADCERT_DEV_EXCLUDE}")
+endif()
 add_library(quadcert_lib STATIC ${QC_LIB_SOURCES})
 target_include_directories(quadcert_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(quadcert_lib PUBLIC

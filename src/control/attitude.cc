@@ -46,23 +46,21 @@ void PidAxisParams::validate(const std::string& prefix) const {
   require_non_negative(prefix + ".rate_kd", rate_kd);
 }
 
-std::array<PidAxisParams, 3> default_pid_params() {
-  // Tuning (README "PID baseline", test PidTuningTest.RiseTimeWithin20PercentOfAdrc): for the
-  // rate plant I·ω' = M a proportional rate gain K gives a first-order loop with time constant
-  // I/K and 10-90 % rise time ln(9)·I/K. The ADRC inner loop with Table 2 gains, on a 1 rad/s
-  // rate step, rises in t_r (measured by the test); K = ln(9)·I_nominal/t_r, with I_nominal =
-  // 1/b0. A small integral term (corner at K/(10·I)... one decade below the loop bandwidth)
-  // removes steady error without changing the rise time by more than a few per cent.
+std::array<PidAxisParams, 3> default_pid_params(const VehicleParams& vehicle) {
+  // For the rate plant I·ω' = M a proportional rate gain K gives a first-order loop with time
+  // constant I/K and 10-90 % rise time ln(9)·I/K, so K = ln(9)·I/t_r with t_r the ADRC inner
+  // loop's rise time. The integral gain puts the PI corner kPidIntegralCornerRatio below the
+  // loop bandwidth K/I. No derivative term: a first-order plant does not need one.
   std::array<PidAxisParams, 3> p{};
   const auto adrc = table2_adrc_params();
   const double rise_time_s[3] = {kPidTargetRiseTimeRollS, kPidTargetRiseTimePitchS,
                                  kPidTargetRiseTimeYawS};
   for (int i = 0; i < 3; ++i) {
-    const double inertia = 1.0 / adrc[i].eso.b0;
+    const double inertia = vehicle.inertia_kg_m2[i];
     p[i].angle = adrc[i].outer;
     p[i].rate_kp = std::log(9.0) * inertia / rise_time_s[i];
     const double bandwidth_rad_s = p[i].rate_kp / inertia;
-    p[i].rate_ki = p[i].rate_kp * bandwidth_rad_s / 10.0;
+    p[i].rate_ki = p[i].rate_kp * bandwidth_rad_s / kPidIntegralCornerRatio;
     p[i].rate_kd = 0.0;
   }
   return p;

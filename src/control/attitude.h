@@ -15,6 +15,7 @@
 #include "control/eso.h"
 #include "control/nlsef.h"
 #include "control/outer_loop.h"
+#include "model/vehicle.h"
 
 namespace qc {
 
@@ -27,6 +28,8 @@ struct AdrcAxisParams {
   NlsefGains nlsef{};
   OuterLoopGains outer{};
   void validate(const std::string& prefix) const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const AdrcAxisParams&) const = default;
 };
 
 /// Table 2 for roll, pitch, yaw.
@@ -39,18 +42,26 @@ struct PidAxisParams {
   double rate_ki = 0.0;         ///< [N·m/rad]
   double rate_kd = 0.0;         ///< [N·m·s/rad]
   void validate(const std::string& prefix) const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const PidAxisParams&) const = default;
 };
 
-/// 10-90 % rise times of the ADRC inner loop (Table 2 gains, exact b0 plant, T = 1 ms) on a
-/// 1 rad/s rate step, measured by PidTuningTest.AdrcRiseTimeMatchesTheRecordedTarget; the PID
-/// rate gains are derived from them. [s]
-inline constexpr double kPidTargetRiseTimeRollS = 0.02;
-inline constexpr double kPidTargetRiseTimePitchS = 0.02;
-inline constexpr double kPidTargetRiseTimeYawS = 0.02;
+/// 10-90 % rise times of the ADRC inner loop (Table 2 gains, T = 1 ms, the notes' vehicle
+/// inertia I_x = I_y = 2e-3, I_z = 3.5e-3 kg·m²) on a 1 rad/s rate step from rest, measured
+/// with qc::rate_step_response; the PID rate gains are derived from them, and
+/// AttitudeTest.PidRiseTimeWithin20PercentOfAdrc re-measures both. [s]
+inline constexpr double kPidTargetRiseTimeRollS = 0.084;
+inline constexpr double kPidTargetRiseTimePitchS = 0.084;
+inline constexpr double kPidTargetRiseTimeYawS = 0.409;
+/// Ratio of the rate loop's bandwidth K/I to the integral corner Ki/K. With one decade the PI
+/// zero shortens the rise time by 20 % (measured by AttitudeTest); at 30 the integral still
+/// removes steady error but changes the rise time by only a few per cent.
+inline constexpr double kPidIntegralCornerRatio = 30.0;
 
-/// The project's PID baseline gains (README "PID baseline"): angle loop as Table 2, rate gains
-/// tuned so that the undisturbed rate-step rise time matches the ADRC inner loop's.
-std::array<PidAxisParams, 3> default_pid_params();
+/// The project's PID baseline gains (README "PID baseline"): angle loop identical to the ADRC's
+/// (24) with Table 2's p, d; rate gains tuned on `vehicle` so that the undisturbed rate-step
+/// rise time matches the ADRC inner loop's (notes §3).
+std::array<PidAxisParams, 3> default_pid_params(const VehicleParams& vehicle = {});
 
 /// One axis's measurement and target.
 struct AxisMeasurement {

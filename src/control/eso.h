@@ -26,6 +26,8 @@ struct EsoGains {
   double alpha = 0.5;      ///< exponent of fal in (17); 0.5 in the paper
   double delta1 = 0.01;    ///< δ1, fal breakpoint [rad/s] (notes' default)
   void validate(const std::string& prefix) const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const EsoGains&) const = default;
 };
 
 /// Right side of (16)-(17) at observer state (z1, z2), measurement x1 and input u.

@@ -20,6 +20,8 @@ struct NlsefGains {
   double sigma1 = 0.5;    ///< σ1, exponent of fal (notes' default)
   double delta2 = 0.01;   ///< δ2, fal breakpoint [rad/s] (notes' default)
   void validate(const std::string& prefix) const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const NlsefGains&) const = default;
 };
 
 /// (20): the commanded torque for rate reference v and ESO state (z1, z2).

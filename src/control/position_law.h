@@ -28,6 +28,8 @@ struct PositionAxisGains {
   void validate(const std::string& prefix) const;
   /// The saturation bound (m + n)·π/2 on |τ - ẍ^d|. [m/s²]
   double saturation_bound() const { return (m + n) * kPi / 2.0; }
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const PositionAxisGains&) const = default;
 };
 
 /// Gains of the three position axes; defaults: Table 1 (x, y) and the notes' z law.
@@ -36,6 +38,8 @@ struct PositionGains {
                                         PositionAxisGains{5.0, 0.5, 2.3, 7.6},
                                         PositionAxisGains{5.0, 0.5, 2.3, 7.5}};
   void validate(const std::string& prefix = "position") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const PositionGains&) const = default;
 };
 
 /// Virtual control (9)/(10): `e1` = position error x̃1 [m], `e2` = velocity error x̃2 [m/s],

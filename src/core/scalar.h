@@ -11,8 +11,23 @@
 
 namespace qc {
 
-/// The point value of a scalar, used to pick the branch of a piecewise function.
-inline double value_of(double x) { return x; }
+/// What the equations need to know of a scalar type beyond arithmetic: its point value, used
+/// to pick the branch of a piecewise function. Specialised for each scalar type (here double;
+/// core/autodiff.h for the AD scalar). A class template, so that specialisations declared after
+/// the templated equations are still found when they are instantiated.
+template <class S, class Enable = void>
+struct ScalarTraits;
+
+template <>
+struct ScalarTraits<double> {
+  static double value(double x) { return x; }
+};
+
+/// The point value of a scalar.
+template <class S>
+double value_of(const S& x) {
+  return ScalarTraits<S>::value(x);
+}
 
 /// Shared constants of the equations (not tunable parameters).
 inline constexpr double kPi = 3.14159265358979323846;

@@ -15,6 +15,8 @@ struct RotorParams {
   double thrust_coeff_N_s2 = 1.2e-6;        ///< k_f [N·s²]
   double drag_coeff_N_m_s2 = 2.0e-8;        ///< k_m [N·m·s²]
   double max_speed_rad_s = 2000.0;          ///< Ω_max [rad/s]; 0 <= Ω_i <= Ω_max
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const RotorParams&) const = default;
 };
 
 /// Rigid-body and rotor parameters of plant (1)-(6).
@@ -28,6 +30,8 @@ struct VehicleParams {
   /// Throws InvalidInput naming the field when a value is out of range. `prefix` is the
   /// scenario key prefix used in the message (for example "vehicle").
   void validate(const std::string& prefix = "vehicle") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const VehicleParams&) const = default;
 };
 
 }  // namespace qc

@@ -30,6 +30,8 @@ struct IntegratorOptions {
   double abs_tol = 1e-9;         ///< dopri5 absolute tolerance
   double rel_tol = 1e-9;         ///< dopri5 relative tolerance
   void validate(const std::string& prefix = "integrator") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const IntegratorOptions&) const = default;
 };
 
 /// Initial plant state (the ESO starts at zero, as the notes fix).
@@ -39,6 +41,8 @@ struct InitialState {
   std::array<double, 3> angle_rad{};
   std::array<double, 3> rate_rad_s{};
   void validate(const std::string& prefix = "initial") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const InitialState&) const = default;
 };
 
 /// A run stops as diverged when the state leaves these bounds or becomes non-finite.
@@ -47,11 +51,15 @@ struct DivergenceBounds {
   double max_rate_rad_s = 100.0;        ///< any |Euler-angle rate| [rad/s]
   double max_tilt_deg = 90.0;           ///< tilt acos(cosφ cosθ) [deg]
   void validate(const std::string& prefix = "bounds") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const DivergenceBounds&) const = default;
 };
 
 struct OutputOptions {
   int decimation = 10;   ///< trajectory.csv keeps every n-th sample
   void validate(const std::string& prefix = "output") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const OutputOptions&) const = default;
 };
 
 struct Scenario {
@@ -74,6 +82,8 @@ struct Scenario {
 
   /// Throws InvalidInput naming the scenario key, its value and the allowed range.
   void validate() const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const Scenario&) const = default;
 };
 
 /// The paper's §5.1 scenario (same as Scenario{}).

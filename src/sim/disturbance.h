@@ -32,22 +32,30 @@ struct ForceDisturbanceParams {
   double gust_duration_s = 1.0;
   std::array<double, 3> turbulence_intensity_N{};   ///< σ per axis [N]
   double turbulence_correlation_time_s = 1.0;       ///< τ = L/V [s]
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const ForceDisturbanceParams&) const = default;
 };
 
 struct TorqueDisturbanceParams {
   std::array<double, 3> constant_Nm{};
   std::array<double, 3> sine_amplitude_Nm{};
   double sine_frequency_hz = 0.0;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const TorqueDisturbanceParams&) const = default;
 };
 
 struct NoiseParams {
   std::array<double, 3> angle_std_rad{};
   std::array<double, 3> rate_std_rad_s{};
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const NoiseParams&) const = default;
 };
 
 struct MismatchParams {
   double mass_scale = 1.0;                           ///< plant mass = nominal × scale
   std::array<double, 3> inertia_scale{1.0, 1.0, 1.0};
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const MismatchParams&) const = default;
 };
 
 struct DisturbanceParams {
@@ -59,6 +67,8 @@ struct DisturbanceParams {
   void validate(const std::string& prefix = "disturbance") const;
   /// True when no force, torque or noise is configured (mismatch aside).
   bool none() const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const DisturbanceParams&) const = default;
 };
 
 /// The disturbance signals along one run. Deterministic for a given seed.

@@ -31,6 +31,8 @@ struct ReferenceParams {
   YawMode yaw_mode = YawMode::kTangent;
   double yaw_rad = 0.0;             ///< ψ^d for yaw_mode = constant [rad]
   void validate(const std::string& prefix = "reference") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const ReferenceParams&) const = default;
 };
 
 /// Produces the reference at increasing sample times (stateful only for yaw unwrapping).

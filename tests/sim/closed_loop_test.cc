@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+#include "sim/closed_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "control/position_law.h"
+#include "model/plant.h"
+
+namespace qc {
+namespace {
+
+double error_norm(const SampleRecord& r) {
+  double e2 = 0.0;
+  for (int i = 0; i < 3; ++i) e2 += std::pow(r.state[kX + i] - r.ref_position_m[i], 2);
+  return std::sqrt(e2);
+}
+
+// Hover at the reference with ψ^d = 0, no disturbance: τ = 0, u1 = g, φ^d = θ^d = 0, the ESO
+// sees e1 = 0 and stays at zero, every rotor turns at sqrt(mg/(4 k_f)). Hover is an exact
+// equilibrium of plant plus controller: after 10 s nothing has moved beyond rounding.
+TEST(ClosedLoopTest, HoverIsAnExactEquilibrium) {
+  Scenario s;
+  s.duration_s = 10.0;
+  s.reference.x_amplitude_m = 0.0;
+  s.reference.y_amplitude_m = 0.0;
+  s.reference.x_center_m = 1.0;
+  s.reference.y_center_m = -2.0;
+  s.reference.yaw_mode = YawMode::kConstant;
+  s.initial.position_m = {1.0, -2.0, 5.0};
+  const auto r = simulate(s);
+  ASSERT_FALSE(r.diverged);
+  const auto& last = r.log.back();
+  for (int i = 0; i < kStateSize; ++i) EXPECT_NEAR(last.state[i], (i == kX ? 1.0 : i == kY ? -2.0 : i == kZ ? 5.0 : 0.0), 1e-9);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(last.z2[i], 0.0, 1e-9);
+    EXPECT_NEAR(last.f_true[i], 0.0, 1e-9);
+  }
+  EXPECT_EQ(r.metrics.rotor_saturation_fraction, 0.0);
+}
+
+// The true total disturbance is the plant's angular acceleration minus b0·u. With b0 = 1/I
+// exact (roll) and no coupling (all rates zero at hover with a constant external torque d),
+// f = d/I exactly; the ESO must converge to it.
+TEST(ClosedLoopTest, TrueDisturbanceIsExternalTorqueOverInertiaAndEsoFindsIt) {
+  Scenario s;
+  s.duration_s = 3.0;
+  s.reference.x_amplitude_m = 0.0;
+  s.reference.y_amplitude_m = 0.0;
+  s.reference.yaw_mode = YawMode::kConstant;
+  s.initial.position_m = {0.0, 0.0, 5.0};
+  s.disturbance.torque.constant_Nm = {0.002, 0.0, 0.0};  // f = 0.002/2e-3 = 1 rad/s²
+  const auto r = simulate(s);
+  ASSERT_FALSE(r.diverged);
+  const auto& first = r.log.front();
+  EXPECT_NEAR(first.f_true[0], 1.0, 1e-12);
+  // After 3 s the vehicle has settled (it rolled slightly to hold position); the coupling
+  // terms are products of small rates, so f stays within 1 % of d/I, and z2 tracks f.
+  const auto& last = r.log.back();
+  EXPECT_NEAR(last.f_true[0], 1.0, 1e-2);
+  EXPECT_NEAR(last.z2[0], last.f_true[0], 1e-3);
+}
+
+// End-to-end run of paper-sim (§5.1, Table 1/2 gains, start at rest on the circle).
+// Expectations from the linearisation of (9) (derivation in proofs/errata.md, finding F1):
+// for small errors (9) is τ - ẍ^d = -k m x̃1 - l(m + n) x̃2, so the error obeys
+// x̃'' + l(m+n) x̃' + k m x̃ = 0 with roots -0.2806 and -40.97 for Table 1 (x). After the
+// initial transient the error decays as exp(-0.2806 t): e(9)/e(5) = exp(-4·0.2806) = 0.3256.
+TEST(ClosedLoopTest, PaperSimDecaysAtTheSlowPoleOfTheLinearisedPositionLaw) {
+  std::map<long, double> error_at;
+  SimulationOptions o;
+  o.keep_log = false;
+  o.observer = [&](const SampleRecord& r) {
+    const long ms = std::lround(r.t_s * 1000);
+    if (ms % 1000 == 0) error_at[ms / 1000] = error_norm(r);
+  };
+  const auto r = simulate(Scenario{}, o);
+  ASSERT_FALSE(r.diverged) << r.diverged_reason;
+  const PositionAxisGains g = PositionGains{}.axis[0];
+  const double b = g.l * (g.m + g.n), c = g.k * g.m;
+  const double slow = (b - std::sqrt(b * b - 4 * c)) / 2;
+  EXPECT_NEAR(slow, 0.2806, 1e-4);
+  EXPECT_NEAR(error_at[9] / error_at[5], std::exp(-4 * slow), 0.1 * std::exp(-4 * slow));
+  EXPECT_NEAR(error_at[13] / error_at[9], std::exp(-4 * slow), 0.1 * std::exp(-4 * slow));
+  // No rotor saturates on this gentle circle, and the tilt stays far from the bound.
+  EXPECT_EQ(r.metrics.rotor_saturation_fraction, 0.0);
+  EXPECT_LT(r.metrics.max_tilt_deg, 45.0);
+  // The ESO tracks the true disturbance (Figures 4c-6c): z2 - f is small against max |f|.
+  for (int i = 0; i < 3; ++i) EXPECT_LT(r.metrics.rms_eso_error_after_1s[i], 0.05 * r.metrics.max_abs_f[i] + 1e-6);
+}
+
+// The paper's claim "position error no more than 0.02 m after 3 s" fails for paper-sim, and the
+// cause is the gains, not the attitude loop: the idealised error system (7)-(9) alone, started
+// from the same initial error (x̃1 = 0, x̃2 = -ẋ^d(0) = -1 m/s), is still 0.03 m off at 3 s.
+TEST(ClosedLoopTest, PaperClaimOfTwoCentimetresAfterThreeSecondsFailsFromRest) {
+  const PositionAxisGains g = PositionGains{}.axis[0];
+  double e1 = 0.0, e2 = -1.0;
+  const double h = 1e-4;
+  auto f = [&](double a, double v) { return position_virtual_control(g, a, v, 0.0); };
+  for (int k = 0; k < 30000; ++k) {  // RK4 to t = 3 s
+    const double k1a = e2, k1v = f(e1, e2);
+    const double k2a = e2 + h / 2 * k1v, k2v = f(e1 + h / 2 * k1a, e2 + h / 2 * k1v);
+    const double k3a = e2 + h / 2 * k2v, k3v = f(e1 + h / 2 * k2a, e2 + h / 2 * k2v);
+    const double k4a = e2 + h * k3v, k4v = f(e1 + h * k3a, e2 + h * k3v);
+    e1 += h / 6 * (k1a + 2 * k2a + 2 * k3a + k4a);
+    e2 += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+  }
+  EXPECT_GT(std::abs(e1), 0.02);
+  Scenario s;
+  s.duration_s = 4.0;
+  const auto r = simulate(s);
+  EXPECT_GT(r.metrics.max_xy_axis_error_after_3s_m, std::abs(e1));
+  // Started with the reference velocity instead (ẋ(0) = 1 m/s), the initial error is zero
+  // and the claim holds with a wide margin.
+  s.initial.velocity_m_s = {1.0, 0.0, 0.0};
+  EXPECT_LT(simulate(s).metrics.max_xy_axis_error_after_3s_m, 0.02);
+}
+
+TEST(ClosedLoopTest, LeavingTheBoundsStopsTheRunAsDiverged) {
+  Scenario s;
+  s.initial.angle_rad = {0.5, 0.0, 0.0};
+  s.bounds.max_tilt_deg = 10.0;
+  const auto r = simulate(s);
+  EXPECT_TRUE(r.diverged);
+  EXPECT_EQ(r.diverged_at_s, 0.0);
+  EXPECT_NE(r.diverged_reason.find("tilt"), std::string::npos);
+}
+
+TEST(ClosedLoopTest, NonFiniteStateIsReportedAsDivergence) {
+  // An absurd external torque (1e300 N·m) overflows the rates within a few samples; with every
+  // bound opened, only the finiteness check can stop the run.
+  Scenario s;
+  s.disturbance.torque.constant_Nm = {1e300, 1e300, 0.0};
+  s.bounds.max_position_error_m = 1e300;
+  s.bounds.max_tilt_deg = 180.0;
+  s.bounds.max_rate_rad_s = 1e300;
+  s.duration_s = 5.0;
+  const auto r = simulate(s);
+  EXPECT_TRUE(r.diverged);
+  EXPECT_NE(r.diverged_reason.find("not finite"), std::string::npos) << r.diverged_reason;
+  EXPECT_LT(r.simulated_s, 5.0);
+}
+
+TEST(ClosedLoopTest, PidBaselineFliesTheSameCircle) {
+  Scenario s;
+  s.controller = AttitudeControllerKind::kPid;
+  s.duration_s = 20.0;
+  const auto r = simulate(s);
+  ASSERT_FALSE(r.diverged) << r.diverged_reason;
+  EXPECT_TRUE(std::isnan(r.log.back().z2[0]));
+  EXPECT_LT(r.metrics.rms_position_error_after_10s_m, 0.05);
+}
+
+TEST(ClosedLoopTest, InvalidScenarioIsRejectedBeforeRunning) {
+  Scenario s;
+  s.sample_period_s = 0.0;
+  EXPECT_THROW(simulate(s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace qc
