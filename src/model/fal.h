@@ -25,7 +25,13 @@ S fal(const S& e, double alpha, double delta) {
   const double ev = value_of(e);
   if (std::abs(ev) <= delta) {
     if (delta == 0.0) return e * 0.0;  // e == 0 exactly
-    return e / std::pow(delta, 1.0 - alpha);
+    return e / (alpha == 0.5 ? std::sqrt(delta) : std::pow(delta, 1.0 - alpha));
+  }
+  // α = 1/2 is the paper's choice in (17) and the notes' σ1: sqrt is exact and several times
+  // faster than pow.
+  if (alpha == 0.5) {
+    using std::sqrt;
+    return sqrt(abs(e)) * sign_of(e);
   }
   return pow(abs(e), alpha) * sign_of(e);
 }

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "report/atomic_file.h"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <stdexcept>
-
-#include <unistd.h>
 
 namespace qc {
 

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "report/gnuplot.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace qc {
 
@@ -16,8 +16,10 @@ namespace fs = std::filesystem;
 std::string gnuplot_quote(const fs::path& p) {
   std::string out = "'";
   for (char c : p.string()) {
-    if (c == '\'') out += "''";
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -27,7 +29,8 @@ bool gnuplot_available() {
   return std::system(cmd.c_str()) == 0;
 }
 
-PlotResult render_png(const std::string& script, const fs::path& png_path, const fs::path& workdir) {
+PlotResult render_png(const std::string& script, const fs::path& png_path,
+                      const fs::path& workdir) {
   PlotResult result;
   fs::create_directories(png_path.parent_path().empty() ? fs::path(".") : png_path.parent_path());
   const std::string pid = std::to_string(::getpid());
@@ -63,7 +66,8 @@ PlotResult render_png(const std::string& script, const fs::path& png_path, const
     if (ec) result.message = ec.message();
   } else {
     fs::remove(tmp_png, ec);
-    if (result.message.empty()) result.message = "gnuplot exited with status " + std::to_string(status);
+    if (result.message.empty())
+      result.message = "gnuplot exited with status " + std::to_string(status);
   }
   return result;
 }

@@ -10,8 +10,8 @@ namespace qc {
 
 /// Result of one gnuplot run.
 struct PlotResult {
-  bool rendered = false;      ///< the PNG exists and gnuplot exited with 0
-  std::string message;        ///< gnuplot's error output when not rendered
+  bool rendered = false;  ///< the PNG exists and gnuplot exited with 0
+  std::string message;    ///< gnuplot's error output when not rendered
 };
 
 /// True when a gnuplot program can be run.

@@ -66,10 +66,10 @@ class MetricsAccumulator {
       sum_e2_after_10_ += e2;
       ++n_after_10_;
     }
-    m.max_tilt_deg = std::fmax(m.max_tilt_deg, tilt_rad(r.state[kPhi], r.state[kTheta]) * kRadToDeg);
-    m.max_target_tilt_deg =
-        std::fmax(m.max_target_tilt_deg,
-                  tilt_rad(r.target_angle_rad[0], r.target_angle_rad[1]) * kRadToDeg);
+    // Tilt = acos(cosφ cosθ) is monotone in cosφ cosθ: track the minimum cosine, convert once.
+    min_cos_tilt_ = std::fmin(min_cos_tilt_, std::cos(r.state[kPhi]) * std::cos(r.state[kTheta]));
+    min_cos_target_tilt_ = std::fmin(
+        min_cos_target_tilt_, std::cos(r.target_angle_rad[0]) * std::cos(r.target_angle_rad[1]));
     if (r.saturated) ++saturated_;
     for (int i = 0; i < 3; ++i) {
       m.max_abs_f[i] = std::fmax(m.max_abs_f[i], std::abs(r.f_true[i]));
@@ -80,8 +80,6 @@ class MetricsAccumulator {
         if (i == 0) ++n_after_1_;
       }
     }
-    last_ = r;
-    have_last_ = true;
   }
 
   /// Acceleration error needs consecutive samples' velocities: added by the caller.
@@ -99,6 +97,8 @@ class MetricsAccumulator {
   SimulationMetrics finish() const {
     SimulationMetrics m = metrics_;
     if (m.samples > 0) m.rotor_saturation_fraction = double(saturated_) / double(m.samples);
+    m.max_tilt_deg = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0)) * kRadToDeg;
+    m.max_target_tilt_deg = std::acos(std::clamp(min_cos_target_tilt_, -1.0, 1.0)) * kRadToDeg;
     if (n_after_10_ > 0) m.rms_position_error_after_10s_m = std::sqrt(sum_e2_after_10_ / double(n_after_10_));
     for (int i = 0; i < 3; ++i) {
       m.rms_angle_error_rad[i] =
@@ -118,14 +118,13 @@ class MetricsAccumulator {
   bool have_3s_ = false;
   long n_after_3_ = 0, n_after_10_ = 0, n_after_1_ = 0, n_accel_ = 0, saturated_ = 0;
   double sum_e2_after_10_ = 0.0, sum_accel2_ = 0.0;
+  double min_cos_tilt_ = 1.0, min_cos_target_tilt_ = 1.0;
   std::array<double, 3> sum_angle2_{}, sum_eso2_{}, sum_torque2_{};
-  SampleRecord last_{};
-  bool have_last_ = false;
 };
 
 /// Empty when the state is inside the bounds, else the reason.
-std::string check_bounds(const DivergenceBounds& b, const PlantState<double>& x,
-                         const std::array<double, 3>& ref) {
+std::string check_bounds(const DivergenceBounds& b, double cos_max_tilt,
+                         const PlantState<double>& x, const std::array<double, 3>& ref) {
   for (int i = 0; i < kStateSize; ++i) {
     if (!std::isfinite(x[i])) return "state component " + std::to_string(i) + " is not finite";
   }
@@ -141,8 +140,9 @@ std::string check_bounds(const DivergenceBounds& b, const PlantState<double>& x,
              " rad/s exceeds bounds.max_rate_rad_s = " + std::to_string(b.max_rate_rad_s);
     }
   }
-  const double tilt_deg = tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg;
-  if (tilt_deg > b.max_tilt_deg) {
+  // tilt > bound  <=>  cosφ cosθ < cos(bound), for bounds in (0, 180] deg.
+  if (std::cos(x[kPhi]) * std::cos(x[kTheta]) < cos_max_tilt) {
+    const double tilt_deg = tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg;
     return "tilt " + std::to_string(tilt_deg) + " deg exceeds bounds.max_tilt_deg = " +
            std::to_string(b.max_tilt_deg);
   }
@@ -188,13 +188,13 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   }
   MetricsAccumulator metrics(T);
   HeldInputPlant plant{&plant_params, &disturbance, {}};
-  std::array<double, 3> previous_velocity{};
+  const double cos_max_tilt = std::cos(scenario.bounds.max_tilt_deg / kRadToDeg);
   const long progress_every = std::max(1L, n_samples / 100);
 
   for (long k = 0; k < n_samples; ++k) {
     const double t = double(k) * T;
     const FlightReference ref = reference.at(t);
-    const std::string reason = check_bounds(scenario.bounds, x, ref.position_m);
+    const std::string reason = check_bounds(scenario.bounds, cos_max_tilt, x, ref.position_m);
     if (!reason.empty()) {
       result.diverged = true;
       result.diverged_at_s = t;
@@ -251,7 +251,6 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
       accel_err2 += d * d;
     }
     metrics.add_accel_error(t, accel_err2);
-    previous_velocity = {x[kVx], x[kVy], x[kVz]};
     if (options.observer) options.observer(r);
     if (options.keep_log && k % scenario.output.decimation == 0) result.log.push_back(r);
     if (options.progress && k % progress_every == 0) options.progress(double(k) / double(n_samples));

@@ -56,6 +56,15 @@ DisturbanceModel::DisturbanceModel(const DisturbanceParams& params, double sampl
     : params_(params), sample_period_s_(sample_period_s), rng_(params.seed) {
   params_.validate();
   require_positive("sample_period_s", sample_period_s);
+  // Skip the transcendental calls of the deterministic parts when they are all zero (the
+  // simulator evaluates the force at every integrator stage).
+  for (int i = 0; i < 3; ++i) {
+    has_force_ = has_force_ || params_.force.constant_N[i] != 0.0 ||
+                 params_.force.sine_amplitude_N[i] != 0.0 ||
+                 params_.force.gust_amplitude_N[i] != 0.0;
+    has_torque_ = has_torque_ || params_.torque.constant_Nm[i] != 0.0 ||
+                  params_.torque.sine_amplitude_Nm[i] != 0.0;
+  }
 }
 
 void DisturbanceModel::advance_to_sample() {
@@ -83,6 +92,7 @@ void DisturbanceModel::advance_to_sample() {
 
 std::array<double, 3> DisturbanceModel::force_N(double t_s) const {
   const auto& f = params_.force;
+  if (!has_force_) return turbulence_;
   const double sine = std::sin(2.0 * kPi * f.sine_frequency_hz * t_s + f.sine_phase_rad);
   const double tau = t_s - f.gust_start_s;
   const double gust = (tau >= 0.0 && tau <= f.gust_duration_s)
@@ -98,6 +108,7 @@ std::array<double, 3> DisturbanceModel::force_N(double t_s) const {
 
 std::array<double, 3> DisturbanceModel::torque_Nm(double t_s) const {
   const auto& q = params_.torque;
+  if (!has_torque_) return {};
   const double sine = std::sin(2.0 * kPi * q.sine_frequency_hz * t_s);
   std::array<double, 3> out{};
   for (int i = 0; i < 3; ++i) out[i] = q.constant_Nm[i] + q.sine_amplitude_Nm[i] * sine;

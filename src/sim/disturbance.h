@@ -89,6 +89,8 @@ class DisturbanceModel {
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   bool started_ = false;
+  bool has_force_ = false;   ///< any constant, sine or gust force configured
+  bool has_torque_ = false;  ///< any constant or sine torque configured
   std::array<double, 3> turbulence_{};
   std::array<double, 3> angle_noise_{};
   std::array<double, 3> rate_noise_{};

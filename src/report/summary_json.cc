@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: MIT
+#include "report/summary_json.h"
+
+#include <cmath>
+
+#include "control/attitude.h"
+#include "scenario/scenario_toml.h"
+
+namespace qc {
+
+namespace {
+/// Indentation of the written JSON: readable, and diffs line by line.
+constexpr int kJsonIndent = 2;
+}  // namespace
+
+Json json_number(double value) {
+  if (!std::isfinite(value)) return nullptr;
+  return value;
+}
+
+Json claim_to_json(const Claim& claim) {
+  Json j;
+  j["id"] = claim.id;
+  j["statement"] = claim.statement;
+  j["verdict"] = to_string(claim.verdict);
+  const auto holds = claim.holds();
+  j["holds"] = holds ? Json(*holds) : Json(nullptr);
+  j["value"] = json_number(claim.value);
+  j["threshold"] = json_number(claim.threshold);
+  j["unit"] = claim.unit;
+  j["detail"] = claim.detail;
+  return j;
+}
+
+Json summary_json(const Scenario& scenario, const SimulationResult& result,
+                  const std::vector<Claim>& claims, const SummaryContext& context) {
+  const SimulationMetrics& m = result.metrics;
+  Json j;
+  j["scenario"] = scenario.name;
+  j["controller"] = to_string(scenario.controller);
+  j["seed"] = scenario.disturbance.seed;
+  j["sample_period_s"] = scenario.sample_period_s;
+  j["duration_s"] = scenario.duration_s;
+  j["simulated_s"] = result.simulated_s;
+  j["samples"] = m.samples;
+  j["diverged"] = result.diverged;
+  j["diverged_at_s"] = result.diverged ? json_number(result.diverged_at_s) : Json(nullptr);
+  j["diverged_reason"] = result.diverged ? Json(result.diverged_reason) : Json(nullptr);
+  j["position_error_at_3s_m"] = json_number(m.position_error_at_3s_m);
+  j["max_position_error_after_3s_m"] = json_number(m.max_position_error_after_3s_m);
+  j["max_xy_axis_error_after_3s_m"] = json_number(m.max_xy_axis_error_after_3s_m);
+  j["rms_position_error_after_10s_m"] = json_number(m.rms_position_error_after_10s_m);
+  j["rms_accel_error_m_s2"] = json_number(m.rms_accel_error_m_s2);
+  j["max_tilt_deg"] = json_number(m.max_tilt_deg);
+  j["max_target_tilt_deg"] = json_number(m.max_target_tilt_deg);
+  j["min_vertical_accel_command_m_s2"] = json_number(m.min_vertical_accel_command_m_s2);
+  j["rotor_saturation_fraction"] = json_number(m.rotor_saturation_fraction);
+  Json axes;
+  for (int i = 0; i < 3; ++i) {
+    Json a;
+    a["rms_angle_error_rad"] = json_number(m.rms_angle_error_rad[i]);
+    a["rms_eso_error_after_1s"] = json_number(m.rms_eso_error_after_1s[i]);
+    a["max_abs_f"] = json_number(m.max_abs_f[i]);
+    a["rms_torque_Nm"] = json_number(m.rms_torque_Nm[i]);
+    axes[axis_name(i)] = a;
+  }
+  j["axes"] = axes;
+  j["wall_time_s"] = result.wall_time_s;
+  Json claim_list = Json::array();
+  for (const auto& c : claims) claim_list.push_back(claim_to_json(c));
+  j["claims"] = claim_list;
+  if (context.plots) {
+    Json plots = Json::object();
+    for (const auto& [name, status] : *context.plots) plots[name] = status;
+    j["plots"] = plots;
+  }
+  j["quadcert_version"] = QUADCERT_VERSION;
+  j["command_line"] = context.command_line;
+  j["scenario_toml"] = scenario_to_toml(scenario);
+  return j;
+}
+
+std::string summary_json_text(const Json& summary) { return summary.dump(kJsonIndent) + "\n"; }
+
+}  // namespace qc

@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// End-to-end tests of `quadcert simulate`: run the built program (QUADCERT_BINARY) in a fresh
+// folder and read what it wrote.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class SimulateCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("qc_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// Runs `quadcert <args>` in dir_; returns the exit status; stdout/stderr kept in files.
+  int run(const std::string& args) {
+    const std::string cmd = "cd '" + dir_.string() + "' && '" + QUADCERT_BINARY + "' " + args +
+                            " > stdout.txt 2> stderr.txt";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string read(const fs::path& p) const {
+    std::ifstream in(dir_ / p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  nlohmann::json json(const fs::path& p) const { return nlohmann::json::parse(read(p)); }
+
+  fs::path dir_;
+};
+
+TEST_F(SimulateCliTest, ShortRunWritesEveryFileIntoTheDefaultFolder) {
+  ASSERT_EQ(run("simulate --duration 0.1"), 0) << read("stderr.txt");
+  const fs::path out = "out/simulate";
+  for (const char* f : {"trajectory.csv", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(dir_ / out / f)) << f;
+  }
+  const auto j = json(out / "summary.json");
+  for (const char* key :
+       {"scenario", "sample_period_s", "duration_s", "diverged", "diverged_at_s", "diverged_reason",
+        "position_error_at_3s_m", "max_position_error_after_3s_m", "rms_position_error_after_10s_m",
+        "max_tilt_deg", "rotor_saturation_fraction", "wall_time_s", "claims", "plots",
+        "scenario_toml", "command_line"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["scenario"], "paper-sim");
+  EXPECT_EQ(j["diverged"], false);
+  EXPECT_DOUBLE_EQ(j["duration_s"].get<double>(), 0.1);
+  // 0.1 s at T = 1 ms is 100 samples; the 3 s claim cannot be judged.
+  EXPECT_EQ(j["samples"], 100);
+  EXPECT_EQ(j["claims"][0]["verdict"], "not-judged");
+  EXPECT_TRUE(j["claims"][0]["holds"].is_null());
+  // Each figure is either rendered (then it exists) or says why not.
+  ASSERT_EQ(j["plots"].size(), 5u);
+  for (const auto& [name, st] : j["plots"].items()) {
+    if (st == "rendered") {
+      EXPECT_TRUE(fs::exists(dir_ / out / name)) << name;
+    }
+  }
+  // CSV: header + one row per 10th sample (decimation 10): 10 rows.
+  const std::string csv = read(out / "trajectory.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 11);
+  EXPECT_NE(read("stdout.txt").find("sim.position-error-after-3s: not-judged"), std::string::npos);
+}
+
+TEST_F(SimulateCliTest, UnknownScenarioExitsTwoAndWritesNothing) {
+  EXPECT_EQ(run("simulate --scenario nonexistent --out results"), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "results"));
+  EXPECT_FALSE(read("stderr.txt").empty());
+}
+
+TEST_F(SimulateCliTest, NonPositiveDurationExitsTwoAndWritesNothing) {
+  EXPECT_EQ(run("simulate --duration -1 --out results"), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "results"));
+}
+
+TEST_F(SimulateCliTest, CompareWritesBothRunsAndTheTable) {
+  ASSERT_EQ(run("simulate --duration 0.1 --compare --no-plots --out cmp"), 0) << read("stderr.txt");
+  EXPECT_TRUE(fs::exists(dir_ / "cmp/compare.md"));
+  EXPECT_TRUE(fs::exists(dir_ / "cmp/adrc/summary.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "cmp/pid/trajectory.csv"));
+  const auto j = json("cmp/compare.json");
+  EXPECT_EQ(j["adrc"]["controller"], "adrc");
+  EXPECT_EQ(j["pid"]["controller"], "pid");
+  EXPECT_EQ(j["claim"]["id"], "compare.adrc-position-error-below-pid");
+  EXPECT_EQ(j["claim"]["verdict"], "not-judged");  // 0.1 s: no RMS after 10 s
+}
+
+TEST_F(SimulateCliTest, DivergingRunExitsOneAndSaysWhy) {
+  // A 0.1 rad initial roll against a 0.001 deg tilt bound: out of bounds at the first sample.
+  const int code =
+      run("simulate --duration 0.1 --no-plots --out div --set bounds.max_tilt_deg=0.001 "
+          "--set 'initial.angle_rad=[0.1,0,0]'");
+  if (code == 2 && read("stderr.txt").find("--set is not available") != std::string::npos) {
+    GTEST_SKIP() << "the provisional scenario loader rejects --set";
+  }
+  ASSERT_EQ(code, 1) << read("stderr.txt");
+  const auto j = json("div/summary.json");
+  EXPECT_EQ(j["diverged"], true);
+  EXPECT_DOUBLE_EQ(j["diverged_at_s"].get<double>(), 0.0);
+  EXPECT_NE(j["diverged_reason"].get<std::string>().find("tilt"), std::string::npos);
+  EXPECT_EQ(j["claims"][0]["verdict"], "violated");
+}
+
+}  // namespace
