@@ -1,0 +1,18 @@
+#!/bin/sh
+# SPDX-License-Identifier: MIT
+# Installs the Debian 12 packages quadcert needs, if any is missing. Run as root (or with sudo).
+set -eu
+PACKAGES="build-essential cmake ninja-build pkg-config libeigen3-dev libboost-dev \
+libnlopt-cxx-dev coinor-libipopt-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
+libtomlplusplus-dev nlohmann-json3-dev libginac-dev gnuplot-nox"
+missing=""
+for p in $PACKAGES; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  echo "quadcert: installing:$missing"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing
+fi
