@@ -1,10 +1,75 @@
 // SPDX-License-Identifier: MIT
-// PLACEHOLDER until the report helper lands the real command.
+/// @file
+/// `quadcert estimator-bench [--config FILE] [--out DIR] [--quick] [--no-plots]`: the estimator
+/// benchmark of estimators/bench.h. Writes DIR/estimators.json, DIR/estimators.md and the PNGs
+/// (estimators/bench_report.h). Exit status 0 when the paper's ESO with Table 2 gains is stable
+/// at every configured sample period, 1 when it is not (a finding), 2 for bad input (nothing
+/// is written).
+
+#include <filesystem>
+#include <iostream>
+#include <string>
+
 #include "cli/commands.h"
-#include <stdexcept>
+#include "core/error.h"
+#include "estimators/bench.h"
+#include "estimators/bench_report.h"
+
 namespace qc::cli {
-void register_estimator_bench(CLI::App& app, int& exit_code) {
-  auto* sub = app.add_subcommand("estimator-bench", "Run the closed-loop simulator (not yet wired)");
-  sub->callback([&exit_code] { exit_code = kExitFailure; throw std::runtime_error("estimator-bench: not wired yet"); });
+
+namespace {
+
+struct EstimatorBenchArgs {
+  std::string config;
+  std::string out = "out/estimator-bench";
+  bool quick = false;
+  bool no_plots = false;
+};
+
+int run_estimator_bench_command(const EstimatorBenchArgs& a) {
+  EstimatorBenchOptions options =
+      a.config.empty() ? EstimatorBenchOptions{} : load_bench_config(a.config);
+  if (a.quick) options = quick_options(options);
+  options.validate();
+  if (show_progress()) {
+    options.progress = [last = -1](double fraction) mutable {
+      const int percent = static_cast<int>(fraction * 100.0);
+      if (percent != last) {
+        last = percent;
+        std::cerr << "\restimator-bench: " << percent << " %" << std::flush;
+      }
+    };
+  }
+  const EstimatorBenchResult result = run_estimator_bench(options);
+  if (show_progress()) std::cerr << "\n";
+  const BenchOutputs out = write_bench_outputs(result, a.out, !a.no_plots);
+  for (const auto& e : out.plot_errors)
+    std::cerr << "estimator-bench: plot not rendered: " << e << "\n";
+  for (const auto& f : result.findings) std::cout << f << "\n";
+  std::cout << "Replay of the simulator's ESO: max |z2 difference| = "
+            << result.replay.max_abs_z2_difference << "\n"
+            << "Verdict: the paper's ESO with Table 2 gains is "
+            << (result.paper_eso_stable_at_all_periods ? "stable" : "NOT stable")
+            << " at every configured sample period.\n"
+            << "Wrote " << out.files.size() << " files to " << a.out << " ("
+            << result.records.size() << " records, " << result.wall_time_s << " s)\n";
+  return result.paper_eso_stable_at_all_periods ? kExitOk : kExitClaimViolated;
 }
+
+}  // namespace
+
+void register_estimator_bench(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<EstimatorBenchArgs>();
+  auto* sub = app.add_subcommand(
+      "estimator-bench",
+      "Benchmark the paper's nonlinear ESO and linear ESOs (convergence, peaking, noise, "
+      "discrete stability at T = 1 ms and 2 ms)");
+  sub->add_option("--config", args->config,
+                  "TOML configuration (every key: reports/estimator-bench/default-config.toml)");
+  sub->add_option("--out", args->out, "output folder")->capture_default_str();
+  sub->add_flag("--quick", args->quick, "reduced sweep for smoke tests (a few seconds)");
+  sub->add_flag("--no-plots", args->no_plots, "skip the gnuplot PNGs");
+  sub->callback([args, &exit_code] { exit_code = run_estimator_bench_command(*args); });
+}
+
 }  // namespace qc::cli
