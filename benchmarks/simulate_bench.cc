@@ -15,8 +15,7 @@ void run(benchmark::State& state, qc::Scenario scenario) {
     benchmark::DoNotOptimize(r.log.data());
     simulated += r.simulated_s;
   }
-  state.counters["realtime_factor"] =
-      benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
 void BM_PaperSimAdrc(benchmark::State& state) { run(state, qc::paper_sim_scenario()); }

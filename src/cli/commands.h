@@ -12,11 +12,11 @@ namespace qc::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitClaimViolated = 1;  ///< also: a run diverged
 inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitFailure = 3;        ///< an internal or I/O failure
+inline constexpr int kExitFailure = 3;  ///< an internal or I/O failure
 
-void register_simulate(CLI::App& app, int& exit_code);        // cli/simulate_command.cc
-void register_lyapunov_check(CLI::App& app, int& exit_code);  // cli/lyapunov_command.cc
-void register_estimator_bench(CLI::App& app, int& exit_code); // cli/estimator_bench_command.cc
+void register_simulate(CLI::App& app, int& exit_code);         // cli/simulate_command.cc
+void register_lyapunov_check(CLI::App& app, int& exit_code);   // cli/lyapunov_command.cc
+void register_estimator_bench(CLI::App& app, int& exit_code);  // cli/estimator_bench_command.cc
 
 /// True when stderr is a terminal: long runs show progress only then.
 bool show_progress();

@@ -37,10 +37,10 @@ std::array<AdrcAxisParams, 3> table2_adrc_params();
 
 /// All gains of one PID axis: angle loop of the form (24) and a rate PID giving torque.
 struct PidAxisParams {
-  OuterLoopGains angle{};       ///< angle loop (same form as (24))
-  double rate_kp = 0.0;         ///< [N·m/(rad/s)]
-  double rate_ki = 0.0;         ///< [N·m/rad]
-  double rate_kd = 0.0;         ///< [N·m·s/rad]
+  OuterLoopGains angle{};  ///< angle loop (same form as (24))
+  double rate_kp = 0.0;    ///< [N·m/(rad/s)]
+  double rate_ki = 0.0;    ///< [N·m/rad]
+  double rate_kd = 0.0;    ///< [N·m·s/rad]
   void validate(const std::string& prefix) const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const PidAxisParams&) const = default;
@@ -65,17 +65,17 @@ std::array<PidAxisParams, 3> default_pid_params(const VehicleParams& vehicle = {
 
 /// One axis's measurement and target.
 struct AxisMeasurement {
-  double target_rad = 0.0;   ///< ρ: target angle [rad]
-  double angle_rad = 0.0;    ///< measured angle [rad]
-  double rate_rad_s = 0.0;   ///< measured angle rate (x1 of (13)) [rad/s]
+  double target_rad = 0.0;  ///< ρ: target angle [rad]
+  double angle_rad = 0.0;   ///< measured angle [rad]
+  double rate_rad_s = 0.0;  ///< measured angle rate (x1 of (13)) [rad/s]
 };
 
 /// One axis's command and telemetry.
 struct AxisCommand {
-  double torque_Nm = 0.0;        ///< u of (20), the commanded torque [N·m]
-  double rate_ref_rad_s = 0.0;   ///< v of (24) [rad/s]
-  double z1 = 0.0;               ///< ESO z1[k] used for this command (NaN for PID) [rad/s]
-  double z2 = 0.0;               ///< ESO z2[k] used for this command (NaN for PID) [rad/s²]
+  double torque_Nm = 0.0;       ///< u of (20), the commanded torque [N·m]
+  double rate_ref_rad_s = 0.0;  ///< v of (24) [rad/s]
+  double z1 = 0.0;              ///< ESO z1[k] used for this command (NaN for PID) [rad/s]
+  double z2 = 0.0;              ///< ESO z2[k] used for this command (NaN for PID) [rad/s²]
 };
 
 /// The ADRC controller of one axis: (24) -> (20) with the ESO (16)-(17).

@@ -20,11 +20,11 @@ namespace qc {
 
 /// Gains of (16)-(17). Table 2 calls β1, β2 γ1, γ2.
 struct EsoGains {
-  double beta1 = 1.4e3;    ///< β1 [1/s]
-  double beta2 = 2.9e4;    ///< β2 [rad^0.5 / s^2.5 for α = 0.5]
-  double b0 = 5.0e2;       ///< b0, estimate of 1/I [1/(kg·m²)]
-  double alpha = 0.5;      ///< exponent of fal in (17); 0.5 in the paper
-  double delta1 = 0.01;    ///< δ1, fal breakpoint [rad/s] (notes' default)
+  double beta1 = 1.4e3;  ///< β1 [1/s]
+  double beta2 = 2.9e4;  ///< β2 [rad^0.5 / s^2.5 for α = 0.5]
+  double b0 = 5.0e2;     ///< b0, estimate of 1/I [1/(kg·m²)]
+  double alpha = 0.5;    ///< exponent of fal in (17); 0.5 in the paper
+  double delta1 = 0.01;  ///< δ1, fal breakpoint [rad/s] (notes' default)
   void validate(const std::string& prefix) const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const EsoGains&) const = default;

@@ -19,8 +19,8 @@ namespace qc {
 struct FlightMeasurement {
   std::array<double, 3> position_m{};
   std::array<double, 3> velocity_m_s{};
-  std::array<double, 3> angle_rad{};     ///< φ, θ, ψ
-  std::array<double, 3> rate_rad_s{};    ///< φ̇, θ̇, ψ̇
+  std::array<double, 3> angle_rad{};   ///< φ, θ, ψ
+  std::array<double, 3> rate_rad_s{};  ///< φ̇, θ̇, ψ̇
 };
 
 /// The reference at a sample.
@@ -42,8 +42,8 @@ struct FlightCommand {
 
 struct FlightControllerParams {
   PositionGains position{};
-  double nominal_mass_kg = 0.5;      ///< m used for F = m·u1 [kg]
-  double gravity_m_s2 = 9.81;        ///< g used by the controller [m/s²]
+  double nominal_mass_kg = 0.5;  ///< m used for F = m·u1 [kg]
+  double gravity_m_s2 = 9.81;    ///< g used by the controller [m/s²]
   TargetAngleForm target_angle_form = TargetAngleForm::kExact;
 };
 

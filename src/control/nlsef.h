@@ -16,9 +16,9 @@
 namespace qc {
 
 struct NlsefGains {
-  double alpha1 = 15.0;   ///< α1 (η1 in Table 2) [(rad/s)^(1-σ1) / s]
-  double sigma1 = 0.5;    ///< σ1, exponent of fal (notes' default)
-  double delta2 = 0.01;   ///< δ2, fal breakpoint [rad/s] (notes' default)
+  double alpha1 = 15.0;  ///< α1 (η1 in Table 2) [(rad/s)^(1-σ1) / s]
+  double sigma1 = 0.5;   ///< σ1, exponent of fal (notes' default)
+  double delta2 = 0.01;  ///< δ2, fal breakpoint [rad/s] (notes' default)
   void validate(const std::string& prefix) const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const NlsefGains&) const = default;

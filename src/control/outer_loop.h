@@ -12,8 +12,8 @@
 namespace qc {
 
 struct OuterLoopGains {
-  double kp = 1.0;   ///< p of Table 2 [1/s]
-  double td = 0.1;   ///< d of Table 2, T_D [s]
+  double kp = 1.0;  ///< p of Table 2 [1/s]
+  double td = 0.1;  ///< d of Table 2, T_D [s]
   void validate(const std::string& prefix) const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const OuterLoopGains&) const = default;

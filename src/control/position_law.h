@@ -45,8 +45,7 @@ struct PositionGains {
 /// Virtual control (9)/(10): `e1` = position error x̃1 [m], `e2` = velocity error x̃2 [m/s],
 /// `accel_ref` = ẍ^d [m/s²]. Returns τ [m/s²].
 template <class S>
-S position_virtual_control(const PositionAxisGains& g, const S& e1, const S& e2,
-                           double accel_ref) {
+S position_virtual_control(const PositionAxisGains& g, const S& e1, const S& e2, double accel_ref) {
   using std::atan;
   return -g.m * atan(g.k * e1 + g.l * e2) - g.n * atan(g.l * e2) + accel_ref;
 }

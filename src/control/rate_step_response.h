@@ -11,10 +11,10 @@
 namespace qc {
 
 struct RateStepOptions {
-  double inertia_kg_m2 = 2.0e-3;    ///< I of the plant [kg·m²]
-  double sample_period_s = 0.001;   ///< T [s]
-  double step_rad_s = 1.0;          ///< amplitude of the rate reference step [rad/s]
-  double horizon_s = 1.0;           ///< how long to simulate [s]
+  double inertia_kg_m2 = 2.0e-3;   ///< I of the plant [kg·m²]
+  double sample_period_s = 0.001;  ///< T [s]
+  double step_rad_s = 1.0;         ///< amplitude of the rate reference step [rad/s]
+  double horizon_s = 1.0;          ///< how long to simulate [s]
 };
 
 struct RateStepResult {

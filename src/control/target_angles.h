@@ -27,9 +27,9 @@ std::string to_string(TargetAngleForm form);
 /// Output of (11)-(12): target roll, pitch and the normalised thrust u1.
 template <class S>
 struct TargetAttitude {
-  S roll_rad{};        ///< φ^d [rad]
-  S pitch_rad{};       ///< θ^d [rad]
-  S thrust_accel{};    ///< u1 = F/m [m/s²]
+  S roll_rad{};      ///< φ^d [rad]
+  S pitch_rad{};     ///< θ^d [rad]
+  S thrust_accel{};  ///< u1 = F/m [m/s²]
 };
 
 /// (11)-(12) for virtual controls τ1, τ2, τ3 [m/s²] and target yaw ψ^d [rad].

@@ -35,8 +35,6 @@ struct ScalarTraits<Eigen::AutoDiffScalar<DerType>> {
 };
 
 /// An AD variable with value `v`, seeded as the `index`-th of `count` independent variables.
-inline AutoDiff make_variable(double v, int count, int index) {
-  return AutoDiff(v, count, index);
-}
+inline AutoDiff make_variable(double v, int count, int index) { return AutoDiff(v, count, index); }
 
 }  // namespace qc

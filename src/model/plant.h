@@ -25,7 +25,18 @@ namespace qc {
 
 /// Indices into the 12-dimensional plant state.
 enum StateIndex : int {
-  kX = 0, kY, kZ, kVx, kVy, kVz, kPhi, kTheta, kPsi, kPhiDot, kThetaDot, kPsiDot,
+  kX = 0,
+  kY,
+  kZ,
+  kVx,
+  kVy,
+  kVz,
+  kPhi,
+  kTheta,
+  kPsi,
+  kPhiDot,
+  kThetaDot,
+  kPsiDot,
   kStateSize
 };
 
@@ -36,10 +47,10 @@ using PlantState = std::array<S, kStateSize>;
 /// gyroscopic rotor speed Ω_r, and the external force and torque.
 template <class S>
 struct PlantInput {
-  Wrench<S> wrench{};                   ///< thrust [N], torques [N·m]
-  S gyro_speed_rad_s{};                 ///< Ω_r [rad/s]
-  std::array<S, 3> force_N{};           ///< external force, earth frame [N]
-  std::array<S, 3> torque_Nm{};         ///< external torque about roll/pitch/yaw [N·m]
+  Wrench<S> wrench{};            ///< thrust [N], torques [N·m]
+  S gyro_speed_rad_s{};          ///< Ω_r [rad/s]
+  std::array<S, 3> force_N{};    ///< external force, earth frame [N]
+  std::array<S, 3> torque_Nm{};  ///< external torque about roll/pitch/yaw [N·m]
 };
 
 /// Right-hand side of (1)-(6): writes dx/dt of state `s` under input `in` into `ds`.
@@ -63,19 +74,19 @@ void plant_rhs(const VehicleParams& p, const PlantState<S>& s, const PlantInput<
   ds[kX] = s[kVx];
   ds[kY] = s[kVy];
   ds[kZ] = s[kVz];
-  ds[kVx] = (sth * cphi * cpsi + spsi * sphi) * u1 + in.force_N[0] / p.mass_kg;      // (1)
-  ds[kVy] = (sth * cphi * spsi - cpsi * sphi) * u1 + in.force_N[1] / p.mass_kg;      // (2)
-  ds[kVz] = (cth * cphi) * u1 - p.gravity_m_s2 + in.force_N[2] / p.mass_kg;          // (3)
+  ds[kVx] = (sth * cphi * cpsi + spsi * sphi) * u1 + in.force_N[0] / p.mass_kg;  // (1)
+  ds[kVy] = (sth * cphi * spsi - cpsi * sphi) * u1 + in.force_N[1] / p.mass_kg;  // (2)
+  ds[kVz] = (cth * cphi) * u1 - p.gravity_m_s2 + in.force_N[2] / p.mass_kg;      // (3)
   ds[kPhi] = pd;
   ds[kTheta] = td;
   ds[kPsi] = sd;
   const S& om = in.gyro_speed_rad_s;
   ds[kPhiDot] = (in.wrench.torque_Nm[0] + in.torque_Nm[0]) / ix +
-                (-ir * td * om + td * sd * (iy - iz)) / ix;                           // (4)
+                (-ir * td * om + td * sd * (iy - iz)) / ix;  // (4)
   ds[kThetaDot] = (in.wrench.torque_Nm[1] + in.torque_Nm[1]) / iy +
-                  (ir * pd * om + pd * sd * (iz - ix)) / iy;                          // (5)
-  ds[kPsiDot] = (in.wrench.torque_Nm[2] + in.torque_Nm[2]) / iz +
-                (pd * td * (ix - iy)) / iz;                                           // (6)
+                  (ir * pd * om + pd * sd * (iz - ix)) / iy;  // (5)
+  ds[kPsiDot] =
+      (in.wrench.torque_Nm[2] + in.torque_Nm[2]) / iz + (pd * td * (ix - iy)) / iz;  // (6)
 }
 
 }  // namespace qc

@@ -7,12 +7,12 @@
 namespace qc {
 
 std::array<double, 4> speed_sq_from_wrench(const RotorParams& r, const Wrench<double>& cmd) {
-  const double s = cmd.thrust_N / r.thrust_coeff_N_s2;                               // Σ w
-  const double a = cmd.torque_Nm[0] / (r.arm_length_m * r.thrust_coeff_N_s2);        // w4 - w2
-  const double b = cmd.torque_Nm[1] / (r.arm_length_m * r.thrust_coeff_N_s2);        // w3 - w1
-  const double c = cmd.torque_Nm[2] / r.drag_coeff_N_m_s2;                           // -w1+w2-w3+w4
-  const double odd = 0.5 * (s - c);   // w1 + w3
-  const double even = 0.5 * (s + c);  // w2 + w4
+  const double s = cmd.thrust_N / r.thrust_coeff_N_s2;                         // Σ w
+  const double a = cmd.torque_Nm[0] / (r.arm_length_m * r.thrust_coeff_N_s2);  // w4 - w2
+  const double b = cmd.torque_Nm[1] / (r.arm_length_m * r.thrust_coeff_N_s2);  // w3 - w1
+  const double c = cmd.torque_Nm[2] / r.drag_coeff_N_m_s2;                     // -w1+w2-w3+w4
+  const double odd = 0.5 * (s - c);                                            // w1 + w3
+  const double even = 0.5 * (s + c);                                           // w2 + w4
   return {0.5 * (odd - b), 0.5 * (even - a), 0.5 * (odd + b), 0.5 * (even + a)};
 }
 

@@ -41,10 +41,10 @@ std::array<double, 4> speed_sq_from_wrench(const RotorParams& r, const Wrench<do
 
 /// Result of allocating a commanded wrench to the four rotors.
 struct Allocation {
-  std::array<double, 4> speed_rad_s{};   ///< Ω_i after clamping [rad/s]
-  Wrench<double> applied{};              ///< wrench of the clamped speeds [N], [N·m]
-  double gyro_speed_rad_s = 0.0;         ///< Ω_r = -Ω1 + Ω2 - Ω3 + Ω4 [rad/s]
-  bool saturated = false;                ///< true when any w_i was clamped
+  std::array<double, 4> speed_rad_s{};  ///< Ω_i after clamping [rad/s]
+  Wrench<double> applied{};             ///< wrench of the clamped speeds [N], [N·m]
+  double gyro_speed_rad_s = 0.0;        ///< Ω_r = -Ω1 + Ω2 - Ω3 + Ω4 [rad/s]
+  bool saturated = false;               ///< true when any w_i was clamped
 };
 
 /// Solves the mixing for w_i, clamps each to [0, Ω_max²] and returns the applied wrench.

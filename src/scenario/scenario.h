@@ -26,9 +26,9 @@ std::string to_string(IntegratorMethod method);
 
 struct IntegratorOptions {
   IntegratorMethod method = IntegratorMethod::kRk4;
-  int substeps = 1;              ///< RK4 steps per sample period (fixed step T/substeps)
-  double abs_tol = 1e-9;         ///< dopri5 absolute tolerance
-  double rel_tol = 1e-9;         ///< dopri5 relative tolerance
+  int substeps = 1;       ///< RK4 steps per sample period (fixed step T/substeps)
+  double abs_tol = 1e-9;  ///< dopri5 absolute tolerance
+  double rel_tol = 1e-9;  ///< dopri5 relative tolerance
   void validate(const std::string& prefix = "integrator") const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const IntegratorOptions&) const = default;
@@ -47,16 +47,16 @@ struct InitialState {
 
 /// A run stops as diverged when the state leaves these bounds or becomes non-finite.
 struct DivergenceBounds {
-  double max_position_error_m = 50.0;   ///< |position - reference| [m]
-  double max_rate_rad_s = 100.0;        ///< any |Euler-angle rate| [rad/s]
-  double max_tilt_deg = 90.0;           ///< tilt acos(cosφ cosθ) [deg]
+  double max_position_error_m = 50.0;  ///< |position - reference| [m]
+  double max_rate_rad_s = 100.0;       ///< any |Euler-angle rate| [rad/s]
+  double max_tilt_deg = 90.0;          ///< tilt acos(cosφ cosθ) [deg]
   void validate(const std::string& prefix = "bounds") const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const DivergenceBounds&) const = default;
 };
 
 struct OutputOptions {
-  int decimation = 10;   ///< trajectory.csv keeps every n-th sample
+  int decimation = 10;  ///< trajectory.csv keeps every n-th sample
   void validate(const std::string& prefix = "output") const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const OutputOptions&) const = default;

@@ -91,7 +91,8 @@ class MetricsAccumulator {
   }
 
   void add_vertical_command(double v) {
-    metrics_.min_vertical_accel_command_m_s2 = std::fmin(metrics_.min_vertical_accel_command_m_s2, v);
+    metrics_.min_vertical_accel_command_m_s2 =
+        std::fmin(metrics_.min_vertical_accel_command_m_s2, v);
   }
 
   SimulationMetrics finish() const {
@@ -99,20 +100,24 @@ class MetricsAccumulator {
     if (m.samples > 0) m.rotor_saturation_fraction = double(saturated_) / double(m.samples);
     m.max_tilt_deg = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0)) * kRadToDeg;
     m.max_target_tilt_deg = std::acos(std::clamp(min_cos_target_tilt_, -1.0, 1.0)) * kRadToDeg;
-    if (n_after_10_ > 0) m.rms_position_error_after_10s_m = std::sqrt(sum_e2_after_10_ / double(n_after_10_));
+    if (n_after_10_ > 0)
+      m.rms_position_error_after_10s_m = std::sqrt(sum_e2_after_10_ / double(n_after_10_));
     for (int i = 0; i < 3; ++i) {
       m.rms_angle_error_rad[i] =
           n_after_3_ > 0 ? std::sqrt(sum_angle2_[i] / double(n_after_3_)) : std::nan("");
       m.rms_eso_error_after_1s[i] =
           n_after_1_ > 0 ? std::sqrt(sum_eso2_[i] / double(n_after_1_)) : std::nan("");
-      m.rms_torque_Nm[i] = m.samples > 0 ? std::sqrt(sum_torque2_[i] / double(m.samples)) : std::nan("");
+      m.rms_torque_Nm[i] =
+          m.samples > 0 ? std::sqrt(sum_torque2_[i] / double(m.samples)) : std::nan("");
     }
     if (n_accel_ > 0) m.rms_accel_error_m_s2 = std::sqrt(sum_accel2_ / double(n_accel_));
     return m;
   }
 
  private:
-  static double nan_to(double v) { return std::isnan(v) ? -std::numeric_limits<double>::infinity() : v; }
+  static double nan_to(double v) {
+    return std::isnan(v) ? -std::numeric_limits<double>::infinity() : v;
+  }
   double period_s_;
   SimulationMetrics metrics_{};
   bool have_3s_ = false;
@@ -131,8 +136,8 @@ std::string check_bounds(const DivergenceBounds& b, double cos_max_tilt,
   double e2 = 0.0;
   for (int i = 0; i < 3; ++i) e2 += (x[kX + i] - ref[i]) * (x[kX + i] - ref[i]);
   if (std::sqrt(e2) > b.max_position_error_m) {
-    return "position error " + std::to_string(std::sqrt(e2)) + " m exceeds bounds.max_position_error_m = " +
-           std::to_string(b.max_position_error_m);
+    return "position error " + std::to_string(std::sqrt(e2)) +
+           " m exceeds bounds.max_position_error_m = " + std::to_string(b.max_position_error_m);
   }
   for (int i = 0; i < 3; ++i) {
     if (std::abs(x[kPhiDot + i]) > b.max_rate_rad_s) {
@@ -143,8 +148,8 @@ std::string check_bounds(const DivergenceBounds& b, double cos_max_tilt,
   // tilt > bound  <=>  cosφ cosθ < cos(bound), for bounds in (0, 180] deg.
   if (std::cos(x[kPhi]) * std::cos(x[kTheta]) < cos_max_tilt) {
     const double tilt_deg = tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg;
-    return "tilt " + std::to_string(tilt_deg) + " deg exceeds bounds.max_tilt_deg = " +
-           std::to_string(b.max_tilt_deg);
+    return "tilt " + std::to_string(tilt_deg) +
+           " deg exceeds bounds.max_tilt_deg = " + std::to_string(b.max_tilt_deg);
   }
   return {};
 }
@@ -253,7 +258,8 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
     metrics.add_accel_error(t, accel_err2);
     if (options.observer) options.observer(r);
     if (options.keep_log && k % scenario.output.decimation == 0) result.log.push_back(r);
-    if (options.progress && k % progress_every == 0) options.progress(double(k) / double(n_samples));
+    if (options.progress && k % progress_every == 0)
+      options.progress(double(k) / double(n_samples));
 
     try {
       integrate_interval(scenario.integrator, plant, x, t, T);

@@ -25,19 +25,19 @@ namespace qc {
 /// Everything known at one sample.
 struct SampleRecord {
   double t_s = 0.0;
-  std::array<double, 12> state{};            ///< plant state (see model/plant.h StateIndex)
+  std::array<double, 12> state{};  ///< plant state (see model/plant.h StateIndex)
   std::array<double, 3> ref_position_m{};
   std::array<double, 3> ref_velocity_m_s{};
   std::array<double, 3> ref_accel_m_s2{};
-  std::array<double, 3> virtual_accel{};     ///< τ1, τ2, τ3 [m/s²]
-  double thrust_cmd_N = 0.0;                 ///< commanded F = m·u1
-  std::array<double, 3> target_angle_rad{};  ///< φ^d, θ^d, ψ^d
-  std::array<double, 3> rate_ref_rad_s{};    ///< v of (24) per axis
-  std::array<double, 3> z1{};                ///< ESO z1[k] per axis (NaN for PID)
-  std::array<double, 3> z2{};                ///< ESO z2[k] per axis (NaN for PID)
-  std::array<double, 3> f_true{};            ///< true total disturbance per axis [rad/s²]
-  std::array<double, 3> torque_cmd_Nm{};     ///< u of (20) per axis
-  std::array<double, 3> torque_applied_Nm{}; ///< after clamping
+  std::array<double, 3> virtual_accel{};      ///< τ1, τ2, τ3 [m/s²]
+  double thrust_cmd_N = 0.0;                  ///< commanded F = m·u1
+  std::array<double, 3> target_angle_rad{};   ///< φ^d, θ^d, ψ^d
+  std::array<double, 3> rate_ref_rad_s{};     ///< v of (24) per axis
+  std::array<double, 3> z1{};                 ///< ESO z1[k] per axis (NaN for PID)
+  std::array<double, 3> z2{};                 ///< ESO z2[k] per axis (NaN for PID)
+  std::array<double, 3> f_true{};             ///< true total disturbance per axis [rad/s²]
+  std::array<double, 3> torque_cmd_Nm{};      ///< u of (20) per axis
+  std::array<double, 3> torque_applied_Nm{};  ///< after clamping
   double thrust_applied_N = 0.0;
   std::array<double, 4> rotor_speed_rad_s{};
   bool saturated = false;
@@ -51,8 +51,8 @@ struct SampleRecord {
 using SampleObserver = std::function<void(const SampleRecord&)>;
 
 struct SimulationOptions {
-  bool keep_log = true;              ///< store decimated records in the result
-  SampleObserver observer{};         ///< optional, called at every sample
+  bool keep_log = true;                    ///< store decimated records in the result
+  SampleObserver observer{};               ///< optional, called at every sample
   std::function<void(double)> progress{};  ///< optional, called with fraction done
 };
 
@@ -66,16 +66,16 @@ struct SimulationMetrics {
   double max_target_tilt_deg = 0.0;
   double min_vertical_accel_command_m_s2 = std::numeric_limits<double>::infinity();  // τ3 + g
   double rotor_saturation_fraction = 0.0;
-  std::array<double, 3> rms_angle_error_rad{};        ///< target - angle, after 3 s
-  std::array<double, 3> rms_eso_error_after_1s{};     ///< z2 - f after 1 s (NaN for PID)
-  std::array<double, 3> max_abs_f{};                  ///< max |f| over the run
+  std::array<double, 3> rms_angle_error_rad{};     ///< target - angle, after 3 s
+  std::array<double, 3> rms_eso_error_after_1s{};  ///< z2 - f after 1 s (NaN for PID)
+  std::array<double, 3> max_abs_f{};               ///< max |f| over the run
   std::array<double, 3> rms_torque_Nm{};
   double rms_accel_error_m_s2 = std::numeric_limits<double>::quiet_NaN();  ///< after 3 s
   long samples = 0;
 };
 
 struct SimulationResult {
-  std::vector<SampleRecord> log;     ///< decimated records (scenario.output.decimation)
+  std::vector<SampleRecord> log;  ///< decimated records (scenario.output.decimation)
   SimulationMetrics metrics;
   bool diverged = false;
   double diverged_at_s = std::numeric_limits<double>::quiet_NaN();

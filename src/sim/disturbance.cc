@@ -76,8 +76,8 @@ void DisturbanceModel::advance_to_sample() {
       const double n = normal_(rng_);
       // Stationary start: w[0] ~ N(0, σ²); then the exact discretisation of the Gauss-Markov
       // process.
-      turbulence_[i] = started_ ? a * turbulence_[i] + sigma * std::sqrt(1.0 - a * a) * n
-                                : sigma * n;
+      turbulence_[i] =
+          started_ ? a * turbulence_[i] + sigma * std::sqrt(1.0 - a * a) * n : sigma * n;
     }
   }
   for (int i = 0; i < 3; ++i) {

@@ -30,8 +30,8 @@ struct ForceDisturbanceParams {
   std::array<double, 3> gust_amplitude_N{};
   double gust_start_s = 0.0;
   double gust_duration_s = 1.0;
-  std::array<double, 3> turbulence_intensity_N{};   ///< σ per axis [N]
-  double turbulence_correlation_time_s = 1.0;       ///< τ = L/V [s]
+  std::array<double, 3> turbulence_intensity_N{};  ///< σ per axis [N]
+  double turbulence_correlation_time_s = 1.0;      ///< τ = L/V [s]
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const ForceDisturbanceParams&) const = default;
 };
@@ -52,7 +52,7 @@ struct NoiseParams {
 };
 
 struct MismatchParams {
-  double mass_scale = 1.0;                           ///< plant mass = nominal × scale
+  double mass_scale = 1.0;  ///< plant mass = nominal × scale
   std::array<double, 3> inertia_scale{1.0, 1.0, 1.0};
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const MismatchParams&) const = default;

@@ -29,7 +29,7 @@ struct ReferenceParams {
   double z_m = 5.0;
   double angular_rate_rad_s = 0.2;  ///< ω [rad/s]
   YawMode yaw_mode = YawMode::kTangent;
-  double yaw_rad = 0.0;             ///< ψ^d for yaw_mode = constant [rad]
+  double yaw_rad = 0.0;  ///< ψ^d for yaw_mode = constant [rad]
   void validate(const std::string& prefix = "reference") const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const ReferenceParams&) const = default;

@@ -36,7 +36,8 @@ TEST(TargetAnglesTest, PrintedEquation12FailsTheRoundTrip) {
   const auto printed = target_attitude(3.0, 0.0, 0.0, 0.0, kG, TargetAngleForm::kPrinted);
   EXPECT_NEAR(exact.pitch_rad, std::atan(3.0 / kG), 1e-15);
   EXPECT_NEAR(printed.pitch_rad, std::atan(3.0 / std::sqrt(9.0 + kG * kG)), 1e-15);
-  const auto f = thrust_acceleration(printed.roll_rad, printed.pitch_rad, 0.0, printed.thrust_accel);
+  const auto f =
+      thrust_acceleration(printed.roll_rad, printed.pitch_rad, 0.0, printed.thrust_accel);
   // The printed form under-tilts: the realised horizontal acceleration is u1·sin(atan(sinθ)).
   EXPECT_GT(std::abs(f.ax - 3.0), 0.1);
   // Both forms agree to first order for small tilt: relative error ~ θ²/2.

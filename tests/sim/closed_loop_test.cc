@@ -33,7 +33,8 @@ TEST(ClosedLoopTest, HoverIsAnExactEquilibrium) {
   const auto r = simulate(s);
   ASSERT_FALSE(r.diverged);
   const auto& last = r.log.back();
-  for (int i = 0; i < kStateSize; ++i) EXPECT_NEAR(last.state[i], (i == kX ? 1.0 : i == kY ? -2.0 : i == kZ ? 5.0 : 0.0), 1e-9);
+  for (int i = 0; i < kStateSize; ++i)
+    EXPECT_NEAR(last.state[i], (i == kX ? 1.0 : i == kY ? -2.0 : i == kZ ? 5.0 : 0.0), 1e-9);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(last.z2[i], 0.0, 1e-9);
     EXPECT_NEAR(last.f_true[i], 0.0, 1e-9);
@@ -88,7 +89,8 @@ TEST(ClosedLoopTest, PaperSimDecaysAtTheSlowPoleOfTheLinearisedPositionLaw) {
   EXPECT_EQ(r.metrics.rotor_saturation_fraction, 0.0);
   EXPECT_LT(r.metrics.max_tilt_deg, 45.0);
   // The ESO tracks the true disturbance (Figures 4c-6c): z2 - f is small against max |f|.
-  for (int i = 0; i < 3; ++i) EXPECT_LT(r.metrics.rms_eso_error_after_1s[i], 0.05 * r.metrics.max_abs_f[i] + 1e-6);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LT(r.metrics.rms_eso_error_after_1s[i], 0.05 * r.metrics.max_abs_f[i] + 1e-6);
 }
 
 // The paper's claim "position error no more than 0.02 m after 3 s" fails for paper-sim, and the
