@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// The Lyapunov function V1 of Theorem 1 for the position error system (7)-(8) under the
+/// virtual control (9), written once and templated on the scalar.
+///
+///   s = k·x̃1 + l·x̃2,  w = l·x̃2,  Φ(Δ) = Δ·atan(Δ) - ½·ln(1 + Δ²)   (Φ' = atan, Φ >= 0)
+///   V1 = m·Φ(s) + n·Φ(w) + ½·k·x̃2²                                    (Theorem 1, proof)
+///   ∇V1 = (m·k·atan s,  m·l·atan s + n·l·atan w + k·x̃2)
+///
+/// Along x̃1' = x̃2, x̃2' = a (any acceleration error a):  V1' = ∇V1 · (x̃2, a).
+/// Along (7)-(9), a = τ - ẍ^d = -m·atan s - n·atan w, and the proof's closed form is
+///   V1' = -l·[m·atan s + n·atan w]² - k·n·x̃2·atan w                    (checked by
+///   proofs/theorem1_check.cc and by hand in proofs/theorem1.md).
+/// x̃1 in [m], x̃2 in [m/s], V1 in [m²/s²]·(gain units), V1' per second.
+
+#include <array>
+#include <cmath>
+
+#include "control/position_law.h"
+#include "core/scalar.h"
+
+namespace qc {
+
+/// Φ(Δ) = Δ·atan Δ - ½·ln(1 + Δ²), the antiderivative of atan with Φ(0) = 0. Written with
+/// log1p so that it keeps its relative accuracy for small Δ (Φ ≈ Δ²/2).
+template <class S>
+S atan_antiderivative(const S& d) {
+  using std::atan;
+  using std::log1p;
+  return d * atan(d) - 0.5 * log1p(d * d);
+}
+
+/// Same as atan_antiderivative when atan(Δ) is already known (the hot loop reuses it).
+template <class S>
+S atan_antiderivative_given_atan(const S& d, const S& atan_d) {
+  using std::log1p;
+  return d * atan_d - 0.5 * log1p(d * d);
+}
+
+/// V1(x̃1, x̃2) of Theorem 1.
+template <class S>
+S position_v1(const PositionAxisGains& g, const S& e1, const S& e2) {
+  const S s = g.k * e1 + g.l * e2;
+  const S w = g.l * e2;
+  return g.m * atan_antiderivative(s) + g.n * atan_antiderivative(w) + 0.5 * g.k * e2 * e2;
+}
+
+/// ∇V1 = (∂V1/∂x̃1, ∂V1/∂x̃2).
+template <class S>
+std::array<S, 2> position_v1_gradient(const PositionAxisGains& g, const S& e1, const S& e2) {
+  using std::atan;
+  const S as = atan(S(g.k * e1 + g.l * e2));
+  const S aw = atan(S(g.l * e2));
+  return {g.m * g.k * as, g.m * g.l * as + g.n * g.l * aw + g.k * e2};
+}
+
+/// The acceleration error of the error system under (9): x̃2' = τ - ẍ^d (eq. (8) corrected,
+/// erratum E1), computed with qc::position_virtual_control so that (9) is written once.
+template <class S>
+S position_error_accel(const PositionAxisGains& g, const S& e1, const S& e2) {
+  return position_virtual_control(g, e1, e2, 0.0);
+}
+
+/// V1' along an arbitrary acceleration error a = x̃2': ∇V1 · (x̃2, a). This is what the full
+/// closed loop gives (there a = actual acceleration - ẍ^d, not τ - ẍ^d).
+template <class S>
+S position_v1_dot_along(const PositionAxisGains& g, const S& e1, const S& e2, const S& a) {
+  const auto grad = position_v1_gradient(g, e1, e2);
+  return grad[0] * e2 + grad[1] * a;
+}
+
+/// The proof's closed form of V1' along (7)-(9), from atan s and atan w.
+template <class S>
+S position_v1_dot_closed_form_given_atan(const PositionAxisGains& g, const S& e2, const S& atan_s,
+                                         const S& atan_w) {
+  const S q = g.m * atan_s + g.n * atan_w;
+  return -g.l * q * q - g.k * g.n * e2 * atan_w;
+}
+
+/// The proof's closed form V1' = -l·[m·atan s + n·atan w]² - k·n·x̃2·atan w along (7)-(9).
+template <class S>
+S position_v1_dot_closed_form(const PositionAxisGains& g, const S& e1, const S& e2) {
+  using std::atan;
+  return position_v1_dot_closed_form_given_atan(g, e2, S(atan(S(g.k * e1 + g.l * e2))),
+                                                S(atan(S(g.l * e2))));
+}
+
+}  // namespace qc

@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: MIT
+#include "lyapunov/lyapunov_check.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace qc {
+namespace {
+
+LyapunovCheckOptions small_options() {
+  LyapunovCheckOptions o;
+  o.samples = 6;
+  o.closed_loop_samples = 2;
+  o.error_horizon_s = 3.0;
+  o.inner_horizon_s = 2.0;
+  o.closed_horizon_s = 2.0;
+  o.inner_settle_s = 0.5;
+  o.closed_settle_s = 0.5;
+  return o;
+}
+
+const ClaimEntry& find(const LyapunovCheckResult& r, const std::string& id,
+                       const std::string& system, const std::string& axis) {
+  for (const auto& c : r.claims) {
+    if (c.id == id && c.system == system && c.axis == axis) return c;
+  }
+  throw std::runtime_error("claim not found: " + id + " " + system + " " + axis);
+}
+
+TEST(LyapunovCheckTest, Theorem1HoldsOnIdealErrorSystem) {
+  LyapunovCheckOptions o = small_options();
+  o.selection = TrajectorySelection::kIdeal;
+  const auto r = run_lyapunov_check(Scenario{}, o);
+  for (const char* axis : {"x", "y", "z"}) {
+    EXPECT_EQ(find(r, "thm1.V1-positive-definite", "ideal-error-system", axis).verdict, "holds");
+    EXPECT_EQ(find(r, "thm1.V1dot-negative", "ideal-error-system", axis).verdict, "holds");
+    EXPECT_EQ(
+        find(r, "thm1.V1dot-closed-form-matches-differenced", "ideal-error-system", axis).verdict,
+        "holds");
+  }
+}
+
+TEST(LyapunovCheckTest, PerturbedErrorSystemIsReportedViolatedWithTrueCounterexample) {
+  LyapunovCheckOptions o = small_options();
+  o.selection = TrajectorySelection::kIdeal;
+  o.accel_perturbation = 2.0;
+  o.error_horizon_s = 10.0;
+  const Scenario s{};
+  const auto r = run_lyapunov_check(s, o);
+  const auto& c = find(r, "thm1.V1dot-negative", "ideal-error-system", "x");
+  ASSERT_EQ(c.verdict, "violated");
+  ASSERT_TRUE(c.counterexample.has_value());
+  const double e1 = c.counterexample->state[0].second, e2 = c.counterexample->state[1].second;
+  const auto& g = s.position.axis[0];
+  EXPECT_GT(position_v1_dot_along(g, e1, e2, position_error_accel(g, e1, e2) + 2.0), 0.0);
+  // The replayed trajectory passes through the counterexample's state at its time.
+  const std::string csv = replay_trajectory_csv(s, o, *c.counterexample->trajectory);
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  bool found = false;
+  while (std::getline(in, line)) {
+    double t = 0, a = 0, b = 0;
+    char comma = 0;
+    std::istringstream ls(line);
+    ls >> t >> comma >> a >> comma >> b;
+    if (std::abs(t - c.counterexample->t_s) < 1e-9) {
+      EXPECT_NEAR(a, e1, 1e-9 * (1 + std::abs(e1)));
+      EXPECT_NEAR(b, e2, 1e-9 * (1 + std::abs(e2)));
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(LyapunovCheckTest, TinyAlpha1ViolatesCondition23) {
+  LyapunovCheckOptions o = small_options();
+  o.selection = TrajectorySelection::kIdeal;
+  Scenario s{};
+  s.adrc[kRoll].nlsef.alpha1 = 0.5;
+  const auto r = run_lyapunov_check(s, o);
+  const auto& c = find(r, "thm2.condition-23", "ideal-inner-loop", "roll");
+  EXPECT_EQ(c.verdict, "violated");
+  EXPECT_GT(c.values["alpha1_min_condition_23"].get<double>(), 0.5);
+}
+
+TEST(LyapunovCheckTest, LargeOmegaViolatesCondition23) {
+  // With ω amplitude up to 1e5 rad/s³ the ESO lags f by e2 ~ ω/β2-ish, and M1 grows past what
+  // α1 = 15 can dominate for ζ0 = 0.05 rad/s (α1 > M1/fal(0.05) = M1/0.2236 needs M1 < 3.4).
+  LyapunovCheckOptions o = small_options();
+  o.selection = TrajectorySelection::kIdeal;
+  o.boxes.inner_omega_amplitude = {1e5, 1e5};
+  o.boxes.inner_v_amplitude = {0.0, 0.0};
+  const auto r = run_lyapunov_check(Scenario{}, o);
+  EXPECT_EQ(find(r, "thm2.condition-23", "ideal-inner-loop", "roll").verdict, "violated");
+}
+
+TEST(LyapunovCheckTest, EsoConditionIsJudgedOnTheGains) {
+  // Table 2 roll: β2 = 2.9e4 against (3/4)·1400² = 1.47e6: violated (a finding).
+  LyapunovCheckOptions o = small_options();
+  o.selection = TrajectorySelection::kIdeal;
+  Scenario s{};
+  s.adrc[kPitch].eso.beta2 = 0.75 * 1.4e3 * 1.4e3 * 1.01;
+  const auto r = run_lyapunov_check(s, o);
+  EXPECT_EQ(find(r, "eso.condition", "gains", "roll").verdict, "violated");
+  EXPECT_EQ(find(r, "eso.condition", "gains", "pitch").verdict, "holds");
+}
+
+TEST(LyapunovCheckTest, ResultsDoNotDependOnThreadCount) {
+  LyapunovCheckOptions o = small_options();
+  o.threads = 1;
+  auto a = run_lyapunov_check(Scenario{}, o).to_json();
+  o.threads = 3;
+  auto b = run_lyapunov_check(Scenario{}, o).to_json();
+  a.erase("wall_time_s");
+  b.erase("wall_time_s");
+  a.erase("threads");
+  b.erase("threads");
+  EXPECT_EQ(a.dump(), b.dump());
+}
+
+TEST(LyapunovCheckTest, BadOptionsAreRejected) {
+  LyapunovCheckOptions o = small_options();
+  o.samples = 0;
+  EXPECT_THROW(run_lyapunov_check(Scenario{}, o), InvalidInput);
+  o = small_options();
+  o.boxes.error_e1 = {1.0, -1.0};
+  EXPECT_THROW(run_lyapunov_check(Scenario{}, o), InvalidInput);
+  o = small_options();
+  o.error_horizon_s = std::nan("");
+  EXPECT_THROW(run_lyapunov_check(Scenario{}, o), InvalidInput);
+  EXPECT_THROW(o.boxes.set("no.such.box", 0, 1), InvalidInput);
+  EXPECT_THROW(locate_trajectory(small_options(), 6 * 6 + 2), InvalidInput);
+}
+
+TEST(LyapunovCheckTest, TrajectoryIndicesAreLaidOutByKind) {
+  const LyapunovCheckOptions o = small_options();  // N = 6, C = 2
+  EXPECT_EQ(locate_trajectory(o, 7).kind, TrajectoryRef::kErrorSystem);
+  EXPECT_EQ(locate_trajectory(o, 7).axis, 1);
+  EXPECT_EQ(locate_trajectory(o, 7).j, 1);
+  EXPECT_EQ(locate_trajectory(o, 18).kind, TrajectoryRef::kInnerLoop);
+  EXPECT_EQ(locate_trajectory(o, 37).kind, TrajectoryRef::kClosedLoop);
+  EXPECT_EQ(locate_trajectory(o, 37).j, 1);
+}
+
+TEST(LyapunovCheckCliTest, BadInputExitsWithStatus2AndWritesNothing) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "qc_lyapunov_cli_bad";
+  fs::remove_all(out);
+  const std::string bin = QUADCERT_BINARY;
+  for (const std::string args :
+       {"--samples 0", "--box error.e1=1,-1", "--horizon nan", "--sampler sobol"}) {
+    const std::string cmd =
+        bin + " lyapunov-check --out " + out.string() + " " + args + " > /dev/null 2>&1";
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 2) << args;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
+
+TEST(LyapunovCheckCliTest, ReplayWritesTheTrajectoryCsv) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "qc_lyapunov_cli_replay";
+  fs::remove_all(out);
+  const std::string cmd = std::string(QUADCERT_BINARY) +
+                          " lyapunov-check --samples 4 --horizon 1 --out " + out.string() +
+                          " --replay 5 > /dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
+  EXPECT_TRUE(fs::exists(out / "replay-5.csv"));
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace qc

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+#include "lyapunov/position_lyapunov.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace qc {
+namespace {
+
+const PositionAxisGains kTable1X{5.0, 0.5, 2.3, 7.5};
+
+TEST(PositionLyapunovTest, AtanAntiderivativeHasDerivativeAtan) {
+  // Φ'(Δ) = atan Δ (proofs/theorem1.md); central difference with h = 1e-5 has error
+  // h²/6·|Φ'''| <= 1e-11 (|Φ'''| = |2Δ/(1+Δ²)²| <= 0.65).
+  for (double d : {-30.0, -2.0, -0.3, 0.0, 0.1, 1.0, 7.0}) {
+    const double h = 1e-5;
+    const double num = (atan_antiderivative(d + h) - atan_antiderivative(d - h)) / (2 * h);
+    EXPECT_NEAR(num, std::atan(d), 1e-8) << d;
+  }
+}
+
+TEST(PositionLyapunovTest, V1IsZeroAtOriginAndPositiveElsewhere) {
+  EXPECT_EQ(position_v1(kTable1X, 0.0, 0.0), 0.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  for (int i = 0; i < 1000; ++i) {
+    const double a = u(rng), b = u(rng);
+    EXPECT_GT(position_v1(kTable1X, a, b), 0.0);
+  }
+  // Small states: V1 ≈ ½ [m (k x1 + l x2)² + n (l x2)² + k x2²] > 0 (Φ(Δ) ≈ Δ²/2), and log1p
+  // keeps it accurate: at (1e-8, 0) V1 = ½·m·(k·1e-8)² = 1.3225e-15.
+  EXPECT_NEAR(position_v1(kTable1X, 1e-8, 0.0), 0.5 * 5.0 * std::pow(2.3e-8, 2), 1e-22);
+}
+
+TEST(PositionLyapunovTest, ClosedFormEqualsGradientAlongErrorSystem) {
+  // Along (7)-(9) the closed form is an algebraic identity (proofs/theorem1_check.cc), so it
+  // must agree with ∇V1·(x̃2, τ - ẍ^d) to rounding.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  for (int i = 0; i < 1000; ++i) {
+    const double a = u(rng), b = u(rng);
+    const double along =
+        position_v1_dot_along(kTable1X, a, b, position_error_accel(kTable1X, a, b));
+    const double closed = position_v1_dot_closed_form(kTable1X, a, b);
+    EXPECT_NEAR(along, closed, 1e-12 * (1.0 + std::abs(closed)));
+    EXPECT_LT(closed, 0.0);
+  }
+}
+
+TEST(PositionLyapunovTest, GradientMatchesFiniteDifferences) {
+  const double h = 1e-6;
+  for (auto [a, b] : {std::pair{0.3, -0.7}, std::pair{-2.0, 1.5}, std::pair{4.0, 0.01}}) {
+    const auto g = position_v1_gradient(kTable1X, a, b);
+    EXPECT_NEAR(g[0], (position_v1(kTable1X, a + h, b) - position_v1(kTable1X, a - h, b)) / (2 * h),
+                1e-6);
+    EXPECT_NEAR(g[1], (position_v1(kTable1X, a, b + h) - position_v1(kTable1X, a, b - h)) / (2 * h),
+                1e-6);
+  }
+}
+
+TEST(PositionLyapunovTest, ConstantPerturbationMakesV1DotPositiveNearOrigin) {
+  // With x̃2' = τ - ẍ^d + d, at the origin V1' = ∇V1(0)·(0, d) = 0, and at x̃ = (0, ε) with
+  // small ε of the sign of d: V1' ≈ (m l + n l + k)·ε·d - O(ε²) > 0.
+  const double d = 0.5, eps = 1e-4;
+  const double along =
+      position_v1_dot_along(kTable1X, 0.0, eps, position_error_accel(kTable1X, 0.0, eps) + d);
+  EXPECT_GT(along, 0.0);
+}
+
+}  // namespace
+}  // namespace qc
