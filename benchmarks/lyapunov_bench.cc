@@ -30,8 +30,10 @@ void BM_ErrorSystemTrajectory(benchmark::State& state) {
 }
 BENCHMARK(BM_ErrorSystemTrajectory)->Unit(benchmark::kMillisecond);
 
-/// Four trajectories in lockstep on one core (what the checker does per job).
-void BM_ErrorSystemFourLanes(benchmark::State& state) {
+/// kErrorSystemLanes (16) trajectories in lockstep on one core (what the checker does per job).
+/// Before the SIMD rewrite (scalar lanes, 4 of them): ~88 ns per RK4 step and trajectory; now
+/// ~50 ns (8 fast atan and 2 fast log1p per step and lane are ~37 ns of it).
+void BM_ErrorSystemLockstepLanes(benchmark::State& state) {
   const qc::Scenario s{};
   qc::LyapunovCheckOptions o;
   long j = 0;
@@ -46,9 +48,10 @@ void BM_ErrorSystemFourLanes(benchmark::State& state) {
   state.counters["trajectories_per_s"] = benchmark::Counter(
       double(state.iterations()) * qc::kErrorSystemLanes, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ErrorSystemFourLanes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ErrorSystemLockstepLanes)->Unit(benchmark::kMillisecond);
 
-/// 10,000 idealised x error-system trajectories on all cores (the target: well under 10 s).
+/// 10,000 idealised x error-system trajectories on all cores (the target: well under 10 s;
+/// about 5 s on this machine's two cores, 9.6-15 s before the SIMD rewrite).
 void BM_TenThousandErrorSystemTrajectoriesAllCores(benchmark::State& state) {
   const qc::Scenario s{};
   qc::LyapunovCheckOptions o;

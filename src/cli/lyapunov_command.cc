@@ -306,6 +306,7 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
     for (const auto& c : res.claims) {
       std::cout << c.verdict << "  " << c.id << " [" << c.system << ", " << c.axis << "]";
       if (c.verdict == "holds-approximately") std::cout << " margin " << c.margin;
+      if (!c.note.empty()) std::cout << "  (" << c.note << ")";
       std::cout << "\n";
     }
     std::cout << "wrote " << (dir / "lyapunov.json").string() << " (" << res.trajectories

@@ -42,12 +42,34 @@ struct PositionGains {
   bool operator==(const PositionGains&) const = default;
 };
 
+/// The argument k·x̃1 + l·x̃2 of the first arctangent of (9)/(10) (the sliding variable).
+template <class S>
+S sliding_argument(const PositionAxisGains& g, const S& e1, const S& e2) {
+  return g.k * e1 + g.l * e2;
+}
+
+/// The argument l·x̃2 of the second arctangent of (9)/(10).
+template <class S>
+S velocity_argument(const PositionAxisGains& g, const S& e2) {
+  return g.l * e2;
+}
+
+/// (9)/(10) from its two arctangents, `atan_s` = atan(sliding_argument), `atan_w` =
+/// atan(velocity_argument): τ = -m·atan_s - n·atan_w + ẍ^d [m/s²]. Lets a caller that needs
+/// the arctangents anyway (the Lyapunov checker's V1) evaluate them once.
+template <class S>
+S position_law_from_atans(const PositionAxisGains& g, const S& atan_s, const S& atan_w,
+                          double accel_ref) {
+  return -g.m * atan_s - g.n * atan_w + accel_ref;
+}
+
 /// Virtual control (9)/(10): `e1` = position error x̃1 [m], `e2` = velocity error x̃2 [m/s],
 /// `accel_ref` = ẍ^d [m/s²]. Returns τ [m/s²].
 template <class S>
 S position_virtual_control(const PositionAxisGains& g, const S& e1, const S& e2, double accel_ref) {
   using std::atan;
-  return -g.m * atan(g.k * e1 + g.l * e2) - g.n * atan(g.l * e2) + accel_ref;
+  return position_law_from_atans(g, S(atan(sliding_argument(g, e1, e2))),
+                                 S(atan(velocity_argument(g, e2))), accel_ref);
 }
 
 }  // namespace qc

@@ -32,6 +32,14 @@ double value_of(const S& x) {
 /// Shared constants of the equations (not tunable parameters).
 inline constexpr double kPi = 3.14159265358979323846;
 
+/// x², as its own function so that an interval scalar can evaluate it without the dependency
+/// problem of x·x (core/interval.h overloads it). Generic code writes square(x), not x * x,
+/// where the argument can straddle zero.
+template <class S>
+S square(const S& x) {
+  return x * x;
+}
+
 /// sign(x) in {-1, 0, 1}, as a plain number (its derivative is zero almost everywhere).
 template <class S>
 double sign_of(const S& x) {

@@ -28,14 +28,14 @@ template <class S>
 S atan_antiderivative(const S& d) {
   using std::atan;
   using std::log1p;
-  return d * atan(d) - 0.5 * log1p(d * d);
+  return d * atan(d) - 0.5 * log1p(square(d));
 }
 
 /// Same as atan_antiderivative when atan(Δ) is already known (the hot loop reuses it).
 template <class S>
 S atan_antiderivative_given_atan(const S& d, const S& atan_d) {
   using std::log1p;
-  return d * atan_d - 0.5 * log1p(d * d);
+  return d * atan_d - 0.5 * log1p(square(d));
 }
 
 /// V1(x̃1, x̃2) of Theorem 1.

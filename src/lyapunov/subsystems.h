@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "control/attitude.h"
@@ -55,28 +56,35 @@ struct MaxTracker {
 
 /// What a candidate Lyapunov function sees at a sample of the error system: the state, the
 /// acceleration error x̃2' of the sampled system, and atan(k x̃1 + l x̃2), atan(l x̃2), which
-/// the RK4 stage at this state has already computed.
-struct ErrorPoint {
-  double e1, e2, atan_s, atan_w, accel;
+/// the RK4 stage at this state has already computed. `S` is double, or qc::Fast<W> for W
+/// lanes at once.
+template <class S>
+struct ErrorPointOf {
+  S e1, e2, atan_s, atan_w, accel;
 };
+using ErrorPoint = ErrorPointOf<double>;
 
 /// A candidate's value and derivatives at a sample: V, V' along the sampled system
 /// (∇V · (x̃2, x̃2')), and the closed form that the proof claims for V' (= along for a
 /// candidate without a closed form).
-struct CandidateValue {
-  double v, dot_along, closed;
+template <class S>
+struct CandidateValueOf {
+  S v, dot_along, closed;
 };
+using CandidateValue = CandidateValueOf<double>;
 
-/// V1 of Theorem 1 as a candidate (reuses the stage's atan values).
+/// V1 of Theorem 1 as a candidate (reuses the stage's atan values). Templated on the scalar:
+/// the checker runs it on qc::Fast<W> (W lanes, fast atan and log1p).
 struct V1Candidate {
   PositionAxisGains g;
-  CandidateValue operator()(const ErrorPoint& p) const {
-    const double s = g.k * p.e1 + g.l * p.e2;
-    const double w = g.l * p.e2;
-    const double v = g.m * atan_antiderivative_given_atan(s, p.atan_s) +
-                     g.n * atan_antiderivative_given_atan(w, p.atan_w) + 0.5 * g.k * p.e2 * p.e2;
-    const double g1 = g.m * g.k * p.atan_s;
-    const double g2 = g.m * g.l * p.atan_s + g.n * g.l * p.atan_w + g.k * p.e2;
+  template <class S>
+  CandidateValueOf<S> operator()(const ErrorPointOf<S>& p) const {
+    const S s = sliding_argument(g, p.e1, p.e2);
+    const S w = velocity_argument(g, p.e2);
+    const S v = g.m * atan_antiderivative_given_atan(s, p.atan_s) +
+                g.n * atan_antiderivative_given_atan(w, p.atan_w) + 0.5 * g.k * p.e2 * p.e2;
+    const S g1 = g.m * g.k * p.atan_s;
+    const S g2 = g.m * g.l * p.atan_s + g.n * g.l * p.atan_w + g.k * p.e2;
     return {v, g1 * p.e2 + g2 * p.accel,
             position_v1_dot_closed_form_given_atan(g, p.e2, p.atan_s, p.atan_w)};
   }
@@ -111,95 +119,168 @@ struct ErrorSeriesRow {
   double t_s, e1, e2, v, dot_along, closed, differenced;
 };
 
+namespace detail {
+
+/// Per-lane MaxTracker of two lanes: the best key and what the tracker reports of it; a lane
+/// takes a sample when `take` is set and its key is larger (first one on ties, as MaxTracker).
+/// `ValueIsKey` = +1 or -1: the reported value is ±key (no value kept), 0: kept.
+template <int ValueIsKey = 0>
+struct MaxTrackerPair {
+  using D = SimdD<2>;
+  D key = splat<2>(-std::numeric_limits<double>::infinity());
+  D t = splat<2>(kNaN), e1 = splat<2>(kNaN), e2 = splat<2>(kNaN), value = splat<2>(kNaN);
+  void offer(SimdI<2> take, D k, D t_s, D x1, D x2, D val) {
+    const SimdI<2> m = take & (k > key);
+    key = select<2>(m, k, key);
+    t = select<2>(m, t_s, t);
+    e1 = select<2>(m, x1, e1);
+    e2 = select<2>(m, x2, e2);
+    if constexpr (ValueIsKey == 0) value = select<2>(m, val, value);
+  }
+  /// Lane `j` as a MaxTracker (no sample taken: the default one).
+  MaxTracker lane(int j, long trajectory) const {
+    MaxTracker r;
+    if (key[j] > r.key) {
+      r.key = key[j];
+      const double val = ValueIsKey > 0 ? key[j] : (ValueIsKey < 0 ? -key[j] : value[j]);
+      r.at = SamplePoint{t[j], {e1[j], e2[j], kNaN, kNaN}, val};
+      r.trajectory = trajectory;
+    }
+    return r;
+  }
+};
+
+/// Calls a candidate on `W` lanes: directly if it accepts qc::Fast<W>, else lane by lane.
+template <int W, class Candidate>
+CandidateValueOf<Fast<W>> candidate_lanes(const Candidate& c, const ErrorPointOf<Fast<W>>& p) {
+  if constexpr (std::is_invocable_v<const Candidate&, const ErrorPointOf<Fast<W>>&>) {
+    return c(p);
+  } else {
+    CandidateValueOf<Fast<W>> r;
+    for (int j = 0; j < W; ++j) {
+      const CandidateValue cj = c(ErrorPoint{p.e1.lane(j), p.e2.lane(j), p.atan_s.lane(j),
+                                             p.atan_w.lane(j), p.accel.lane(j)});
+      r.v.set_lane(j, cj.v);
+      r.dot_along.set_lane(j, cj.dot_along);
+      r.closed.set_lane(j, cj.closed);
+    }
+    return r;
+  }
+}
+
+}  // namespace detail
+
 /// Simulates `L` trajectories of the error system in lockstep with RK4 and checks `candidate`
 /// at every sample. All runs must share gains, step, horizon, perturbation and radius (they
-/// differ in the initial state). Running independent trajectories side by side lets the
-/// processor overlap their arctangent chains (the loop is latency bound). No allocation unless
-/// a sink is given: `series` receives lane 0's rows, `points` (an array of L vectors) every
-/// `point_stride`-th (x̃1, x̃2, V') of each lane.
+/// differ in the initial state). The lanes are qc::Fast<W> (W = L rounded up to 2, padded
+/// with copies of lane 0; W/2 SSE2 registers per quantity, whose dependency chains
+/// interleave); every lane runs the same instructions, so a trajectory's results do not
+/// depend on L or on its lane. No allocation unless a sink is given: `series` receives lane
+/// 0's rows, `points` (an array of L vectors) every `point_stride`-th (x̃1, x̃2, V') of each
+/// lane.
 template <int L, class Candidate>
 void run_error_system_lanes(const ErrorSystemRun* runs, const Candidate& candidate,
                             ErrorSystemStats* out, std::vector<ErrorSeriesRow>* series = nullptr,
                             std::vector<std::array<double, 3>>* points = nullptr,
                             long point_stride = 100) {
+  static_assert(L >= 1 && (L == 1 || L % 2 == 0), "lanes: 1 or even");
+  constexpr int W = L < 2 ? 2 : L;  // lanes computed
+  constexpr int P = W / 2;          // SSE2 registers per quantity
+  using V = Fast<W>;
+  using D = SimdD<2>;
+  using I = SimdI<2>;
   const ErrorSystemRun& run0 = runs[0];
   const PositionAxisGains& g = run0.gains;
   const double h = run0.step_s;
-  const double d = run0.accel_perturbation;
+  const V d = run0.accel_perturbation;
+  const D radius = splat<2>(run0.origin_radius);
   const long n = std::lround(run0.horizon_s / h);
-  // x̃2' = τ - ẍ^d (+ d): (9) with ẍ^d moved to the left, on the fast-atan scalar.
-  const auto accel = [&g, d](double x1, double x2) {
-    return position_virtual_control(g, FastAtanReal(x1), FastAtanReal(x2), 0.0).v + d;
+  // x̃2' = τ - ẍ^d (+ d): (9) with ẍ^d moved to the left, on every lane at once.
+  const auto accel = [&g, d](const V& x1, const V& x2) {
+    return position_virtual_control(g, x1, x2, 0.0) + d;
   };
-  double e1[L], e2[L], v_km2[L], v_km1[L], closed_km1[L], e1_km1[L], e2_km1[L];
-  double as1[L], aw1[L], a1[L];
-  for (int i = 0; i < L; ++i) {
-    out[i] = ErrorSystemStats{};
-    e1[i] = runs[i].e1_0;
-    e2[i] = runs[i].e2_0;
-    v_km2[i] = v_km1[i] = closed_km1[i] = e1_km1[i] = e2_km1[i] = kNaN;
+  V e1, e2;
+  for (int j = 0; j < W; ++j) {
+    const ErrorSystemRun& r = runs[j < L ? j : 0];
+    e1.set_lane(j, r.e1_0);
+    e2.set_lane(j, r.e2_0);
   }
+  const D nan = splat<2>(kNaN), zero = splat<2>(0.0);
+  const I all = I{-1, -1};
+  D v_km2[P], v_km1[P], closed_km1[P], e1_km1[P], e2_km1[P], max_abs_closed[P];
+  I finite[P], away[P];
+  for (int p = 0; p < P; ++p) {
+    v_km2[p] = v_km1[p] = closed_km1[p] = e1_km1[p] = e2_km1[p] = nan;
+    max_abs_closed[p] = zero;
+    finite[p] = all;
+    away[p] = I{0, 0};
+  }
+  detail::MaxTrackerPair<-1> v_nonpositive[P];  // key -V, value V
+  detail::MaxTrackerPair<1> vdot_max[P];        // key = value = V'
+  detail::MaxTrackerPair<> vdot_nonneg_norm[P], disagreement[P];
   for (long k = 0; k <= n; ++k) {
     const double t = double(k) * h;
-    // Stage 1 at the current state; its atan values also serve V and V' (no recomputation).
-    for (int i = 0; i < L; ++i) {
-      as1[i] = atan_fast(g.k * e1[i] + g.l * e2[i]);
-      aw1[i] = atan_fast(g.l * e2[i]);
-      a1[i] = accel(e1[i], e2[i]);
-    }
-    for (int i = 0; i < L; ++i) {
-      ErrorSystemStats& st = out[i];
-      const long traj = runs[i].trajectory;
-      const CandidateValue cv = candidate(ErrorPoint{e1[i], e2[i], as1[i], aw1[i], a1[i]});
-      ++st.samples;
-      if (!std::isfinite(cv.v) || !std::isfinite(cv.dot_along)) st.finite = false;
-      const double norm = std::fmax(std::abs(e1[i]), std::abs(e2[i]));
-      const SamplePoint here{t, {e1[i], e2[i], kNaN, kNaN}, cv.dot_along};
-      st.max_abs_closed = std::fmax(st.max_abs_closed, std::abs(cv.closed));
-      if (norm > run0.origin_radius) {
-        ++st.samples_away;
-        st.v_nonpositive.offer(-cv.v, SamplePoint{t, here.x, cv.v}, traj);
-        st.vdot_max.offer(cv.dot_along, here, traj);
-        if (cv.dot_along >= 0.0) st.vdot_nonneg_norm.offer(norm, here, traj);
-      }
-      double diff = kNaN;
+    const D tv = splat<2>(t), tv_prev = splat<2>(t - h);
+    // Stage 1 at the current state: its two arctangents give the acceleration of (9) and
+    // serve V and V' (each evaluated once).
+    const V as = atan(sliding_argument(g, e1, e2));
+    const V aw = atan(velocity_argument(g, e2));
+    const V a1 = position_law_from_atans(g, as, aw, 0.0) + d;
+    const CandidateValueOf<V> cv =
+        detail::candidate_lanes<W>(candidate, ErrorPointOf<V>{e1, e2, as, aw, a1});
+    for (int p = 0; p < P; ++p) {
+      const D x1 = e1.part[p], x2 = e2.part[p];
+      const D v = cv.v.part[p], dot = cv.dot_along.part[p], closed = cv.closed.part[p];
+      finite[p] &= ((v - v) == zero) & ((dot - dot) == zero);
+      const D norm = fmax_lanes<2>(abs_lanes<2>(x1), abs_lanes<2>(x2));
+      max_abs_closed[p] = fmax_lanes<2>(max_abs_closed[p], abs_lanes<2>(closed));
+      const I is_away = norm > radius;
+      away[p] -= is_away;  // a true lane is -1
+      v_nonpositive[p].offer(is_away, -v, tv, x1, x2, v);
+      vdot_max[p].offer(is_away, dot, tv, x1, x2, dot);
+      vdot_nonneg_norm[p].offer(is_away & (dot >= zero), norm, tv, x1, x2, dot);
       if (k >= 2) {
-        diff = (cv.v - v_km2[i]) / (2.0 * h);  // central difference at k-1, error O(h²)
-        st.disagreement.offer(
-            std::abs(closed_km1[i] - diff),
-            SamplePoint{t - h, {e1_km1[i], e2_km1[i], kNaN, kNaN}, closed_km1[i] - diff}, traj);
+        const D diff = (v - v_km2[p]) / (2.0 * h);  // central difference at k-1, error O(h²)
+        const D dev = closed_km1[p] - diff;
+        disagreement[p].offer(all, abs_lanes<2>(dev), tv_prev, e1_km1[p], e2_km1[p], dev);
+        if (series != nullptr && p == 0) (*series)[std::size_t(k - 1)].differenced = diff[0];
       }
-      if (series != nullptr && i == 0) {
-        series->push_back({t, e1[i], e2[i], cv.v, cv.dot_along, cv.closed, kNaN});
-        if (k >= 2) (*series)[std::size_t(k - 1)].differenced = diff;
+      if (series != nullptr && p == 0)
+        series->push_back({t, x1[0], x2[0], v[0], dot[0], closed[0], kNaN});
+      if (points != nullptr && k % point_stride == 0) {
+        for (int j = 0; j < 2 && 2 * p + j < L; ++j)
+          points[2 * p + j].push_back({x1[j], x2[j], dot[j]});
       }
-      if (points != nullptr && k % point_stride == 0)
-        points[i].push_back({e1[i], e2[i], cv.dot_along});
-      v_km2[i] = v_km1[i];
-      v_km1[i] = cv.v;
-      closed_km1[i] = cv.closed;
-      e1_km1[i] = e1[i];
-      e2_km1[i] = e2[i];
+      v_km2[p] = v_km1[p];
+      v_km1[p] = v;
+      closed_km1[p] = closed;
+      e1_km1[p] = x1;
+      e2_km1[p] = x2;
     }
     if (k == n) break;
-    // RK4 stages 2-4, lane by lane within each stage.
-    double k2x[L], k2v[L], k3x[L], k3v[L], k4x[L], k4v[L];
-    for (int i = 0; i < L; ++i) {
-      k2x[i] = e2[i] + 0.5 * h * a1[i];
-      k2v[i] = accel(e1[i] + 0.5 * h * e2[i], k2x[i]);
-    }
-    for (int i = 0; i < L; ++i) {
-      k3x[i] = e2[i] + 0.5 * h * k2v[i];
-      k3v[i] = accel(e1[i] + 0.5 * h * k2x[i], k3x[i]);
-    }
-    for (int i = 0; i < L; ++i) {
-      k4x[i] = e2[i] + h * k3v[i];
-      k4v[i] = accel(e1[i] + h * k3x[i], k4x[i]);
-    }
-    for (int i = 0; i < L; ++i) {
-      e1[i] += h / 6.0 * (e2[i] + 2.0 * k2x[i] + 2.0 * k3x[i] + k4x[i]);
-      e2[i] += h / 6.0 * (a1[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
-    }
+    // RK4 stages 2-4 (each operation covers every lane: the lanes' chains interleave).
+    const V k2x = e2 + 0.5 * h * a1;
+    const V k2v = accel(e1 + 0.5 * h * e2, k2x);
+    const V k3x = e2 + 0.5 * h * k2v;
+    const V k3v = accel(e1 + 0.5 * h * k2x, k3x);
+    const V k4x = e2 + h * k3v;
+    const V k4v = accel(e1 + h * k3x, k4x);
+    e1 = e1 + h / 6.0 * (e2 + 2.0 * k2x + 2.0 * k3x + k4x);
+    e2 = e2 + h / 6.0 * (a1 + 2.0 * k2v + 2.0 * k3v + k4v);
+  }
+  for (int i = 0; i < L; ++i) {
+    const int p = i / 2, j = i % 2;
+    const long traj = runs[i].trajectory;
+    ErrorSystemStats& st = out[i];
+    st = ErrorSystemStats{};
+    st.samples = n + 1;
+    st.samples_away = away[p][j];
+    st.v_nonpositive = v_nonpositive[p].lane(j, traj);
+    st.vdot_max = vdot_max[p].lane(j, traj);
+    st.vdot_nonneg_norm = vdot_nonneg_norm[p].lane(j, traj);
+    st.disagreement = disagreement[p].lane(j, traj);
+    st.max_abs_closed = max_abs_closed[p][j];
+    st.finite = finite[p][j] != 0;
   }
 }
 
@@ -217,7 +298,7 @@ ErrorSystemStats run_error_system(const ErrorSystemRun& run, const Candidate& ca
 }
 
 /// Lanes of the lockstep error-system integration used by the checker.
-inline constexpr int kErrorSystemLanes = 4;
+inline constexpr int kErrorSystemLanes = 16;
 
 // ---------------------------------------------------------------------------------------------
 // (b) the ADRC inner loop alone

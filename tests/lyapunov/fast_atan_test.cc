@@ -36,6 +36,42 @@ TEST(FastAtanTest, WithinTwoUlpOfStdAtanOverTheLine) {
   EXPECT_NEAR(atan_fast(-1e300), -kPi / 2, 1e-16);
 }
 
+TEST(FastAtanTest, Log1pWithinTwoUlpOfStdLog1pOnTheHalfLine) {
+  // fdlibm documents < 1 ulp for its log1p method; sample [0, 3] uniformly (the reduction's
+  // k = 0, 1, 2) and magnitudes 1e-300 .. 1e300 (every k, the rounding correction c).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> expo(-300.0, 300.0), lin(0.0, 3.0);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double u = (i % 2 == 0) ? std::pow(10.0, expo(rng)) : lin(rng);
+    worst = std::fmax(worst, ulp_distance(log1p_fast(u), std::log1p(u)));
+  }
+  EXPECT_LE(worst, 2.0);
+  EXPECT_EQ(log1p_fast(0.0), 0.0);
+  EXPECT_EQ(log1p_fast(1e-320), 1e-320);  // subnormal: ln(1 + u) = u to the last bit
+  EXPECT_EQ(log1p_fast(std::numeric_limits<double>::infinity()),
+            std::numeric_limits<double>::infinity());
+  // Outside the documented domain the answer is NaN, never a wrong number.
+  EXPECT_TRUE(std::isnan(log1p_fast(-0.5)));
+  EXPECT_TRUE(std::isnan(log1p_fast(std::numeric_limits<double>::quiet_NaN())));
+}
+
+TEST(FastAtanTest, EveryLaneOfAPackAgreesBitForBitWithTheScalar) {
+  // The checker's results must not depend on which lane a trajectory runs in.
+  constexpr int kLanes = 8;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> lin(-5.0, 5.0);
+  for (int rep = 0; rep < 100; ++rep) {
+    Fast<kLanes> x;
+    for (int j = 0; j < kLanes; ++j) x.set_lane(j, lin(rng));
+    const Fast<kLanes> a = atan(x), l = log1p(x * x);
+    for (int j = 0; j < kLanes; ++j) {
+      EXPECT_EQ(a.lane(j), atan_fast(x.lane(j)));
+      EXPECT_EQ(l.lane(j), log1p_fast(x.lane(j) * x.lane(j)));
+    }
+  }
+}
+
 TEST(FastAtanTest, VirtualControlOnFastScalarMatchesDouble) {
   const PositionAxisGains g{5.0, 0.5, 2.3, 7.5};
   for (double e1 : {-3.0, -0.01, 0.0, 0.4, 2.0}) {

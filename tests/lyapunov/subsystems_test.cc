@@ -74,6 +74,31 @@ TEST(SubsystemsTest, ClosedFormAgreesWithDifferencedV1WithinTruncationError) {
   EXPECT_GT(st.disagreement.key, 0.0);  // differencing is not exact: the check can fail
 }
 
+TEST(SubsystemsTest, LockstepLanesGiveTheSingleTrajectoryResults) {
+  // Lanes are independent trajectories: each lane's findings equal those of the same run on
+  // its own, bit for bit (the checker's results do not depend on the block layout).
+  ErrorSystemRun runs[kErrorSystemLanes];
+  for (int i = 0; i < kErrorSystemLanes; ++i) {
+    runs[i] = short_run(-2.0 + 0.3 * i, 1.5 - 0.2 * i);
+    runs[i].horizon_s = 0.5;
+    runs[i].trajectory = 10 + i;
+  }
+  ErrorSystemStats out[kErrorSystemLanes];
+  run_error_system_lanes<kErrorSystemLanes>(runs, V1Candidate{kTable1X}, out);
+  for (int i = 0; i < kErrorSystemLanes; ++i) {
+    const ErrorSystemStats one = run_error_system(runs[i], V1Candidate{kTable1X});
+    EXPECT_EQ(out[i].samples, one.samples);
+    EXPECT_EQ(out[i].samples_away, one.samples_away);
+    EXPECT_EQ(out[i].vdot_max.key, one.vdot_max.key);
+    EXPECT_EQ(out[i].vdot_max.at.x[0], one.vdot_max.at.x[0]);
+    EXPECT_EQ(out[i].vdot_max.trajectory, 10 + i);
+    EXPECT_EQ(out[i].v_nonpositive.key, one.v_nonpositive.key);
+    EXPECT_EQ(out[i].disagreement.key, one.disagreement.key);
+    EXPECT_EQ(out[i].disagreement.at.t_s, one.disagreement.at.t_s);
+    EXPECT_EQ(out[i].max_abs_closed, one.max_abs_closed);
+  }
+}
+
 TEST(SubsystemsTest, OmegaSignalIntegratesConsistently) {
   OmegaSignal s{2.0, {3.0, 1.0}, {0.5, 2.0}, {0.3, -1.0}};
   const double t = 0.77, h = 1e-5;
