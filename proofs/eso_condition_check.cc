@@ -15,25 +15,11 @@
 #include <iostream>
 #include <string>
 
+#include "identity_check.h"
+
 using namespace GiNaC;
 
-namespace {
-
-int failures = 0;
-
-bool identity_holds(const ex& lhs, const ex& rhs) { return normal(expand(lhs - rhs)).is_zero(); }
-
-void expect(const std::string& what, const ex& lhs, const ex& rhs, bool should_hold) {
-  const bool holds = identity_holds(lhs, rhs);
-  const bool ok = holds == should_hold;
-  if (!ok) ++failures;
-  std::cout << (ok ? "ok   " : "FAIL ") << what << ": identity "
-            << (holds ? "holds" : "does not hold") << " (expected "
-            << (should_hold ? "to hold" : "to be rejected") << ")\n";
-  if (!holds && should_hold) std::cout << "     residual: " << normal(expand(lhs - rhs)) << "\n";
-}
-
-}  // namespace
+using proofs::expect;
 
 int main() {
   const possymbol p("p"), beta1("beta1"), beta2("beta2"), delta("delta1");
@@ -75,7 +61,7 @@ int main() {
          "V' <= 0 with V' = 0 only on e1 = 0, where e1' = e2 forces e2 = 0 (LaSalle): the origin "
          "of (18)-(19) with omega = 0 is globally asymptotically stable for ALL beta1, beta2 > 0; "
          "beta2 > (3/4) beta1^2 is therefore not necessary.\n";
-  std::cout << (failures == 0 ? "eso_condition_check: all checks passed\n"
-                              : "eso_condition_check: FAILED\n");
-  return failures == 0 ? 0 : 1;
+  std::cout << (proofs::failures() == 0 ? "eso_condition_check: all checks passed\n"
+                                        : "eso_condition_check: FAILED\n");
+  return proofs::failures() == 0 ? 0 : 1;
 }

@@ -15,27 +15,11 @@
 #include <iostream>
 #include <string>
 
+#include "identity_check.h"
+
 using namespace GiNaC;
 
-namespace {
-
-int failures = 0;
-
-/// An identity lhs == rhs holds when normal(expand(lhs - rhs)) is zero (atan and log are
-/// treated as independent transcendental functions of their arguments).
-bool identity_holds(const ex& lhs, const ex& rhs) { return normal(expand(lhs - rhs)).is_zero(); }
-
-void expect(const std::string& what, const ex& lhs, const ex& rhs, bool should_hold) {
-  const bool holds = identity_holds(lhs, rhs);
-  const bool ok = holds == should_hold;
-  if (!ok) ++failures;
-  std::cout << (ok ? "ok   " : "FAIL ") << what << ": identity "
-            << (holds ? "holds" : "does not hold") << " (expected "
-            << (should_hold ? "to hold" : "to be rejected") << ")\n";
-  if (!holds && should_hold) std::cout << "     residual: " << normal(expand(lhs - rhs)) << "\n";
-}
-
-}  // namespace
+using proofs::expect;
 
 int main() {
   const realsymbol d("Delta"), x1("xt1"), x2("xt2"), m("m"), n("n"), k("k"), l("l");
@@ -77,8 +61,9 @@ int main() {
                  {n, numeric(1, 2)},  {k, numeric(23, 10)},  {l, numeric(15, 2)}};
   const ex num = evalf((v1dot - closed).subs(at));
   std::cout << "     numerical residual of 2 at (3/7, -5/11), Table 1 x gains: " << num << "\n";
-  if (abs(ex_to<numeric>(num)) > numeric(1, 1000000000)) ++failures;
+  if (abs(ex_to<numeric>(num)) > numeric(1, 1000000000)) ++proofs::failures();
 
-  std::cout << (failures == 0 ? "theorem1_check: all checks passed\n" : "theorem1_check: FAILED\n");
-  return failures == 0 ? 0 : 1;
+  std::cout << (proofs::failures() == 0 ? "theorem1_check: all checks passed\n"
+                                        : "theorem1_check: FAILED\n");
+  return proofs::failures() == 0 ? 0 : 1;
 }

@@ -17,25 +17,11 @@
 #include <iostream>
 #include <string>
 
+#include "identity_check.h"
+
 using namespace GiNaC;
 
-namespace {
-
-int failures = 0;
-
-bool identity_holds(const ex& lhs, const ex& rhs) { return normal(expand(lhs - rhs)).is_zero(); }
-
-void expect(const std::string& what, const ex& lhs, const ex& rhs, bool should_hold) {
-  const bool holds = identity_holds(lhs, rhs);
-  const bool ok = holds == should_hold;
-  if (!ok) ++failures;
-  std::cout << (ok ? "ok   " : "FAIL ") << what << ": identity "
-            << (holds ? "holds" : "does not hold") << " (expected "
-            << (should_hold ? "to hold" : "to be rejected") << ")\n";
-  if (!holds && should_hold) std::cout << "     residual: " << normal(expand(lhs - rhs)) << "\n";
-}
-
-}  // namespace
+using proofs::expect;
 
 int main() {
   const realsymbol x1("x1"), f("f"), z1("z1"), z2("z2"), v("v");
@@ -80,6 +66,7 @@ int main() {
       << "not machine-checked (inequalities, see proofs/theorem2.md): |zeta (v' + beta1 e1)| <= M1 "
          "|zeta|;"
          " -alpha1 zeta fal(zeta) + M1 |zeta| < 0 for |zeta| > zeta0 with fal(zeta0) = M1/alpha1\n";
-  std::cout << (failures == 0 ? "theorem2_check: all checks passed\n" : "theorem2_check: FAILED\n");
-  return failures == 0 ? 0 : 1;
+  std::cout << (proofs::failures() == 0 ? "theorem2_check: all checks passed\n"
+                                        : "theorem2_check: FAILED\n");
+  return proofs::failures() == 0 ? 0 : 1;
 }
