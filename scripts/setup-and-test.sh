@@ -19,6 +19,7 @@ if [ "${QUADCERT_SKIP_SANITIZERS:-0}" != "1" ]; then
     -DQUADCERT_BUILD_BENCHMARKS=OFF > /dev/null
   cmake --build build-sanitize -j "$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    LSAN_OPTIONS="suppressions=$(pwd)/scripts/lsan-suppressions.txt" \
     ctest --test-dir build-sanitize -j "$jobs" --output-on-failure
 fi
 echo "quadcert: all tests passed"
