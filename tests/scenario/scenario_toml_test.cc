@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -583,6 +585,24 @@ TEST(ScenarioFiles, MissingFileIsRejectedNamingThePath) {
   const std::string e = error_of([] { load_scenario("/nonexistent/dir/x.toml"); });
   EXPECT_NE(e.find("/nonexistent/dir/x.toml"), std::string::npos) << e;
   EXPECT_THROW(load_scenario("nothing.toml"), ScenarioError);
+}
+
+}  // namespace
+}  // namespace qc
+
+namespace qc {
+namespace {
+
+// Every scenario shipped in scenarios/ loads, validates and round-trips.
+TEST(ScenarioFiles, EveryShippedScenarioLoadsAndRoundTrips) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(QUADCERT_SCENARIO_DIR)) {
+    if (entry.path().extension() != ".toml") continue;
+    ++count;
+    const Scenario s = load_scenario(entry.path().string());
+    EXPECT_EQ(parse_scenario(scenario_to_toml(s), "round-trip"), s) << entry.path();
+  }
+  EXPECT_GE(count, 3);
 }
 
 }  // namespace

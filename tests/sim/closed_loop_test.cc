@@ -163,3 +163,33 @@ TEST(ClosedLoopTest, InvalidScenarioIsRejectedBeforeRunning) {
 
 }  // namespace
 }  // namespace qc
+
+namespace qc {
+namespace {
+
+// The position law (9) has no integral action. With the plant mass s times the controller's
+// nominal mass, hover needs τ3 = (s - 1)·g (F = m_nom·u1 must carry s·m_nom·g), and at rest (9)
+// gives τ3 = -m3·atan(k3·z̃): the altitude settles at z̃ = -tan((s - 1)·g/m3)/k3, for ADRC and
+// PID alike (the attitude loop cannot help). s = 1.2, Table-1-form z gains: z̃ = -0.17994 m.
+TEST(ClosedLoopTest, MassMismatchGivesTheSteadyAltitudeOffsetOfTheArctanLaw) {
+  for (auto kind : {AttitudeControllerKind::kAdrc, AttitudeControllerKind::kPid}) {
+    Scenario s;
+    s.controller = kind;
+    s.duration_s = 40.0;
+    s.reference.x_amplitude_m = 0.0;
+    s.reference.y_amplitude_m = 0.0;
+    s.reference.yaw_mode = YawMode::kConstant;
+    s.initial.position_m = {0.0, 0.0, 5.0};
+    s.disturbance.mismatch.mass_scale = 1.2;
+    const auto r = simulate(s);
+    ASSERT_FALSE(r.diverged) << r.diverged_reason;
+    const auto& gz = s.position.axis[2];
+    const double expected = -std::tan(0.2 * s.vehicle.gravity_m_s2 / gz.m) / gz.k;
+    EXPECT_NEAR(expected, -0.17994, 1e-5);
+    const auto& last = r.log.back();
+    EXPECT_NEAR(last.state[kZ] - last.ref_position_m[2], expected, 1e-3) << to_string(kind);
+  }
+}
+
+}  // namespace
+}  // namespace qc
