@@ -17,9 +17,9 @@ struct PlotResult {
 /// True when a gnuplot program can be run.
 bool gnuplot_available();
 
-/// Runs gnuplot on `script` (which must `set output` to `png_path`, relative paths being
-/// relative to `workdir`). The PNG is rendered to a temporary name and renamed when complete:
-/// the script's `set output` must use the placeholder `@OUTPUT@`, replaced here.
+/// Runs gnuplot on `script` in `workdir` (relative data paths are relative to it). The script
+/// writes its output with `set output @OUTPUT@`: the placeholder is replaced by a temporary
+/// name, which is renamed to `png_path` when gnuplot has finished.
 PlotResult render_png(const std::string& script, const std::filesystem::path& png_path,
                       const std::filesystem::path& workdir);
 

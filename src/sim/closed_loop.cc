@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "control/flight_controller.h"
+#include "core/angles.h"
 #include "core/error.h"
 #include "model/plant.h"
 #include "sim/integrator.h"
@@ -34,9 +35,11 @@ std::unique_ptr<AttitudeController> make_attitude(const Scenario& s) {
 /// Accumulates the metrics over all samples.
 class MetricsAccumulator {
  public:
-  explicit MetricsAccumulator(double sample_period_s) : period_s_(sample_period_s) {}
+  MetricsAccumulator(double sample_period_s, double gravity_m_s2)
+      : period_s_(sample_period_s), gravity_m_s2_(gravity_m_s2) {}
 
-  void add(const SampleRecord& r) {
+  /// One sample; `accel_m_s2` is the plant's translational acceleration at the sample.
+  void add(const SampleRecord& r, const std::array<double, 3>& accel_m_s2) {
     auto& m = metrics_;
     ++m.samples;
     double e2 = 0.0;
@@ -46,22 +49,29 @@ class MetricsAccumulator {
     }
     const double e = std::sqrt(e2);
     // The 3 s sample is the first one at or after 3 s (within half a period).
-    if (!have_3s_ && r.t_s >= kClaimStartS - 0.5 * period_s_) {
+    const bool after_3s = r.t_s >= kClaimStartS - 0.5 * period_s_;
+    if (!have_3s_ && after_3s) {
       m.position_error_at_3s_m = e;
       have_3s_ = true;
     }
-    if (r.t_s >= kClaimStartS - 0.5 * period_s_) {
+    if (after_3s) {
       m.max_position_error_after_3s_m = std::fmax(nan_to(m.max_position_error_after_3s_m), e);
       const double axis_err = std::fmax(std::abs(r.state[kX] - r.ref_position_m[0]),
                                         std::abs(r.state[kY] - r.ref_position_m[1]));
       m.max_xy_axis_error_after_3s_m = std::fmax(nan_to(m.max_xy_axis_error_after_3s_m), axis_err);
       ++n_after_3_;
       for (int i = 0; i < 3; ++i) {
-        const double d = r.target_angle_rad[i] - r.state[kPhi + i];
-        sum_angle2_[i] += (i == 2 ? std::remainder(d, 2.0 * kPi) : d) *
-                          (i == 2 ? std::remainder(d, 2.0 * kPi) : d);
+        double d = r.target_angle_rad[i] - r.state[kPhi + i];
+        if (i == kYaw) d = wrap_to_pi(d);  // as the yaw loop (24) sees it
+        sum_angle2_[i] += d * d;
       }
+      double accel_err2 = 0.0;
+      for (int i = 0; i < 3; ++i) accel_err2 += square(accel_m_s2[i] - r.ref_accel_m_s2[i]);
+      sum_accel2_ += accel_err2;
+      ++n_accel_;
     }
+    m.min_vertical_accel_command_m_s2 =
+        std::fmin(m.min_vertical_accel_command_m_s2, r.virtual_accel[2] + gravity_m_s2_);
     if (r.t_s >= kRmsStartS - 0.5 * period_s_) {
       sum_e2_after_10_ += e2;
       ++n_after_10_;
@@ -80,19 +90,6 @@ class MetricsAccumulator {
         if (i == 0) ++n_after_1_;
       }
     }
-  }
-
-  /// Acceleration error needs consecutive samples' velocities: added by the caller.
-  void add_accel_error(double t_s, double err2) {
-    if (t_s >= kClaimStartS) {
-      sum_accel2_ += err2;
-      ++n_accel_;
-    }
-  }
-
-  void add_vertical_command(double v) {
-    metrics_.min_vertical_accel_command_m_s2 =
-        std::fmin(metrics_.min_vertical_accel_command_m_s2, v);
   }
 
   SimulationMetrics finish() const {
@@ -119,6 +116,7 @@ class MetricsAccumulator {
     return std::isnan(v) ? -std::numeric_limits<double>::infinity() : v;
   }
   double period_s_;
+  double gravity_m_s2_;
   SimulationMetrics metrics_{};
   bool have_3s_ = false;
   long n_after_3_ = 0, n_after_10_ = 0, n_after_1_ = 0, n_accel_ = 0, saturated_ = 0;
@@ -134,9 +132,9 @@ std::string check_bounds(const DivergenceBounds& b, double cos_max_tilt,
     if (!std::isfinite(x[i])) return "state component " + std::to_string(i) + " is not finite";
   }
   double e2 = 0.0;
-  for (int i = 0; i < 3; ++i) e2 += (x[kX + i] - ref[i]) * (x[kX + i] - ref[i]);
-  if (std::sqrt(e2) > b.max_position_error_m) {
-    return "position error " + std::to_string(std::sqrt(e2)) +
+  for (int i = 0; i < 3; ++i) e2 += square(x[kX + i] - ref[i]);
+  if (const double e = std::sqrt(e2); e > b.max_position_error_m) {
+    return "position error " + std::to_string(e) +
            " m exceeds bounds.max_position_error_m = " + std::to_string(b.max_position_error_m);
   }
   for (int i = 0; i < 3; ++i) {
@@ -191,7 +189,7 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   if (options.keep_log) {
     result.log.reserve(static_cast<std::size_t>(n_samples / scenario.output.decimation + 2));
   }
-  MetricsAccumulator metrics(T);
+  MetricsAccumulator metrics(T, scenario.vehicle.gravity_m_s2);
   HeldInputPlant plant{&plant_params, &disturbance, {}};
   const double cos_max_tilt = std::cos(scenario.bounds.max_tilt_deg / kRadToDeg);
   const long progress_every = std::max(1L, n_samples / 100);
@@ -248,21 +246,14 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
     r.rotor_speed_rad_s = alloc.speed_rad_s;
     r.saturated = alloc.saturated;
 
-    metrics.add(r);
-    metrics.add_vertical_command(cmd.virtual_accel[2] + scenario.vehicle.gravity_m_s2);
-    double accel_err2 = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const double d = dx[kVx + i] - ref.accel_m_s2[i];
-      accel_err2 += d * d;
-    }
-    metrics.add_accel_error(t, accel_err2);
+    metrics.add(r, {dx[kVx], dx[kVy], dx[kVz]});
     if (options.observer) options.observer(r);
     if (options.keep_log && k % scenario.output.decimation == 0) result.log.push_back(r);
     if (options.progress && k % progress_every == 0)
       options.progress(double(k) / double(n_samples));
 
     try {
-      integrate_interval(scenario.integrator, plant, x, t, T);
+      integrate_interval(scenario.integrator, plant, x, t, T, &dx);
     } catch (const NumericalFailure& e) {
       result.diverged = true;
       result.diverged_at_s = t;

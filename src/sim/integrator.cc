@@ -20,11 +20,18 @@ void HeldInputPlant::operator()(const PlantState<double>& x, PlantState<double>&
 }
 
 void integrate_interval(const IntegratorOptions& options, const HeldInputPlant& plant,
-                        PlantState<double>& x, double t_s, double dt_s) {
+                        PlantState<double>& x, double t_s, double dt_s,
+                        const PlantState<double>* dxdt_at_start) {
   if (options.method == IntegratorMethod::kRk4) {
     odeint::runge_kutta4<PlantState<double>> stepper;
     const double h = dt_s / options.substeps;
-    for (int i = 0; i < options.substeps; ++i) stepper.do_step(plant, x, t_s + i * h, h);
+    for (int i = 0; i < options.substeps; ++i) {
+      if (i == 0 && dxdt_at_start != nullptr) {
+        stepper.do_step(plant, x, *dxdt_at_start, t_s, h);
+      } else {
+        stepper.do_step(plant, x, t_s + i * h, h);
+      }
+    }
     return;
   }
   auto stepper = odeint::make_controlled(options.abs_tol, options.rel_tol,

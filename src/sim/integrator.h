@@ -20,8 +20,12 @@ struct HeldInputPlant {
   void operator()(const PlantState<double>& x, PlantState<double>& dxdt, double t) const;
 };
 
-/// Advances `x` from t to t + dt. Throws NumericalFailure if the adaptive stepper fails.
+/// Advances `x` from t to t + dt. `dxdt_at_start`, if given, is plant(x, t) already evaluated
+/// by the caller (the simulator needs it for the true f): RK4 uses it as its first stage
+/// instead of evaluating it again; the result is bit-identical. Throws NumericalFailure if the
+/// adaptive stepper fails.
 void integrate_interval(const IntegratorOptions& options, const HeldInputPlant& plant,
-                        PlantState<double>& x, double t_s, double dt_s);
+                        PlantState<double>& x, double t_s, double dt_s,
+                        const PlantState<double>* dxdt_at_start = nullptr);
 
 }  // namespace qc
