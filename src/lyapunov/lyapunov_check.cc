@@ -91,7 +91,7 @@ std::vector<std::string> LyapunovBoxes::names() {
 }
 
 void LyapunovBoxes::set(const std::string& name, double lo, double hi) {
-  Interval* boxes[] = {&error_e1,
+  SampleRange* boxes[] = {&error_e1,
                        &error_e2,
                        &inner_x1,
                        &inner_f0,

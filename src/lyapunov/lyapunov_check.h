@@ -32,19 +32,19 @@ namespace qc {
 
 /// Boxes from which initial states and disturbance parameters are drawn.
 struct LyapunovBoxes {
-  Interval error_e1{-2.0, 2.0};                ///< x̃1(0) [m]
-  Interval error_e2{-2.0, 2.0};                ///< x̃2(0) [m/s]
-  Interval inner_x1{-1.0, 1.0};                ///< x1(0) [rad/s]
-  Interval inner_f0{-20.0, 20.0};              ///< f(0) [rad/s²]
-  Interval inner_omega_amplitude{0.0, 100.0};  ///< A_j of each ω component [rad/s³]
-  Interval inner_omega_frequency{0.1, 5.0};    ///< F_j [Hz]
-  Interval inner_v_amplitude{0.0, 1.0};        ///< rate reference amplitude [rad/s]
-  Interval inner_v_frequency{0.1, 2.0};        ///< rate reference frequency [Hz]
-  Interval inner_b_scale{1.0, 1.0};            ///< b_true = b0·scale (1: the exact b0 of Thm 2)
-  Interval closed_position{-0.5, 0.5};         ///< offset of the initial position [m]
-  Interval closed_velocity{-0.5, 0.5};         ///< offset of the initial velocity [m/s]
-  Interval closed_angle{-0.1, 0.1};            ///< offset of the initial angles [rad]
-  Interval closed_rate{-0.5, 0.5};             ///< offset of the initial rates [rad/s]
+  SampleRange error_e1{-2.0, 2.0};                ///< x̃1(0) [m]
+  SampleRange error_e2{-2.0, 2.0};                ///< x̃2(0) [m/s]
+  SampleRange inner_x1{-1.0, 1.0};                ///< x1(0) [rad/s]
+  SampleRange inner_f0{-20.0, 20.0};              ///< f(0) [rad/s²]
+  SampleRange inner_omega_amplitude{0.0, 100.0};  ///< A_j of each ω component [rad/s³]
+  SampleRange inner_omega_frequency{0.1, 5.0};    ///< F_j [Hz]
+  SampleRange inner_v_amplitude{0.0, 1.0};        ///< rate reference amplitude [rad/s]
+  SampleRange inner_v_frequency{0.1, 2.0};        ///< rate reference frequency [Hz]
+  SampleRange inner_b_scale{1.0, 1.0};            ///< b_true = b0·scale (1: the exact b0 of Thm 2)
+  SampleRange closed_position{-0.5, 0.5};         ///< offset of the initial position [m]
+  SampleRange closed_velocity{-0.5, 0.5};         ///< offset of the initial velocity [m/s]
+  SampleRange closed_angle{-0.1, 0.1};            ///< offset of the initial angles [rad]
+  SampleRange closed_rate{-0.5, 0.5};             ///< offset of the initial rates [rad/s]
   void validate() const;
   /// Sets one box by its name (the names of validate()'s messages, e.g. "error.e1").
   /// Throws InvalidInput for an unknown name.

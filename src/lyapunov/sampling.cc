@@ -8,7 +8,7 @@
 
 namespace qc {
 
-void Interval::validate(const std::string& key) const {
+void SampleRange::validate(const std::string& key) const {
   require_finite(key + ".lo", lo);
   require_finite(key + ".hi", hi);
   require(lo <= hi, key, std::to_string(lo) + "," + std::to_string(hi), "a box with lo <= hi");

@@ -13,7 +13,7 @@
 namespace qc {
 
 /// A closed interval [lo, hi] of one sampled coordinate; lo == hi fixes the coordinate.
-struct Interval {
+struct SampleRange {
   double lo = 0.0;
   double hi = 0.0;
   /// Throws InvalidInput naming `key` unless lo, hi are finite and lo <= hi.

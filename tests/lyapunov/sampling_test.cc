@@ -47,10 +47,10 @@ TEST(SamplingTest, RandomSamplerIsDeterministicPerPointAndInUnitCube) {
   }
 }
 
-TEST(SamplingTest, IntervalRejectsLowerAboveUpperAndNonFinite) {
-  EXPECT_THROW((Interval{1.0, 0.0}.validate("box")), InvalidInput);
-  EXPECT_THROW((Interval{std::nan(""), 0.0}.validate("box")), InvalidInput);
-  EXPECT_NO_THROW((Interval{0.0, 0.0}.validate("box")));
+TEST(SamplingTest, SampleRangeRejectsLowerAboveUpperAndNonFinite) {
+  EXPECT_THROW((SampleRange{1.0, 0.0}.validate("box")), InvalidInput);
+  EXPECT_THROW((SampleRange{std::nan(""), 0.0}.validate("box")), InvalidInput);
+  EXPECT_NO_THROW((SampleRange{0.0, 0.0}.validate("box")));
   EXPECT_THROW(parse_sampler_kind("sobol"), InvalidInput);
 }
 
