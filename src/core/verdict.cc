@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+#include "core/verdict.h"
+
+#include <array>
+#include <utility>
+
+#include "core/error.h"
+
+namespace qc {
+
+namespace {
+constexpr std::array<std::pair<Verdict, const char*>, 8> kWords{{
+    {Verdict::kHolds, "holds"},
+    {Verdict::kViolated, "violated"},
+    {Verdict::kHoldsApproximately, "holds-approximately"},
+    {Verdict::kVacuous, "vacuous"},
+    {Verdict::kNotJudged, "not-judged"},
+    {Verdict::kCertified, "certified"},
+    {Verdict::kFalsified, "falsified"},
+    {Verdict::kUndecided, "undecided"},
+}};
+}  // namespace
+
+const char* to_string(Verdict v) {
+  for (const auto& [verdict, word] : kWords) {
+    if (verdict == v) return word;
+  }
+  throw InvalidInput("to_string(Verdict): value out of range");
+}
+
+Verdict parse_verdict(const std::string& word) {
+  std::string allowed;
+  for (const auto& [verdict, w] : kWords) {
+    if (word == w) return verdict;
+    allowed += (allowed.empty() ? "" : ", ") + std::string(w);
+  }
+  throw InvalidInput("verdict '" + word + "': must be one of " + allowed);
+}
+
+bool verdict_shows_claim(Verdict v) {
+  return v == Verdict::kHolds || v == Verdict::kHoldsApproximately || v == Verdict::kCertified;
+}
+
+bool verdict_refutes_claim(Verdict v) {
+  return v == Verdict::kViolated || v == Verdict::kFalsified;
+}
+
+}  // namespace qc

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+#include "core/verdict.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace qc {
+namespace {
+
+TEST(VerdictTest, EveryWordParsesBackToItsVerdict) {
+  for (Verdict v :
+       {Verdict::kHolds, Verdict::kViolated, Verdict::kHoldsApproximately, Verdict::kVacuous,
+        Verdict::kNotJudged, Verdict::kCertified, Verdict::kFalsified, Verdict::kUndecided}) {
+    EXPECT_EQ(parse_verdict(to_string(v)), v);
+  }
+  EXPECT_THROW(parse_verdict("proved"), InvalidInput);
+}
+
+TEST(VerdictTest, VacuousNotJudgedAndUndecidedShowNothing) {
+  EXPECT_TRUE(verdict_shows_claim(Verdict::kHolds));
+  EXPECT_TRUE(verdict_shows_claim(Verdict::kHoldsApproximately));
+  EXPECT_TRUE(verdict_shows_claim(Verdict::kCertified));
+  for (Verdict v : {Verdict::kVacuous, Verdict::kNotJudged, Verdict::kUndecided}) {
+    EXPECT_FALSE(verdict_shows_claim(v));
+    EXPECT_FALSE(verdict_refutes_claim(v));
+  }
+  EXPECT_TRUE(verdict_refutes_claim(Verdict::kViolated));
+  EXPECT_TRUE(verdict_refutes_claim(Verdict::kFalsified));
+}
+
+}  // namespace
+}  // namespace qc
