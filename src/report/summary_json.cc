@@ -13,11 +13,6 @@ namespace {
 constexpr int kJsonIndent = 2;
 }  // namespace
 
-Json json_number(double value) {
-  if (!std::isfinite(value)) return nullptr;
-  return value;
-}
-
 Json claim_to_json(const Claim& claim) {
   Json j;
   j["id"] = claim.id;
@@ -29,6 +24,13 @@ Json claim_to_json(const Claim& claim) {
   j["threshold"] = json_number(claim.threshold);
   j["unit"] = claim.unit;
   j["detail"] = claim.detail;
+  // The judgement's other keys (verdict, value and threshold are written above, in their
+  // historical order).
+  Json extra;
+  add_judgement(extra, claim, "counterexample");
+  for (auto it = extra.begin(); it != extra.end(); ++it) {
+    if (!j.contains(it.key())) j[it.key()] = *it;
+  }
   return j;
 }
 
@@ -46,6 +48,15 @@ Json summary_json(const Scenario& scenario, const SimulationResult& result,
   j["diverged"] = result.diverged;
   j["diverged_at_s"] = result.diverged ? json_number(result.diverged_at_s) : Json(nullptr);
   j["diverged_reason"] = result.diverged ? Json(result.diverged_reason) : Json(nullptr);
+  const Divergence& d = result.divergence;
+  j["diverged_cause"] = result.diverged ? Json(d.cause) : Json(nullptr);
+  j["diverged_axis"] = result.diverged && d.axis >= 0 ? Json(axis_name(d.axis)) : Json(nullptr);
+  j["diverged_value"] = result.diverged ? json_number(d.value) : Json(nullptr);
+  j["diverged_bound"] = result.diverged ? json_number(d.bound) : Json(nullptr);
+  j["stopped_at_sample"] =
+      result.stopped_at_sample >= 0 ? Json(result.stopped_at_sample) : Json(nullptr);
+  j["stopped_at_s"] =
+      result.stopped_at_sample >= 0 ? json_number(result.diverged_at_s) : Json(nullptr);
   j["position_error_at_3s_m"] = json_number(m.position_error_at_3s_m);
   j["max_position_error_after_3s_m"] = json_number(m.max_position_error_after_3s_m);
   j["max_xy_axis_error_after_3s_m"] = json_number(m.max_xy_axis_error_after_3s_m);

@@ -12,14 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "report/verdict_json.h"
 #include "scenario/scenario.h"
 #include "sim/claims.h"
 #include "sim/closed_loop.h"
 
 namespace qc {
-
-/// JSON with keys in the order they were written (the files are read by people too).
-using Json = nlohmann::ordered_json;
 
 /// What the summary needs beyond the scenario and the result.
 struct SummaryContext {
@@ -28,10 +26,8 @@ struct SummaryContext {
   std::optional<std::map<std::string, std::string>> plots;
 };
 
-/// `value`, or null when it is NaN or infinite.
-Json json_number(double value);
-
-/// {id, statement, verdict, holds (null when not judged), value, threshold, unit, detail}.
+/// {id, statement, verdict, holds (null when not judged), value, threshold, unit, detail}, and
+/// the judgement's other keys (report/verdict_json.h: shown, threshold_name, margin, reason).
 Json claim_to_json(const Claim& claim);
 
 /// The whole summary object (see the file comment; keys documented in the README).

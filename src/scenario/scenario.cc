@@ -37,6 +37,9 @@ void DivergenceBounds::validate(const std::string& prefix) const {
   require_positive(prefix + ".max_position_error_m", max_position_error_m);
   require_positive(prefix + ".max_rate_rad_s", max_rate_rad_s);
   require_in_range(prefix + ".max_tilt_deg", max_tilt_deg, 1e-3, 180.0);
+  require_positive(prefix + ".max_observer_rate_rad_s", max_observer_rate_rad_s);
+  require_positive(prefix + ".max_observer_disturbance_rad_s2", max_observer_disturbance_rad_s2);
+  require_positive(prefix + ".max_torque_command_Nm", max_torque_command_Nm);
 }
 
 void OutputOptions::validate(const std::string& prefix) const {

@@ -45,11 +45,24 @@ struct InitialState {
   bool operator==(const InitialState&) const = default;
 };
 
-/// A run stops as diverged when the state leaves these bounds or becomes non-finite.
+/// A run stops as diverged when the plant state, or the observer and controller state, leaves
+/// these bounds or becomes non-finite (sim/closed_loop.h reports the first cause).
 struct DivergenceBounds {
   double max_position_error_m = 50.0;  ///< |position - reference| [m]
   double max_rate_rad_s = 100.0;       ///< any |Euler-angle rate| [rad/s]
   double max_tilt_deg = 90.0;          ///< tilt acos(cosφ cosθ) [deg]
+  /// Any |z1| of the ESO (16) [rad/s]. z1 estimates the body rate, which max_rate_rad_s
+  /// bounds at 100 rad/s: an estimate ten times beyond any rate the run allows is no estimate.
+  double max_observer_rate_rad_s = 1000.0;
+  /// Any |z2| of the ESO (17) [rad/s²]. z2 estimates the total disturbance f; the default
+  /// rotors give roll/pitch at most L·k_f·Ω_max²/I_x = 0.6 N·m / 2e-3 kg·m² = 300 rad/s² of
+  /// angular acceleration, and paper-sim's |f| stays below 1.1 rad/s²: 1e4 rad/s² is more
+  /// than 30 times what the vehicle can realise.
+  double max_observer_disturbance_rad_s2 = 1.0e4;
+  /// Any |commanded torque| u of (20) (ADRC) or of the rate PI (PID) [N·m]. The default rotors
+  /// apply at most 0.6 N·m (roll/pitch) and 0.16 N·m (yaw); a command above 10 N·m, more than
+  /// 15 times that, no longer describes a control action.
+  double max_torque_command_Nm = 10.0;
   void validate(const std::string& prefix = "bounds") const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const DivergenceBounds&) const = default;

@@ -295,6 +295,12 @@ class Schema {
     number("bounds", "max_rate_rad_s",
            [](Scenario& s) -> double& { return s.bounds.max_rate_rad_s; });
     number("bounds", "max_tilt_deg", [](Scenario& s) -> double& { return s.bounds.max_tilt_deg; });
+    number("bounds", "max_observer_rate_rad_s",
+           [](Scenario& s) -> double& { return s.bounds.max_observer_rate_rad_s; });
+    number("bounds", "max_observer_disturbance_rad_s2",
+           [](Scenario& s) -> double& { return s.bounds.max_observer_disturbance_rad_s2; });
+    number("bounds", "max_torque_command_Nm",
+           [](Scenario& s) -> double& { return s.bounds.max_torque_command_Nm; });
 
     // [output]
     integer("output", "decimation", [](Scenario& s) -> int& { return s.output.decimation; });

@@ -20,21 +20,10 @@ std::string num(double v) {
 
 }  // namespace
 
-std::string to_string(Verdict verdict) {
-  switch (verdict) {
-    case Verdict::kHolds:
-      return "holds";
-    case Verdict::kViolated:
-      return "violated";
-    case Verdict::kNotJudged:
-      return "not-judged";
-  }
-  return "not-judged";
-}
-
 std::optional<bool> Claim::holds() const {
-  if (verdict == Verdict::kNotJudged) return std::nullopt;
-  return verdict == Verdict::kHolds;
+  if (verdict_shows_claim(verdict)) return true;
+  if (verdict_refutes_claim(verdict)) return false;
+  return std::nullopt;
 }
 
 Claim position_error_claim(const SimulationResult& result) {
@@ -44,6 +33,7 @@ Claim position_error_claim(const SimulationResult& result) {
       "Paper 5.1: the position error (x~1, y~1) is no more than 0.02 m after 3 s (Figure 3b, 3d)";
   c.value = result.metrics.max_xy_axis_error_after_3s_m;
   c.threshold = kPaperPositionErrorBoundM;
+  c.threshold_name = "the paper's 0.02 m (5.1)";
   c.unit = "m";
   if (result.diverged) {
     c.verdict = Verdict::kViolated;
@@ -56,9 +46,11 @@ Claim position_error_claim(const SimulationResult& result) {
   if (result.simulated_s < kPaperPositionClaimStartS || !std::isfinite(c.value)) {
     c.verdict = Verdict::kNotJudged;
     c.detail = "the run lasted " + num(result.simulated_s) + " s: no sample at or after 3 s";
+    c.reason = c.detail;
     return c;
   }
   c.verdict = c.value <= c.threshold ? Verdict::kHolds : Verdict::kViolated;
+  if (c.verdict == Verdict::kHolds) c.margin = c.threshold - c.value;
   c.detail = "max over t >= 3 s of max(|x - x^d|, |y - y^d|) = " + num(c.value) + " m " +
              (c.verdict == Verdict::kHolds ? "<=" : ">") + " 0.02 m";
   return c;
@@ -72,16 +64,19 @@ Claim fully_actuated_claim(const SimulationResult& result) {
       "(target tilt below 90 deg and tau3 + g > 0 along the run)";
   c.value = result.metrics.max_target_tilt_deg;
   c.threshold = kUnderActuatedTiltDeg;
+  c.threshold_name = "the under-actuated tilt phi^d = theta^d = pi/2 (after (12))";
   c.unit = "deg";
   const double min_vertical = result.metrics.min_vertical_accel_command_m_s2;
   if (result.metrics.samples == 0) {
     c.verdict = Verdict::kNotJudged;
     c.value = kNaN;
     c.detail = "the run has no samples";
+    c.reason = c.detail;
     return c;
   }
   const bool ok = c.value < c.threshold && min_vertical > 0.0;
   c.verdict = ok ? Verdict::kHolds : Verdict::kViolated;
+  if (ok) c.margin = c.threshold - c.value;
   c.detail = "max target tilt " + num(c.value) + " deg (" + (c.value < c.threshold ? "<" : ">=") +
              " 90), min(tau3 + g) = " + num(min_vertical) + " m/s^2 (" +
              (min_vertical > 0.0 ? ">" : "<=") + " 0), over " +
@@ -103,6 +98,7 @@ Claim compare_claim(const SimulationResult& adrc, const SimulationResult& pid) {
       "Paper 5.2: the x and y position errors based on the proposed methodology (ADRC) are less "
       "than those based on the dual closed-loop PID attitude controller (Figures 9 and 12)";
   c.threshold = 1.0;
+  c.threshold_name = "ratio 1 (ADRC's errors below PID's)";
   c.unit = "ratio ADRC/PID of max_xy_axis_error_after_3s_m";
   const double a_max = adrc.metrics.max_xy_axis_error_after_3s_m;
   const double p_max = pid.metrics.max_xy_axis_error_after_3s_m;
@@ -122,6 +118,7 @@ Claim compare_claim(const SimulationResult& adrc, const SimulationResult& pid) {
   const bool adrc_defined = std::isfinite(a_max) && std::isfinite(a_rms);
   if (pid.diverged) {
     c.verdict = adrc_defined ? Verdict::kHolds : Verdict::kNotJudged;
+    if (!adrc_defined) c.reason = "the ADRC run is too short to measure its errors";
     c.detail = "the PID run diverged at t = " + num(pid.diverged_at_s) + " s (" +
                pid.diverged_reason + ") and the ADRC run did not" +
                (adrc_defined ? "" : ", but the ADRC run is too short to measure its errors") +
@@ -131,10 +128,12 @@ Claim compare_claim(const SimulationResult& adrc, const SimulationResult& pid) {
   if (!adrc_defined || !std::isfinite(p_max) || !std::isfinite(p_rms)) {
     c.verdict = Verdict::kNotJudged;
     c.detail = "a metric is undefined (the runs must last beyond 10 s): " + numbers;
+    c.reason = "a metric is undefined (the runs must last beyond 10 s)";
     return c;
   }
   const bool ok = a_max < p_max && a_rms < p_rms;
   c.verdict = ok ? Verdict::kHolds : Verdict::kViolated;
+  if (ok) c.margin = c.threshold - c.value;
   c.detail = numbers + (ok ? ": ADRC lower on both" : ": ADRC not lower on both");
   return c;
 }

@@ -2,9 +2,10 @@
 #pragma once
 /// @file
 /// The paper's claims that one simulated run (or one ADRC-versus-PID pair of runs) can judge.
-/// Each claim has a three-valued verdict: it holds, it is violated, or the run cannot judge it
-/// (too short, a metric undefined). `simulate` only reports these verdicts; `lyapunov-check`
-/// is the command that judges the theorems.
+/// Each claim has a verdict of the one vocabulary (core/verdict.h) with what backs it
+/// (core/judgement.h: value, named threshold, margin): here holds, violated, or not-judged when
+/// the run cannot judge it (too short, a metric undefined). `simulate` only reports these verdicts;
+/// `lyapunov-check` is the command that judges the theorems.
 ///
 /// - sim.position-error-after-3s (§5.1): "the position error (x̃1, ỹ1) is no more than 0.02 m
 ///   after 3 s": value = max over t ≥ 3 s of max(|x̃1|, |ỹ1|) [m], threshold 0.02 m.
@@ -20,26 +21,20 @@
 #include <string>
 #include <vector>
 
+#include "core/judgement.h"
 #include "sim/closed_loop.h"
 
 namespace qc {
 
-enum class Verdict { kHolds, kViolated, kNotJudged };
-
-/// "holds", "violated", "not-judged".
-std::string to_string(Verdict verdict);
-
-/// One claim of the paper and what a run found.
-struct Claim {
+/// One claim of the paper and what a run found: the verdict with its value, named threshold
+/// and margin (the Judgement base; value NaN when not measured), and the claim's words.
+struct Claim : Judgement {
   std::string id;         ///< stable identifier, e.g. "sim.position-error-after-3s"
   std::string statement;  ///< the paper's words and where they are
-  Verdict verdict = Verdict::kNotJudged;
-  double value = 0.0;      ///< the measured quantity (NaN when not measured)
-  double threshold = 0.0;  ///< the bound it is compared with
-  std::string unit;        ///< unit of value and threshold
-  std::string detail;      ///< how the verdict was reached, with the numbers
+  std::string unit;       ///< unit of value and threshold
+  std::string detail;     ///< how the verdict was reached, with the numbers
 
-  /// true / false, or empty when not judged.
+  /// true when the verdict shows the claim, false when it refutes it, empty otherwise.
   std::optional<bool> holds() const;
 };
 

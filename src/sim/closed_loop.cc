@@ -7,6 +7,7 @@
 #include "control/flight_controller.h"
 #include "core/angles.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "model/plant.h"
 #include "sim/integrator.h"
 
@@ -125,34 +126,96 @@ class MetricsAccumulator {
   std::array<double, 3> sum_angle2_{}, sum_eso2_{}, sum_torque2_{};
 };
 
-/// Empty when the state is inside the bounds, else the reason.
-std::string check_bounds(const DivergenceBounds& b, double cos_max_tilt,
-                         const PlantState<double>& x, const std::array<double, 3>& ref) {
+}  // namespace
+
+namespace {
+
+Divergence check_divergence_given_cos(const DivergenceBounds& b, double cos_max_tilt,
+                                      const SampleRecord& r, bool observer) {
+  Divergence d;
+  const auto exceeds = [&d](const char* cause, int axis, double value, double bound,
+                            const std::string& what, const char* unit, const char* key) {
+    d.cause = cause;
+    d.axis = axis;
+    d.value = value;
+    d.bound = bound;
+    d.reason = what + " " + format_number(value) + " " + unit + " exceeds bounds." + key + " = " +
+               format_number(bound);
+  };
+  const auto not_finite = [&d](const char* cause, int axis, double value, const std::string& what) {
+    d.cause = cause;
+    d.axis = axis;
+    d.value = value;
+    d.reason = what + " is not finite (" + format_number(value, "nan") + ")";
+  };
+  const auto& x = r.state;
   for (int i = 0; i < kStateSize; ++i) {
-    if (!std::isfinite(x[i])) return "state component " + std::to_string(i) + " is not finite";
+    if (!std::isfinite(x[i])) {
+      not_finite("plant-not-finite", -1, x[i], "state component " + std::to_string(i));
+      return d;
+    }
   }
   double e2 = 0.0;
-  for (int i = 0; i < 3; ++i) e2 += square(x[kX + i] - ref[i]);
+  for (int i = 0; i < 3; ++i) e2 += square(x[kX + i] - r.ref_position_m[i]);
   if (const double e = std::sqrt(e2); e > b.max_position_error_m) {
-    return "position error " + std::to_string(e) +
-           " m exceeds bounds.max_position_error_m = " + std::to_string(b.max_position_error_m);
+    exceeds("position-error", -1, e, b.max_position_error_m, "position error", "m",
+            "max_position_error_m");
+    return d;
   }
   for (int i = 0; i < 3; ++i) {
     if (std::abs(x[kPhiDot + i]) > b.max_rate_rad_s) {
-      return std::string(axis_name(i)) + " rate " + std::to_string(x[kPhiDot + i]) +
-             " rad/s exceeds bounds.max_rate_rad_s = " + std::to_string(b.max_rate_rad_s);
+      exceeds("rate", i, x[kPhiDot + i], b.max_rate_rad_s, std::string(axis_name(i)) + " rate",
+              "rad/s", "max_rate_rad_s");
+      return d;
     }
   }
   // tilt > bound  <=>  cosφ cosθ < cos(bound), for bounds in (0, 180] deg.
   if (std::cos(x[kPhi]) * std::cos(x[kTheta]) < cos_max_tilt) {
-    const double tilt_deg = tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg;
-    return "tilt " + std::to_string(tilt_deg) +
-           " deg exceeds bounds.max_tilt_deg = " + std::to_string(b.max_tilt_deg);
+    exceeds("tilt", -1, tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg, b.max_tilt_deg, "tilt", "deg",
+            "max_tilt_deg");
+    return d;
   }
-  return {};
+  if (observer) {
+    for (int i = 0; i < 3; ++i) {
+      const std::string axis = axis_name(i);
+      if (!std::isfinite(r.z1[i]) || !std::isfinite(r.z2[i])) {
+        const bool z1_bad = !std::isfinite(r.z1[i]);
+        not_finite("observer-not-finite", i, z1_bad ? r.z1[i] : r.z2[i],
+                   axis + " ESO " + (z1_bad ? "z1" : "z2"));
+        return d;
+      }
+      if (std::abs(r.z1[i]) > b.max_observer_rate_rad_s) {
+        exceeds("observer-rate", i, r.z1[i], b.max_observer_rate_rad_s, axis + " ESO z1", "rad/s",
+                "max_observer_rate_rad_s");
+        return d;
+      }
+      if (std::abs(r.z2[i]) > b.max_observer_disturbance_rad_s2) {
+        exceeds("observer-disturbance", i, r.z2[i], b.max_observer_disturbance_rad_s2,
+                axis + " ESO z2", "rad/s^2", "max_observer_disturbance_rad_s2");
+        return d;
+      }
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    const std::string what = std::string(axis_name(i)) + " commanded torque";
+    if (!std::isfinite(r.torque_cmd_Nm[i])) {
+      not_finite("torque-not-finite", i, r.torque_cmd_Nm[i], what);
+      return d;
+    }
+    if (std::abs(r.torque_cmd_Nm[i]) > b.max_torque_command_Nm) {
+      exceeds("torque-command", i, r.torque_cmd_Nm[i], b.max_torque_command_Nm, what, "N m",
+              "max_torque_command_Nm");
+      return d;
+    }
+  }
+  return d;
 }
 
 }  // namespace
+
+Divergence check_divergence(const DivergenceBounds& b, const SampleRecord& r, bool observer) {
+  return check_divergence_given_cos(b, std::cos(b.max_tilt_deg / kRadToDeg), r, observer);
+}
 
 VehicleParams true_vehicle(const Scenario& scenario) {
   VehicleParams v = scenario.vehicle;
@@ -191,19 +254,21 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   }
   MetricsAccumulator metrics(T, scenario.vehicle.gravity_m_s2);
   HeldInputPlant plant{&plant_params, &disturbance, {}};
+  const bool has_observer = scenario.controller == AttitudeControllerKind::kAdrc;
   const double cos_max_tilt = std::cos(scenario.bounds.max_tilt_deg / kRadToDeg);
   const long progress_every = std::max(1L, n_samples / 100);
+  const auto stop = [&result](const SampleRecord& r, long k, Divergence d, bool keep) {
+    result.diverged = true;
+    result.diverged_at_s = r.t_s;
+    result.diverged_reason = d.reason;
+    result.divergence = std::move(d);
+    result.stopped_at_sample = k;
+    if (keep) result.log.push_back(r);  // the sample at which the run stopped, always logged
+  };
 
   for (long k = 0; k < n_samples; ++k) {
     const double t = double(k) * T;
     const FlightReference ref = reference.at(t);
-    const std::string reason = check_bounds(scenario.bounds, cos_max_tilt, x, ref.position_m);
-    if (!reason.empty()) {
-      result.diverged = true;
-      result.diverged_at_s = t;
-      result.diverged_reason = reason;
-      break;
-    }
     disturbance.advance_to_sample();
 
     FlightMeasurement meas;
@@ -246,6 +311,13 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
     r.rotor_speed_rad_s = alloc.speed_rad_s;
     r.saturated = alloc.saturated;
 
+    // Divergence: the plant state at the sample, then the observer state z[k] and command
+    // u[k] the controller used (the first cause stops the run; the sample is logged).
+    if (Divergence d = check_divergence_given_cos(scenario.bounds, cos_max_tilt, r, has_observer);
+        !d.cause.empty()) {
+      stop(r, k, std::move(d), options.keep_log);
+      break;
+    }
     metrics.add(r, {dx[kVx], dx[kVy], dx[kVz]});
     if (options.observer) options.observer(r);
     if (options.keep_log && k % scenario.output.decimation == 0) result.log.push_back(r);
@@ -255,9 +327,11 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
     try {
       integrate_interval(scenario.integrator, plant, x, t, T, &dx);
     } catch (const NumericalFailure& e) {
-      result.diverged = true;
-      result.diverged_at_s = t;
-      result.diverged_reason = e.what();
+      Divergence d;
+      d.cause = "integration";
+      d.reason = e.what();
+      // The sample itself was recorded above; log it as the last one if decimation skipped it.
+      stop(r, k, std::move(d), options.keep_log && k % scenario.output.decimation != 0);
       break;
     }
     result.simulated_s = double(k + 1) * T;

@@ -74,12 +74,37 @@ struct SimulationMetrics {
   long samples = 0;
 };
 
+/// What stopped a run: the first bound (scenario [bounds]) exceeded, or the first non-finite
+/// value, in the order plant state, observer, commanded torque. Causes (the `cause` word):
+/// "plant-not-finite", "position-error", "rate", "tilt" (plant, checked on the state at the
+/// sample), "observer-not-finite", "observer-rate" (|z1|), "observer-disturbance" (|z2|),
+/// "torque-not-finite", "torque-command" (|u|) (controller, checked on the observer state z[k]
+/// and command u[k] of the sample), and "integration" (the integrator failed over the interval
+/// after the sample).
+struct Divergence {
+  std::string cause;
+  int axis = -1;  ///< the attitude axis (0 roll, 1 pitch, 2 yaw) or -1 for the whole state
+  double value = std::numeric_limits<double>::quiet_NaN();  ///< the offending value (SI units)
+  double bound = std::numeric_limits<double>::quiet_NaN();  ///< the bound it exceeded
+  std::string reason;                                       ///< a sentence with the numbers
+};
+
+/// Checks the state of sample `r` against `b` (see Divergence for the order of causes).
+/// `observer` says whether r.z1, r.z2 are an ESO's (ADRC) or unused (PID: NaN by design).
+/// Returns an empty cause when every value is finite and inside its bound.
+Divergence check_divergence(const DivergenceBounds& b, const SampleRecord& r, bool observer);
+
 struct SimulationResult {
-  std::vector<SampleRecord> log;  ///< decimated records (scenario.output.decimation)
+  /// Decimated records (scenario.output.decimation); when the run stopped early, the sample
+  /// at which it stopped is the last record whatever the decimation.
+  std::vector<SampleRecord> log;
+  /// Metrics over the samples before the one at which a diverged run stopped.
   SimulationMetrics metrics;
   bool diverged = false;
   double diverged_at_s = std::numeric_limits<double>::quiet_NaN();
   std::string diverged_reason;
+  Divergence divergence;        ///< the first cause (empty when the run did not diverge)
+  long stopped_at_sample = -1;  ///< index k of the sample at which the run stopped, or -1
   double simulated_s = 0.0;
   double wall_time_s = 0.0;
 };

@@ -89,6 +89,28 @@ TEST(SummaryJsonTest, DivergedFieldsAreNullUnlessTheRunDiverged) {
   EXPECT_EQ(j["diverged_reason"], "tilt 1 deg exceeds bounds.max_tilt_deg");
 }
 
+TEST(SummaryJsonTest, TheFirstCauseAndTheStoppingSampleAreWritten) {
+  SimulationResult r = short_result();
+  Json j = summary_json(paper_sim_scenario(), r, {}, {});
+  EXPECT_TRUE(j["diverged_cause"].is_null());
+  EXPECT_TRUE(j["stopped_at_sample"].is_null());
+  r.diverged = true;
+  r.diverged_at_s = 0.132;
+  r.stopped_at_sample = 66;
+  r.divergence.cause = "observer-rate";
+  r.divergence.axis = 0;
+  r.divergence.value = 1462.8;
+  r.divergence.bound = 1000.0;
+  r.diverged_reason = r.divergence.reason = "roll ESO z1 1462.8 rad/s exceeds ...";
+  j = summary_json(paper_sim_scenario(), r, {}, {});
+  EXPECT_EQ(j["diverged_cause"], "observer-rate");
+  EXPECT_EQ(j["diverged_axis"], "roll");
+  EXPECT_DOUBLE_EQ(j["diverged_value"].get<double>(), 1462.8);
+  EXPECT_DOUBLE_EQ(j["diverged_bound"].get<double>(), 1000.0);
+  EXPECT_EQ(j["stopped_at_sample"], 66);
+  EXPECT_DOUBLE_EQ(j["stopped_at_s"].get<double>(), 0.132);
+}
+
 TEST(SummaryJsonTest, ClaimsCarryVerdictAndNullHoldsWhenNotJudged) {
   const SimulationResult r = short_result();  // 0.1 s: position claim not judged
   const Json j = summary_json(paper_sim_scenario(), r, single_run_claims(r), {});
@@ -97,6 +119,8 @@ TEST(SummaryJsonTest, ClaimsCarryVerdictAndNullHoldsWhenNotJudged) {
   EXPECT_EQ(c["id"], "sim.position-error-after-3s");
   EXPECT_EQ(c["verdict"], "not-judged");
   EXPECT_TRUE(c["holds"].is_null());
+  EXPECT_EQ(c["shown"], false);
+  EXPECT_FALSE(c["reason"].get<std::string>().empty());
   EXPECT_TRUE(c["value"].is_null());
   EXPECT_DOUBLE_EQ(c["threshold"].get<double>(), 0.02);
   for (const char* key :

@@ -131,6 +131,15 @@ std::vector<BadValue> bad_values() {
        "bounds.max_position_error_m"},
       {"tilt bound above 180 deg", [](Scenario& s) { s.bounds.max_tilt_deg = 181.0; },
        "bounds.max_tilt_deg"},
+      {"zero observer rate bound", [](Scenario& s) { s.bounds.max_observer_rate_rad_s = 0.0; },
+       "bounds.max_observer_rate_rad_s"},
+      {"infinite observer disturbance bound",
+       [](Scenario& s) {
+         s.bounds.max_observer_disturbance_rad_s2 = std::numeric_limits<double>::infinity();
+       },
+       "bounds.max_observer_disturbance_rad_s2"},
+      {"negative torque command bound", [](Scenario& s) { s.bounds.max_torque_command_Nm = -1.0; },
+       "bounds.max_torque_command_Nm"},
       {"zero decimation", [](Scenario& s) { s.output.decimation = 0; }, "output.decimation"},
   };
 }

@@ -103,7 +103,7 @@ Scenario every_field_changed() {
   s.disturbance.mismatch.mass_scale = 1.0 + third;
   s.disturbance.mismatch.inertia_scale = {0.9, 1.0 + third, 1.1};
   s.disturbance.seed = std::numeric_limits<std::int64_t>::max();  // the largest TOML integer
-  s.bounds = {10.0 + third, 50.0 + third, 60.0 + third};
+  s.bounds = {10.0 + third, 50.0 + third, 60.0 + third, 900.0 + third, 9000.0 + third, 9.0 + third};
   s.output.decimation = 3;
   return s;
 }
@@ -181,7 +181,11 @@ TEST(ScenarioTomlTest, ScenarioWithEveryFieldChangedRoundTripsExactly) {
   ASSERT_NE(s.disturbance.seed, d.disturbance.seed);
   ASSERT_TRUE(s.bounds.max_position_error_m != d.bounds.max_position_error_m &&
               s.bounds.max_rate_rad_s != d.bounds.max_rate_rad_s &&
-              s.bounds.max_tilt_deg != d.bounds.max_tilt_deg);
+              s.bounds.max_tilt_deg != d.bounds.max_tilt_deg &&
+              s.bounds.max_observer_rate_rad_s != d.bounds.max_observer_rate_rad_s &&
+              s.bounds.max_observer_disturbance_rad_s2 !=
+                  d.bounds.max_observer_disturbance_rad_s2 &&
+              s.bounds.max_torque_command_Nm != d.bounds.max_torque_command_Nm);
   ASSERT_NE(s.output.decimation, d.output.decimation);
   ASSERT_NO_THROW(s.validate());
   // WHEN it is written and read back THEN every field is reproduced bit for bit.

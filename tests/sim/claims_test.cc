@@ -23,10 +23,17 @@ SimulationResult run_with_xy_error(double err) {
   return r;
 }
 
-TEST(ClaimsTest, VerdictNames) {
-  EXPECT_EQ(to_string(Verdict::kHolds), "holds");
-  EXPECT_EQ(to_string(Verdict::kViolated), "violated");
-  EXPECT_EQ(to_string(Verdict::kNotJudged), "not-judged");
+TEST(ClaimsTest, VerdictNamesAreTheOneVocabulary) {
+  EXPECT_EQ(std::string(to_string(Verdict::kHolds)), "holds");
+  EXPECT_EQ(std::string(to_string(Verdict::kViolated)), "violated");
+  EXPECT_EQ(std::string(to_string(Verdict::kNotJudged)), "not-judged");
+}
+
+TEST(ClaimsTest, AHoldingClaimCarriesItsNamedThresholdAndMargin) {
+  const Claim c = position_error_claim(run_with_xy_error(0.015));
+  EXPECT_EQ(c.verdict, Verdict::kHolds);
+  EXPECT_NEAR(c.margin, 0.005, 1e-15);
+  EXPECT_FALSE(c.threshold_name.empty());
 }
 
 TEST(ClaimsTest, PositionErrorExactlyAtTheBoundHolds) {
@@ -52,6 +59,7 @@ TEST(ClaimsTest, RunShorterThanThreeSecondsIsNotJudged) {
   const Claim c = position_error_claim(r);
   EXPECT_EQ(c.verdict, Verdict::kNotJudged);
   EXPECT_FALSE(c.holds().has_value());
+  EXPECT_FALSE(c.reason.empty());
 }
 
 TEST(ClaimsTest, DivergedRunViolatesThePositionClaimEvenWithSmallErrorsBefore) {

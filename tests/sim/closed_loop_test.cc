@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "control/position_law.h"
@@ -138,11 +139,110 @@ TEST(ClosedLoopTest, NonFiniteStateIsReportedAsDivergence) {
   s.bounds.max_position_error_m = 1e300;
   s.bounds.max_tilt_deg = 180.0;
   s.bounds.max_rate_rad_s = 1e300;
+  s.bounds.max_observer_rate_rad_s = 1e300;
+  s.bounds.max_observer_disturbance_rad_s2 = 1e300;
+  s.bounds.max_torque_command_Nm = 1e300;
   s.duration_s = 5.0;
   const auto r = simulate(s);
   EXPECT_TRUE(r.diverged);
   EXPECT_NE(r.diverged_reason.find("not finite"), std::string::npos) << r.diverged_reason;
+  EXPECT_NE(r.divergence.cause.find("not-finite"), std::string::npos) << r.divergence.cause;
   EXPECT_LT(r.simulated_s, 5.0);
+}
+
+// A scenario with every bound opened except the observer's, and the observer's z1 of `axis`
+// bounded by `bound` [rad/s].
+Scenario observer_bounded(Scenario s, double bound) {
+  s.bounds.max_position_error_m = 1e300;
+  s.bounds.max_tilt_deg = 180.0;
+  s.bounds.max_rate_rad_s = 1e300;
+  s.bounds.max_observer_rate_rad_s = bound;
+  s.bounds.max_observer_disturbance_rad_s2 = 1e300;
+  s.bounds.max_torque_command_Nm = 1e300;
+  s.duration_s = 2.0;
+  return s;
+}
+
+// paper-experiment: T = 2 ms, Table 2 gains, T·β1 = 2.8 > 2 on roll and pitch. With the ESO's
+// z2 cancelled by the command (20) (b0·u = α1·fal(v - z1) - z2), the forward-Euler update of
+// (16) is z1[k+1] = (1 - T·β1)·z1[k] + T·(α1·fal(v - z1[k]) + β1·x1[k]). Once |z1| is far
+// beyond |v|, |x1| and the fal breakpoints, the fal term grows like |z1|^σ1 (σ1 = 0.5) and the
+// linear term of (16) alone sets the growth: |z1| is multiplied by |1 - T·β1| = 1.8 per sample.
+// Hence the first samples k1, k2 at which |z1| exceeds bounds B1 < B2 differ by
+// ln(B2/B1)/ln|1 - T·β1| samples (up to one sample of rounding of each crossing).
+TEST(ClosedLoopTest, ObserverDivergenceIsDetectedAtTheGrowthRateOfTheEulerEso) {
+  const Scenario base = paper_experiment_scenario();
+  const double T = base.sample_period_s;
+  const double beta1 = base.adrc[kRoll].eso.beta1;
+  ASSERT_GT(T * beta1, 2.0);
+  const double growth = std::abs(1.0 - T * beta1);
+  const double b1 = 1e4, b2 = 1e10;
+  const auto r1 = simulate(observer_bounded(base, b1));
+  const auto r2 = simulate(observer_bounded(base, b2));
+  ASSERT_TRUE(r1.diverged && r2.diverged);
+  for (const auto* r : {&r1, &r2}) {
+    EXPECT_EQ(r->divergence.cause, "observer-rate") << r->diverged_reason;
+    EXPECT_EQ(r->divergence.axis, kRoll);  // roll's β1 is the largest
+    // The sample at which the run stopped is logged (whatever the decimation) and is the one
+    // that exceeded the bound.
+    ASSERT_FALSE(r->log.empty());
+    EXPECT_EQ(r->log.back().t_s, r->diverged_at_s);
+    EXPECT_GT(std::abs(r->log.back().z1[kRoll]), r->divergence.bound);
+    EXPECT_EQ(r->stopped_at_sample, std::lround(r->diverged_at_s / T));
+  }
+  const double predicted = std::log(b2 / b1) / std::log(growth);  // 23.5 samples
+  const double measured = double(r2.stopped_at_sample - r1.stopped_at_sample);
+  EXPECT_NEAR(measured, predicted, 1.0) << "predicted " << predicted;
+}
+
+// With the default bounds the observer is the first cause on paper-experiment: it blows up
+// long before the plant leaves its bounds (which is what the run reports when the observer is
+// not watched).
+TEST(ClosedLoopTest, PaperExperimentStopsOnTheObserverBeforeThePlantLeavesItsBounds) {
+  Scenario watched = paper_experiment_scenario();
+  watched.duration_s = 10.0;
+  Scenario plant_only = watched;
+  plant_only.bounds.max_observer_rate_rad_s = 1e300;
+  plant_only.bounds.max_observer_disturbance_rad_s2 = 1e300;
+  plant_only.bounds.max_torque_command_Nm = 1e300;
+  const auto a = simulate(watched);
+  const auto b = simulate(plant_only);
+  ASSERT_TRUE(a.diverged && b.diverged);
+  EXPECT_EQ(a.divergence.cause.rfind("observer", 0), 0u) << a.diverged_reason;
+  EXPECT_TRUE(b.divergence.cause == "tilt" || b.divergence.cause == "rate" ||
+              b.divergence.cause == "position-error" || b.divergence.cause == "plant-not-finite")
+      << b.diverged_reason;
+  EXPECT_LT(a.diverged_at_s, b.diverged_at_s);
+}
+
+// The same loop at T = 1 ms (T·β1 = 1.4 < 2) stays inside every bound.
+TEST(ClosedLoopTest, AtOneMillisecondTheObserverStaysInsideItsBounds) {
+  Scenario s = paper_experiment_scenario();
+  s.sample_period_s = 1e-3;
+  s.duration_s = 5.0;
+  const auto r = simulate(s);
+  EXPECT_FALSE(r.diverged) << r.diverged_reason;
+  EXPECT_EQ(r.stopped_at_sample, -1);
+}
+
+TEST(ClosedLoopTest, CheckDivergenceOrdersPlantBeforeObserverBeforeTorque) {
+  DivergenceBounds b;
+  SampleRecord r;
+  r.state[kZ] = 5.0;
+  r.ref_position_m = {0.0, 0.0, 5.0};
+  EXPECT_TRUE(check_divergence(b, r, true).cause.empty());
+  r.torque_cmd_Nm[kYaw] = 2.0 * b.max_torque_command_Nm;
+  EXPECT_EQ(check_divergence(b, r, true).cause, "torque-command");
+  r.z2[kPitch] = -2.0 * b.max_observer_disturbance_rad_s2;
+  const Divergence d = check_divergence(b, r, true);
+  EXPECT_EQ(d.cause, "observer-disturbance");
+  EXPECT_EQ(d.axis, kPitch);
+  EXPECT_EQ(d.bound, b.max_observer_disturbance_rad_s2);
+  EXPECT_EQ(check_divergence(b, r, false).cause, "torque-command");  // PID: no observer
+  r.z1[kRoll] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(check_divergence(b, r, true).cause, "observer-not-finite");
+  r.state[kPhiDot] = 2.0 * b.max_rate_rad_s;
+  EXPECT_EQ(check_divergence(b, r, true).cause, "rate");
 }
 
 TEST(ClosedLoopTest, PidBaselineFliesTheSameCircle) {
