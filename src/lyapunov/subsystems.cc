@@ -10,10 +10,6 @@ namespace qc {
 
 namespace {
 constexpr double kTwoPi = 2.0 * kPi;
-/// The ESO errors are "not growing" when the largest error of the last quarter of the checked
-/// window is at most this many times the largest error before it: a factor 2 separates
-/// persistent forcing (comparable peaks) from divergence (peaks that keep growing).
-constexpr double kEsoGrowthFactor = 2.0;
 }  // namespace
 
 void ErrorSystemStats::merge(const ErrorSystemStats& o) {

@@ -337,6 +337,11 @@ struct InnerSeriesRow {
   double t_s, v, v_dot, x1, z1, z2, f, zeta, e1, e2, v3, v3_dot_closed, v3_dot_differenced;
 };
 
+/// The ESO errors are "not growing" when the largest error of the last quarter of the checked
+/// window is at most this many times the largest error before it: a factor 2 separates
+/// persistent forcing (comparable peaks) from divergence (peaks that keep growing).
+inline constexpr double kEsoGrowthFactor = 2.0;
+
 /// Per-trajectory findings of Theorem 2 and the ESO on one attitude axis.
 struct InnerLoopStats {
   long samples = 0;                 ///< samples at or after settle_s

@@ -2,6 +2,7 @@
 #include "lyapunov/lyapunov_check.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +12,14 @@
 
 namespace qc {
 namespace {
+
+/// A folder name unique to this test and process (tests run in parallel under ctest -j).
+std::filesystem::path unique_temp_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return std::filesystem::temp_directory_path() /
+         ("qc_lyapunov_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+          std::to_string(::getpid()));
+}
 
 LyapunovCheckOptions small_options() {
   LyapunovCheckOptions o;
@@ -37,11 +46,12 @@ TEST(LyapunovCheckTest, Theorem1HoldsOnIdealErrorSystem) {
   o.selection = TrajectorySelection::kIdeal;
   const auto r = run_lyapunov_check(Scenario{}, o);
   for (const char* axis : {"x", "y", "z"}) {
-    EXPECT_EQ(find(r, "thm1.V1-positive-definite", "ideal-error-system", axis).verdict, "holds");
-    EXPECT_EQ(find(r, "thm1.V1dot-negative", "ideal-error-system", axis).verdict, "holds");
+    EXPECT_EQ(find(r, "thm1.V1-positive-definite", "ideal-error-system", axis).verdict,
+              Verdict::kHolds);
+    EXPECT_EQ(find(r, "thm1.V1dot-negative", "ideal-error-system", axis).verdict, Verdict::kHolds);
     EXPECT_EQ(
         find(r, "thm1.V1dot-closed-form-matches-differenced", "ideal-error-system", axis).verdict,
-        "holds");
+        Verdict::kHolds);
   }
 }
 
@@ -53,7 +63,7 @@ TEST(LyapunovCheckTest, PerturbedErrorSystemIsReportedViolatedWithTrueCounterexa
   const Scenario s{};
   const auto r = run_lyapunov_check(s, o);
   const auto& c = find(r, "thm1.V1dot-negative", "ideal-error-system", "x");
-  ASSERT_EQ(c.verdict, "violated");
+  ASSERT_EQ(c.verdict, Verdict::kViolated);
   ASSERT_TRUE(c.counterexample.has_value());
   const double e1 = c.counterexample->state[0].second, e2 = c.counterexample->state[1].second;
   const auto& g = s.position.axis[0];
@@ -85,7 +95,7 @@ TEST(LyapunovCheckTest, TinyAlpha1ViolatesCondition23) {
   s.adrc[kRoll].nlsef.alpha1 = 0.5;
   const auto r = run_lyapunov_check(s, o);
   const auto& c = find(r, "thm2.condition-23", "ideal-inner-loop", "roll");
-  EXPECT_EQ(c.verdict, "violated");
+  EXPECT_EQ(c.verdict, Verdict::kViolated);
   EXPECT_GT(c.values["alpha1_min_condition_23"].get<double>(), 0.5);
 }
 
@@ -97,7 +107,7 @@ TEST(LyapunovCheckTest, LargeOmegaViolatesCondition23) {
   o.boxes.inner_omega_amplitude = {1e5, 1e5};
   o.boxes.inner_v_amplitude = {0.0, 0.0};
   const auto r = run_lyapunov_check(Scenario{}, o);
-  EXPECT_EQ(find(r, "thm2.condition-23", "ideal-inner-loop", "roll").verdict, "violated");
+  EXPECT_EQ(find(r, "thm2.condition-23", "ideal-inner-loop", "roll").verdict, Verdict::kViolated);
 }
 
 TEST(LyapunovCheckTest, EsoConditionIsJudgedOnTheGains) {
@@ -107,21 +117,35 @@ TEST(LyapunovCheckTest, EsoConditionIsJudgedOnTheGains) {
   Scenario s{};
   s.adrc[kPitch].eso.beta2 = 0.75 * 1.4e3 * 1.4e3 * 1.01;
   const auto r = run_lyapunov_check(s, o);
-  EXPECT_EQ(find(r, "eso.condition", "gains", "roll").verdict, "violated");
-  EXPECT_EQ(find(r, "eso.condition", "gains", "pitch").verdict, "holds");
+  EXPECT_EQ(find(r, "eso.condition", "gains", "roll").verdict, Verdict::kViolated);
+  EXPECT_EQ(find(r, "eso.condition", "gains", "pitch").verdict, Verdict::kHolds);
+}
+
+// Everything a claim reports except timing, as text (the thread count must not change it).
+std::string claims_text(const LyapunovCheckResult& r) {
+  std::ostringstream os;
+  os.precision(17);
+  for (const auto& c : r.claims) {
+    os << c.id << ' ' << c.system << ' ' << c.axis << ' ' << to_string(c.verdict) << ' ' << c.value
+       << ' ' << c.threshold << ' ' << c.margin << ' ' << c.reason << ' ' << c.samples << ' '
+       << c.values.dump();
+    if (c.counterexample) {
+      os << ' ' << c.counterexample->trajectory.value_or(-1) << ' ' << c.counterexample->t_s << ' '
+         << c.counterexample->value;
+    }
+    os << '\n';
+  }
+  return os.str();
 }
 
 TEST(LyapunovCheckTest, ResultsDoNotDependOnThreadCount) {
   LyapunovCheckOptions o = small_options();
   o.threads = 1;
-  auto a = run_lyapunov_check(Scenario{}, o).to_json();
+  const auto a = run_lyapunov_check(Scenario{}, o);
   o.threads = 3;
-  auto b = run_lyapunov_check(Scenario{}, o).to_json();
-  a.erase("wall_time_s");
-  b.erase("wall_time_s");
-  a.erase("threads");
-  b.erase("threads");
-  EXPECT_EQ(a.dump(), b.dump());
+  const auto b = run_lyapunov_check(Scenario{}, o);
+  EXPECT_EQ(claims_text(a), claims_text(b));
+  EXPECT_EQ(a.heat_points, b.heat_points);
 }
 
 TEST(LyapunovCheckTest, BadOptionsAreRejected) {
@@ -150,7 +174,7 @@ TEST(LyapunovCheckTest, TrajectoryIndicesAreLaidOutByKind) {
 
 TEST(LyapunovCheckCliTest, BadInputExitsWithStatus2AndWritesNothing) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / "qc_lyapunov_cli_bad";
+  const fs::path out = unique_temp_dir();
   fs::remove_all(out);
   const std::string bin = QUADCERT_BINARY;
   for (const std::string args :
@@ -165,7 +189,7 @@ TEST(LyapunovCheckCliTest, BadInputExitsWithStatus2AndWritesNothing) {
 
 TEST(LyapunovCheckCliTest, ReplayWritesTheTrajectoryCsv) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / "qc_lyapunov_cli_replay";
+  const fs::path out = unique_temp_dir();
   fs::remove_all(out);
   const std::string cmd = std::string(QUADCERT_BINARY) +
                           " lyapunov-check --samples 4 --horizon 1 --out " + out.string() +

@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: MIT
+#include "lyapunov/lyapunov_options.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "core/format.h"
+
+namespace qc {
+
+void LyapunovBoxes::validate() const {
+  error_e1.validate("--box error.e1");
+  error_e2.validate("--box error.e2");
+  inner_x1.validate("--box inner.x1");
+  inner_f0.validate("--box inner.f0");
+  inner_omega_amplitude.validate("--box inner.omega_amplitude");
+  inner_omega_frequency.validate("--box inner.omega_frequency");
+  require(inner_omega_frequency.lo > 0.0, "--box inner.omega_frequency.lo",
+          inner_omega_frequency.lo, "> 0");
+  inner_v_amplitude.validate("--box inner.v_amplitude");
+  inner_v_frequency.validate("--box inner.v_frequency");
+  require(inner_v_frequency.lo >= 0.0, "--box inner.v_frequency.lo", inner_v_frequency.lo, ">= 0");
+  inner_b_scale.validate("--box inner.b_scale");
+  require(inner_b_scale.lo > 0.0, "--box inner.b_scale.lo", inner_b_scale.lo, "> 0");
+  closed_position.validate("--box closed.position");
+  closed_velocity.validate("--box closed.velocity");
+  closed_angle.validate("--box closed.angle");
+  closed_rate.validate("--box closed.rate");
+}
+
+std::vector<std::string> LyapunovBoxes::names() {
+  return {"error.e1",
+          "error.e2",
+          "inner.x1",
+          "inner.f0",
+          "inner.omega_amplitude",
+          "inner.omega_frequency",
+          "inner.v_amplitude",
+          "inner.v_frequency",
+          "inner.b_scale",
+          "closed.position",
+          "closed.velocity",
+          "closed.angle",
+          "closed.rate"};
+}
+
+void LyapunovBoxes::set(const std::string& name, double lo, double hi) {
+  SampleRange* boxes[] = {&error_e1,
+                          &error_e2,
+                          &inner_x1,
+                          &inner_f0,
+                          &inner_omega_amplitude,
+                          &inner_omega_frequency,
+                          &inner_v_amplitude,
+                          &inner_v_frequency,
+                          &inner_b_scale,
+                          &closed_position,
+                          &closed_velocity,
+                          &closed_angle,
+                          &closed_rate};
+  const auto all = names();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (all[i] == name) {
+      *boxes[i] = {lo, hi};
+      return;
+    }
+  }
+  std::string known;
+  for (const auto& n : all) known += " " + n;
+  throw InvalidInput("--box " + name + ": unknown box; known:" + known);
+}
+
+TrajectorySelection parse_trajectory_selection(const std::string& name) {
+  if (name == "ideal") return TrajectorySelection::kIdeal;
+  if (name == "closed-loop") return TrajectorySelection::kClosedLoop;
+  if (name == "all") return TrajectorySelection::kAll;
+  throw InvalidInput("--trajectory = " + name + ": must be ideal, closed-loop or all");
+}
+
+std::string to_string(TrajectorySelection s) {
+  switch (s) {
+    case TrajectorySelection::kIdeal:
+      return "ideal";
+    case TrajectorySelection::kClosedLoop:
+      return "closed-loop";
+    default:
+      return "all";
+  }
+}
+
+void LyapunovCheckOptions::validate() const {
+  require(samples >= 1, "--samples", samples, "an integer >= 1");
+  require(closed_loop_samples >= 1, "--closed-loop-samples", closed_loop_samples,
+          "an integer >= 1");
+  require_positive("--horizon (error system)", error_horizon_s);
+  require_positive("--horizon (inner loop)", inner_horizon_s);
+  require_positive("--horizon (closed loop)", closed_horizon_s);
+  require(std::isfinite(error_step_s) && error_step_s >= 0.0, "--step", error_step_s,
+          "finite and >= 0 (0: the scenario's T)");
+  require_finite("--accel-perturbation", accel_perturbation);
+  require_positive("--origin-radius", origin_radius);
+  require_positive("--closed-loop-radius", closed_loop_radius);
+  require_positive("--zeta0", zeta0);
+  require_positive("--ideal-attitude-tolerance", ideal_attitude_tolerance);
+  require_non_negative("inner_settle_s", inner_settle_s);
+  require_non_negative("closed_settle_s", closed_settle_s);
+  require(inner_settle_s < inner_horizon_s, "inner_settle_s", inner_settle_s,
+          "< the inner-loop horizon");
+  require(omega_components >= 1, "omega_components", omega_components, ">= 1");
+  require(threads >= 0, "--threads", threads, ">= 0");
+  require(heat_map_stride >= 1, "heat_map_stride", heat_map_stride, ">= 1");
+  boxes.validate();
+}
+
+void LyapunovCheckOptions::set_horizon(double horizon_s) {
+  require_positive("--horizon", horizon_s);
+  error_horizon_s = inner_horizon_s = closed_horizon_s = horizon_s;
+  inner_settle_s = std::fmin(inner_settle_s, 0.5 * horizon_s);
+  closed_settle_s = std::fmin(closed_settle_s, 0.5 * horizon_s);
+}
+
+void LyapunovBoxes::set_from_spec(const std::string& spec) {
+  const auto eq = spec.find('=');
+  const auto comma = spec.find(',', eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || comma == std::string::npos) {
+    throw InvalidInput("--box " + spec + ": must be NAME=LO,HI");
+  }
+  const auto number = [&spec](const std::string& text) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size()) {
+      throw InvalidInput("--box " + spec + ": LO and HI must be numbers");
+    }
+    return v;
+  };
+  set(spec.substr(0, eq), number(spec.substr(eq + 1, comma - eq - 1)),
+      number(spec.substr(comma + 1)));
+}
+
+std::vector<std::string> LyapunovBoxes::non_default_specs() const {
+  const LyapunovBoxes d{};
+  const SampleRange* mine[] = {&error_e1,
+                               &error_e2,
+                               &inner_x1,
+                               &inner_f0,
+                               &inner_omega_amplitude,
+                               &inner_omega_frequency,
+                               &inner_v_amplitude,
+                               &inner_v_frequency,
+                               &inner_b_scale,
+                               &closed_position,
+                               &closed_velocity,
+                               &closed_angle,
+                               &closed_rate};
+  const SampleRange* def[] = {&d.error_e1,
+                              &d.error_e2,
+                              &d.inner_x1,
+                              &d.inner_f0,
+                              &d.inner_omega_amplitude,
+                              &d.inner_omega_frequency,
+                              &d.inner_v_amplitude,
+                              &d.inner_v_frequency,
+                              &d.inner_b_scale,
+                              &d.closed_position,
+                              &d.closed_velocity,
+                              &d.closed_angle,
+                              &d.closed_rate};
+  const auto all = names();
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (mine[i]->lo != def[i]->lo || mine[i]->hi != def[i]->hi) {
+      out.push_back(all[i] + "=" + format_number(mine[i]->lo) + "," + format_number(mine[i]->hi));
+    }
+  }
+  return out;
+}
+
+std::string lyapunov_replay_command(const LyapunovInvocation& inv, const LyapunovCheckOptions& o,
+                                    long index) {
+  const LyapunovCheckOptions d{};
+  std::string cmd = "quadcert lyapunov-check --scenario " + shell_quote(inv.scenario);
+  for (const auto& s : inv.sets) cmd += " --set " + shell_quote(s);
+  for (const auto& b : o.boxes.non_default_specs()) cmd += " --box " + shell_quote(b);
+  cmd += " --samples " + std::to_string(o.samples) + " --closed-loop-samples " +
+         std::to_string(o.closed_loop_samples) + " --seed " + std::to_string(o.seed) +
+         " --sampler " + to_string(o.sampler);
+  const bool one_horizon =
+      o.error_horizon_s == o.inner_horizon_s && o.inner_horizon_s == o.closed_horizon_s;
+  const bool default_horizons = o.error_horizon_s == d.error_horizon_s &&
+                                o.inner_horizon_s == d.inner_horizon_s &&
+                                o.closed_horizon_s == d.closed_horizon_s;
+  if (one_horizon && !default_horizons) cmd += " --horizon " + format_number(o.error_horizon_s);
+  if (o.zeta0 != d.zeta0) cmd += " --zeta0 " + format_number(o.zeta0);
+  if (o.accel_perturbation != d.accel_perturbation)
+    cmd += " --accel-perturbation " + format_number(o.accel_perturbation);
+  if (o.ideal_attitude_tolerance != d.ideal_attitude_tolerance)
+    cmd += " --ideal-attitude-tolerance " + format_number(o.ideal_attitude_tolerance);
+  cmd += " --out " + shell_quote(inv.out) + " --replay " + std::to_string(index);
+  return cmd;
+}
+
+}  // namespace qc

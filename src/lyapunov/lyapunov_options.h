@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// The options of `quadcert lyapunov-check` (lyapunov_check.h) and their policies: the sampling
+/// boxes and their `NAME=LO,HI` specification, the trajectory selection, the default radii and
+/// tolerances with their reasons, the settle times that follow a common horizon, and the
+/// command line that replays one trajectory.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lyapunov/sampling.h"
+
+namespace qc {
+
+/// Boxes from which initial states and disturbance parameters are drawn.
+struct LyapunovBoxes {
+  SampleRange error_e1{-2.0, 2.0};                ///< x̃1(0) [m]
+  SampleRange error_e2{-2.0, 2.0};                ///< x̃2(0) [m/s]
+  SampleRange inner_x1{-1.0, 1.0};                ///< x1(0) [rad/s]
+  SampleRange inner_f0{-20.0, 20.0};              ///< f(0) [rad/s²]
+  SampleRange inner_omega_amplitude{0.0, 100.0};  ///< A_j of each ω component [rad/s³]
+  SampleRange inner_omega_frequency{0.1, 5.0};    ///< F_j [Hz]
+  SampleRange inner_v_amplitude{0.0, 1.0};        ///< rate reference amplitude [rad/s]
+  SampleRange inner_v_frequency{0.1, 2.0};        ///< rate reference frequency [Hz]
+  SampleRange inner_b_scale{1.0, 1.0};            ///< b_true = b0·scale (1: the exact b0 of Thm 2)
+  SampleRange closed_position{-0.5, 0.5};         ///< offset of the initial position [m]
+  SampleRange closed_velocity{-0.5, 0.5};         ///< offset of the initial velocity [m/s]
+  SampleRange closed_angle{-0.1, 0.1};            ///< offset of the initial angles [rad]
+  SampleRange closed_rate{-0.5, 0.5};             ///< offset of the initial rates [rad/s]
+  void validate() const;
+  /// Sets one box by its name (the names of validate()'s messages, e.g. "error.e1").
+  /// Throws InvalidInput for an unknown name.
+  void set(const std::string& name, double lo, double hi);
+  static std::vector<std::string> names();
+  /// Sets one box from its specification "NAME=LO,HI" (the --box syntax). Throws InvalidInput
+  /// naming the specification when it is malformed or LO, HI are not numbers.
+  void set_from_spec(const std::string& spec);
+  /// "NAME=LO,HI" of every box that differs from the default (shortest round-trip numbers),
+  /// in names() order: what --box must say to reproduce these boxes.
+  std::vector<std::string> non_default_specs() const;
+};
+
+enum class TrajectorySelection { kIdeal, kClosedLoop, kAll };
+TrajectorySelection parse_trajectory_selection(const std::string& name);  ///< ideal|closed-loop|all
+std::string to_string(TrajectorySelection s);
+
+/// Default tolerances and radii, with their reasons.
+/// "Away from the origin" for the idealised error system: max(|x̃1|, |x̃2|) > 1e-6 (m, m/s).
+/// At that distance V1' is about -l·(m k)²·1e-12 ≈ -1e-9, still many orders above the
+/// rounding of the terms of V1' (1e-16 relative), so a sign is meaningful.
+inline constexpr double kDefaultOriginRadius = 1e-6;
+/// The full loop tracks to about 1e-2 m (the paper's 0.02 m claim); V1' < 0 is asked outside
+/// 0.1 (m, m/s), five times that claim: inside it attitude lag may legitimately make V1' > 0.
+inline constexpr double kDefaultClosedLoopRadius = 0.1;
+/// Theorem 1's "ideal attitude" is judged by |realised acceleration - τ| against this fraction of
+/// the saturation bound S = (m + n)·π/2 of (9): |τ - ẍ^d| < S, so when the deviation stays below
+/// S the realised acceleration has the sign of a saturated demand (|a - τ| < |τ| near |τ| = S)
+/// and the position law keeps its authority; at or beyond S no sign of a is guaranteed.
+inline constexpr double kDefaultIdealAttitudeTolerance = 1.0;
+/// The ultimate bound asked of (23) on |ζ| [rad/s]: 0.05 rad/s ≈ 3 deg/s, a rate-tracking error
+/// a flight controller would call small ("arbitrarily small ζ0" in the theorem).
+inline constexpr double kDefaultZeta0 = 0.05;
+
+struct LyapunovCheckOptions {
+  long samples = 256;            ///< ideal trajectories per axis and subsystem
+  long closed_loop_samples = 4;  ///< full closed-loop runs
+  std::uint64_t seed = 1;
+  SamplerKind sampler = SamplerKind::kHalton;
+  TrajectorySelection selection = TrajectorySelection::kAll;
+  double error_horizon_s = 20.0;    ///< error system horizon [s]
+  double inner_horizon_s = 5.0;     ///< inner loop horizon [s]
+  double closed_horizon_s = 10.0;   ///< closed loop horizon [s] (shortened from the scenario)
+  double error_step_s = 0.0;        ///< RK4 step; 0: the scenario's sample period T
+  double accel_perturbation = 0.0;  ///< d added to x̃2' of the error system [m/s²]
+  double origin_radius = kDefaultOriginRadius;
+  double closed_loop_radius = kDefaultClosedLoopRadius;
+  double zeta0 = kDefaultZeta0;  ///< [rad/s]
+  /// thm1.ideal-attitude: max |a - τ| is compared with this fraction of (m + n)·π/2.
+  double ideal_attitude_tolerance = kDefaultIdealAttitudeTolerance;
+  double inner_settle_s = 0.5;   ///< M1 and ESO errors after this (ideal inner loop) [s]
+  double closed_settle_s = 1.0;  ///< the same in the closed loop [s]
+  int omega_components = 3;      ///< sinusoids in ω(t)
+  int threads = 0;               ///< 0: std::thread::hardware_concurrency()
+  long heat_map_stride = 200;    ///< every n-th sample of the x error system kept for the map
+  LyapunovBoxes boxes{};
+  /// Throws InvalidInput naming the option and value.
+  void validate() const;
+  /// One horizon for every kind of trajectory (--horizon) [s]. Settle-time policy: M1 and the
+  /// ESO errors are measured after the settle times, which must stay inside the horizon, so
+  /// each is capped at half of it. Throws InvalidInput for a non-positive or non-finite horizon.
+  void set_horizon(double horizon_s);
+};
+
+/// What a replay command needs beyond the options: how the scenario was named and overridden
+/// on the command line, and the output folder.
+struct LyapunovInvocation {
+  std::string scenario = "paper-sim";  ///< --scenario as given
+  std::vector<std::string> sets;       ///< --set KEY=VALUE as given
+  std::string out = "out/lyapunov-check";
+};
+
+/// The `quadcert lyapunov-check ... --replay INDEX` command that reruns trajectory `index`
+/// with the same scenario, boxes, sizes, seed, sampler, horizons and tolerances (shell-quoted).
+std::string lyapunov_replay_command(const LyapunovInvocation& inv, const LyapunovCheckOptions& o,
+                                    long index);
+
+}  // namespace qc
