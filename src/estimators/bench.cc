@@ -685,6 +685,30 @@ EstimatorBenchResult run_estimator_bench(const EstimatorBenchOptions& options) {
        << (row.agrees ? " (agrees)." : " (DISAGREES with the prediction).");
     res.findings.push_back(os.str());
   }
+  {
+    Judgement& j = res.paper_eso_stability;
+    const StabilityRow* worst = nullptr;
+    bool defined = true;
+    for (const auto& row : res.stability) {
+      if (res.variants[row.variant].kind != EstimatorKind::kNonlinearEuler) continue;
+      defined = defined && row.stability.defined;
+      if (worst == nullptr || row.stability.spectral_radius > worst->stability.spectral_radius)
+        worst = &row;
+    }
+    if (worst == nullptr || !defined) {
+      j = not_judged("the linear-region error map of the paper's ESO is undefined");
+    } else {
+      j = judge_below(worst->stability.spectral_radius, 1.0,
+                      "spectral radius 1 of the linear-region error map (forward Euler)");
+      if (!res.paper_eso_stable_at_all_periods) j.verdict = Verdict::kViolated;
+      Counterexample x;
+      x.state = {{"sample_period_s", worst->sample_period_s},
+                 {"beta1", worst->options.nonlinear.beta1},
+                 {"beta2", worst->options.nonlinear.beta2}};
+      x.value = worst->stability.spectral_radius;
+      j.counterexample = x;
+    }
+  }
   for (const auto& c : res.closed_loop) {
     std::ostringstream os;
     os << "Closed loop " << c.scenario << " (T = " << fmt(c.sample_period_s * 1e3) << " ms, "

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "control/eso.h"
+#include "core/judgement.h"
 #include "estimators/discrete_stability.h"
 #include "estimators/estimator.h"
 #include "estimators/metrics.h"
@@ -169,6 +170,11 @@ struct EstimatorBenchResult {
   /// The paper's ESO (nleso-euler) with Table 2 gains is predicted stable and does not
   /// diverge at every configured sample period; false is a finding (exit status 1).
   bool paper_eso_stable_at_all_periods = false;
+  /// The same verdict with what backs it: value = the largest spectral radius of the
+  /// linear-region error map of the paper's ESO over the axes and sample periods, threshold 1;
+  /// violated when a period is predicted unstable or its simulation diverges (the
+  /// counterexample names the worst axis and period), not-judged when a map is undefined.
+  Judgement paper_eso_stability;
   double wall_time_s = 0.0;
 };
 

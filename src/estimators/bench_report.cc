@@ -8,6 +8,7 @@
 #include "control/attitude.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
+#include "report/verdict_json.h"
 
 namespace qc {
 
@@ -277,7 +278,10 @@ json bench_to_json_without_records(const EstimatorBenchResult& r) {
   }
   j["maps"] = maps;
   j["findings"] = r.findings;
-  j["verdict"] = {{"paper_eso_stable_at_all_periods", r.paper_eso_stable_at_all_periods}};
+  Json stability;
+  add_judgement(stability, r.paper_eso_stability, "counterexample");
+  j["verdict"] = {{"paper_eso_stable_at_all_periods", r.paper_eso_stable_at_all_periods},
+                  {"paper_eso_stability", nlohmann::json::parse(stability.dump())}};
   j["wall_time_s"] = r.wall_time_s;
   return j;
 }

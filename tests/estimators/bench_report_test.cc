@@ -48,6 +48,7 @@ TEST(BenchReportTest, JsonHasEveryRecordAndNullForUndefined) {
   }
   EXPECT_TRUE(saw_null_noise_gain);
   EXPECT_FALSE(j["verdict"]["paper_eso_stable_at_all_periods"].get<bool>());
+  EXPECT_EQ(j["verdict"]["paper_eso_stability"]["verdict"], "violated");
   EXPECT_EQ(j["stability"].size(), r.stability.size());
   fs::remove_all(dir);
 }

@@ -112,6 +112,10 @@ TEST(BenchTest, PredictedStabilityAgreesWithSimulationAndReplayIsBitIdentical) {
   // Paper's ESO at T = 2 ms: forward-Euler map unstable for Table 2 (DiscreteStabilityTest),
   // so the verdict must be false.
   EXPECT_FALSE(r.paper_eso_stable_at_all_periods);
+  EXPECT_EQ(r.paper_eso_stability.verdict, Verdict::kViolated);
+  EXPECT_GT(r.paper_eso_stability.value, 1.0);  // the T = 2 ms map
+  EXPECT_EQ(r.paper_eso_stability.threshold, 1.0);
+  ASSERT_TRUE(r.paper_eso_stability.counterexample.has_value());
   // Every record of a linear ESO, which is stable at both T with Table 2's β1 (ρ = 0.3, 0.4),
   // at κ = 1 and no noise converges on the step.
   for (const auto& b : r.records) {
