@@ -330,10 +330,8 @@ ClaimEntry bounded_omega_claim(const InnerReduce& r, const std::string& system,
   c.values["max_rms_omega_rad_s3"] = r.omega_rms_max;
   if (!has_a_priori_bound) {
     set_judgement(c, not_judged("no a-priori bound on f' in the full closed loop: a finite run "
-                                "shows only that the sampled f' was finite"));
-    c.note =
-        "bounded on a finite run says little by itself; the size is what M1 and the ESO "
-        "errors absorb";
+                                "shows only that the sampled f' was finite; its size is what M1 "
+                                "and the ESO errors absorb"));
     return c;
   }
   c.statement += ", against the a-priori bound sum |A_j| of each trajectory's omega(t)";
