@@ -418,6 +418,27 @@ TEST(ScenarioTomlTest, NegativeMassIsRejectedNamingTheKey) {
       << e;
 }
 
+TEST(ScenarioTomlTest, ObserverAndTorqueBoundsAreReadAndRejectedNamingTheKey) {
+  const Scenario s = parse_scenario(
+      "[bounds]\nmax_observer_rate_rad_s = 500.0\nmax_observer_disturbance_rad_s2 = 2e3\n"
+      "max_torque_command_Nm = 3.0\n",
+      "t.toml");
+  EXPECT_EQ(s.bounds.max_observer_rate_rad_s, 500.0);
+  EXPECT_EQ(s.bounds.max_observer_disturbance_rad_s2, 2e3);
+  EXPECT_EQ(s.bounds.max_torque_command_Nm, 3.0);
+  // "max_observer_rate_rad_s = " is 26 characters, so the value starts at column 27.
+  const std::string e = parse_error("[bounds]\nmax_observer_rate_rad_s = 0\n");
+  EXPECT_NE(e.find("t.toml:2:27: bounds.max_observer_rate_rad_s = 0: must be finite and > 0"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(parse_error("[bounds]\nmax_torque_command_Nm = inf\n")
+                .find("bounds.max_torque_command_Nm = inf"),
+            std::string::npos);
+  EXPECT_NE(parse_error("[bounds]\nmax_observer_disturbance_rad_s2 = -1\n")
+                .find("bounds.max_observer_disturbance_rad_s2 = -1"),
+            std::string::npos);
+}
+
 TEST(ScenarioTomlTest, NonPositiveGainsAreRejectedNamingTheKey) {
   EXPECT_NE(parse_error("[position.x]\nk = 0\n").find("t.toml:2:5: position.x.k = 0: must be"),
             std::string::npos);
