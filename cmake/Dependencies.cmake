@@ -34,6 +34,27 @@ if(PkgConfig_FOUND)
   pkg_check_modules(GINAC QUIET IMPORTED_TARGET ginac)
 endif()
 qc_require_package(IPOPT_FOUND coinor-libipopt-dev "Ipopt")
+# Ipopt's pkg-config file names libraries that coinor-libipopt-dev does not depend on (the
+# development symlinks liblapack.so and libblas.so): check that each one can be linked, so that
+# a missing package stops CMake with its name instead of failing the link.
+set(QC_IPOPT_LINK_PACKAGES "lapack=liblapack-dev" "blas=libblas-dev" "dmumps_seq=libmumps-seq-dev"
+                           "gfortran=libgfortran-12-dev" "quadmath=libquadmath0")
+foreach(lib IN LISTS IPOPT_LIBRARIES)
+  find_library(QC_IPOPT_LIB_${lib} NAMES ${lib} HINTS ${IPOPT_LIBRARY_DIRS})
+  if(NOT QC_IPOPT_LIB_${lib})
+    set(pkg "the package that provides lib${lib}.so")
+    foreach(entry IN LISTS QC_IPOPT_LINK_PACKAGES)
+      string(REPLACE "=" ";" pair "${entry}")
+      list(GET pair 0 name)
+      list(GET pair 1 debian)
+      if(name STREQUAL lib)
+        set(pkg ${debian})
+      endif()
+    endforeach()
+    message(FATAL_ERROR "quadcert needs lib${lib}.so, which Ipopt links against. Install it "
+                        "with:  apt-get install ${pkg}")
+  endif()
+endforeach()
 qc_require_package(GINAC_FOUND libginac-dev "GiNaC")
 
 if(QUADCERT_BUILD_TESTS)

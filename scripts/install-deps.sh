@@ -2,9 +2,11 @@
 # SPDX-License-Identifier: MIT
 # Installs the Debian 12 packages quadcert needs, if any is missing. Run as root (or with sudo).
 # fonts-dejavu-core: a font for gnuplot's pngcairo terminal (a minimal image may have none).
+# liblapack-dev, libblas-dev: Ipopt's pkg-config file links -llapack -lblas, but
+# coinor-libipopt-dev does not depend on their development packages.
 set -eu
 PACKAGES="build-essential cmake ninja-build pkg-config libeigen3-dev libboost-dev \
-libnlopt-cxx-dev coinor-libipopt-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
+libnlopt-cxx-dev coinor-libipopt-dev liblapack-dev libblas-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
 libtomlplusplus-dev nlohmann-json3-dev libginac-dev gnuplot-nox fonts-dejavu-core"
 missing=""
 for p in $PACKAGES; do
