@@ -51,8 +51,10 @@ struct SampleRecord {
 using SampleObserver = std::function<void(const SampleRecord&)>;
 
 struct SimulationOptions {
-  bool keep_log = true;                    ///< store decimated records in the result
-  SampleObserver observer{};               ///< optional, called at every sample
+  bool keep_log = true;  ///< store decimated records in the result
+  /// Optional, called at every sample the metrics cover (not at the one at which a diverged
+  /// run stopped, which is only logged).
+  SampleObserver observer{};
   std::function<void(double)> progress{};  ///< optional, called with fraction done
 };
 
