@@ -130,9 +130,9 @@ class MetricsAccumulator {
 
 namespace {
 
-Divergence check_divergence_given_cos(const DivergenceBounds& b, double cos_max_tilt,
-                                      const SampleRecord& r, bool observer) {
-  Divergence d;
+/// True (and `d` filled) when sample `r` leaves the bounds; nothing is built on the fast path.
+bool diverges(const DivergenceBounds& b, double cos_max_tilt, const SampleRecord& r, bool observer,
+              Divergence& d) {
   const auto exceeds = [&d](const char* cause, int axis, double value, double bound,
                             const std::string& what, const char* unit, const char* key) {
     d.cause = cause;
@@ -152,7 +152,7 @@ Divergence check_divergence_given_cos(const DivergenceBounds& b, double cos_max_
   for (int i = 0; i < kStateSize; ++i) {
     if (!std::isfinite(x[i])) {
       not_finite("plant-not-finite", -1, x[i], "state component " + std::to_string(i));
-      return d;
+      return true;
     }
   }
   double e2 = 0.0;
@@ -160,61 +160,75 @@ Divergence check_divergence_given_cos(const DivergenceBounds& b, double cos_max_
   if (const double e = std::sqrt(e2); e > b.max_position_error_m) {
     exceeds("position-error", -1, e, b.max_position_error_m, "position error", "m",
             "max_position_error_m");
-    return d;
+    return true;
   }
   for (int i = 0; i < 3; ++i) {
     if (std::abs(x[kPhiDot + i]) > b.max_rate_rad_s) {
       exceeds("rate", i, x[kPhiDot + i], b.max_rate_rad_s, std::string(axis_name(i)) + " rate",
               "rad/s", "max_rate_rad_s");
-      return d;
+      return true;
     }
   }
   // tilt > bound  <=>  cosφ cosθ < cos(bound), for bounds in (0, 180] deg.
   if (std::cos(x[kPhi]) * std::cos(x[kTheta]) < cos_max_tilt) {
     exceeds("tilt", -1, tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg, b.max_tilt_deg, "tilt", "deg",
             "max_tilt_deg");
-    return d;
+    return true;
   }
+  // Fast path (this runs every sample): |v| <= bound is false for NaN too, so one branch-free
+  // pass decides whether any observer or torque value needs the detailed checks below.
+  bool inside = true;
+  for (int i = 0; i < 3; ++i) {
+    inside &= std::abs(r.torque_cmd_Nm[i]) <= b.max_torque_command_Nm;
+    if (observer) {
+      inside &= std::abs(r.z1[i]) <= b.max_observer_rate_rad_s;
+      inside &= std::abs(r.z2[i]) <= b.max_observer_disturbance_rad_s2;
+    }
+  }
+  if (inside) return false;
+  // The strings of a message are built only when a bound is exceeded.
   if (observer) {
     for (int i = 0; i < 3; ++i) {
-      const std::string axis = axis_name(i);
       if (!std::isfinite(r.z1[i]) || !std::isfinite(r.z2[i])) {
         const bool z1_bad = !std::isfinite(r.z1[i]);
         not_finite("observer-not-finite", i, z1_bad ? r.z1[i] : r.z2[i],
-                   axis + " ESO " + (z1_bad ? "z1" : "z2"));
-        return d;
+                   std::string(axis_name(i)) + " ESO " + (z1_bad ? "z1" : "z2"));
+        return true;
       }
       if (std::abs(r.z1[i]) > b.max_observer_rate_rad_s) {
-        exceeds("observer-rate", i, r.z1[i], b.max_observer_rate_rad_s, axis + " ESO z1", "rad/s",
-                "max_observer_rate_rad_s");
-        return d;
+        exceeds("observer-rate", i, r.z1[i], b.max_observer_rate_rad_s,
+                std::string(axis_name(i)) + " ESO z1", "rad/s", "max_observer_rate_rad_s");
+        return true;
       }
       if (std::abs(r.z2[i]) > b.max_observer_disturbance_rad_s2) {
         exceeds("observer-disturbance", i, r.z2[i], b.max_observer_disturbance_rad_s2,
-                axis + " ESO z2", "rad/s^2", "max_observer_disturbance_rad_s2");
-        return d;
+                std::string(axis_name(i)) + " ESO z2", "rad/s^2",
+                "max_observer_disturbance_rad_s2");
+        return true;
       }
     }
   }
   for (int i = 0; i < 3; ++i) {
-    const std::string what = std::string(axis_name(i)) + " commanded torque";
     if (!std::isfinite(r.torque_cmd_Nm[i])) {
-      not_finite("torque-not-finite", i, r.torque_cmd_Nm[i], what);
-      return d;
+      not_finite("torque-not-finite", i, r.torque_cmd_Nm[i],
+                 std::string(axis_name(i)) + " commanded torque");
+      return true;
     }
     if (std::abs(r.torque_cmd_Nm[i]) > b.max_torque_command_Nm) {
-      exceeds("torque-command", i, r.torque_cmd_Nm[i], b.max_torque_command_Nm, what, "N m",
-              "max_torque_command_Nm");
-      return d;
+      exceeds("torque-command", i, r.torque_cmd_Nm[i], b.max_torque_command_Nm,
+              std::string(axis_name(i)) + " commanded torque", "N m", "max_torque_command_Nm");
+      return true;
     }
   }
-  return d;
+  return false;
 }
 
 }  // namespace
 
 Divergence check_divergence(const DivergenceBounds& b, const SampleRecord& r, bool observer) {
-  return check_divergence_given_cos(b, std::cos(b.max_tilt_deg / kRadToDeg), r, observer);
+  Divergence d;
+  diverges(b, std::cos(b.max_tilt_deg / kRadToDeg), r, observer, d);
+  return d;
 }
 
 VehicleParams true_vehicle(const Scenario& scenario) {
@@ -313,8 +327,7 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
 
     // Divergence: the plant state at the sample, then the observer state z[k] and command
     // u[k] the controller used (the first cause stops the run; the sample is logged).
-    if (Divergence d = check_divergence_given_cos(scenario.bounds, cos_max_tilt, r, has_observer);
-        !d.cause.empty()) {
+    if (Divergence d; diverges(scenario.bounds, cos_max_tilt, r, has_observer, d)) {
       stop(r, k, std::move(d), options.keep_log);
       break;
     }
