@@ -21,15 +21,25 @@ TEST(ParallelTest, EveryJobRunsExactlyOnceWhateverTheThreadCount) {
 }
 
 TEST(ParallelTest, AJobsExceptionReachesTheCallerInsteadOfTerminating) {
+  // On one thread the hand-out order is the index order: jobs 0..3 run, job 3 throws, and no
+  // further job is handed out.
   std::atomic<long> ran{0};
   EXPECT_THROW(parallel_for(10000,
                             [&](long i) {
                               ran++;
                               if (i == 3) throw std::runtime_error("job 3 failed");
                             },
+                            {1}),
+               std::runtime_error);
+  EXPECT_EQ(ran.load(), 4);
+  // On two threads the other thread may finish any number of jobs first (the machine decides),
+  // but the exception must still reach the caller.
+  EXPECT_THROW(parallel_for(10000,
+                            [](long i) {
+                              if (i == 3) throw std::runtime_error("job 3");
+                            },
                             {2}),
                std::runtime_error);
-  EXPECT_LT(ran.load(), 10000);  // the hand-out stopped
 }
 
 TEST(ParallelTest, StopRequestEndsTheHandOutAndReportsHowManyRan) {
