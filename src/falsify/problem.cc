@@ -1,0 +1,338 @@
+// SPDX-License-Identifier: MIT
+#include "falsify/problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "falsify/error_system.h"
+#include "lyapunov/inner_loop_lyapunov.h"
+#include "lyapunov/position_lyapunov.h"
+#include "lyapunov/subsystems.h"
+#include "model/fal.h"
+
+namespace qc {
+
+namespace {
+constexpr double kTwoPi = 2.0 * kPi;
+/// The value of an objective whose domain no sample reached (v1dot with no sample at the
+/// radius, v3dot with none outside ζ0*): below every value a sample can give, and finite so
+/// that every optimiser can compare it.
+constexpr double kUnreached = -std::numeric_limits<double>::max();
+/// Steps per horizon are rounded to an integer; the horizon must be this close to a multiple
+/// of the step (relative), else the problem is rejected.
+constexpr double kGridTolerance = 1e-9;
+
+const char* const kErrorAxes[3] = {"x", "y", "z"};
+
+long steps_of(double horizon_s, double step_s, const std::string& key) {
+  const double n = horizon_s / step_s;
+  require(std::abs(n - std::round(n)) <= kGridTolerance * n, key, horizon_s,
+          "a multiple of the step " + std::to_string(step_s) + " s");
+  return std::lround(n);
+}
+}  // namespace
+
+const char* to_string(FalsifySystem s) {
+  return s == FalsifySystem::kErrorSystem ? "error-system" : "inner-loop";
+}
+
+const char* to_string(FalsifyObjective o) {
+  switch (o) {
+    case FalsifyObjective::kPeakPositionError:
+      return "peak-position-error";
+    case FalsifyObjective::kV1dot:
+      return "v1dot";
+    case FalsifyObjective::kPeakEsoError:
+      return "peak-eso-error";
+    case FalsifyObjective::kM1:
+      return "m1";
+    case FalsifyObjective::kV3dot:
+      return "v3dot";
+    case FalsifyObjective::kZetaPeak:
+      return "zeta-peak";
+  }
+  return "?";
+}
+
+FalsifySystem parse_falsify_system(const std::string& word) {
+  if (word == "error-system") return FalsifySystem::kErrorSystem;
+  if (word == "inner-loop") return FalsifySystem::kInnerLoop;
+  throw InvalidInput("system = " + word +
+                     ": unknown system (allowed: error-system, inner-loop; closed-loop is not "
+                     "implemented yet)");
+}
+
+FalsifyObjective parse_falsify_objective(const std::string& word) {
+  for (auto o : {FalsifyObjective::kPeakPositionError, FalsifyObjective::kV1dot,
+                 FalsifyObjective::kPeakEsoError, FalsifyObjective::kM1, FalsifyObjective::kV3dot,
+                 FalsifyObjective::kZetaPeak}) {
+    if (word == to_string(o)) return o;
+  }
+  throw InvalidInput("objective = " + word +
+                     ": unknown objective (allowed: peak-position-error, v1dot, peak-eso-error, "
+                     "m1, v3dot, zeta-peak)");
+}
+
+int parse_falsify_axis(FalsifySystem system, const std::string& word) {
+  for (int i = 0; i < 3; ++i) {
+    if (word == falsify_axis_name(system, i)) return i;
+  }
+  throw InvalidInput("axis = " + word + ": unknown axis for system " + to_string(system) +
+                     (system == FalsifySystem::kErrorSystem ? " (allowed: x, y, z)"
+                                                            : " (allowed: roll, pitch, yaw)"));
+}
+
+const char* falsify_axis_name(FalsifySystem system, int axis) {
+  return system == FalsifySystem::kErrorSystem ? kErrorAxes[axis] : axis_name(axis);
+}
+
+void FalsifyProblem::validate() {
+  require(axis >= 0 && axis <= 2, "axis", axis, "0, 1 or 2");
+  const bool position_objective =
+      objective == FalsifyObjective::kPeakPositionError || objective == FalsifyObjective::kV1dot;
+  if (system == FalsifySystem::kErrorSystem && !position_objective) {
+    throw InvalidInput(std::string("objective = ") + to_string(objective) +
+                       ": does not fit system error-system (allowed: peak-position-error, v1dot)");
+  }
+  if (system == FalsifySystem::kInnerLoop && position_objective) {
+    throw InvalidInput(std::string("objective = ") + to_string(objective) +
+                       ": does not fit system inner-loop (allowed: peak-eso-error, m1, v3dot, "
+                       "zeta-peak)");
+  }
+  require(!std::isinf(threshold), "threshold", threshold, "finite (or unset)");
+  if (system == FalsifySystem::kErrorSystem) {
+    error.gains.validate("gains");
+    require(std::isfinite(error.step_s) && error.step_s > 0.0, "step_s", error.step_s,
+            "finite and > 0");
+    require(std::isfinite(error.horizon_s) && error.horizon_s >= error.step_s, "horizon_s",
+            error.horizon_s, "finite and >= step_s");
+    steps_of(error.horizon_s, error.step_s, "horizon_s");
+    require(
+        std::isfinite(error.start_s) && error.start_s >= 0.0 && error.start_s <= error.horizon_s,
+        "start_s", error.start_s, "in [0, horizon_s]");
+    require_finite("e1_0", error.e1_0);
+    require_finite("e2_0", error.e2_0);
+    require(std::isfinite(error.radius) && error.radius > 0.0, "radius", error.radius,
+            "finite and > 0");
+    disturbance.horizon_s = error.horizon_s;
+  } else {
+    inner.params.validate("adrc");
+    require(std::isfinite(inner.b_true) && inner.b_true > 0.0, "b_true", inner.b_true,
+            "finite and > 0");
+    require(std::isfinite(inner.sample_period_s) && inner.sample_period_s > 0.0, "sample_period_s",
+            inner.sample_period_s, "finite and > 0");
+    require(std::isfinite(inner.horizon_s) && inner.horizon_s > 2.0 * inner.sample_period_s,
+            "horizon_s", inner.horizon_s, "finite and > 2 sample periods");
+    require(
+        std::isfinite(inner.settle_s) && inner.settle_s >= 0.0 && inner.settle_s < inner.horizon_s,
+        "settle_s", inner.settle_s, "in [0, horizon_s)");
+    require_finite("f0", inner.f0);
+    require_finite("v_amplitude", inner.v_amplitude);
+    require(std::isfinite(inner.v_frequency_hz) && inner.v_frequency_hz > 0.0, "v_frequency_hz",
+            inner.v_frequency_hz, "finite and > 0");
+    require(std::isfinite(inner.zeta0) && inner.zeta0 > 0.0, "zeta0", inner.zeta0,
+            "finite and > 0");
+    require(inner.eso_error_component == 1 || inner.eso_error_component == 2, "eso_error_component",
+            inner.eso_error_component, "1 or 2");
+    disturbance.horizon_s = inner.horizon_s;
+  }
+  disturbance.validate();
+}
+
+double FalsifyProblem::claim_threshold() const {
+  if (!std::isnan(threshold)) return threshold;
+  switch (objective) {
+    case FalsifyObjective::kV1dot:
+    case FalsifyObjective::kV3dot:
+      return 0.0;
+    case FalsifyObjective::kM1:
+      return inner.params.nlsef.alpha1 *
+             fal(inner.zeta0, inner.params.nlsef.sigma1, inner.params.nlsef.delta2);
+    case FalsifyObjective::kZetaPeak:
+      return 1.0;
+    default:
+      return std::numeric_limits<double>::infinity();
+  }
+}
+
+std::string FalsifyProblem::claim() const {
+  switch (objective) {
+    case FalsifyObjective::kPeakPositionError:
+      return "peak |x~1| after start_s <= threshold (set one with --set threshold=...)";
+    case FalsifyObjective::kV1dot:
+      return "Theorem 1 under the class: V1' < 0 wherever max(|x~1|, |x~2|) >= radius";
+    case FalsifyObjective::kPeakEsoError:
+      return "peak ESO error after settle_s <= threshold (set one with --set threshold=...)";
+    case FalsifyObjective::kM1:
+      return "condition (23) with the configured alpha1 and zeta0: M1 <= alpha1*fal(zeta0)";
+    case FalsifyObjective::kV3dot:
+      return "Theorem 2: V3' < 0 wherever |zeta| > zeta0* (after settle_s)";
+    case FalsifyObjective::kZetaPeak:
+      return "no sample reaches |zeta| > zeta0* (the V3' check is vacuous)";
+  }
+  return "";
+}
+
+namespace {
+
+// ---- error system ----------------------------------------------------------------------------
+
+/// Runs (7)-(9) + d from the set-up's initial state; sink(t, e1, e2, d, accel) at every sample.
+template <class Sink>
+bool run_error_system(const ErrorSystemSetup& s, const Disturbance& dist, Sink&& sink) {
+  const PositionAxisGains& g = s.gains;
+  const double h = s.step_s;
+  const long n = std::lround(s.horizon_s / h);
+  std::array<double, 2> x{s.e1_0, s.e2_0};
+  bool finite = true;
+  for (long k = 0; k <= n; ++k) {
+    const double t = double(k) * h;
+    const double d = dist.value(t);
+    const double accel = position_error_accel(g, x[0], x[1]) + d;
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(accel)) finite = false;
+    sink(t, x[0], x[1], d, accel);
+    if (k == n) break;
+    const double t_mid = t + 0.5 * h;  // the step's own piece, also for its end stage
+    x = error_system_rk4_step<double>(
+        g, x, t, h, [&dist, t_mid](double ts) { return dist.value_on_piece(ts, t_mid); });
+  }
+  return finite;
+}
+
+Evaluation evaluate_error_system(const FalsifyProblem& pr, const Disturbance& dist) {
+  Evaluation ev;
+  ev.value = kUnreached;
+  const ErrorSystemSetup& s = pr.error;
+  const double start_sample = s.start_s - 0.5 * s.step_s;  // the first sample at t >= start_s
+  long counted = 0;
+  ev.finite = run_error_system(s, dist, [&](double t, double e1, double e2, double, double a) {
+    double v = kUnreached;
+    if (pr.objective == FalsifyObjective::kPeakPositionError) {
+      if (t < start_sample) return;
+      v = std::abs(e1);
+    } else {
+      if (std::fmax(std::abs(e1), std::abs(e2)) < s.radius) return;
+      v = position_v1_dot_along(s.gains, e1, e2, a);  // V1' along the disturbed system
+    }
+    ++counted;
+    if (v > ev.value) {
+      ev.value = v;
+      ev.peak_time_s = t;
+    }
+  });
+  ev.extras.push_back({"samples_in_domain", double(counted)});
+  return ev;
+}
+
+// ---- inner loop --------------------------------------------------------------------------------
+
+/// Runs the real ADRC inner loop with f' = d(t); returns the rows analyse_inner_series needs.
+std::vector<InnerSeriesRow> run_inner(const InnerLoopSetup& s, const Disturbance& dist) {
+  const double T = s.sample_period_s;
+  const long n = std::lround(s.horizon_s / T);
+  std::vector<InnerSeriesRow> rows;
+  rows.reserve(std::size_t(n + 1));
+  AdrcAxisController ctl(s.params, T, false);
+  ctl.reset();
+  const double wv = kTwoPi * s.v_frequency_hz;
+  double x1 = 0.0;
+  for (long k = 0; k <= n; ++k) {
+    const double t = double(k) * T;
+    const double v = s.v_amplitude * std::sin(wv * t);
+    const double v_dot = s.v_amplitude * wv * std::cos(wv * t);
+    const double f = s.f0 + dist.integral(t);
+    const AxisCommand c = ctl.step_rate(v, x1);  // (20) from z[k], then ESO update (16)-(17)
+    const double zeta = v - c.z1;
+    const double e1 = c.z1 - x1;
+    rows.push_back({t, v, v_dot, x1, c.z1, c.z2, f, zeta, e1, c.z2 - f, inner_loop_v3(zeta),
+                    inner_loop_v3_dot_closed_form(s.params.eso, s.params.nlsef, zeta, v_dot, e1),
+                    std::numeric_limits<double>::quiet_NaN()});
+    // Plant (14) over [t, t+T] with u held: x1 += ∫ f + b·u·T, exact (f = f0 + ∫ω).
+    x1 += s.f0 * T + dist.integral2(t + T) - dist.integral2(t) + s.b_true * c.torque_Nm * T;
+  }
+  return rows;
+}
+
+Evaluation evaluate_inner_loop(const FalsifyProblem& pr, const Disturbance& dist) {
+  const InnerLoopSetup& s = pr.inner;
+  std::vector<InnerSeriesRow> rows = run_inner(s, dist);
+  const InnerLoopStats st = analyse_inner_series(rows, s.params, s.settle_s, s.zeta0, 0);
+  Evaluation ev;
+  ev.finite = st.finite;
+  double zeta_max = 0.0, zeta_t = 0.0;
+  for (const auto& r : rows) {
+    if (r.t_s + 0.5 * s.sample_period_s < s.settle_s) continue;
+    if (std::abs(r.zeta) > zeta_max) {
+      zeta_max = std::abs(r.zeta);
+      zeta_t = r.t_s;
+    }
+  }
+  switch (pr.objective) {
+    case FalsifyObjective::kPeakEsoError: {
+      const MaxTracker& m = s.eso_error_component == 1 ? st.e1_max : st.e2_max;
+      ev.value = m.key;
+      ev.peak_time_s = m.at.t_s;
+      break;
+    }
+    case FalsifyObjective::kM1:
+      ev.value = st.m1;
+      ev.peak_time_s = st.m1_at.at.t_s;
+      ev.extras.push_back({"alpha1_min_23", st.alpha1_min_23});
+      ev.extras.push_back({"zeta0_star", st.zeta0_star});
+      break;
+    case FalsifyObjective::kV3dot:
+      ev.value = st.samples_outside_zeta0 > 0 ? st.v3dot_closed_outside.key : kUnreached;
+      ev.peak_time_s = st.v3dot_closed_outside.at.t_s;
+      break;
+    case FalsifyObjective::kZetaPeak:
+      ev.value = st.zeta0_star > 0.0 ? zeta_max / st.zeta0_star : kUnreached;
+      ev.peak_time_s = zeta_t;
+      break;
+    default:
+      break;
+  }
+  ev.extras.push_back({"m1", st.m1});
+  ev.extras.push_back({"zeta0_star", st.zeta0_star});
+  ev.extras.push_back({"zeta_max", zeta_max});
+  ev.extras.push_back({"samples_outside_zeta0_star", double(st.samples_outside_zeta0)});
+  return ev;
+}
+
+}  // namespace
+
+Evaluation evaluate(const FalsifyProblem& problem, const std::vector<double>& p) {
+  const Disturbance dist(problem.disturbance, p);
+  Evaluation ev = problem.system == FalsifySystem::kErrorSystem
+                      ? evaluate_error_system(problem, dist)
+                      : evaluate_inner_loop(problem, dist);
+  if (!ev.finite || !std::isfinite(ev.value)) {
+    ev.finite = false;
+    ev.value = kUnreached;
+  }
+  return ev;
+}
+
+std::array<const char*, 2> response_columns(const FalsifyProblem& problem) {
+  if (problem.system == FalsifySystem::kErrorSystem) return {"e1_m", "e2_m_s"};
+  return {"zeta_rad_s", problem.inner.eso_error_component == 1 ? "eso_e1_rad_s" : "eso_e2_rad_s2"};
+}
+
+std::vector<ResponseRow> response(const FalsifyProblem& problem, const std::vector<double>& p) {
+  const Disturbance dist(problem.disturbance, p);
+  std::vector<ResponseRow> out;
+  if (problem.system == FalsifySystem::kErrorSystem) {
+    run_error_system(problem.error, dist, [&](double t, double e1, double e2, double d, double) {
+      out.push_back({t, d, e1, e2});
+    });
+  } else {
+    for (const auto& r : run_inner(problem.inner, dist)) {
+      out.push_back(
+          {r.t_s, dist.value(r.t_s), r.zeta, problem.inner.eso_error_component == 1 ? r.e1 : r.e2});
+    }
+  }
+  return out;
+}
+
+}  // namespace qc

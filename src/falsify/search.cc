@@ -1,0 +1,326 @@
+// SPDX-License-Identifier: MIT
+#include "falsify/search.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <nlopt.hpp>
+#include <random>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "falsify/transcription.h"
+
+namespace qc {
+
+namespace {
+
+/// Share of the best value a method must reach to count as "there" in evaluations_to_99.
+constexpr double kNinetyNinePercent = 0.99;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Counts evaluations, keeps the best point and the history of improvements.
+struct Recorder {
+  const FalsifyProblem* problem;
+  MethodResult* result;
+  long limit;
+  double best = -std::numeric_limits<double>::infinity();
+  std::string evaluation_error;  ///< an exception an evaluation threw inside NLopt
+
+  void offer(const std::vector<double>& p, const Evaluation& ev) {
+    ++result->evaluations;
+    result->produced_value = true;
+    if (ev.value > best) {
+      best = ev.value;
+      result->best_value = ev.value;
+      result->best_parameters = p;
+      result->best = ev;
+      result->history.push_back({result->evaluations, ev.value});
+    }
+  }
+  double evaluate_and_offer(const std::vector<double>& p) {
+    const Evaluation ev = evaluate(*problem, p);
+    offer(p, ev);
+    return ev.value;
+  }
+};
+
+std::string nlopt_result_name(nlopt::result r) {
+  switch (r) {
+    case nlopt::FAILURE:
+      return "NLOPT_FAILURE";
+    case nlopt::INVALID_ARGS:
+      return "NLOPT_INVALID_ARGS";
+    case nlopt::OUT_OF_MEMORY:
+      return "NLOPT_OUT_OF_MEMORY";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "NLOPT_ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP:
+      return "NLOPT_FORCED_STOP";
+    case nlopt::SUCCESS:
+      return "NLOPT_SUCCESS";
+    case nlopt::STOPVAL_REACHED:
+      return "NLOPT_STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED:
+      return "NLOPT_FTOL_REACHED";
+    case nlopt::XTOL_REACHED:
+      return "NLOPT_XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED:
+      return "NLOPT_MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED:
+      return "NLOPT_MAXTIME_REACHED";
+    default:
+      return "NLOPT_RESULT_" + std::to_string(int(r));
+  }
+}
+
+nlopt::algorithm global_algorithm(FalsifyMethod m) {
+  switch (m) {
+    case FalsifyMethod::kIsres:
+      return nlopt::GN_ISRES;
+    case FalsifyMethod::kCrs2:
+      return nlopt::GN_CRS2_LM;
+    case FalsifyMethod::kDirectL:
+      return nlopt::GN_DIRECT_L;
+    default:
+      return nlopt::GN_MLSL_LDS;
+  }
+}
+
+double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
+  (void)grad;  // derivative-free methods only
+  auto* rec = static_cast<Recorder*>(data);
+  if (rec->result->evaluations >= rec->limit) throw nlopt::forced_stop();
+  try {
+    return rec->evaluate_and_offer(std::vector<double>(x, x + n));
+  } catch (const std::exception& e) {
+    // NLopt's wrapper would keep only a result code: keep the message, stop the run.
+    rec->evaluation_error = e.what();
+    throw nlopt::forced_stop();
+  }
+}
+
+/// Runs one NLopt algorithm with at most `evals` evaluations from `x`; returns its status.
+std::string run_nlopt(nlopt::algorithm algorithm, Recorder& rec, std::vector<double> x, long evals,
+                      const std::vector<double>& lo, const std::vector<double>& hi,
+                      std::string* error) {
+  if (evals <= 0) return "skipped (no budget left)";
+  nlopt::opt opt(algorithm, unsigned(lo.size()));
+  opt.set_lower_bounds(lo);
+  opt.set_upper_bounds(hi);
+  opt.set_max_objective(nlopt_objective, &rec);
+  opt.set_maxeval(int(evals));
+  rec.limit = rec.result->evaluations + evals;
+  if (algorithm == nlopt::LN_BOBYQA) {
+    // The polish starts with a trust region of this share of the box (NLopt's default
+    // heuristic starts from the distance to the nearest bound, which is tiny for a best point
+    // near a vertex, where worst cases of bounded disturbances sit).
+    constexpr double kPolishInitialShare = 0.25;
+    std::vector<double> step(lo.size());
+    for (std::size_t i = 0; i < lo.size(); ++i) step[i] = kPolishInitialShare * (hi[i] - lo[i]);
+    opt.set_initial_step(step);
+  }
+  if (algorithm == nlopt::GN_MLSL_LDS) {
+    nlopt::opt local(nlopt::LN_BOBYQA, unsigned(lo.size()));
+    // MLSL's local searches stop at this relative change of the objective, so that the
+    // budget goes to several starts rather than one over-converged local search.
+    constexpr double kLocalFtol = 1e-6;
+    local.set_ftol_rel(kLocalFtol);
+    opt.set_local_optimizer(local);
+  }
+  double f = 0.0;
+  try {
+    return nlopt_result_name(opt.optimize(x, f));
+  } catch (const nlopt::forced_stop&) {
+    if (!rec.evaluation_error.empty()) {
+      *error = rec.evaluation_error;
+      return "NLOPT_FORCED_STOP (an evaluation threw)";
+    }
+    return "NLOPT_MAXEVAL_REACHED (forced stop at the budget)";
+  } catch (const nlopt::roundoff_limited&) {
+    return "NLOPT_ROUNDOFF_LIMITED";
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return "NLOPT_FAILURE (exception)";
+  }
+}
+
+MethodResult run_random(const FalsifyProblem& pr, const SearchOptions& o) {
+  MethodResult r;
+  r.method = FalsifyMethod::kRandom;
+  const auto lo = pr.disturbance.lower(), hi = pr.disturbance.upper();
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<std::vector<double>> samples(std::size_t(o.budget), std::vector<double>(lo.size()));
+  for (auto& s : samples) {
+    for (std::size_t i = 0; i < lo.size(); ++i) s[i] = lo[i] + (hi[i] - lo[i]) * u01(rng);
+  }
+  std::vector<Evaluation> evals(samples.size());
+  ParallelOptions po;
+  po.threads = o.threads;
+  parallel_for(
+      o.budget, [&](long i) { evals[std::size_t(i)] = evaluate(pr, samples[std::size_t(i)]); }, po);
+  Recorder rec{&pr, &r, o.budget, -std::numeric_limits<double>::infinity(), {}};
+  for (std::size_t i = 0; i < samples.size(); ++i) rec.offer(samples[i], evals[i]);
+  r.optimizer_status = "budget exhausted";
+  return r;
+}
+
+MethodResult run_nlopt_method(const FalsifyProblem& pr, FalsifyMethod m, const SearchOptions& o) {
+  MethodResult r;
+  r.method = m;
+  const auto lo = pr.disturbance.lower(), hi = pr.disturbance.upper();
+  nlopt::srand(o.seed);  // NLopt's stochastic methods draw from its own (global) seeded RNG
+  Recorder rec{&pr, &r, 0, -std::numeric_limits<double>::infinity(), {}};
+  const long polish = std::lround(double(o.budget) * o.polish_fraction);
+  const long global = o.budget - polish;
+  std::vector<double> x0(lo.size());
+  for (std::size_t i = 0; i < lo.size(); ++i) x0[i] = 0.5 * (lo[i] + hi[i]);
+  std::string error;
+  const std::string s1 = run_nlopt(global_algorithm(m), rec, x0, global, lo, hi, &error);
+  std::string s2 = "skipped";
+  if (r.produced_value && error.empty()) {
+    s2 = run_nlopt(nlopt::LN_BOBYQA, rec, r.best_parameters, o.budget - r.evaluations, lo, hi,
+                   &error);
+  }
+  r.optimizer_status = "global: " + s1 + "; polish LN_BOBYQA: " + s2;
+  r.error = error;
+  return r;
+}
+
+MethodResult run_ipopt_method(const FalsifyProblem& pr, const SearchOptions& o) {
+  MethodResult r;
+  r.method = FalsifyMethod::kIpopt;
+  TranscriptionOptions to;
+  to.max_iterations = o.ipopt_max_iterations;
+  const TranscriptionResult t = transcribe_peak_position_error(pr, to);
+  r.optimizer_status = t.status;
+  r.error = t.error;
+  r.iterations = t.iterations;
+  if (t.controls.empty()) return r;
+  // The transcribed solution re-simulated with the project's integrator: THAT is the value.
+  Recorder rec{&pr, &r, 1, -std::numeric_limits<double>::infinity(), {}};
+  rec.evaluate_and_offer(t.controls);
+  r.best.extras.push_back({"transcribed_value", t.transcribed_value});
+  r.best.extras.push_back({"ipopt_function_evaluations", double(t.function_evaluations)});
+  return r;
+}
+
+}  // namespace
+
+const char* to_string(FalsifyMethod m) {
+  switch (m) {
+    case FalsifyMethod::kRandom:
+      return "random";
+    case FalsifyMethod::kIsres:
+      return "isres";
+    case FalsifyMethod::kCrs2:
+      return "crs2";
+    case FalsifyMethod::kDirectL:
+      return "direct-l";
+    case FalsifyMethod::kMlsl:
+      return "mlsl";
+    case FalsifyMethod::kIpopt:
+      return "ipopt";
+  }
+  return "?";
+}
+
+std::vector<FalsifyMethod> all_falsify_methods() {
+  return {FalsifyMethod::kRandom,  FalsifyMethod::kIsres, FalsifyMethod::kCrs2,
+          FalsifyMethod::kDirectL, FalsifyMethod::kMlsl,  FalsifyMethod::kIpopt};
+}
+
+FalsifyMethod parse_falsify_method(const std::string& w) {
+  for (auto m : all_falsify_methods()) {
+    if (w == to_string(m)) return m;
+  }
+  throw InvalidInput("method = " + w +
+                     ": unknown method (allowed: random, isres, crs2, direct-l, mlsl, ipopt, all)");
+}
+
+bool method_applies(FalsifyMethod m, const FalsifyProblem& pr) {
+  if (m != FalsifyMethod::kIpopt) return true;
+  return pr.system == FalsifySystem::kErrorSystem &&
+         pr.objective == FalsifyObjective::kPeakPositionError &&
+         pr.disturbance.kind == DisturbanceClassKind::kPiecewiseConstant;
+}
+
+void SearchOptions::validate() const {
+  require(budget > 0, "budget", budget, "> 0");
+  require(polish_fraction >= 0.0 && polish_fraction < 1.0, "polish_fraction", polish_fraction,
+          "in [0, 1)");
+  require(threads >= 0, "threads", threads, ">= 0");
+  require(ipopt_max_iterations > 0, "ipopt_max_iterations", ipopt_max_iterations, "> 0");
+}
+
+MethodResult run_method(const FalsifyProblem& problem, FalsifyMethod method,
+                        const SearchOptions& options) {
+  options.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  MethodResult r;
+  try {
+    switch (method) {
+      case FalsifyMethod::kRandom:
+        r = run_random(problem, options);
+        break;
+      case FalsifyMethod::kIpopt:
+        r = run_ipopt_method(problem, options);
+        break;
+      default:
+        r = run_nlopt_method(problem, method, options);
+        break;
+    }
+  } catch (const InvalidInput&) {
+    throw;
+  } catch (const std::exception& e) {
+    r.method = method;
+    r.error = e.what();
+    if (r.optimizer_status.empty()) r.optimizer_status = "exception";
+  }
+  r.wall_time_s = seconds_since(t0);
+  return r;
+}
+
+const char* search_verdict_word(Verdict v) {
+  return v == Verdict::kFalsified ? "counterexample" : "none-found-within-budget";
+}
+
+FalsifyResult run_falsify(const FalsifyProblem& problem, const std::vector<FalsifyMethod>& methods,
+                          const SearchOptions& options) {
+  options.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  FalsifyResult res;
+  res.threshold = problem.claim_threshold();
+  res.claim = problem.claim();
+  for (FalsifyMethod m : methods) {
+    res.methods.push_back(run_method(problem, m, options));
+    const MethodResult& r = res.methods.back();
+    if (r.produced_value && (res.best_method < 0 ||
+                             r.best_value > res.methods[std::size_t(res.best_method)].best_value))
+      res.best_method = int(res.methods.size() - 1);
+  }
+  if (res.best_method >= 0) {
+    const double best = res.methods[std::size_t(res.best_method)].best_value;
+    // 99 % of the best, measured from below whatever the sign of the best value.
+    const double target = best - (1.0 - kNinetyNinePercent) * std::abs(best);
+    for (auto& r : res.methods) {
+      for (const auto& h : r.history) {
+        if (h.best_value >= target) {
+          r.evaluations_to_99 = h.evaluations;
+          break;
+        }
+      }
+    }
+    if (best > res.threshold) res.verdict = Verdict::kFalsified;
+  }
+  res.wall_time_s = seconds_since(t0);
+  return res;
+}
+
+}  // namespace qc

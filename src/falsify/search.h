@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// The worst-case search: maximises a falsify/problem.h objective over the class's box with
+/// one method and a budget of simulations, or with every method on the same budget and seed.
+/// Methods:
+///  - random:    uniform samples of the box (the baseline), evaluated in parallel with
+///               qc::parallel_for; the samples are drawn in sequence from the seeded RNG, so
+///               the result does not depend on the thread count;
+///  - isres, crs2, direct-l, mlsl: NLopt's GN_ISRES, GN_CRS2_LM, GN_DIRECT_L and GN_MLSL_LDS
+///               (with LN_BOBYQA as its local method) on (1 - polish_fraction) of the budget,
+///               then an LN_BOBYQA polish from the best point on the rest;
+///  - ipopt:     direct transcription (falsify/transcription.h) of error-system /
+///               peak-position-error with piecewise-constant d; its solution is re-simulated
+///               by evaluate() and that value is the one reported.
+/// A search never proves: the verdict is counterexample (qc::Verdict::kFalsified) when the
+/// best value exceeds the claim's threshold, else none-found-within-budget (kUndecided).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/verdict.h"
+#include "falsify/problem.h"
+
+namespace qc {
+
+enum class FalsifyMethod { kRandom, kIsres, kCrs2, kDirectL, kMlsl, kIpopt };
+
+const char* to_string(FalsifyMethod m);                    ///< "random", "isres", ...
+FalsifyMethod parse_falsify_method(const std::string& w);  ///< throws InvalidInput
+/// Every method, in the order `--method all` runs them.
+std::vector<FalsifyMethod> all_falsify_methods();
+/// Whether `m` can run on `problem` (ipopt: error-system, peak-position-error,
+/// piecewise-constant only).
+bool method_applies(FalsifyMethod m, const FalsifyProblem& problem);
+
+struct SearchOptions {
+  long budget = 500;             ///< simulations per method (> 0)
+  std::uint64_t seed = 1;        ///< RNG seed (random, NLopt's stochastic methods)
+  double polish_fraction = 0.2;  ///< share of an NLopt method's budget for the LN_BOBYQA polish
+  int threads = 0;               ///< random's evaluation threads (0: all cores)
+  int ipopt_max_iterations = 200;
+  void validate() const;  ///< throws InvalidInput naming the key
+};
+
+/// One point of the history: the best value after `evaluations` simulations.
+struct HistoryPoint {
+  long evaluations;
+  double best_value;
+};
+
+/// What one method found.
+struct MethodResult {
+  FalsifyMethod method = FalsifyMethod::kRandom;
+  bool produced_value = false;  ///< false: the method failed before any evaluation
+  long evaluations = 0;         ///< simulations run (ipopt: the re-simulation only)
+  double best_value = 0.0;
+  std::vector<double> best_parameters;
+  Evaluation best{};  ///< the re-simulated evaluation at best_parameters
+  double wall_time_s = 0.0;
+  std::string optimizer_status;       ///< NLopt's result code, Ipopt's ApplicationReturnStatus, ...
+  std::string error;                  ///< an exception caught from the optimiser ("" if none)
+  std::vector<HistoryPoint> history;  ///< best value against evaluations (at improvements)
+  long iterations = 0;                ///< ipopt: iterations; NLopt: not reported (0)
+  long evaluations_to_99 = -1;        ///< simulations to reach 99 % of the overall best
+};
+
+/// Runs one method. Never throws for an optimiser failure (caught into `error` and
+/// `optimizer_status`); throws InvalidInput for a bad problem or options.
+MethodResult run_method(const FalsifyProblem& problem, FalsifyMethod method,
+                        const SearchOptions& options);
+
+struct FalsifyResult {
+  std::vector<MethodResult> methods;      ///< one per method run
+  int best_method = -1;                   ///< index into methods of the largest best_value
+  double threshold = 0.0;                 ///< the claim's bound
+  std::string claim;                      ///< the claim a value above threshold defeats
+  Verdict verdict = Verdict::kUndecided;  ///< kFalsified: a counterexample was found
+  double wall_time_s = 0.0;
+};
+
+/// "counterexample" (kFalsified) or "none-found-within-budget" (kUndecided).
+const char* search_verdict_word(Verdict v);
+
+/// Runs `methods` in order on the same problem, budget and seed and fills evaluations_to_99
+/// against the best value any of them found.
+FalsifyResult run_falsify(const FalsifyProblem& problem, const std::vector<FalsifyMethod>& methods,
+                          const SearchOptions& options);
+
+}  // namespace qc
