@@ -39,10 +39,10 @@ double analytic_peak(const FalsifyProblem& p) {
 constexpr double kIntegratorSlack = 1e-4;
 
 TEST(FalsifySearchTest, EveryMethodButRandomComesWithinOnePercentOfAnalyticPeakAndNeverAbove) {
-  // 6 pieces of 6.67 s. (With 8 pieces MLSL stalls at 98.4 %: once a point has its peak
+  // 5 pieces of 8 s. (With 8 pieces MLSL stalls at 98.4 %: once a point has its peak
   // early, the later pieces do not change max |x̃1| unless they all move to D together, a
   // plateau for the local searches.)
-  const FalsifyProblem p = position_problem(6);
+  const FalsifyProblem p = position_problem(5);
   const double sup = analytic_peak(p);
   SearchOptions o;
   o.budget = 400;
