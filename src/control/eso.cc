@@ -5,7 +5,8 @@
 
 namespace qc {
 
-void EsoGains::validate(const std::string& prefix) const {
+template <>
+void EsoGainsOf<double>::validate(const std::string& prefix) const {
   require_positive(prefix + ".beta1", beta1);
   require_positive(prefix + ".beta2", beta2);
   require_positive(prefix + ".b0", b0);

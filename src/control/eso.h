@@ -8,34 +8,109 @@
 ///   ż1 = z2 - β1·e1 + b0·u                  (16)
 ///   ż2 = -β2·fal(e1, α, δ1)                 (17)     e1 = z1 - x1, α = 0.5 in the paper
 ///
+/// and its error system, with e1 = z1 - x1, e2 = z2 - x2 (b0 exact):
+///
+///   ė1 = e2 - β1·e1                         (18)
+///   ė2 = -β2·fal(e1, α, δ1) - ω             (19)
+///
 /// Discretised by forward Euler at the sample period T (shared/paper-notes.md §3): at sample k
 /// the controller uses z[k], then z[k+1] = z[k] + T·(right side with the measurement and u[k]).
+///
+/// The gains are a template of the scalar (qc::EsoGainsOf<S>), so that a certifier can bisect
+/// boxes of gains (qc::Interval) and a gradient search differentiate with respect to them
+/// (qc::AutoDiff); qc::EsoGains is the `double` instantiation the simulator runs. The
+/// equations deduce the gain scalar and the state scalar separately (qc::MixedScalar), so
+/// `double` gains work with AD or interval states.
 
 #include <array>
 #include <string>
+#include <type_traits>
 
+#include "control/gain_scalar.h"
 #include "model/fal.h"
 
 namespace qc {
 
-/// Gains of (16)-(17). Table 2 calls β1, β2 γ1, γ2.
-struct EsoGains {
-  double beta1 = 1.4e3;  ///< β1 [1/s]
-  double beta2 = 2.9e4;  ///< β2 [rad^0.5 / s^2.5 for α = 0.5]
-  double b0 = 5.0e2;     ///< b0, estimate of 1/I [1/(kg·m²)]
-  double alpha = 0.5;    ///< exponent of fal in (17); 0.5 in the paper
-  double delta1 = 0.01;  ///< δ1, fal breakpoint [rad/s] (notes' default)
+/// Gains of (16)-(17) on scalar `S`. Table 2 calls β1, β2 γ1, γ2. The exponent α enters fal
+/// as a `double` (value_of(alpha): a non-degenerate interval exponent throws, an AD exponent
+/// contributes no derivative).
+template <class S>
+struct EsoGainsOf {
+  S beta1 = S(1.4e3);  ///< β1 [1/s]
+  S beta2 = S(2.9e4);  ///< β2 [rad^0.5 / s^2.5 for α = 0.5]
+  S b0 = S(5.0e2);     ///< b0, estimate of 1/I [1/(kg·m²)]
+  S alpha = S(0.5);    ///< exponent of fal in (17); 0.5 in the paper
+  S delta1 = S(0.01);  ///< δ1, fal breakpoint [rad/s] (notes' default)
+  /// Throws InvalidInput naming `prefix`.key unless β1, β2, b0 > 0, α in (0, 1], δ1 >= 0.
+  /// Defined for the `double` instantiation (the edge where parameters enter).
   void validate(const std::string& prefix) const;
   /// Field-by-field equality (used by the scenario round-trip tests).
-  bool operator==(const EsoGains&) const = default;
+  bool operator==(const EsoGainsOf&) const = default;
+  /// The same gains on scalar `T` (e.g. double gains as point intervals or AD constants).
+  template <class T>
+  EsoGainsOf<T> cast() const {
+    return {T(beta1), T(beta2), T(b0), T(alpha), T(delta1)};
+  }
 };
+using EsoGains = EsoGainsOf<double>;
+template <>
+void EsoGainsOf<double>::validate(const std::string& prefix) const;
 
 /// Right side of (16)-(17) at observer state (z1, z2), measurement x1 and input u.
-template <class S>
-std::array<S, 2> eso_rhs(const EsoGains& g, const S& z1, const S& z2, const S& x1, const S& u) {
-  const S e1 = z1 - x1;
-  return {z2 - g.beta1 * e1 + g.b0 * u, -g.beta2 * fal(e1, g.alpha, g.delta1)};
+template <class G, class S>
+std::array<MixedScalar<G, S>, 2> eso_rhs(const EsoGainsOf<G>& g, const S& z1, const S& z2,
+                                         const S& x1, const S& u) {
+  using R = MixedScalar<G, S>;
+  const R e1 = R(z1 - x1);
+  return {R(z2 - g.beta1 * e1 + g.b0 * u), R(-g.beta2 * fal(e1, value_of(g.alpha), g.delta1))};
 }
+
+/// Right side of the ESO error system (18)-(19) at errors e1 = z1 - x1 [rad/s],
+/// e2 = z2 - f [rad/s²] and ω = ḟ [rad/s³]: (ė1, ė2).
+template <class G, class S, class W>
+std::array<MixedScalar<G, S, W>, 2> eso_error_rhs(const EsoGainsOf<G>& g, const S& e1, const S& e2,
+                                                  const W& omega) {
+  using R = MixedScalar<G, S, W>;
+  const R x = R(e1);
+  return {R(e2 - g.beta1 * x), R(-g.beta2 * fal(x, value_of(g.alpha), g.delta1) - omega)};
+}
+
+/// The error system (18)-(19) as the simulator's observer update produces it: forward Euler
+/// at T [s], e[k+1] = e[k] + T·(ė1, ė2)(e[k], ω[k]) (exact for the observer's part; the
+/// plant's f[k+1] - f[k] is T·ω[k] up to O(T²)). Its Jacobian at e = 0 is the linearised map
+/// whose spectral radius estimators/discrete_stability reports.
+template <class G, class S, class W, class P>
+std::array<MixedScalar<G, S, W, P>, 2> eso_error_euler_step(const EsoGainsOf<G>& g, const P& T,
+                                                            const S& e1, const S& e2,
+                                                            const W& omega) {
+  using R = MixedScalar<G, S, W, P>;
+  const auto d = eso_error_rhs(g, e1, e2, omega);
+  return {R(e1 + T * d[0]), R(e2 + T * d[1])};
+}
+
+/// The error system (18)-(19) as an Odeint system: operator()(e, dedt, t) with e = (e1, e2).
+/// `Omega` is a callable ω(t) [rad/s³] or a constant ω (a scalar).
+template <class G, class Omega = double>
+struct EsoErrorSystem {
+  EsoGainsOf<G> gains{};
+  Omega omega{};
+  template <class State, class Time>
+  void operator()(const State& e, State& dedt, const Time& t) const {
+    const auto d = eso_error_rhs(gains, e[0], e[1], omega_at(t));
+    dedt[0] = d[0];
+    dedt[1] = d[1];
+  }
+  /// ω at time t.
+  template <class Time>
+  auto omega_at(const Time& t) const {
+    if constexpr (std::is_invocable_v<const Omega&, const Time&>) {
+      return omega(t);
+    } else {
+      (void)t;
+      return omega;
+    }
+  }
+};
 
 /// The discrete nonlinear ESO as the simulator runs it (forward Euler of (16)-(17)).
 class NonlinearEso {

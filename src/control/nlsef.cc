@@ -5,7 +5,8 @@
 
 namespace qc {
 
-void NlsefGains::validate(const std::string& prefix) const {
+template <>
+void NlsefGainsOf<double>::validate(const std::string& prefix) const {
   require_positive(prefix + ".alpha1", alpha1);
   require(std::isfinite(sigma1) && sigma1 > 0.0 && sigma1 <= 1.0, prefix + ".sigma1", sigma1,
           "in (0, 1]");

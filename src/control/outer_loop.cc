@@ -6,7 +6,8 @@
 
 namespace qc {
 
-void OuterLoopGains::validate(const std::string& prefix) const {
+template <>
+void OuterLoopGainsOf<double>::validate(const std::string& prefix) const {
   require_positive(prefix + ".kp", kp);
   require_non_negative(prefix + ".td", td);
 }
@@ -31,8 +32,7 @@ double OuterLoopPd::step(double target_rad, double angle_rad, double rate_rad_s)
   }
   previous_target_rad_ = target_rad;
   has_previous_ = true;
-  const double error_rate = target_increment / sample_period_s_ - rate_rad_s;
-  return gains_.kp * (error + gains_.td * error_rate);  // (24)
+  return outer_loop_pd(gains_, error, target_increment, rate_rad_s, sample_period_s_);  // (24)
 }
 
 }  // namespace qc

@@ -5,7 +5,8 @@
 
 namespace qc {
 
-void PositionAxisGains::validate(const std::string& prefix) const {
+template <>
+void PositionAxisGainsOf<double>::validate(const std::string& prefix) const {
   require_positive(prefix + ".m", m);
   require_positive(prefix + ".n", n);
   require_positive(prefix + ".k", k);

@@ -17,22 +17,24 @@ namespace qc {
 
 /// fal(e, α, δ) of the paper's Notations. Precondition (not checked here, checked where the
 /// parameters enter: the scenario and the controller constructors): 0 < α <= 1, δ >= 0.
-/// Templated on the scalar: the branch is chosen on value_of(e).
-template <class S>
-S fal(const S& e, double alpha, double delta) {
+/// Templated on the scalar: the branch is chosen on value_of(e) and value_of(δ). The
+/// breakpoint δ may be `double` or the scalar of e (a gain of the scalar type, see
+/// control/eso.h); the exponent α is a `double`.
+template <class S, class D>
+S fal(const S& e, double alpha, const D& delta) {
   using std::abs;
   using std::pow;
+  using std::sqrt;
   const double ev = value_of(e);
-  if (std::abs(ev) <= delta) {
-    if (delta == 0.0) return e * 0.0;  // e == 0 exactly
-    return e / (alpha == 0.5 ? std::sqrt(delta) : std::pow(delta, 1.0 - alpha));
+  const double dv = value_of(delta);
+  if (std::abs(ev) <= dv) {
+    if (dv == 0.0) return e * 0.0;  // e == 0 exactly
+    const D scale = alpha == 0.5 ? D(sqrt(delta)) : D(pow(delta, 1.0 - alpha));
+    return e / scale;
   }
   // α = 1/2 is the paper's choice in (17) and the notes' σ1: sqrt is exact and several times
   // faster than pow.
-  if (alpha == 0.5) {
-    using std::sqrt;
-    return sqrt(abs(e)) * sign_of(e);
-  }
+  if (alpha == 0.5) return sqrt(abs(e)) * sign_of(e);
   return pow(abs(e), alpha) * sign_of(e);
 }
 
