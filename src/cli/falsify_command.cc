@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// `quadcert falsify --system NAME [--axis A] --objective NAME --class NAME [--set KEY=VALUE]...
+/// [--method NAME|all] [--budget N] [--seed S] [--scenario NAME|FILE] [--problem FILE]
+/// [--out DIR] [--no-plots]`: the worst-case search of falsify/search.h. Writes DIR/falsify.json,
+/// DIR/disturbance.csv, DIR/response.csv, DIR/history.csv and PNGs (report/falsify_report.h).
+/// Exit status 0 when no counterexample was found, 1 when one was (a finding), 2 for bad input
+/// (nothing written), 3 when no method produced a value.
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "core/format.h"
+#include "report/falsify_report.h"
+#include "scenario/falsify_problem.h"
+
+namespace qc::cli {
+
+namespace {
+
+struct FalsifyArgs {
+  FalsifySpec spec;
+  std::vector<std::string> sets;
+  std::string problem_file;
+  std::string out = "out/falsify";
+  long budget = 0;
+  std::uint64_t seed = 0;
+  bool no_plots = false;
+};
+
+std::string replay_command(const FalsifySpec& s, long budget, std::uint64_t seed,
+                           const std::string& out) {
+  std::string cmd = "quadcert falsify --system " + shell_quote(s.system);
+  if (!s.axis.empty()) cmd += " --axis " + shell_quote(s.axis);
+  cmd +=
+      " --objective " + shell_quote(s.objective) + " --class " + shell_quote(s.disturbance_class);
+  for (const auto& [k, v] : s.settings) cmd += " --set " + shell_quote(k + "=" + v);
+  cmd += " --method " + shell_quote(s.method) + " --budget " + std::to_string(budget) + " --seed " +
+         std::to_string(seed);
+  if (!s.scenario.empty()) cmd += " --scenario " + shell_quote(s.scenario);
+  cmd += " --out " + shell_quote(out);
+  return cmd;
+}
+
+int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
+  // Everything is parsed and validated before anything is written.
+  FalsifySpec given = a.spec;
+  for (const auto& s : a.sets) given.settings.push_back(split_falsify_setting(s));
+  if (sub.count("--budget") > 0) given.budget = a.budget;
+  if (sub.count("--seed") > 0) given.seed = a.seed;
+  FalsifySpec spec = a.problem_file.empty()
+                         ? given
+                         : merge_falsify_specs(load_falsify_problem_file(a.problem_file), given);
+  if (spec.method.empty()) spec.method = "all";
+  const FalsifyProblem problem = build_falsify_problem(spec);
+  SearchOptions options;
+  if (spec.budget) options.budget = *spec.budget;
+  if (spec.seed) options.seed = *spec.seed;
+  options.validate();
+  std::vector<FalsifyMethod> methods;
+  if (spec.method == "all") {
+    for (FalsifyMethod m : all_falsify_methods())
+      if (method_applies(m, problem)) methods.push_back(m);
+  } else {
+    const FalsifyMethod m = parse_falsify_method(spec.method);
+    if (!method_applies(m, problem)) {
+      throw InvalidInput("method = " + spec.method +
+                         ": applies to system error-system, objective peak-position-error, class "
+                         "piecewise-constant only");
+    }
+    methods.push_back(m);
+  }
+  const FalsifyResult result = run_falsify(problem, methods, options);
+  FalsifyReportInput in{&problem, &options, spec.method,
+                        replay_command(spec, options.budget, options.seed, a.out)};
+  const auto plots = write_falsify_outputs(in, result, a.out, !a.no_plots);
+  for (const auto& [name, st] : plots) {
+    if (st != "rendered") std::cerr << "falsify: " << name << " " << st << "\n";
+  }
+  for (const auto& m : result.methods) {
+    std::cout << to_string(m.method) << ": best "
+              << (m.produced_value ? format_number(m.best_value) : "none") << " after "
+              << m.evaluations << " evaluations (" << format_significant(m.wall_time_s, 3) << " s; "
+              << m.optimizer_status << (m.error.empty() ? "" : "; error: " + m.error) << ")\n";
+  }
+  std::cout << "Verdict: " << search_verdict_word(result.verdict) << " (" << result.claim
+            << ", threshold " << format_number(result.threshold) << ")\nWrote " << a.out
+            << "/falsify.json\n";
+  if (result.best_method < 0) return kExitFailure;
+  return result.verdict == Verdict::kFalsified ? kExitClaimViolated : kExitOk;
+}
+
+}  // namespace
+
+void register_falsify(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<FalsifyArgs>();
+  auto* sub = app.add_subcommand(
+      "falsify", "Search for the worst disturbance of a class (NLopt, Ipopt, random sampling)");
+  sub->add_option("--system", args->spec.system, "error-system | inner-loop");
+  sub->add_option("--axis", args->spec.axis, "x|y|z (error-system), roll|pitch|yaw (inner-loop)");
+  sub->add_option("--objective", args->spec.objective,
+                  "peak-position-error | v1dot (error-system); peak-eso-error | m1 | v3dot | "
+                  "zeta-peak (inner-loop)");
+  sub->add_option("--class", args->spec.disturbance_class,
+                  "piecewise-constant | piecewise-linear | sinusoids");
+  sub->add_option("--set", args->sets, "KEY=VALUE: a class bound or set-up value (repeatable)");
+  sub->add_option("--method", args->spec.method,
+                  "random | isres | crs2 | direct-l | mlsl | ipopt | all (default all)");
+  sub->add_option("--budget", args->budget, "simulations per method (default 500)");
+  sub->add_option("--seed", args->seed, "RNG seed (default 1)");
+  sub->add_option("--scenario", args->spec.scenario, "scenario name or file for gains and T");
+  sub->add_option("--problem", args->problem_file, "TOML problem file (strict keys)");
+  sub->add_option("--out", args->out, "output folder")->capture_default_str();
+  sub->add_flag("--no-plots", args->no_plots, "skip the gnuplot PNGs");
+  sub->callback([args, sub, &exit_code] { exit_code = run_falsify_command(*args, *sub); });
+}
+
+}  // namespace qc::cli

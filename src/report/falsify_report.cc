@@ -1,0 +1,232 @@
+// SPDX-License-Identifier: MIT
+#include "report/falsify_report.h"
+
+#include <sstream>
+
+#include "report/atomic_file.h"
+#include "report/gnuplot.h"
+#include "report/trajectory_csv.h"
+
+namespace qc {
+
+namespace {
+
+nlohmann::json class_json(const DisturbanceClass& c) {
+  nlohmann::json j;
+  j["name"] = to_string(c.kind);
+  j["horizon_s"] = c.horizon_s;
+  switch (c.kind) {
+    case DisturbanceClassKind::kPiecewiseConstant:
+      j["bound"] = c.bound;
+      j["pieces"] = c.pieces;
+      break;
+    case DisturbanceClassKind::kPiecewiseLinear:
+      j["bound"] = c.bound;
+      j["rate_bound"] = c.rate_bound;
+      j["pieces"] = c.pieces;
+      break;
+    case DisturbanceClassKind::kSinusoids:
+      j["bound"] = c.bound;
+      j["sinusoids"] = c.sinusoids;
+      j["frequency_lo_hz"] = c.frequency_lo_hz;
+      j["frequency_hi_hz"] = c.frequency_hi_hz;
+      break;
+  }
+  return j;
+}
+
+/// JSON has no infinity: an absent threshold is null.
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+std::string history_csv(const FalsifyResult& r) {
+  std::ostringstream s;
+  s << "method,evaluations,best_value\n";
+  for (const auto& m : r.methods) {
+    for (const auto& h : m.history)
+      s << to_string(m.method) << "," << h.evaluations << "," << csv_number(h.best_value) << "\n";
+  }
+  return s.str();
+}
+
+std::string series_script(const char* title, const char* ylabel, const std::string& columns) {
+  std::ostringstream s;
+  s << "set terminal pngcairo size 1000,500\nset output @OUTPUT@\nset datafile separator ','\n"
+    << "set grid\nset xlabel 't [s]'\nset ylabel '" << ylabel << "'\nset title '" << title
+    << "' noenhanced\nplot " << columns << "\n";
+  return s.str();
+}
+
+}  // namespace
+
+nlohmann::json method_json(const FalsifyProblem& problem, const MethodResult& r, long budget,
+                           double threshold) {
+  nlohmann::json j;
+  j["method"] = to_string(r.method);
+  j["budget"] = budget;
+  j["evaluations"] = r.evaluations;
+  j["produced_value"] = r.produced_value;
+  j["best_value"] = r.produced_value ? nlohmann::json(r.best_value) : nlohmann::json(nullptr);
+  nlohmann::json params = nlohmann::json::object();
+  const auto names = problem.disturbance.parameter_names();
+  for (std::size_t i = 0; i < r.best_parameters.size() && i < names.size(); ++i)
+    params[names[i]] = r.best_parameters[i];
+  j["best_parameters"] = params;
+  j["peak_time_s"] = r.best.peak_time_s;
+  nlohmann::json extras = nlohmann::json::object();
+  for (const auto& [k, v] : r.best.extras) extras[k] = v;
+  j["details"] = extras;
+  j["wall_time_s"] = r.wall_time_s;
+  j["evaluations_per_s"] = r.wall_time_s > 0.0 ? double(r.evaluations) / r.wall_time_s : 0.0;
+  j["optimizer_status"] = r.optimizer_status;
+  j["error"] = r.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.error);
+  if (r.method == FalsifyMethod::kIpopt) j["iterations"] = r.iterations;
+  j["evaluations_to_99_percent_of_best"] =
+      r.evaluations_to_99 >= 0 ? nlohmann::json(r.evaluations_to_99) : nlohmann::json(nullptr);
+  const bool ce = r.produced_value && r.best_value > threshold;
+  j["verdict"] = search_verdict_word(ce ? Verdict::kFalsified : Verdict::kUndecided);
+  nlohmann::json hist = nlohmann::json::array();
+  for (const auto& h : r.history) hist.push_back({h.evaluations, h.best_value});
+  j["history"] = hist;
+  return j;
+}
+
+nlohmann::json falsify_json(const FalsifyReportInput& in, const FalsifyResult& result) {
+  const FalsifyProblem& p = *in.problem;
+  nlohmann::json j;
+  j["system"] = to_string(p.system);
+  j["axis"] = falsify_axis_name(p.system, p.axis);
+  j["objective"] = to_string(p.objective);
+  j["class"] = class_json(p.disturbance);
+  j["method"] = in.method_word;
+  j["budget"] = in.options->budget;
+  j["seed"] = in.options->seed;
+  long evaluations = 0;
+  for (const auto& m : result.methods) evaluations += m.evaluations;
+  j["evaluations"] = evaluations;
+  const MethodResult* best =
+      result.best_method >= 0 ? &result.methods[std::size_t(result.best_method)] : nullptr;
+  if (best != nullptr) {
+    const nlohmann::json b = method_json(p, *best, in.options->budget, result.threshold);
+    j["best_method"] = to_string(best->method);
+    j["best_value"] = b["best_value"];
+    j["best_parameters"] = b["best_parameters"];
+    j["peak_time_s"] = b["peak_time_s"];
+    j["details"] = b["details"];
+  } else {
+    j["best_method"] = nullptr;
+    j["best_value"] = nullptr;
+    j["best_parameters"] = nlohmann::json::object();
+  }
+  j["wall_time_s"] = result.wall_time_s;
+  if (result.methods.size() == 1) {
+    j["optimizer_status"] = result.methods[0].optimizer_status;
+    j["error"] = result.methods[0].error.empty() ? nlohmann::json(nullptr)
+                                                 : nlohmann::json(result.methods[0].error);
+    j["history"] =
+        method_json(p, result.methods[0], in.options->budget, result.threshold)["history"];
+  } else {
+    nlohmann::json st = nlohmann::json::object();
+    for (const auto& m : result.methods) st[to_string(m.method)] = m.optimizer_status;
+    j["optimizer_status"] = st;
+    j["history"] = best != nullptr
+                       ? method_json(p, *best, in.options->budget, result.threshold)["history"]
+                       : nlohmann::json::array();
+    nlohmann::json methods = nlohmann::json::array(), cmp = nlohmann::json::array();
+    for (const auto& m : result.methods) {
+      const nlohmann::json e = method_json(p, m, in.options->budget, result.threshold);
+      methods.push_back(e);
+      cmp.push_back({{"method", e["method"]},
+                     {"best_value", e["best_value"]},
+                     {"evaluations", e["evaluations"]},
+                     {"evaluations_to_99_percent_of_best", e["evaluations_to_99_percent_of_best"]},
+                     {"wall_time_s", e["wall_time_s"]},
+                     {"evaluations_per_s", e["evaluations_per_s"]},
+                     {"optimizer_status", e["optimizer_status"]}});
+    }
+    j["methods"] = methods;
+    j["comparison"] = cmp;
+  }
+  nlohmann::json v;
+  v["word"] = search_verdict_word(result.verdict);
+  v["verdict"] = to_string(result.verdict);
+  v["claim"] = result.claim;
+  v["threshold"] = number_or_null(result.threshold);
+  v["note"] = result.verdict == Verdict::kFalsified
+                  ? "the best disturbance found defeats the claim (re-simulated value above the "
+                    "threshold)"
+                  : "no member of the class found within the budget defeats the claim; a "
+                    "search proves nothing";
+  j["verdict"] = v;
+  j["replay"] = in.replay;
+  return j;
+}
+
+std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInput& in,
+                                                         const FalsifyResult& result,
+                                                         const std::filesystem::path& dir,
+                                                         bool plots) {
+  std::filesystem::create_directories(dir);
+  const FalsifyProblem& p = *in.problem;
+  write_file_atomic(dir / "falsify.json", falsify_json(in, result).dump(2) + "\n");
+  write_file_atomic(dir / "history.csv", history_csv(result));
+  std::map<std::string, std::string> status;
+  if (result.best_method < 0) return status;
+  const MethodResult& best = result.methods[std::size_t(result.best_method)];
+  const auto rows = response(p, best.best_parameters);
+  const auto cols = response_columns(p);
+  std::ostringstream d, r;
+  d << "t_s,d\n";
+  r << "t_s,d," << cols[0] << "," << cols[1] << "\n";
+  for (const auto& row : rows) {
+    d << csv_number(row.t_s) << "," << csv_number(row.d) << "\n";
+    r << csv_number(row.t_s) << "," << csv_number(row.d) << "," << csv_number(row.y1) << ","
+      << csv_number(row.y2) << "\n";
+  }
+  write_file_atomic(dir / "disturbance.csv", d.str());
+  write_file_atomic(dir / "response.csv", r.str());
+  if (!plots) return status;
+  const std::string title = std::string(to_string(p.system)) + " / " + to_string(p.objective) +
+                            ": best disturbance (" + to_string(best.method) + ")";
+  std::ostringstream hist;
+  hist << "set terminal pngcairo size 900,550\nset output @OUTPUT@\nset datafile separator ','\n"
+       << "set grid\nset logscale x\nset key bottom right\nset xlabel 'evaluations'\n"
+       << "set ylabel 'best value'\nset title 'best value against evaluations' noenhanced\nplot ";
+  bool first = true;
+  for (const auto& m : result.methods) {
+    if (m.history.empty()) continue;
+    hist << (first ? "" : ", ") << "'history.csv' skip 1 using 2:(strcol(1) eq '"
+         << to_string(m.method) << "' ? $3 : NaN) with steps title '" << to_string(m.method) << "'";
+    first = false;
+  }
+  hist << "\n";
+  const std::map<std::string, std::string> scripts = {
+      {"disturbance.png", series_script(title.c_str(), "d",
+                                        "'disturbance.csv' skip 1 using 1:2 with lines title 'd'")},
+      {"response.png",
+       series_script(
+           ("response to the best disturbance: " + std::string(cols[0]) + ", " + cols[1]).c_str(),
+           "state",
+           "'response.csv' skip 1 using 1:3 with lines title '" + std::string(cols[0]) +
+               "', 'response.csv' skip 1 using 1:4 "
+               "with lines title '" +
+               cols[1] + "'")},
+      {"history.png", hist.str()}};
+  const bool available = gnuplot_available();
+  for (const auto& [name, script] : scripts) {
+    if (!available) {
+      status[name] = "not rendered: gnuplot cannot be run";
+      continue;
+    }
+    try {
+      const PlotResult pr = render_png(script, dir / name, dir);
+      status[name] = pr.rendered ? std::string("rendered") : "not rendered: " + pr.message;
+    } catch (const std::exception& e) {
+      status[name] = std::string("not rendered: ") + e.what();
+    }
+  }
+  return status;
+}
+
+}  // namespace qc

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// The outputs of `quadcert falsify` (falsify/search.h): DIR/falsify.json, DIR/disturbance.csv
+/// (the best disturbance as a time series on the system's grid), DIR/response.csv (the
+/// response it causes), DIR/history.csv (best value against evaluations, per method) and the
+/// gnuplot PNGs disturbance.png, response.png, history.png.
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "falsify/search.h"
+
+namespace qc {
+
+/// What the report needs besides the result: the problem and how it was asked for.
+struct FalsifyReportInput {
+  const FalsifyProblem* problem = nullptr;
+  const SearchOptions* options = nullptr;
+  std::string method_word;  ///< the --method word ("all" or one method)
+  std::string replay;       ///< the command line that reproduces the run
+};
+
+/// One method's entry (the keys of the issue: method, budget, evaluations, best_value, ...).
+nlohmann::json method_json(const FalsifyProblem& problem, const MethodResult& r, long budget,
+                           double threshold);
+
+/// falsify.json: the problem, the best entry's keys at top level, and for --method all one
+/// entry per method plus the comparison.
+nlohmann::json falsify_json(const FalsifyReportInput& in, const FalsifyResult& result);
+
+/// Writes every file into `dir` (created); returns the plot status by file name.
+std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInput& in,
+                                                         const FalsifyResult& result,
+                                                         const std::filesystem::path& dir,
+                                                         bool plots);
+
+}  // namespace qc

@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: MIT
+#include "scenario/falsify_problem.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <functional>
+
+#include "core/error.h"
+#include "core/format.h"
+#include "scenario/scenario_toml.h"
+
+namespace qc {
+
+namespace {
+
+using Setter = std::function<void(FalsifyProblem&, double)>;
+
+struct SettingKey {
+  const char* key;
+  const char* help;
+  Setter set;
+};
+
+int as_int(const std::string& key, double v) {
+  require(std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e9, key, v, "an integer");
+  return int(v);
+}
+
+const std::vector<SettingKey>& setting_table() {
+  static const std::vector<SettingKey> t = {
+      {"bound", "D, or A per sinusoid",
+       [](FalsifyProblem& p, double v) { p.disturbance.bound = v; }},
+      {"rate_bound", "R = max |d'| (piecewise-linear)",
+       [](FalsifyProblem& p, double v) { p.disturbance.rate_bound = v; }},
+      {"pieces", "N (piecewise classes)",
+       [](FalsifyProblem& p, double v) { p.disturbance.pieces = as_int("pieces", v); }},
+      {"sinusoids", "K (sinusoids)",
+       [](FalsifyProblem& p, double v) { p.disturbance.sinusoids = as_int("sinusoids", v); }},
+      {"frequency_lo_hz", "F_lo [Hz]",
+       [](FalsifyProblem& p, double v) { p.disturbance.frequency_lo_hz = v; }},
+      {"frequency_hi_hz", "F_hi [Hz]",
+       [](FalsifyProblem& p, double v) { p.disturbance.frequency_hi_hz = v; }},
+      {"threshold", "the claim's bound (value above it: counterexample)",
+       [](FalsifyProblem& p, double v) { p.threshold = v; }},
+      {"horizon_s", "simulated horizon [s]",
+       [](FalsifyProblem& p, double v) { p.error.horizon_s = p.inner.horizon_s = v; }},
+      {"step_s", "error-system RK4 step [s]",
+       [](FalsifyProblem& p, double v) { p.error.step_s = v; }},
+      {"start_s", "error-system: peak counted from here [s]",
+       [](FalsifyProblem& p, double v) { p.error.start_s = v; }},
+      {"e1_0", "error-system x~1(0) [m]", [](FalsifyProblem& p, double v) { p.error.e1_0 = v; }},
+      {"e2_0", "error-system x~2(0) [m/s]", [](FalsifyProblem& p, double v) { p.error.e2_0 = v; }},
+      {"radius", "v1dot: samples with max(|x~1|,|x~2|) >= radius",
+       [](FalsifyProblem& p, double v) { p.error.radius = v; }},
+      {"gain_m", "position gain m", [](FalsifyProblem& p, double v) { p.error.gains.m = v; }},
+      {"gain_n", "position gain n", [](FalsifyProblem& p, double v) { p.error.gains.n = v; }},
+      {"gain_k", "position gain k", [](FalsifyProblem& p, double v) { p.error.gains.k = v; }},
+      {"gain_l", "position gain l", [](FalsifyProblem& p, double v) { p.error.gains.l = v; }},
+      {"sample_period_s", "inner-loop T [s]",
+       [](FalsifyProblem& p, double v) { p.inner.sample_period_s = v; }},
+      {"settle_s", "inner-loop: objectives counted from here [s]",
+       [](FalsifyProblem& p, double v) { p.inner.settle_s = v; }},
+      {"b_true", "inner-loop plant gain 1/I",
+       [](FalsifyProblem& p, double v) { p.inner.b_true = v; }},
+      {"f0", "inner-loop f(0) [rad/s^2]", [](FalsifyProblem& p, double v) { p.inner.f0 = v; }},
+      {"v_amplitude", "inner-loop rate reference amplitude [rad/s]",
+       [](FalsifyProblem& p, double v) { p.inner.v_amplitude = v; }},
+      {"v_frequency_hz", "inner-loop rate reference frequency [Hz]",
+       [](FalsifyProblem& p, double v) { p.inner.v_frequency_hz = v; }},
+      {"zeta0", "the zeta0 asked of (23) [rad/s]",
+       [](FalsifyProblem& p, double v) { p.inner.zeta0 = v; }},
+      {"eso_error_component", "peak-eso-error: 1 (|e1|) or 2 (|e2|)",
+       [](FalsifyProblem& p, double v) {
+         p.inner.eso_error_component = as_int("eso_error_component", v);
+       }},
+      {"alpha1", "NLSEF alpha1",
+       [](FalsifyProblem& p, double v) { p.inner.params.nlsef.alpha1 = v; }},
+      {"beta1", "ESO beta1", [](FalsifyProblem& p, double v) { p.inner.params.eso.beta1 = v; }},
+      {"beta2", "ESO beta2", [](FalsifyProblem& p, double v) { p.inner.params.eso.beta2 = v; }},
+      {"b0", "ESO b0", [](FalsifyProblem& p, double v) { p.inner.params.eso.b0 = v; }},
+      {"delta1", "ESO fal breakpoint delta1",
+       [](FalsifyProblem& p, double v) { p.inner.params.eso.delta1 = v; }},
+  };
+  return t;
+}
+
+std::string allowed_keys() {
+  std::string s;
+  for (const auto& k : setting_table()) s += (s.empty() ? "" : ", ") + std::string(k.key);
+  return s;
+}
+
+double parse_number(const std::string& key, const std::string& text) {
+  double v = 0.0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  const auto r = std::from_chars(b, e, v);
+  if (r.ec != std::errc() || r.ptr != e) {
+    throw InvalidInput("--set " + key + "=" + text + ": the value must be a number");
+  }
+  return v;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> falsify_setting_keys() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& k : setting_table()) out.emplace_back(k.key, k.help);
+  return out;
+}
+
+std::pair<std::string, std::string> split_falsify_setting(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InvalidInput("--set " + text + ": expected KEY=VALUE (keys: " + allowed_keys() + ")");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
+  if (spec.system.empty())
+    throw InvalidInput("system: missing (allowed: error-system, inner-loop)");
+  if (spec.objective.empty()) throw InvalidInput("objective: missing");
+  if (spec.disturbance_class.empty())
+    throw InvalidInput("class: missing (allowed: piecewise-constant, piecewise-linear, sinusoids)");
+  FalsifyProblem p;
+  p.system = parse_falsify_system(spec.system);
+  p.objective = parse_falsify_objective(spec.objective);
+  p.disturbance.kind = parse_disturbance_class_kind(spec.disturbance_class);
+  const std::string axis = spec.axis.empty() ? falsify_axis_name(p.system, 0) : spec.axis;
+  p.axis = parse_falsify_axis(p.system, axis);
+  // The scenario gives the gains, T and the plant's b = 1/I of the axis.
+  const Scenario sc = load_scenario(spec.scenario.empty() ? "paper-sim" : spec.scenario);
+  p.error.gains = sc.position.axis[std::size_t(p.axis)];
+  p.inner.params = sc.adrc[std::size_t(p.axis)];
+  p.inner.sample_period_s = sc.sample_period_s;
+  p.inner.b_true = 1.0 / sc.vehicle.inertia_kg_m2[std::size_t(p.axis)];
+  for (const auto& [key, value] : spec.settings) {
+    const auto& t = setting_table();
+    const auto it =
+        std::find_if(t.begin(), t.end(), [&](const SettingKey& k) { return key == k.key; });
+    if (it == t.end()) {
+      throw InvalidInput("--set " + key + "=" + value +
+                         ": unknown key (allowed: " + allowed_keys() + ")");
+    }
+    it->set(p, parse_number(key, value));
+  }
+  p.validate();
+  return p;
+}
+
+FalsifySpec load_falsify_problem_file(const std::string& path) {
+  toml::table tbl;
+  try {
+    tbl = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InvalidInput(path + ": " + std::string(e.description()));
+  }
+  FalsifySpec s;
+  const auto str = [&](const char* key, std::string& out) {
+    if (const auto* n = tbl.get(key)) {
+      const auto v = n->value<std::string>();
+      if (!v) throw InvalidInput(path + ": " + key + " must be a string");
+      out = *v;
+    }
+  };
+  for (const auto& [k, node] : tbl) {
+    static const char* const kKeys[] = {"system", "axis", "objective", "class", "method",
+                                        "budget", "seed", "scenario",  "set"};
+    bool known = false;
+    for (const char* kk : kKeys) known = known || k.str() == kk;
+    if (!known) {
+      throw InvalidInput(path + ": unknown key " + std::string(k.str()) +
+                         " (allowed: system, axis, objective, class, method, budget, seed, "
+                         "scenario, [set])");
+    }
+    (void)node;
+  }
+  str("system", s.system);
+  str("axis", s.axis);
+  str("objective", s.objective);
+  str("class", s.disturbance_class);
+  str("method", s.method);
+  str("scenario", s.scenario);
+  if (const auto* n = tbl.get("budget")) {
+    const auto v = n->value<std::int64_t>();
+    if (!v) throw InvalidInput(path + ": budget must be an integer");
+    s.budget = long(*v);
+  }
+  if (const auto* n = tbl.get("seed")) {
+    const auto v = n->value<std::int64_t>();
+    if (!v || *v < 0) throw InvalidInput(path + ": seed must be a non-negative integer");
+    s.seed = std::uint64_t(*v);
+  }
+  if (const auto* n = tbl.get("set")) {
+    const auto* t = n->as_table();
+    if (t == nullptr) throw InvalidInput(path + ": set must be a table");
+    for (const auto& [k, node] : *t) {
+      const auto v = node.value<double>();
+      if (!v) throw InvalidInput(path + ": set." + std::string(k.str()) + " must be a number");
+      s.settings.emplace_back(std::string(k.str()), format_number(*v));
+    }
+  }
+  return s;
+}
+
+FalsifySpec merge_falsify_specs(const FalsifySpec& base, const FalsifySpec& over) {
+  FalsifySpec m = base;
+  const auto pick = [](std::string& a, const std::string& b) {
+    if (!b.empty()) a = b;
+  };
+  pick(m.system, over.system);
+  pick(m.axis, over.axis);
+  pick(m.objective, over.objective);
+  pick(m.disturbance_class, over.disturbance_class);
+  pick(m.method, over.method);
+  pick(m.scenario, over.scenario);
+  if (over.budget) m.budget = over.budget;
+  if (over.seed) m.seed = over.seed;
+  m.settings.insert(m.settings.end(), over.settings.begin(), over.settings.end());
+  return m;
+}
+
+}  // namespace qc
