@@ -104,3 +104,32 @@ TEST(FalsifySearchTest, IpoptDoesNotApplyToInnerLoop) {
 
 }  // namespace
 }  // namespace qc
+
+namespace qc {
+namespace {
+
+TEST(FalsifySearchTest, EveryMethodButRandomFindsTheAnalyticWorstEsoErrorOfTheInnerLoop) {
+  // proofs/worst_case.md part A: sup |e1| = W/β2' under |ω| <= W (constant ω = ±W is worst).
+  FalsifyProblem p;
+  p.system = FalsifySystem::kInnerLoop;
+  p.objective = FalsifyObjective::kPeakEsoError;
+  p.disturbance.bound = 1000.0;
+  p.disturbance.pieces = 4;
+  p.inner.horizon_s = 0.3;
+  p.inner.settle_s = 0.1;
+  p.validate();
+  const EsoGains& g = p.inner.params.eso;
+  const double sup = p.disturbance.bound / (g.beta2 * std::pow(g.delta1, g.alpha - 1.0));
+  SearchOptions o;
+  o.budget = 150;
+  for (FalsifyMethod m : all_falsify_methods()) {
+    if (m == FalsifyMethod::kRandom || !method_applies(m, p)) continue;
+    const MethodResult r = run_method(p, m, o);
+    SCOPED_TRACE(to_string(m));
+    EXPECT_GE(r.best_value, 0.99 * sup);
+    EXPECT_LE(r.best_value, sup * (1.0 + 1e-9));
+  }
+}
+
+}  // namespace
+}  // namespace qc

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+#include "scenario/falsify_problem.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+
+namespace qc {
+namespace {
+
+FalsifySpec basic() {
+  FalsifySpec s;
+  s.system = "error-system";
+  s.axis = "y";
+  s.objective = "peak-position-error";
+  s.disturbance_class = "piecewise-constant";
+  return s;
+}
+
+std::string message_of(const FalsifySpec& s) {
+  try {
+    build_falsify_problem(s);
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FalsifyProblemSpecTest, ScenarioGivesTheAxisGainsAndSettingsApplyInOrder) {
+  FalsifySpec s = basic();
+  s.settings = {{"bound", "3"}, {"pieces", "4"}, {"bound", "1.5"}};
+  const FalsifyProblem p = build_falsify_problem(s);
+  EXPECT_EQ(p.axis, 1);
+  EXPECT_EQ(p.error.gains.l, 7.6);  // Table 1: l = 7.6 on y
+  EXPECT_EQ(p.disturbance.bound, 1.5);
+  EXPECT_EQ(p.disturbance.pieces, 4);
+}
+
+TEST(FalsifyProblemSpecTest, BadInputNamesWhatIsWrong) {
+  FalsifySpec s = basic();
+  s.settings = {{"bond", "3"}};
+  EXPECT_NE(message_of(s).find("bond"), std::string::npos);
+  s.settings = {{"bound", "-1"}};
+  EXPECT_NE(message_of(s).find("bound"), std::string::npos);
+  s.settings = {{"bound", "x"}};
+  EXPECT_NE(message_of(s).find("number"), std::string::npos);
+  s = basic();
+  s.disturbance_class = "steps";
+  EXPECT_NE(message_of(s).find("steps"), std::string::npos);
+  s = basic();
+  s.objective = "m1";
+  EXPECT_NE(message_of(s).find("does not fit"), std::string::npos);
+  EXPECT_THROW(split_falsify_setting("bound"), InvalidInput);
+}
+
+TEST(FalsifyProblemSpecTest, ProblemFileHasStrictKeysAndCommandLineOverridesIt) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("qc_falsify_spec_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto good = dir / "good.toml", bad = dir / "bad.toml";
+  std::ofstream(good) << "system = \"inner-loop\"\naxis = \"yaw\"\nobjective = \"m1\"\n"
+                         "class = \"sinusoids\"\nbudget = 20\n[set]\nbound = 50.0\n";
+  std::ofstream(bad) << "system = \"inner-loop\"\nbugdet = 20\n";
+  const FalsifySpec f = load_falsify_problem_file(good.string());
+  EXPECT_EQ(f.system, "inner-loop");
+  EXPECT_EQ(*f.budget, 20);
+  FalsifySpec over;
+  over.settings = {{"bound", "10"}};
+  over.budget = 30;
+  const FalsifySpec m = merge_falsify_specs(f, over);
+  EXPECT_EQ(*m.budget, 30);
+  const FalsifyProblem p = build_falsify_problem(m);
+  EXPECT_EQ(p.axis, 2);
+  EXPECT_EQ(p.disturbance.bound, 10.0);
+  try {
+    load_falsify_problem_file(bad.string());
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("bugdet"), std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace qc
