@@ -4,6 +4,7 @@
 //   ./build/simulate_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
+#include "scenario/scenario.h"
 #include "sim/closed_loop.h"
 
 namespace {

@@ -2,8 +2,8 @@
 #include "control/attitude.h"
 
 #include <cmath>
-#include <limits>
 
+#include "control/rate_step_response.h"
 #include "core/error.h"
 
 namespace qc {
@@ -13,7 +13,8 @@ const char* axis_name(int axis) {
   return kNames[axis];
 }
 
-void AdrcAxisParams::validate(const std::string& prefix) const {
+template <>
+void AdrcAxisParamsOf<double>::validate(const std::string& prefix) const {
   eso.validate(prefix);
   nlsef.validate(prefix);
   outer.validate(prefix);
@@ -38,12 +39,32 @@ std::array<AdrcAxisParams, 3> table2_adrc_params() {
   return p;
 }
 
-void PidAxisParams::validate(const std::string& prefix) const {
+template <>
+void PidAxisParamsOf<double>::validate(const std::string& prefix) const {
   require_positive(prefix + ".angle_kp", angle.kp);
   require_non_negative(prefix + ".angle_td", angle.td);
   require_positive(prefix + ".rate_kp", rate_kp);
   require_non_negative(prefix + ".rate_ki", rate_ki);
   require_non_negative(prefix + ".rate_kd", rate_kd);
+}
+
+std::array<double, 3> adrc_rate_rise_times_s(const VehicleParams& vehicle) {
+  std::array<double, 3> rise_time_s{};
+  const auto adrc = table2_adrc_params();
+  for (int i = 0; i < 3; ++i) {
+    AdrcAxisController c(adrc[i], kPidTuningSamplePeriodS, i == kYaw);
+    RateStepOptions o;
+    o.inertia_kg_m2 = vehicle.inertia_kg_m2[i];
+    o.sample_period_s = kPidTuningSamplePeriodS;
+    rise_time_s[i] =
+        rate_step_response([&c](double v, double w) { return c.step_rate(v, w).torque_Nm; }, o)
+            .rise_time_s;
+    if (!std::isfinite(rise_time_s[i])) {
+      throw NumericalFailure(std::string("adrc_rate_rise_times_s: the ADRC ") + axis_name(i) +
+                             " rate loop never reaches 90 % of the step");
+    }
+  }
+  return rise_time_s;
 }
 
 std::array<PidAxisParams, 3> default_pid_params(const VehicleParams& vehicle) {
@@ -53,8 +74,7 @@ std::array<PidAxisParams, 3> default_pid_params(const VehicleParams& vehicle) {
   // loop bandwidth K/I. No derivative term: a first-order plant does not need one.
   std::array<PidAxisParams, 3> p{};
   const auto adrc = table2_adrc_params();
-  const double rise_time_s[3] = {kPidTargetRiseTimeRollS, kPidTargetRiseTimePitchS,
-                                 kPidTargetRiseTimeYawS};
+  const std::array<double, 3> rise_time_s = adrc_rate_rise_times_s(vehicle);
   for (int i = 0; i < 3; ++i) {
     const double inertia = vehicle.inertia_kg_m2[i];
     p[i].angle = adrc[i].outer;
@@ -66,92 +86,6 @@ std::array<PidAxisParams, 3> default_pid_params(const VehicleParams& vehicle) {
   return p;
 }
 
-AdrcAxisController::AdrcAxisController(const AdrcAxisParams& params, double sample_period_s,
-                                       bool wrap_angle)
-    : params_(params),
-      outer_(params.outer, sample_period_s, wrap_angle),
-      eso_(params.eso, sample_period_s) {
-  params_.validate("attitude");
-}
-
-void AdrcAxisController::reset() {
-  outer_.reset();
-  eso_.reset();
-}
-
-AxisCommand AdrcAxisController::step_rate(double rate_ref_rad_s, double measured_rate_rad_s) {
-  AxisCommand c;
-  c.rate_ref_rad_s = rate_ref_rad_s;
-  c.z1 = eso_.z1();
-  c.z2 = eso_.z2();
-  c.torque_Nm = nlsef(params_.nlsef, params_.eso.b0, rate_ref_rad_s, c.z1, c.z2);  // (20)
-  eso_.update(measured_rate_rad_s, c.torque_Nm);  // (16)-(17), input = commanded torque
-  return c;
-}
-
-AxisCommand AdrcAxisController::step(const AxisMeasurement& m) {
-  const double v = outer_.step(m.target_rad, m.angle_rad, m.rate_rad_s);  // (24)
-  return step_rate(v, m.rate_rad_s);
-}
-
-PidAxisController::PidAxisController(const PidAxisParams& params, double sample_period_s,
-                                     bool wrap_angle)
-    : params_(params),
-      sample_period_s_(sample_period_s),
-      outer_(params.angle, sample_period_s, wrap_angle) {
-  params_.validate("pid");
-}
-
-void PidAxisController::reset() {
-  outer_.reset();
-  integral_ = 0.0;
-  previous_error_ = 0.0;
-  has_previous_ = false;
-}
-
-AxisCommand PidAxisController::step_rate(double rate_ref_rad_s, double measured_rate_rad_s) {
-  const double error = rate_ref_rad_s - measured_rate_rad_s;
-  const double derivative = has_previous_ ? (error - previous_error_) / sample_period_s_ : 0.0;
-  integral_ += error * sample_period_s_;
-  previous_error_ = error;
-  has_previous_ = true;
-  AxisCommand c;
-  c.rate_ref_rad_s = rate_ref_rad_s;
-  c.z1 = std::numeric_limits<double>::quiet_NaN();
-  c.z2 = std::numeric_limits<double>::quiet_NaN();
-  c.torque_Nm =
-      params_.rate_kp * error + params_.rate_ki * integral_ + params_.rate_kd * derivative;
-  return c;
-}
-
-AxisCommand PidAxisController::step(const AxisMeasurement& m) {
-  const double v = outer_.step(m.target_rad, m.angle_rad, m.rate_rad_s);
-  return step_rate(v, m.rate_rad_s);
-}
-
-namespace {
-
-template <class Axis, class Params>
-class ThreeAxis final : public AttitudeController {
- public:
-  ThreeAxis(const std::array<Params, 3>& p, double t, std::string name)
-      : axes_{Axis(p[0], t, false), Axis(p[1], t, false), Axis(p[2], t, true)},
-        name_(std::move(name)) {}
-  void reset() override {
-    for (auto& a : axes_) a.reset();
-  }
-  std::array<AxisCommand, 3> step(const std::array<AxisMeasurement, 3>& m) override {
-    return {axes_[0].step(m[0]), axes_[1].step(m[1]), axes_[2].step(m[2])};
-  }
-  std::string name() const override { return name_; }
-
- private:
-  std::array<Axis, 3> axes_;
-  std::string name_;
-};
-
-}  // namespace
-
 AttitudeControllerKind parse_attitude_controller_kind(const std::string& name) {
   if (name == "adrc") return AttitudeControllerKind::kAdrc;
   if (name == "pid") return AttitudeControllerKind::kPid;
@@ -162,15 +96,14 @@ std::string to_string(AttitudeControllerKind kind) {
   return kind == AttitudeControllerKind::kAdrc ? "adrc" : "pid";
 }
 
-std::unique_ptr<AttitudeController> make_adrc_attitude(const std::array<AdrcAxisParams, 3>& p,
-                                                       double sample_period_s) {
-  return std::make_unique<ThreeAxis<AdrcAxisController, AdrcAxisParams>>(p, sample_period_s,
-                                                                         "adrc");
+AttitudeController make_adrc_attitude(const std::array<AdrcAxisParams, 3>& p,
+                                      double sample_period_s) {
+  return AttitudeController(AttitudeController::Adrc(p, sample_period_s));
 }
 
-std::unique_ptr<AttitudeController> make_pid_attitude(const std::array<PidAxisParams, 3>& p,
-                                                      double sample_period_s) {
-  return std::make_unique<ThreeAxis<PidAxisController, PidAxisParams>>(p, sample_period_s, "pid");
+AttitudeController make_pid_attitude(const std::array<PidAxisParams, 3>& p,
+                                     double sample_period_s) {
+  return AttitudeController(AttitudeController::Pid(p, sample_period_s));
 }
 
 }  // namespace qc

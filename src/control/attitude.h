@@ -9,8 +9,11 @@
 /// `reset()`.
 
 #include <array>
-#include <memory>
+#include <limits>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 #include "control/eso.h"
 #include "control/nlsef.h"
@@ -22,112 +25,240 @@ namespace qc {
 enum AttitudeAxis : int { kRoll = 0, kPitch = 1, kYaw = 2 };
 const char* axis_name(int axis);  ///< "roll", "pitch", "yaw"
 
-/// All gains of one ADRC axis. Defaults: the roll column of Table 2 plus the notes' δ, σ.
-struct AdrcAxisParams {
-  EsoGains eso{};
-  NlsefGains nlsef{};
-  OuterLoopGains outer{};
+/// All gains of one ADRC axis on scalar `S`. Defaults: the roll column of Table 2 plus the
+/// notes' δ, σ.
+template <class S>
+struct AdrcAxisParamsOf {
+  EsoGainsOf<S> eso{};
+  NlsefGainsOf<S> nlsef{};
+  OuterLoopGainsOf<S> outer{};
+  /// Throws InvalidInput naming the key (`double` instantiation).
   void validate(const std::string& prefix) const;
   /// Field-by-field equality (used by the scenario round-trip tests).
-  bool operator==(const AdrcAxisParams&) const = default;
+  bool operator==(const AdrcAxisParamsOf&) const = default;
+  /// The same gains on scalar `T`.
+  template <class T>
+  AdrcAxisParamsOf<T> cast() const {
+    return {eso.template cast<T>(), nlsef.template cast<T>(), outer.template cast<T>()};
+  }
 };
+using AdrcAxisParams = AdrcAxisParamsOf<double>;
+template <>
+void AdrcAxisParamsOf<double>::validate(const std::string& prefix) const;
 
 /// Table 2 for roll, pitch, yaw.
 std::array<AdrcAxisParams, 3> table2_adrc_params();
 
-/// All gains of one PID axis: angle loop of the form (24) and a rate PID giving torque.
-struct PidAxisParams {
-  OuterLoopGains angle{};  ///< angle loop (same form as (24))
-  double rate_kp = 0.0;    ///< [N·m/(rad/s)]
-  double rate_ki = 0.0;    ///< [N·m/rad]
-  double rate_kd = 0.0;    ///< [N·m·s/rad]
+/// All gains of one PID axis on scalar `S`: angle loop of the form (24) and a rate PID giving
+/// torque.
+template <class S>
+struct PidAxisParamsOf {
+  OuterLoopGainsOf<S> angle{};  ///< angle loop (same form as (24))
+  S rate_kp = S(0.0);           ///< [N·m/(rad/s)]
+  S rate_ki = S(0.0);           ///< [N·m/rad]
+  S rate_kd = S(0.0);           ///< [N·m·s/rad]
+  /// Throws InvalidInput naming the key (`double` instantiation).
   void validate(const std::string& prefix) const;
   /// Field-by-field equality (used by the scenario round-trip tests).
-  bool operator==(const PidAxisParams&) const = default;
+  bool operator==(const PidAxisParamsOf&) const = default;
+  /// The same gains on scalar `T`.
+  template <class T>
+  PidAxisParamsOf<T> cast() const {
+    return {angle.template cast<T>(), T(rate_kp), T(rate_ki), T(rate_kd)};
+  }
 };
+using PidAxisParams = PidAxisParamsOf<double>;
+template <>
+void PidAxisParamsOf<double>::validate(const std::string& prefix) const;
 
-/// 10-90 % rise times of the ADRC inner loop (Table 2 gains, T = 1 ms, the notes' vehicle
-/// inertia I_x = I_y = 2e-3, I_z = 3.5e-3 kg·m²) on a 1 rad/s rate step from rest, measured
-/// with qc::rate_step_response; the PID rate gains are derived from them, and
-/// AttitudeTest.PidRiseTimeWithin20PercentOfAdrc re-measures both. [s]
-inline constexpr double kPidTargetRiseTimeRollS = 0.084;
-inline constexpr double kPidTargetRiseTimePitchS = 0.084;
-inline constexpr double kPidTargetRiseTimeYawS = 0.409;
+/// Sample period at which the PID baseline is matched to the ADRC inner loop: T = 1 ms of the
+/// paper's §5.1 simulation, the period Table 2's gains were published for. [s]
+inline constexpr double kPidTuningSamplePeriodS = 1e-3;
 /// Ratio of the rate loop's bandwidth K/I to the integral corner Ki/K. With one decade the PI
 /// zero shortens the rise time by 20 % (measured by AttitudeTest); at 30 the integral still
 /// removes steady error but changes the rise time by only a few per cent.
 inline constexpr double kPidIntegralCornerRatio = 30.0;
 
+/// 10-90 % rise times [s] of the ADRC inner loop (Table 2 gains) on a 1 rad/s rate step from
+/// rest, on the single-axis rate plant of `vehicle`'s inertia, sampled at
+/// kPidTuningSamplePeriodS: measured with qc::rate_step_response (the PID baseline's target).
+std::array<double, 3> adrc_rate_rise_times_s(const VehicleParams& vehicle = {});
+
 /// The project's PID baseline gains (README "PID baseline"): angle loop identical to the ADRC's
 /// (24) with Table 2's p, d; rate gains tuned on `vehicle` so that the undisturbed rate-step
-/// rise time matches the ADRC inner loop's (notes §3).
+/// rise time matches the ADRC inner loop's (adrc_rate_rise_times_s, notes §3).
 std::array<PidAxisParams, 3> default_pid_params(const VehicleParams& vehicle = {});
 
 /// One axis's measurement and target.
-struct AxisMeasurement {
-  double target_rad = 0.0;  ///< ρ: target angle [rad]
-  double angle_rad = 0.0;   ///< measured angle [rad]
-  double rate_rad_s = 0.0;  ///< measured angle rate (x1 of (13)) [rad/s]
+template <class S>
+struct AxisMeasurementOf {
+  S target_rad{};  ///< ρ: target angle [rad]
+  S angle_rad{};   ///< measured angle [rad]
+  S rate_rad_s{};  ///< measured angle rate (x1 of (13)) [rad/s]
 };
+using AxisMeasurement = AxisMeasurementOf<double>;
 
 /// One axis's command and telemetry.
-struct AxisCommand {
-  double torque_Nm = 0.0;       ///< u of (20), the commanded torque [N·m]
-  double rate_ref_rad_s = 0.0;  ///< v of (24) [rad/s]
-  double z1 = 0.0;              ///< ESO z1[k] used for this command (NaN for PID) [rad/s]
-  double z2 = 0.0;              ///< ESO z2[k] used for this command (NaN for PID) [rad/s²]
+template <class S>
+struct AxisCommandOf {
+  S torque_Nm{};       ///< u of (20), the commanded torque [N·m]
+  S rate_ref_rad_s{};  ///< v of (24) [rad/s]
+  S z1{};              ///< ESO z1[k] used for this command (NaN for PID) [rad/s]
+  S z2{};              ///< ESO z2[k] used for this command (NaN for PID) [rad/s²]
 };
+using AxisCommand = AxisCommandOf<double>;
 
-/// The ADRC controller of one axis: (24) -> (20) with the ESO (16)-(17).
-class AdrcAxisController {
+/// The ADRC controller of one axis on scalar `S`: (24) -> (20) with the ESO (16)-(17).
+template <class S>
+class AdrcAxisControllerOf {
  public:
-  AdrcAxisController(const AdrcAxisParams& params, double sample_period_s, bool wrap_angle);
-  void reset();
-  AxisCommand step(const AxisMeasurement& m);
+  /// Throws InvalidInput for invalid gains or period (`double` instantiation).
+  AdrcAxisControllerOf(const AdrcAxisParamsOf<S>& params, const S& sample_period_s, bool wrap_angle)
+      : params_(params),
+        outer_(params.outer, sample_period_s, wrap_angle),
+        eso_(params.eso, sample_period_s) {
+    if constexpr (std::is_same_v<S, double>) params_.validate("attitude");
+  }
+  /// Back to the initial state: ESO z = 0, no previous target.
+  void reset() {
+    outer_.reset();
+    eso_.reset();
+  }
+  /// One sample: (24) gives v, then the inner loop.
+  AxisCommandOf<S> step(const AxisMeasurementOf<S>& m) {
+    const S v = outer_.step(m.target_rad, m.angle_rad, m.rate_rad_s);  // (24)
+    return step_rate(v, m.rate_rad_s);
+  }
   /// Inner loop only: command for a given rate reference v (bypasses (24)).
-  AxisCommand step_rate(double rate_ref_rad_s, double measured_rate_rad_s);
-  const AdrcAxisParams& params() const { return params_; }
-  const NonlinearEso& eso() const { return eso_; }
+  AxisCommandOf<S> step_rate(const S& rate_ref_rad_s, const S& measured_rate_rad_s) {
+    AxisCommandOf<S> c;
+    c.rate_ref_rad_s = rate_ref_rad_s;
+    c.z1 = eso_.z1();
+    c.z2 = eso_.z2();
+    c.torque_Nm = nlsef(params_.nlsef, params_.eso.b0, rate_ref_rad_s, c.z1, c.z2);  // (20)
+    eso_.update(measured_rate_rad_s, c.torque_Nm);  // (16)-(17), input = commanded torque
+    return c;
+  }
+  const AdrcAxisParamsOf<S>& params() const { return params_; }
+  const NonlinearEsoOf<S>& eso() const { return eso_; }
 
  private:
-  AdrcAxisParams params_;
-  OuterLoopPd outer_;
-  NonlinearEso eso_;
+  AdrcAxisParamsOf<S> params_;
+  OuterLoopPdOf<S> outer_;
+  NonlinearEsoOf<S> eso_;
 };
+using AdrcAxisController = AdrcAxisControllerOf<double>;
 
-/// The PID baseline of one axis.
-class PidAxisController {
+/// The PID baseline of one axis on scalar `S`: (24)-form angle loop, then a rate PID.
+template <class S>
+class PidAxisControllerOf {
  public:
-  PidAxisController(const PidAxisParams& params, double sample_period_s, bool wrap_angle);
-  void reset();
-  AxisCommand step(const AxisMeasurement& m);
-  AxisCommand step_rate(double rate_ref_rad_s, double measured_rate_rad_s);
+  /// Throws InvalidInput for invalid gains or period (`double` instantiation).
+  PidAxisControllerOf(const PidAxisParamsOf<S>& params, const S& sample_period_s, bool wrap_angle)
+      : params_(params),
+        sample_period_s_(sample_period_s),
+        outer_(params.angle, sample_period_s, wrap_angle) {
+    if constexpr (std::is_same_v<S, double>) params_.validate("pid");
+  }
+  /// Back to the initial state: no integral, no previous error or target.
+  void reset() {
+    outer_.reset();
+    integral_ = S(0.0);
+    previous_error_ = S(0.0);
+    has_previous_ = false;
+  }
+  /// One sample: the angle loop gives v, then the rate PID.
+  AxisCommandOf<S> step(const AxisMeasurementOf<S>& m) {
+    const S v = outer_.step(m.target_rad, m.angle_rad, m.rate_rad_s);
+    return step_rate(v, m.rate_rad_s);
+  }
+  /// Rate PID only: torque for a given rate reference v.
+  AxisCommandOf<S> step_rate(const S& rate_ref_rad_s, const S& measured_rate_rad_s) {
+    const S error = rate_ref_rad_s - measured_rate_rad_s;
+    const S derivative = has_previous_ ? S((error - previous_error_) / sample_period_s_) : S(0.0);
+    integral_ += error * sample_period_s_;
+    previous_error_ = error;
+    has_previous_ = true;
+    AxisCommandOf<S> c;
+    c.rate_ref_rad_s = rate_ref_rad_s;
+    c.z1 = S(std::numeric_limits<double>::quiet_NaN());
+    c.z2 = S(std::numeric_limits<double>::quiet_NaN());
+    c.torque_Nm =
+        params_.rate_kp * error + params_.rate_ki * integral_ + params_.rate_kd * derivative;
+    return c;
+  }
+  const PidAxisParamsOf<S>& params() const { return params_; }
 
  private:
-  PidAxisParams params_;
-  double sample_period_s_;
-  OuterLoopPd outer_;
-  double integral_ = 0.0;
-  double previous_error_ = 0.0;
+  PidAxisParamsOf<S> params_;
+  S sample_period_s_;
+  OuterLoopPdOf<S> outer_;
+  S integral_ = S(0.0);
+  S previous_error_ = S(0.0);
   bool has_previous_ = false;
 };
-
-/// Three axes of either kind behind one interface (one virtual call per sample).
-class AttitudeController {
- public:
-  virtual ~AttitudeController() = default;
-  virtual void reset() = 0;
-  virtual std::array<AxisCommand, 3> step(const std::array<AxisMeasurement, 3>& m) = 0;
-  virtual std::string name() const = 0;
-};
+using PidAxisController = PidAxisControllerOf<double>;
 
 enum class AttitudeControllerKind { kAdrc, kPid };
 AttitudeControllerKind parse_attitude_controller_kind(const std::string& name);
 std::string to_string(AttitudeControllerKind kind);
 
-std::unique_ptr<AttitudeController> make_adrc_attitude(const std::array<AdrcAxisParams, 3>& p,
-                                                       double sample_period_s);
-std::unique_ptr<AttitudeController> make_pid_attitude(const std::array<PidAxisParams, 3>& p,
-                                                      double sample_period_s);
+/// Three axes of one kind (roll, pitch unwrapped; yaw wrapped to (-π, π]).
+template <class Axis, class Params>
+class ThreeAxisOf {
+ public:
+  template <class S>
+  ThreeAxisOf(const std::array<Params, 3>& p, const S& sample_period_s)
+      : axes_{Axis(p[0], sample_period_s, false), Axis(p[1], sample_period_s, false),
+              Axis(p[2], sample_period_s, true)} {}
+  void reset() {
+    for (auto& a : axes_) a.reset();
+  }
+  template <class M>
+  auto step(const std::array<M, 3>& m) {
+    return std::array{axes_[0].step(m[0]), axes_[1].step(m[1]), axes_[2].step(m[2])};
+  }
+  const Axis& axis(int i) const { return axes_[std::size_t(i)]; }
+
+ private:
+  std::array<Axis, 3> axes_;
+};
+
+/// The attitude controller: three ADRC axes or three PID axes, a closed set (std::variant) on
+/// scalar `S`, so that the loop around it can be generic and no virtual call is needed.
+template <class S>
+class AttitudeControllerOf {
+ public:
+  using Adrc = ThreeAxisOf<AdrcAxisControllerOf<S>, AdrcAxisParamsOf<S>>;
+  using Pid = ThreeAxisOf<PidAxisControllerOf<S>, PidAxisParamsOf<S>>;
+  explicit AttitudeControllerOf(Adrc adrc) : axes_(std::move(adrc)) {}
+  explicit AttitudeControllerOf(Pid pid) : axes_(std::move(pid)) {}
+  /// Every axis back to its initial state.
+  void reset() {
+    std::visit([](auto& a) { a.reset(); }, axes_);
+  }
+  /// One sample of the three axes (roll, pitch, yaw).
+  std::array<AxisCommandOf<S>, 3> step(const std::array<AxisMeasurementOf<S>, 3>& m) {
+    return std::visit([&m](auto& a) { return a.step(m); }, axes_);
+  }
+  AttitudeControllerKind kind() const {
+    return axes_.index() == 0 ? AttitudeControllerKind::kAdrc : AttitudeControllerKind::kPid;
+  }
+  std::string name() const { return to_string(kind()); }
+  /// The ADRC axes, or null for a PID controller.
+  const Adrc* adrc() const { return std::get_if<Adrc>(&axes_); }
+  /// The PID axes, or null for an ADRC controller.
+  const Pid* pid() const { return std::get_if<Pid>(&axes_); }
+
+ private:
+  std::variant<Adrc, Pid> axes_;
+};
+using AttitudeController = AttitudeControllerOf<double>;
+
+/// Three ADRC axes with `p` at sample period T [s] (throws InvalidInput for invalid gains).
+AttitudeController make_adrc_attitude(const std::array<AdrcAxisParams, 3>& p,
+                                      double sample_period_s);
+/// Three PID axes with `p` at sample period T [s] (throws InvalidInput for invalid gains).
+AttitudeController make_pid_attitude(const std::array<PidAxisParams, 3>& p, double sample_period_s);
 
 }  // namespace qc

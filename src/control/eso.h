@@ -27,6 +27,7 @@
 #include <type_traits>
 
 #include "control/gain_scalar.h"
+#include "core/error.h"
 #include "model/fal.h"
 
 namespace qc {
@@ -112,23 +113,38 @@ struct EsoErrorSystem {
   }
 };
 
-/// The discrete nonlinear ESO as the simulator runs it (forward Euler of (16)-(17)).
-class NonlinearEso {
+/// The discrete nonlinear ESO as the simulator runs it (forward Euler of (16)-(17)), on scalar
+/// `S` (qc::NonlinearEso on double).
+template <class S>
+class NonlinearEsoOf {
  public:
-  NonlinearEso(const EsoGains& gains, double sample_period_s);
+  /// Throws InvalidInput for invalid gains or period (checked on the `double` instantiation;
+  /// other scalars are checked where they are made).
+  NonlinearEsoOf(const EsoGainsOf<S>& gains, const S& sample_period_s)
+      : gains_(gains), sample_period_s_(sample_period_s) {
+    if constexpr (std::is_same_v<S, double>) {
+      gains_.validate("eso");
+      require_positive("sample_period_s", sample_period_s);
+    }
+  }
   /// Sets the observer state; the paper's runs start from z = 0.
-  void reset(double z1 = 0.0, double z2 = 0.0);
+  void reset(const S& z1 = S(0.0), const S& z2 = S(0.0)) { z_ = {z1, z2}; }
   /// One sample: z[k+1] = z[k] + T·rhs(z[k], measured_rate, input). [rad/s], [N·m]
-  void update(double measured_rate, double input);
-  double z1() const { return z_[0]; }  ///< estimate of x1 (angle rate) [rad/s]
-  double z2() const { return z_[1]; }  ///< estimate of f (total disturbance) [rad/s²]
-  const EsoGains& gains() const { return gains_; }
-  double sample_period_s() const { return sample_period_s_; }
+  void update(const S& measured_rate, const S& input) {
+    const auto dz = eso_rhs(gains_, z_[0], z_[1], measured_rate, input);
+    z_[0] += sample_period_s_ * dz[0];
+    z_[1] += sample_period_s_ * dz[1];
+  }
+  const S& z1() const { return z_[0]; }  ///< estimate of x1 (angle rate) [rad/s]
+  const S& z2() const { return z_[1]; }  ///< estimate of f (total disturbance) [rad/s²]
+  const EsoGainsOf<S>& gains() const { return gains_; }
+  const S& sample_period_s() const { return sample_period_s_; }
 
  private:
-  EsoGains gains_;
-  double sample_period_s_;
-  std::array<double, 2> z_{};
+  EsoGainsOf<S> gains_;
+  S sample_period_s_;
+  std::array<S, 2> z_{S(0.0), S(0.0)};
 };
+using NonlinearEso = NonlinearEsoOf<double>;
 
 }  // namespace qc

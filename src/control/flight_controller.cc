@@ -6,15 +6,14 @@
 namespace qc {
 
 FlightController::FlightController(const FlightControllerParams& params,
-                                   std::unique_ptr<AttitudeController> attitude)
+                                   AttitudeController attitude)
     : params_(params), attitude_(std::move(attitude)) {
   params_.position.validate();
   require_positive("vehicle.mass_kg", params_.nominal_mass_kg);
   require_positive("vehicle.gravity_m_s2", params_.gravity_m_s2);
-  if (!attitude_) throw std::invalid_argument("FlightController: attitude controller is null");
 }
 
-void FlightController::reset() { attitude_->reset(); }
+void FlightController::reset() { attitude_.reset(); }
 
 FlightCommand FlightController::step(const FlightMeasurement& m, const FlightReference& r) {
   FlightCommand c;
@@ -33,7 +32,7 @@ FlightCommand FlightController::step(const FlightMeasurement& m, const FlightRef
   for (int i = 0; i < 3; ++i) {
     am[i] = {c.target_angle_rad[i], m.angle_rad[i], m.rate_rad_s[i]};
   }
-  c.axis = attitude_->step(am);
+  c.axis = attitude_.step(am);
   c.wrench.thrust_N = params_.nominal_mass_kg * c.thrust_accel;
   for (int i = 0; i < 3; ++i) c.wrench.torque_Nm[i] = c.axis[i].torque_Nm;
   return c;

@@ -6,7 +6,7 @@
 /// I/O-free: `step(measurement, reference) -> command`.
 
 #include <array>
-#include <memory>
+#include <utility>
 
 #include "control/attitude.h"
 #include "control/position_law.h"
@@ -49,15 +49,16 @@ struct FlightControllerParams {
 
 class FlightController {
  public:
-  FlightController(const FlightControllerParams& params,
-                   std::unique_ptr<AttitudeController> attitude);
+  /// Throws InvalidInput for invalid position gains, mass or gravity.
+  FlightController(const FlightControllerParams& params, AttitudeController attitude);
   void reset();
   FlightCommand step(const FlightMeasurement& m, const FlightReference& r);
   const FlightControllerParams& params() const { return params_; }
+  const AttitudeController& attitude() const { return attitude_; }
 
  private:
   FlightControllerParams params_;
-  std::unique_ptr<AttitudeController> attitude_;
+  AttitudeController attitude_;
 };
 
 }  // namespace qc

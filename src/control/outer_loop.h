@@ -8,8 +8,12 @@
 /// the error and the target increment are wrapped to (-π, π].
 
 #include <string>
+#include <type_traits>
 
 #include "control/gain_scalar.h"
+#include "core/angles.h"
+#include "core/error.h"
+#include "core/scalar.h"
 
 namespace qc {
 
@@ -45,20 +49,59 @@ MixedScalar<G, S, P> outer_loop_pd(const OuterLoopGainsOf<G>& g, const S& error,
   return R(g.kp * (error + g.td * error_rate));  // (24)
 }
 
-class OuterLoopPd {
+/// An angle error wrapped to (-π, π] (core/angles.h's wrap_to_pi on `double`). On another
+/// scalar the wrapped point value plus (x - value_of(x)): the value is wrap_to_pi's and the
+/// derivative 1 (AD); an interval must be a point (value_of throws otherwise: an interval
+/// straddling ±π has no single shift). [rad]
+template <class S>
+S wrap_angle_error(const S& x) {
+  if constexpr (std::is_same_v<S, double>) {
+    return wrap_to_pi(x);
+  } else {
+    const double v = value_of(x);
+    return S(S(wrap_to_pi(v)) + (x - S(v)));
+  }
+}
+
+/// The discrete PD outer loop (24) of one axis on scalar `S` (qc::OuterLoopPd on double).
+template <class S>
+class OuterLoopPdOf {
  public:
-  OuterLoopPd(const OuterLoopGains& gains, double sample_period_s, bool wrap_angle);
-  void reset();
+  /// Throws InvalidInput for invalid gains or period (checked on the `double` instantiation;
+  /// other scalars are checked where they are made).
+  OuterLoopPdOf(const OuterLoopGainsOf<S>& gains, const S& sample_period_s, bool wrap_angle)
+      : gains_(gains), sample_period_s_(sample_period_s), wrap_angle_(wrap_angle) {
+    if constexpr (std::is_same_v<S, double>) {
+      gains_.validate("outer_loop");
+      require_positive("sample_period_s", sample_period_s);
+    }
+  }
+  /// Forgets the previous target (the next sample has ρ' = 0).
+  void reset() {
+    has_previous_ = false;
+    previous_target_rad_ = S(0.0);
+  }
   /// One sample of (24): target ρ [rad], measured angle [rad] and rate [rad/s] -> v [rad/s].
-  double step(double target_rad, double angle_rad, double rate_rad_s);
-  const OuterLoopGains& gains() const { return gains_; }
+  S step(const S& target_rad, const S& angle_rad, const S& rate_rad_s) {
+    S error = target_rad - angle_rad;
+    S target_increment = has_previous_ ? S(target_rad - previous_target_rad_) : S(0.0);
+    if (wrap_angle_) {
+      error = wrap_angle_error(error);
+      target_increment = wrap_angle_error(target_increment);
+    }
+    previous_target_rad_ = target_rad;
+    has_previous_ = true;
+    return outer_loop_pd(gains_, error, target_increment, rate_rad_s, sample_period_s_);  // (24)
+  }
+  const OuterLoopGainsOf<S>& gains() const { return gains_; }
 
  private:
-  OuterLoopGains gains_;
-  double sample_period_s_;
+  OuterLoopGainsOf<S> gains_;
+  S sample_period_s_;
   bool wrap_angle_;
   bool has_previous_ = false;
-  double previous_target_rad_ = 0.0;
+  S previous_target_rad_ = S(0.0);
 };
+using OuterLoopPd = OuterLoopPdOf<double>;
 
 }  // namespace qc

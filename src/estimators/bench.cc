@@ -16,6 +16,7 @@
 
 #include "control/attitude.h"
 #include "core/error.h"
+#include "scenario/scenario.h"
 #include "sim/closed_loop.h"
 
 namespace qc {

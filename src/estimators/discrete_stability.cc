@@ -3,19 +3,9 @@
 
 #include <cmath>
 
+#include "core/autodiff.h"
+
 namespace qc {
-
-namespace {
-
-Matrix2d multiply(const Matrix2d& a, const Matrix2d& b) {
-  Matrix2d c{};
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j];
-  }
-  return c;
-}
-
-}  // namespace
 
 std::array<std::complex<double>, 2> eigenvalues_2x2(const Matrix2d& m) {
   const double half_trace = 0.5 * (m[0][0] + m[1][1]);
@@ -27,34 +17,48 @@ std::array<std::complex<double>, 2> eigenvalues_2x2(const Matrix2d& m) {
   return {l1, l2};
 }
 
+namespace {
+
+/// Jacobian of a 2-vector of AD scalars with respect to its 2 seeded variables.
+Matrix2d jacobian(const std::array<AutoDiff, 2>& r) {
+  Matrix2d j{};
+  for (int i = 0; i < 2; ++i) {
+    for (int k = 0; k < 2; ++k) {
+      j[i][k] = r[i].derivatives().size() > k ? r[i].derivatives()[k] : 0.0;
+    }
+  }
+  return j;
+}
+
+}  // namespace
+
 DiscreteStability linearised_error_map(const EstimatorOptions& o) {
   o.validate();
   DiscreteStability s;
   const double t = o.sample_period_s;
-  double beta1 = 0.0;
-  if (is_nonlinear(o.kind)) {
-    if (o.nonlinear.delta1 == 0.0) return s;  // fal has no linear region: slope unbounded at 0
-    beta1 = o.nonlinear.beta1;
-    s.k2_effective = o.nonlinear.beta2 * std::pow(o.nonlinear.delta1, o.nonlinear.alpha - 1.0);
-  } else {
-    beta1 = o.linear.beta1();
-    s.k2_effective = o.linear.beta2();
-  }
+  // fal has no linear region for δ1 = 0: its slope is unbounded at e1 = 0.
+  if (is_nonlinear(o.kind) && o.nonlinear.delta1 == 0.0) return s;
+  // The linearisation is the AD Jacobian of the observer's own right side (and of its own
+  // step) at the rest point y = u = 0, z = 0, where e1 = 0 lies in fal's linear region: the
+  // equations are written once (control/eso.h, estimators/estimator.h), not differentiated by
+  // hand. The error e = z - (x1, f) has the same Jacobian as z.
+  const AutoDiff zero(0.0);
+  const auto rhs = [&o, &zero](const AutoDiff& z1, const AutoDiff& z2) {
+    return is_nonlinear(o.kind) ? eso_rhs(o.nonlinear, z1, z2, zero, zero)
+                                : linear_eso_rhs(o.linear, z1, z2, zero, zero);
+  };
+  const std::array<AutoDiff, 2> z{make_variable(0.0, 2, 0), make_variable(0.0, 2, 1)};
   s.defined = true;
-  s.continuous = {{{-beta1, 1.0}, {-s.k2_effective, 0.0}}};
-  const Matrix2d ta = {{{t * s.continuous[0][0], t}, {t * s.continuous[1][0], 0.0}}};
+  s.continuous = jacobian(rhs(z[0], z[1]));
+  s.k2_effective = -s.continuous[1][0];
   switch (o.kind) {
     case EstimatorKind::kNonlinearEuler:
     case EstimatorKind::kLinearEuler:
-      s.map = {{{1.0 + ta[0][0], ta[0][1]}, {ta[1][0], 1.0 + ta[1][1]}}};
+      s.map = jacobian(observer_euler_step(rhs, z, t));
       break;
-    case EstimatorKind::kNonlinearHeun: {
-      const Matrix2d ta2 = multiply(ta, ta);
-      for (int i = 0; i < 2; ++i) {
-        for (int j = 0; j < 2; ++j) s.map[i][j] = (i == j ? 1.0 : 0.0) + ta[i][j] + 0.5 * ta2[i][j];
-      }
+    case EstimatorKind::kNonlinearHeun:
+      s.map = jacobian(observer_heun_step(rhs, z, t));
       break;
-    }
     case EstimatorKind::kLinearZoh:
       s.map = zoh_transition(o.linear, t);
       break;

@@ -42,12 +42,8 @@ class NonlinearHeunEstimator final : public Estimator {
   NonlinearHeunEstimator(const EsoGains& g, double t) : g_(g), t_(t) {}
   void reset(double z1, double z2) override { z_ = {z1, z2}; }
   void update(double y, double u) override {
-    const auto k1 = eso_rhs(g_, z_[0], z_[1], y, u);
-    const double p1 = z_[0] + t_ * k1[0];
-    const double p2 = z_[1] + t_ * k1[1];
-    const auto k2 = eso_rhs(g_, p1, p2, y, u);
-    z_[0] += 0.5 * t_ * (k1[0] + k2[0]);
-    z_[1] += 0.5 * t_ * (k1[1] + k2[1]);
+    z_ = observer_heun_step([this, y, u](double a, double b) { return eso_rhs(g_, a, b, y, u); },
+                            z_, t_);
   }
   double z1() const override { return z_[0]; }
   double z2() const override { return z_[1]; }
@@ -65,9 +61,8 @@ class LinearEulerEstimator final : public Estimator {
   LinearEulerEstimator(const LinearEsoGains& g, double t) : g_(g), t_(t) {}
   void reset(double z1, double z2) override { z_ = {z1, z2}; }
   void update(double y, double u) override {
-    const auto dz = linear_eso_rhs(g_, z_[0], z_[1], y, u);
-    z_[0] += t_ * dz[0];
-    z_[1] += t_ * dz[1];
+    z_ = observer_euler_step(
+        [this, y, u](double a, double b) { return linear_eso_rhs(g_, a, b, y, u); }, z_, t_);
   }
   double z1() const override { return z_[0]; }
   double z2() const override { return z_[1]; }

@@ -51,6 +51,26 @@ std::array<S, 2> linear_eso_rhs(const LinearEsoGains& g, const S& z1, const S& z
   return {z2 - g.beta1() * e1 + g.b0 * u, -g.beta2() * e1};
 }
 
+/// One forward-Euler step of an observer with y, u held: z[k+1] = z[k] + T·rhs(z[k]), where
+/// `rhs(z1, z2)` is the observer's right side (eso_rhs or linear_eso_rhs with y, u bound).
+/// Templated on the scalar so that discrete_stability takes the map's Jacobian by AD.
+template <class S, class Rhs>
+std::array<S, 2> observer_euler_step(const Rhs& rhs, const std::array<S, 2>& z, double t) {
+  const auto d = rhs(z[0], z[1]);
+  return {S(z[0] + t * d[0]), S(z[1] + t * d[1])};
+}
+
+/// One Heun (explicit trapezoidal RK2) step of an observer with y, u held:
+///   k1 = rhs(z[k]),  k2 = rhs(z[k] + T·k1),  z[k+1] = z[k] + T/2·(k1 + k2).
+template <class S, class Rhs>
+std::array<S, 2> observer_heun_step(const Rhs& rhs, const std::array<S, 2>& z, double t) {
+  const auto k1 = rhs(z[0], z[1]);
+  const S p1 = z[0] + t * k1[0];
+  const S p2 = z[1] + t * k1[1];
+  const auto k2 = rhs(p1, p2);
+  return {S(z[0] + 0.5 * t * (k1[0] + k2[0])), S(z[1] + 0.5 * t * (k1[1] + k2[1]))};
+}
+
 /// Row-major 2x2 matrix.
 using Matrix2d = std::array<std::array<double, 2>, 2>;
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "control/error_systems.h"
 #include "core/error.h"
 #include "core/scalar.h"
 
@@ -147,7 +148,7 @@ SignalSeries make_series(const SignalSpec& spec, double t, double b0, DriveMode 
     s.f[k] = spec.value(tk);
     s.x1[k] = x1;
     s.u[k] = drive == DriveMode::kCancel ? -s.f[k] / b0 : 0.0;
-    x1 += spec.integral(tk, tk + t) + t * b0 * s.u[k];
+    x1 = inner_loop_plant_zoh_step(x1, spec.integral(tk, tk + t), b0, s.u[k], t);  // (14)
   }
   return s;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/error_systems.h"
 #include "lyapunov/inner_loop_lyapunov.h"
 
 namespace qc {
@@ -86,8 +87,9 @@ InnerLoopStats run_inner_loop(const InnerLoopRun& run, std::vector<InnerSeriesRo
         {t, v, v_dot, x1, c.z1, c.z2, f, zeta, e1, c.z2 - f, inner_loop_v3(zeta),
          inner_loop_v3_dot_closed_form(run.params.eso, run.params.nlsef, zeta, v_dot, e1), kNaN});
     // Plant (14) over [t, t+T] with u held: x1 += ∫ f + b_true·u·T (exact).
-    x1 += run.disturbance.f_integral(t + T) - run.disturbance.f_integral(t) +
-          run.b_true * c.torque_Nm * T;
+    x1 = inner_loop_plant_zoh_step(
+        x1, run.disturbance.f_integral(t + T) - run.disturbance.f_integral(t), run.b_true,
+        c.torque_Nm, T);
   }
   return analyse_inner_series(rows, run.params, run.settle_s, run.zeta0_target, run.trajectory);
 }

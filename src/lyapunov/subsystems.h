@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "control/attitude.h"
+#include "control/error_systems.h"
 #include "lyapunov/fast_atan.h"
 #include "lyapunov/position_lyapunov.h"
 #include "scenario/scenario.h"
@@ -195,9 +196,10 @@ void run_error_system_lanes(const ErrorSystemRun* runs, const Candidate& candida
   const V d = run0.accel_perturbation;
   const D radius = splat<2>(run0.origin_radius);
   const long n = std::lround(run0.horizon_s / h);
-  // x̃2' = τ - ẍ^d (+ d): (9) with ẍ^d moved to the left, on every lane at once.
+  // x̃2' = τ - ẍ^d (+ d): the error system (7)-(9) of control/error_systems.h, on every lane
+  // at once (RK4 stages 2-4 below; stage 1 reuses the arctangents V1 needs).
   const auto accel = [&g, d](const V& x1, const V& x2) {
-    return position_virtual_control(g, x1, x2, 0.0) + d;
+    return position_error_accel_perturbed(g, x1, x2, d);
   };
   V e1, e2;
   for (int j = 0; j < W; ++j) {

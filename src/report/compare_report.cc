@@ -110,12 +110,13 @@ std::string gains_section(const Scenario& s) {
     md << "These come from the scenario's `pid` section and differ from the project's defaults "
           "(`qc::default_pid_params()`). ";
   }
+  const std::array<double, 3> adrc_rise_s = adrc_rate_rise_times_s();
   md << "The defaults were tuned as follows (src/control/attitude.cc): for the rate plant "
         "I·ω' = M a proportional rate gain K gives a first-order loop with 10-90 % rise time "
         "ln(9)·I/K; K = ln(9)·I_nominal/t_r with I_nominal = 1/b0 and t_r the rise time of the "
         "ADRC inner loop (Table 2 gains, exact-b0 plant) on an undisturbed 1 rad/s rate step ("
-     << cell(kPidTargetRiseTimeRollS) << " s roll, " << cell(kPidTargetRiseTimePitchS)
-     << " s pitch, " << cell(kPidTargetRiseTimeYawS)
+     << cell(adrc_rise_s[kRoll]) << " s roll, " << cell(adrc_rise_s[kPitch]) << " s pitch, "
+     << cell(adrc_rise_s[kYaw])
      << " s yaw), so that the two inner loops are equally fast; the integral gain puts its "
         "corner one decade below the loop bandwidth (ki = kp·(kp/I)/10), and kd = 0.\n\n";
   if (angle_identical) {

@@ -10,75 +10,15 @@
 #include <cstdint>
 #include <string>
 
-#include "control/attitude.h"
-#include "control/position_law.h"
-#include "control/target_angles.h"
-#include "model/vehicle.h"
-#include "sim/disturbance.h"
-#include "sim/reference.h"
+#include "sim/closed_loop.h"
 
 namespace qc {
 
-/// How the plant is integrated between controller samples.
-enum class IntegratorMethod { kRk4, kDopri5 };
-IntegratorMethod parse_integrator_method(const std::string& name);
-std::string to_string(IntegratorMethod method);
-
-struct IntegratorOptions {
-  IntegratorMethod method = IntegratorMethod::kRk4;
-  int substeps = 1;       ///< RK4 steps per sample period (fixed step T/substeps)
-  double abs_tol = 1e-9;  ///< dopri5 absolute tolerance
-  double rel_tol = 1e-9;  ///< dopri5 relative tolerance
-  void validate(const std::string& prefix = "integrator") const;
-  /// Field-by-field equality (used by the scenario round-trip tests).
-  bool operator==(const IntegratorOptions&) const = default;
-};
-
-/// Initial plant state (the ESO starts at zero, as the notes fix).
-struct InitialState {
-  std::array<double, 3> position_m{0.0, -5.0, 5.0};
-  std::array<double, 3> velocity_m_s{};
-  std::array<double, 3> angle_rad{};
-  std::array<double, 3> rate_rad_s{};
-  void validate(const std::string& prefix = "initial") const;
-  /// Field-by-field equality (used by the scenario round-trip tests).
-  bool operator==(const InitialState&) const = default;
-};
-
-/// A run stops as diverged when the state leaves these bounds or becomes non-finite.
-struct DivergenceBounds {
-  double max_position_error_m = 50.0;  ///< |position - reference| [m]
-  double max_rate_rad_s = 100.0;       ///< any |Euler-angle rate| [rad/s]
-  double max_tilt_deg = 90.0;          ///< tilt acos(cosφ cosθ) [deg]
-  void validate(const std::string& prefix = "bounds") const;
-  /// Field-by-field equality (used by the scenario round-trip tests).
-  bool operator==(const DivergenceBounds&) const = default;
-};
-
-struct OutputOptions {
-  int decimation = 10;  ///< trajectory.csv keeps every n-th sample
-  void validate(const std::string& prefix = "output") const;
-  /// Field-by-field equality (used by the scenario round-trip tests).
-  bool operator==(const OutputOptions&) const = default;
-};
-
-struct Scenario {
+/// A scenario file's content: its name and description and the closed-loop set-up that
+/// qc::simulate runs (sim/closed_loop.h; the set-up's fields are the file's sections).
+struct Scenario : ClosedLoopSetup {
   std::string name = "paper-sim";
   std::string description = "Paper section 5.1: circle of radius 5 m at 5 m height, T = 1 ms";
-  double duration_s = 40.0;
-  double sample_period_s = 0.001;
-  VehicleParams vehicle{};
-  PositionGains position{};
-  TargetAngleForm target_angle_form = TargetAngleForm::kExact;
-  AttitudeControllerKind controller = AttitudeControllerKind::kAdrc;
-  std::array<AdrcAxisParams, 3> adrc = table2_adrc_params();
-  std::array<PidAxisParams, 3> pid = default_pid_params();
-  ReferenceParams reference{};
-  InitialState initial{};
-  IntegratorOptions integrator{};
-  DisturbanceParams disturbance{};
-  DivergenceBounds bounds{};
-  OutputOptions output{};
 
   /// Throws InvalidInput naming the scenario key, its value and the allowed range.
   void validate() const;

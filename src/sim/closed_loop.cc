@@ -25,7 +25,7 @@ double tilt_rad(double roll, double pitch) {
   return std::acos(std::clamp(std::cos(roll) * std::cos(pitch), -1.0, 1.0));
 }
 
-std::unique_ptr<AttitudeController> make_attitude(const Scenario& s) {
+AttitudeController make_attitude(const ClosedLoopSetup& s) {
   if (s.controller == AttitudeControllerKind::kAdrc) {
     return make_adrc_attitude(s.adrc, s.sample_period_s);
   }
@@ -154,14 +154,54 @@ std::string check_bounds(const DivergenceBounds& b, double cos_max_tilt,
 
 }  // namespace
 
-VehicleParams true_vehicle(const Scenario& scenario) {
+void InitialState::validate(const std::string& prefix) const {
+  for (int i = 0; i < 3; ++i) {
+    const std::string idx = "[" + std::to_string(i) + "]";
+    require_finite(prefix + ".position_m" + idx, position_m[i]);
+    require_finite(prefix + ".velocity_m_s" + idx, velocity_m_s[i]);
+    require_finite(prefix + ".angle_rad" + idx, angle_rad[i]);
+    require_finite(prefix + ".rate_rad_s" + idx, rate_rad_s[i]);
+  }
+}
+
+void DivergenceBounds::validate(const std::string& prefix) const {
+  require_positive(prefix + ".max_position_error_m", max_position_error_m);
+  require_positive(prefix + ".max_rate_rad_s", max_rate_rad_s);
+  require_in_range(prefix + ".max_tilt_deg", max_tilt_deg, 1e-3, 180.0);
+}
+
+void OutputOptions::validate(const std::string& prefix) const {
+  require(decimation >= 1, prefix + ".decimation", decimation, ">= 1");
+}
+
+void ClosedLoopSetup::validate() const {
+  require_positive("scenario.duration_s", duration_s);
+  require(std::isfinite(sample_period_s) && sample_period_s > 0.0 && sample_period_s <= 0.1,
+          "scenario.sample_period_s", sample_period_s, "in (0, 0.1]");
+  require(duration_s / sample_period_s <= 1e8, "scenario.duration_s", duration_s,
+          "at most 1e8 sample periods");
+  vehicle.validate("vehicle");
+  position.validate("position");
+  for (int i = 0; i < 3; ++i) {
+    adrc[i].validate(std::string("attitude.") + axis_name(i));
+    pid[i].validate(std::string("pid.") + axis_name(i));
+  }
+  reference.validate("reference");
+  initial.validate("initial");
+  integrator.validate("integrator");
+  disturbance.validate("disturbance");
+  bounds.validate("bounds");
+  output.validate("output");
+}
+
+VehicleParams true_vehicle(const ClosedLoopSetup& scenario) {
   VehicleParams v = scenario.vehicle;
   v.mass_kg *= scenario.disturbance.mismatch.mass_scale;
   for (int i = 0; i < 3; ++i) v.inertia_kg_m2[i] *= scenario.disturbance.mismatch.inertia_scale[i];
   return v;
 }
 
-SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options) {
+SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptions& options) {
   scenario.validate();
   const auto wall_start = std::chrono::steady_clock::now();
   const double T = scenario.sample_period_s;

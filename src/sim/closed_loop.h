@@ -18,9 +18,69 @@
 #include <string>
 #include <vector>
 
-#include "scenario/scenario.h"
+#include "control/attitude.h"
+#include "control/position_law.h"
+#include "control/target_angles.h"
+#include "model/vehicle.h"
+#include "sim/disturbance.h"
+#include "sim/integrator.h"
+#include "sim/reference.h"
 
 namespace qc {
+
+/// Initial plant state (the ESO starts at zero, as the notes fix).
+struct InitialState {
+  std::array<double, 3> position_m{0.0, -5.0, 5.0};
+  std::array<double, 3> velocity_m_s{};
+  std::array<double, 3> angle_rad{};
+  std::array<double, 3> rate_rad_s{};
+  void validate(const std::string& prefix = "initial") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const InitialState&) const = default;
+};
+
+/// A run stops as diverged when the state leaves these bounds or becomes non-finite.
+struct DivergenceBounds {
+  double max_position_error_m = 50.0;  ///< |position - reference| [m]
+  double max_rate_rad_s = 100.0;       ///< any |Euler-angle rate| [rad/s]
+  double max_tilt_deg = 90.0;          ///< tilt acos(cosφ cosθ) [deg]
+  void validate(const std::string& prefix = "bounds") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const DivergenceBounds&) const = default;
+};
+
+struct OutputOptions {
+  int decimation = 10;  ///< trajectory.csv keeps every n-th sample
+  void validate(const std::string& prefix = "output") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const OutputOptions&) const = default;
+};
+
+/// Everything one closed-loop run needs: the vehicle, the controller and its gains, the
+/// reference, the initial state, the integrator, the disturbances, the divergence bounds and
+/// the log decimation. qc::Scenario (scenario/scenario.h) is this set-up plus a file's name
+/// and description; the simulator sees only the set-up.
+struct ClosedLoopSetup {
+  double duration_s = 40.0;
+  double sample_period_s = 0.001;
+  VehicleParams vehicle{};
+  PositionGains position{};
+  TargetAngleForm target_angle_form = TargetAngleForm::kExact;
+  AttitudeControllerKind controller = AttitudeControllerKind::kAdrc;
+  std::array<AdrcAxisParams, 3> adrc = table2_adrc_params();
+  std::array<PidAxisParams, 3> pid = default_pid_params();
+  ReferenceParams reference{};
+  InitialState initial{};
+  IntegratorOptions integrator{};
+  DisturbanceParams disturbance{};
+  DivergenceBounds bounds{};
+  OutputOptions output{};
+
+  /// Throws InvalidInput naming the scenario key, its value and the allowed range.
+  void validate() const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const ClosedLoopSetup&) const = default;
+};
 
 /// Everything known at one sample.
 struct SampleRecord {
@@ -84,10 +144,11 @@ struct SimulationResult {
   double wall_time_s = 0.0;
 };
 
-/// Runs the closed loop of `scenario`. Throws InvalidInput for an invalid scenario.
-SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options = {});
+/// Runs the closed loop of `setup` (a qc::Scenario is one). Throws InvalidInput for an invalid
+/// set-up.
+SimulationResult simulate(const ClosedLoopSetup& setup, const SimulationOptions& options = {});
 
 /// The plant parameters after mismatch (nominal × scale).
-VehicleParams true_vehicle(const Scenario& scenario);
+VehicleParams true_vehicle(const ClosedLoopSetup& setup);
 
 }  // namespace qc

@@ -9,6 +9,22 @@ namespace qc {
 
 namespace odeint = boost::numeric::odeint;
 
+IntegratorMethod parse_integrator_method(const std::string& name) {
+  if (name == "rk4") return IntegratorMethod::kRk4;
+  if (name == "dopri5") return IntegratorMethod::kDopri5;
+  throw InvalidInput("integrator.method = \"" + name + "\": must be one of \"rk4\", \"dopri5\"");
+}
+
+std::string to_string(IntegratorMethod method) {
+  return method == IntegratorMethod::kRk4 ? "rk4" : "dopri5";
+}
+
+void IntegratorOptions::validate(const std::string& prefix) const {
+  require(substeps >= 1 && substeps <= 1000, prefix + ".substeps", substeps, "in [1, 1000]");
+  require_positive(prefix + ".abs_tol", abs_tol);
+  require_positive(prefix + ".rel_tol", rel_tol);
+}
+
 void HeldInputPlant::operator()(const PlantState<double>& x, PlantState<double>& dxdt,
                                 double t) const {
   PlantInput<double> in = input;

@@ -5,11 +5,27 @@
 /// hold), with Boost.Odeint: fixed-step RK4 with `substeps` steps (default), or the
 /// error-controlled Dormand-Prince 5(4) stepper.
 
+#include <string>
+
 #include "model/plant.h"
-#include "scenario/scenario.h"
 #include "sim/disturbance.h"
 
 namespace qc {
+
+/// How the plant is integrated between controller samples.
+enum class IntegratorMethod { kRk4, kDopri5 };
+IntegratorMethod parse_integrator_method(const std::string& name);
+std::string to_string(IntegratorMethod method);
+
+struct IntegratorOptions {
+  IntegratorMethod method = IntegratorMethod::kRk4;
+  int substeps = 1;       ///< RK4 steps per sample period (fixed step T/substeps)
+  double abs_tol = 1e-9;  ///< dopri5 absolute tolerance
+  double rel_tol = 1e-9;  ///< dopri5 relative tolerance
+  void validate(const std::string& prefix = "integrator") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const IntegratorOptions&) const = default;
+};
 
 /// The plant as an Odeint system: operator()(x, dxdt, t) with the held input and the
 /// time-varying external force and torque.

@@ -35,11 +35,28 @@ TEST(AttitudeTest, PidRiseTimeWithin20PercentOfAdrc) {
   }
 }
 
-TEST(AttitudeTest, RecordedTuningTargetsAreTheMeasuredAdrcRiseTimes) {
-  const double recorded[3] = {kPidTargetRiseTimeRollS, kPidTargetRiseTimePitchS,
-                              kPidTargetRiseTimeYawS};
+// With an exact observer (z1 = ω, z2 = f) the NLSEF (20) makes the rate error ζ = v - ω obey
+// ζ' = -α1·fal(ζ, ½, δ2) whatever b0 (the ESO folds (1/I - b0)·u into f). Outside the knee
+// (ζ > δ2, all of the 10-90 % rise on a unit step), d√ζ/dt = -α1/2, so the rise from ζ = 0.9
+// to ζ = 0.1 takes t_r = 2(√0.9 - √0.1)/α1: 0.0843 s for α1 = 15, 0.422 s for α1 = 3. The
+// sampled loop with a real ESO is within 5 % of it (the ESO's lag and the sampling).
+TEST(AttitudeTest, AdrcRiseTimeIsTheExactObserverRiseTime) {
+  const auto rise = adrc_rate_rise_times_s();
+  const auto p = table2_adrc_params();
   for (int axis = 0; axis < 3; ++axis) {
-    EXPECT_NEAR(adrc_step(axis).rise_time_s, recorded[axis], 2e-3) << axis_name(axis);
+    const double analytic = 2.0 * (std::sqrt(0.9) - std::sqrt(0.1)) / p[axis].nlsef.alpha1;
+    EXPECT_NEAR(rise[axis] / analytic, 1.0, 0.05) << axis_name(axis);
+    EXPECT_EQ(rise[axis], adrc_step(axis).rise_time_s) << axis_name(axis);
+  }
+}
+
+// The PID rate gain follows from the first-order loop I·ω' = K·(v - ω): rise time ln(9)·I/K.
+TEST(AttitudeTest, PidRateGainGivesTheAdrcRiseTimeOnAFirstOrderLoop) {
+  const auto rise = adrc_rate_rise_times_s();
+  const auto pid = default_pid_params();
+  for (int axis = 0; axis < 3; ++axis) {
+    const double inertia = VehicleParams{}.inertia_kg_m2[axis];
+    EXPECT_NEAR(std::log(9.0) * inertia / pid[axis].rate_kp, rise[axis], 1e-12) << axis_name(axis);
   }
 }
 

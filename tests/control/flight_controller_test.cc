@@ -34,8 +34,22 @@ TEST(FlightControllerTest, PositiveXErrorTiltsToAccelerateBack) {
   EXPECT_NEAR(cmd.target_angle_rad[0], 0.0, 1e-15);
 }
 
-TEST(FlightControllerTest, NullAttitudeControllerIsRejected) {
-  EXPECT_THROW(FlightController(FlightControllerParams{}, nullptr), std::invalid_argument);
+TEST(FlightControllerTest, InvalidPositionGainsAreRejected) {
+  FlightControllerParams p;
+  p.position.axis[1].l = 0.0;
+  EXPECT_THROW(FlightController(p, make_adrc_attitude(table2_adrc_params(), 1e-3)),
+               std::invalid_argument);
+}
+
+// The attitude controller is a closed set: the flight controller reports which one it runs.
+TEST(FlightControllerTest, AttitudeKindIsKept) {
+  const FlightController a(FlightControllerParams{},
+                           make_adrc_attitude(table2_adrc_params(), 1e-3));
+  const FlightController b(FlightControllerParams{}, make_pid_attitude(default_pid_params(), 1e-3));
+  EXPECT_EQ(a.attitude().kind(), AttitudeControllerKind::kAdrc);
+  EXPECT_EQ(b.attitude().name(), "pid");
+  EXPECT_NE(a.attitude().adrc(), nullptr);
+  EXPECT_EQ(a.attitude().pid(), nullptr);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "lyapunov/inner_loop_lyapunov.h"
 
 namespace qc {
@@ -26,6 +28,27 @@ ErrorSystemRun short_run(double e1, double e2) {
   r.e2_0 = e2;
   r.horizon_s = 2.0;
   return r;
+}
+
+// The checker's V1 (V1Candidate, which reuses the RK4 stage's arctangents) is the V1 of
+// lyapunov/position_lyapunov.h, and its V' along the system is ∇V1·(x̃2, x̃2'), on a grid that
+// spans the saturated and the linear regions.
+TEST(SubsystemsTest, V1CandidateIsPositionV1) {
+  const V1Candidate cand{kTable1X};
+  for (double e1 : {-20.0, -1.0, -1e-3, 0.0, 2e-4, 0.3, 7.0}) {
+    for (double e2 : {-5.0, -0.2, 0.0, 1e-5, 0.8, 12.0}) {
+      const double as = std::atan(sliding_argument(kTable1X, e1, e2));
+      const double aw = std::atan(velocity_argument(kTable1X, e2));
+      const double a = position_error_accel(kTable1X, e1, e2);
+      const CandidateValue cv = cand(ErrorPoint{e1, e2, as, aw, a});
+      const double v = position_v1(kTable1X, e1, e2);
+      EXPECT_NEAR(cv.v, v, 1e-14 * std::abs(v)) << e1 << " " << e2;
+      const double dot = position_v1_dot_along(kTable1X, e1, e2, a);
+      EXPECT_NEAR(cv.dot_along, dot, 1e-13 * (std::abs(dot) + 1e-300)) << e1 << " " << e2;
+      const double closed = position_v1_dot_closed_form(kTable1X, e1, e2);
+      EXPECT_NEAR(cv.closed, closed, 1e-13 * (std::abs(closed) + 1e-300)) << e1 << " " << e2;
+    }
+  }
 }
 
 TEST(SubsystemsTest, Theorem1HoldsOnTheIdealErrorSystem) {

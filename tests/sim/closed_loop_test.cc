@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <map>
 
+#include "control/error_systems.h"
 #include "control/position_law.h"
 #include "model/plant.h"
 
@@ -22,7 +24,7 @@ double error_norm(const SampleRecord& r) {
 // sees e1 = 0 and stays at zero, every rotor turns at sqrt(mg/(4 k_f)). Hover is an exact
 // equilibrium of plant plus controller: after 10 s nothing has moved beyond rounding.
 TEST(ClosedLoopTest, HoverIsAnExactEquilibrium) {
-  Scenario s;
+  ClosedLoopSetup s;
   s.duration_s = 10.0;
   s.reference.x_amplitude_m = 0.0;
   s.reference.y_amplitude_m = 0.0;
@@ -46,7 +48,7 @@ TEST(ClosedLoopTest, HoverIsAnExactEquilibrium) {
 // exact (roll) and no coupling (all rates zero at hover with a constant external torque d),
 // f = d/I exactly; the ESO must converge to it.
 TEST(ClosedLoopTest, TrueDisturbanceIsExternalTorqueOverInertiaAndEsoFindsIt) {
-  Scenario s;
+  ClosedLoopSetup s;
   s.duration_s = 3.0;
   s.reference.x_amplitude_m = 0.0;
   s.reference.y_amplitude_m = 0.0;
@@ -77,7 +79,7 @@ TEST(ClosedLoopTest, PaperSimDecaysAtTheSlowPoleOfTheLinearisedPositionLaw) {
     const long ms = std::lround(r.t_s * 1000);
     if (ms % 1000 == 0) error_at[ms / 1000] = error_norm(r);
   };
-  const auto r = simulate(Scenario{}, o);
+  const auto r = simulate(ClosedLoopSetup{}, o);
   ASSERT_FALSE(r.diverged) << r.diverged_reason;
   const PositionAxisGains g = PositionGains{}.axis[0];
   const double b = g.l * (g.m + g.n), c = g.k * g.m;
@@ -98,19 +100,14 @@ TEST(ClosedLoopTest, PaperSimDecaysAtTheSlowPoleOfTheLinearisedPositionLaw) {
 // from the same initial error (x̃1 = 0, x̃2 = -ẋ^d(0) = -1 m/s), is still 0.03 m off at 3 s.
 TEST(ClosedLoopTest, PaperClaimOfTwoCentimetresAfterThreeSecondsFailsFromRest) {
   const PositionAxisGains g = PositionGains{}.axis[0];
-  double e1 = 0.0, e2 = -1.0;
-  const double h = 1e-4;
-  auto f = [&](double a, double v) { return position_virtual_control(g, a, v, 0.0); };
-  for (int k = 0; k < 30000; ++k) {  // RK4 to t = 3 s
-    const double k1a = e2, k1v = f(e1, e2);
-    const double k2a = e2 + h / 2 * k1v, k2v = f(e1 + h / 2 * k1a, e2 + h / 2 * k1v);
-    const double k3a = e2 + h / 2 * k2v, k3v = f(e1 + h / 2 * k2a, e2 + h / 2 * k2v);
-    const double k4a = e2 + h * k3v, k4v = f(e1 + h * k3a, e2 + h * k3v);
-    e1 += h / 6 * (k1a + 2 * k2a + 2 * k3a + k4a);
-    e2 += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
-  }
+  // The error system (7)-(9) (control/error_systems.h) integrated by Odeint's RK4 to t = 3 s.
+  std::array<double, 2> x{0.0, -1.0};
+  boost::numeric::odeint::integrate_const(
+      boost::numeric::odeint::runge_kutta4<std::array<double, 2>>{}, PositionErrorSystem<>{g}, x,
+      0.0, 3.0, 1e-4);
+  const double e1 = x[0];
   EXPECT_GT(std::abs(e1), 0.02);
-  Scenario s;
+  ClosedLoopSetup s;
   s.duration_s = 4.0;
   const auto r = simulate(s);
   EXPECT_GT(r.metrics.max_xy_axis_error_after_3s_m, std::abs(e1));
@@ -121,7 +118,7 @@ TEST(ClosedLoopTest, PaperClaimOfTwoCentimetresAfterThreeSecondsFailsFromRest) {
 }
 
 TEST(ClosedLoopTest, LeavingTheBoundsStopsTheRunAsDiverged) {
-  Scenario s;
+  ClosedLoopSetup s;
   s.initial.angle_rad = {0.5, 0.0, 0.0};
   s.bounds.max_tilt_deg = 10.0;
   const auto r = simulate(s);
@@ -133,7 +130,7 @@ TEST(ClosedLoopTest, LeavingTheBoundsStopsTheRunAsDiverged) {
 TEST(ClosedLoopTest, NonFiniteStateIsReportedAsDivergence) {
   // An absurd external torque (1e300 N·m) overflows the rates within a few samples; with every
   // bound opened, only the finiteness check can stop the run.
-  Scenario s;
+  ClosedLoopSetup s;
   s.disturbance.torque.constant_Nm = {1e300, 1e300, 0.0};
   s.bounds.max_position_error_m = 1e300;
   s.bounds.max_tilt_deg = 180.0;
@@ -145,18 +142,33 @@ TEST(ClosedLoopTest, NonFiniteStateIsReportedAsDivergence) {
   EXPECT_LT(r.simulated_s, 5.0);
 }
 
+// The position error is set by the position law (9): after the initial transient it decays at
+// the slow pole λ of the linearised law (above) whichever inner loop flies the attitude, and
+// the PID rate loop is tuned to the ADRC's rise time (control/attitude.h). So the PID's RMS
+// error over [10 s, 20 s] is (a) below its error at 3 s times exp(-7λ), the decay envelope
+// from 3 s to 10 s (the RMS over a decaying tail is below its start), and (b) within 20 % of
+// the ADRC's on the same run. A 10x regression of either loop fails both.
 TEST(ClosedLoopTest, PidBaselineFliesTheSameCircle) {
-  Scenario s;
-  s.controller = AttitudeControllerKind::kPid;
+  ClosedLoopSetup s;
   s.duration_s = 20.0;
+  const auto adrc = simulate(s);
+  s.controller = AttitudeControllerKind::kPid;
   const auto r = simulate(s);
   ASSERT_FALSE(r.diverged) << r.diverged_reason;
+  ASSERT_FALSE(adrc.diverged) << adrc.diverged_reason;
   EXPECT_TRUE(std::isnan(r.log.back().z2[0]));
-  EXPECT_LT(r.metrics.rms_position_error_after_10s_m, 0.05);
+  const PositionAxisGains g = PositionGains{}.axis[0];
+  const double b = g.l * (g.m + g.n), c = g.k * g.m;
+  const double slow = (b - std::sqrt(b * b - 4 * c)) / 2;
+  EXPECT_LT(r.metrics.rms_position_error_after_10s_m,
+            r.metrics.position_error_at_3s_m * std::exp(-7.0 * slow));
+  EXPECT_NEAR(
+      r.metrics.rms_position_error_after_10s_m / adrc.metrics.rms_position_error_after_10s_m, 1.0,
+      0.2);
 }
 
 TEST(ClosedLoopTest, InvalidScenarioIsRejectedBeforeRunning) {
-  Scenario s;
+  ClosedLoopSetup s;
   s.sample_period_s = 0.0;
   EXPECT_THROW(simulate(s), std::invalid_argument);
 }
@@ -173,7 +185,7 @@ namespace {
 // PID alike (the attitude loop cannot help). s = 1.2, Table-1-form z gains: z̃ = -0.17994 m.
 TEST(ClosedLoopTest, MassMismatchGivesTheSteadyAltitudeOffsetOfTheArctanLaw) {
   for (auto kind : {AttitudeControllerKind::kAdrc, AttitudeControllerKind::kPid}) {
-    Scenario s;
+    ClosedLoopSetup s;
     s.controller = kind;
     s.duration_s = 40.0;
     s.reference.x_amplitude_m = 0.0;
