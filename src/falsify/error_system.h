@@ -7,15 +7,15 @@
 ///
 ///   x̃1' = x̃2,   x̃2' = τ(x̃1, x̃2) - ẍ^d + d                       (7)-(9), d additive
 ///
-/// τ - ẍ^d is qc::position_error_accel (lyapunov/position_lyapunov.h), i.e. (9) written once
-/// in control/position_law.h. The same step runs on double (re-simulation, NLopt, random) and
-/// on an AD scalar (the Ipopt transcription's exact Jacobian). Units: x̃1 [m], x̃2 [m/s], d
-/// [m/s²].
+/// x̃2' is qc::position_error_accel_perturbed (control/error_systems.h), i.e. (7)-(9) written
+/// once; this functor only makes d a function of time. The same step runs on double (re-simulation,
+/// NLopt, random) and on an AD scalar (the Ipopt transcription's exact Jacobian). Units: x̃1 [m], x̃2
+/// [m/s], d [m/s²].
 
 #include <array>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
-#include "lyapunov/position_lyapunov.h"
+#include "control/error_systems.h"
 
 namespace qc {
 
@@ -26,7 +26,7 @@ struct DisturbedErrorSystem {
   DisturbanceFn disturbance;  ///< t -> d(t) [m/s²], returns S or double
   void operator()(const std::array<S, 2>& x, std::array<S, 2>& dxdt, double t) const {
     dxdt[0] = x[1];
-    dxdt[1] = position_error_accel(*gains, x[0], x[1]) + disturbance(t);
+    dxdt[1] = position_error_accel_perturbed(*gains, x[0], x[1], S(disturbance(t)));
   }
 };
 

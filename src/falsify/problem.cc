@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/error_systems.h"
 #include "core/error.h"
 #include "falsify/error_system.h"
 #include "lyapunov/inner_loop_lyapunov.h"
@@ -190,7 +191,7 @@ bool run_error_system(const ErrorSystemSetup& s, const Disturbance& dist, Sink&&
   for (long k = 0; k <= n; ++k) {
     const double t = double(k) * h;
     const double d = dist.value(t);
-    const double accel = position_error_accel(g, x[0], x[1]) + d;
+    const double accel = position_error_accel_perturbed(g, x[0], x[1], d);
     if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(accel)) finite = false;
     sink(t, x[0], x[1], d, accel);
     if (k == n) break;
@@ -249,8 +250,9 @@ std::vector<InnerSeriesRow> run_inner(const InnerLoopSetup& s, const Disturbance
     rows.push_back({t, v, v_dot, x1, c.z1, c.z2, f, zeta, e1, c.z2 - f, inner_loop_v3(zeta),
                     inner_loop_v3_dot_closed_form(s.params.eso, s.params.nlsef, zeta, v_dot, e1),
                     std::numeric_limits<double>::quiet_NaN()});
-    // Plant (14) over [t, t+T] with u held: x1 += ∫ f + b·u·T, exact (f = f0 + ∫ω).
-    x1 += s.f0 * T + dist.integral2(t + T) - dist.integral2(t) + s.b_true * c.torque_Nm * T;
+    // Plant (14) over [t, t+T] with u held, exact: ∫f = f0·T + ∫∫ω over the period.
+    const double f_integral = s.f0 * T + (dist.integral2(t + T) - dist.integral2(t));
+    x1 = inner_loop_plant_zoh_step(x1, f_integral, s.b_true, c.torque_Nm, T);
   }
   return rows;
 }

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: MIT
+// End-to-end tests of `quadcert falsify`: run the built program (QUADCERT_BINARY) in a fresh
+// folder and read what it wrote.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class FalsifyCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("qc_falsify_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  int run(const std::string& args) {
+    const std::string cmd = "cd '" + dir_.string() + "' && '" + QUADCERT_BINARY + "' " + args +
+                            " > stdout.txt 2> stderr.txt";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string read(const fs::path& p) const {
+    std::ifstream in(dir_ / p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  fs::path dir_;
+};
+
+/// A fast problem: the x error system over 4 s (200 RK4 steps), 2 pieces of |d| <= 2.
+const std::string kSmall =
+    "falsify --system error-system --axis x --objective peak-position-error --class "
+    "piecewise-constant --set bound=2 --set pieces=2 --set horizon_s=4 --set step_s=0.02 "
+    "--budget 30 --no-plots --out out";
+
+TEST_F(FalsifyCliTest, MethodAllWritesTheJsonWithEveryKeyAndOneEntryPerMethod) {
+  ASSERT_EQ(run(kSmall), 0) << read("stderr.txt");
+  const auto j = nlohmann::json::parse(read("out/falsify.json"));
+  for (const char* key : {"system", "axis", "objective", "class", "method", "budget", "evaluations",
+                          "best_value", "best_parameters", "wall_time_s", "optimizer_status",
+                          "verdict", "history", "methods", "comparison", "replay"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["verdict"]["word"], "none-found-within-budget");
+  EXPECT_EQ(j["class"]["bound"], 2.0);
+  EXPECT_EQ(j["methods"].size(), 6u);  // random, isres, crs2, direct-l, mlsl, ipopt
+  for (const auto& m : j["methods"]) EXPECT_LE(m["evaluations"].get<long>(), 30);
+  // d ≡ D is in the class: the best is at least the constant-D response, and the supremum
+  // tan(D/m)/k = 0.1838 is an upper bound.
+  EXPECT_LE(j["best_value"].get<double>(), std::tan(2.0 / 5.0) / 2.3 * (1.0 + 1e-4));
+  EXPECT_TRUE(fs::exists(dir_ / "out/disturbance.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/response.csv"));
+}
+
+TEST_F(FalsifyCliTest, ThresholdBelowTheReachablePeakIsACounterexampleWithExitOne) {
+  ASSERT_EQ(run(kSmall + " --method direct-l --set threshold=0.05"), 1) << read("stderr.txt");
+  const auto j = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_EQ(j["verdict"]["word"], "counterexample");
+  EXPECT_TRUE(j["optimizer_status"].is_string());
+}
+
+TEST_F(FalsifyCliTest, BadInputExitsTwoAndWritesNothing) {
+  const std::string base = "falsify --out out --budget 5 ";
+  for (const std::string args :
+       {base + "--system error-system --objective peak-position-error --class steps",
+        base + "--system plant --objective m1 --class sinusoids",
+        base + "--system error-system --objective m1 --class sinusoids",
+        base + "--system error-system --axis roll --objective v1dot --class sinusoids",
+        base + "--system error-system --objective v1dot --class sinusoids --method newton",
+        base + "--system error-system --objective v1dot --class sinusoids --set bound=0",
+        base + "--system error-system --objective v1dot --class sinusoids "
+               "--set frequency_lo_hz=3 --set frequency_hi_hz=1",
+        base + "--system inner-loop --objective m1 --class sinusoids --method ipopt",
+        "falsify --out out --budget 0 --system error-system --objective v1dot --class "
+        "sinusoids"}) {
+    EXPECT_EQ(run(args), 2) << args << "\n" << read("stderr.txt");
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << args;
+  }
+}
+
+}  // namespace
