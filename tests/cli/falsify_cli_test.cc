@@ -76,7 +76,7 @@ TEST_F(FalsifyCliTest, ThresholdBelowTheReachablePeakIsACounterexampleWithExitOn
 
 TEST_F(FalsifyCliTest, BadInputExitsTwoAndWritesNothing) {
   const std::string base = "falsify --out out --budget 5 ";
-  for (const std::string args :
+  for (const std::string& args :
        {base + "--system error-system --objective peak-position-error --class steps",
         base + "--system plant --objective m1 --class sinusoids",
         base + "--system error-system --objective m1 --class sinusoids",
@@ -86,8 +86,8 @@ TEST_F(FalsifyCliTest, BadInputExitsTwoAndWritesNothing) {
         base + "--system error-system --objective v1dot --class sinusoids "
                "--set frequency_lo_hz=3 --set frequency_hi_hz=1",
         base + "--system inner-loop --objective m1 --class sinusoids --method ipopt",
-        "falsify --out out --budget 0 --system error-system --objective v1dot --class "
-        "sinusoids"}) {
+        std::string("falsify --out out --budget 0 --system error-system --objective v1dot "
+                    "--class sinusoids")}) {
     EXPECT_EQ(run(args), 2) << args << "\n" << read("stderr.txt");
     EXPECT_FALSE(fs::exists(dir_ / "out")) << args;
   }
