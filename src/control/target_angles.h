@@ -8,10 +8,11 @@
 ///   φ^d = asin((τ1 sinψ^d - τ2 cosψ^d) / u1)                            (11)
 ///   θ^d = atan((τ1 cosψ^d + τ2 sinψ^d) / (u1 cosφ^d))     as printed    (12)
 ///
-/// Putting φ^d, θ^d, u1 back into (1)-(3) shows that (11) is exact but (12) is not: (1)-(3)
-/// give sinθ^d·cosφ^d·u1 = τ1 cosψ + τ2 sinψ, so the printed argument is sinθ^d, not tanθ^d.
-/// The exact inverse is θ^d = atan2(τ1 cosψ^d + τ2 sinψ^d, τ3 + g). The project uses the exact
-/// form by default and keeps the printed one as an option (erratum E2, proofs/errata.md).
+/// Putting φ^d, θ^d, u1 back into (1)-(3) (qc::thrust_acceleration, model/plant.h) shows that (11)
+/// is exact but (12) is not: (1)-(3) give sinθ^d·cosφ^d·u1 = τ1 cosψ + τ2 sinψ, so the printed
+/// argument is sinθ^d, not tanθ^d. The exact inverse is θ^d = atan2(τ1 cosψ^d + τ2 sinψ^d, τ3 + g).
+/// The project uses the exact form by default and keeps the printed one as an option (erratum E2,
+/// proofs/errata.md).
 
 #include <cmath>
 #include <string>
@@ -54,17 +55,6 @@ TargetAttitude<S> target_attitude(const S& tau1, const S& tau2, const S& tau3, c
     out.pitch_rad = atan2(horizontal, vertical);  // exact inverse of (1)-(3)
   }
   return out;
-}
-
-/// The forward map of (1)-(3) without gravity: the accelerations (τ1, τ2, τ3 + g) that attitude
-/// (φ, θ, ψ) and normalised thrust u1 produce. Used for the round trip of (11)-(12).
-struct ThrustDirection {
-  double ax, ay, az_plus_g;
-};
-inline ThrustDirection thrust_acceleration(double roll, double pitch, double yaw, double u1) {
-  return {(std::sin(pitch) * std::cos(roll) * std::cos(yaw) + std::sin(yaw) * std::sin(roll)) * u1,
-          (std::sin(pitch) * std::cos(roll) * std::sin(yaw) - std::cos(yaw) * std::sin(roll)) * u1,
-          std::cos(pitch) * std::cos(roll) * u1};
 }
 
 }  // namespace qc

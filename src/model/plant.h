@@ -53,6 +53,28 @@ struct PlantInput {
   std::array<S, 3> torque_Nm{};  ///< external torque about roll/pitch/yaw [N·m]
 };
 
+/// The thrust terms of (1)-(3) from the attitude's sines and cosines: the earth-frame
+/// acceleration (without gravity and external force) that attitude (φ, θ, ψ) and normalised
+/// thrust u1 = F/m produce. [m/s²]
+template <class S>
+std::array<S, 3> thrust_acceleration_from_trig(const S& sphi, const S& cphi, const S& sth,
+                                               const S& cth, const S& spsi, const S& cpsi,
+                                               const S& u1) {
+  return {(sth * cphi * cpsi + spsi * sphi) * u1,  // (1)
+          (sth * cphi * spsi - cpsi * sphi) * u1,  // (2)
+          (cth * cphi) * u1};                      // (3), + g on the left
+}
+
+/// The thrust terms of (1)-(3) for roll φ, pitch θ, yaw ψ [rad] and u1 [m/s²]: (τ1, τ2, τ3 + g)
+/// of the position laws when the attitude is the target one (the round trip of (11)-(12)).
+template <class S>
+std::array<S, 3> thrust_acceleration(const S& roll, const S& pitch, const S& yaw, const S& u1) {
+  using std::cos;
+  using std::sin;
+  return thrust_acceleration_from_trig(S(sin(roll)), S(cos(roll)), S(sin(pitch)), S(cos(pitch)),
+                                       S(sin(yaw)), S(cos(yaw)), u1);
+}
+
 /// Right-hand side of (1)-(6): writes dx/dt of state `s` under input `in` into `ds`.
 template <class S>
 void plant_rhs(const VehicleParams& p, const PlantState<S>& s, const PlantInput<S>& in,
@@ -74,9 +96,11 @@ void plant_rhs(const VehicleParams& p, const PlantState<S>& s, const PlantInput<
   ds[kX] = s[kVx];
   ds[kY] = s[kVy];
   ds[kZ] = s[kVz];
-  ds[kVx] = (sth * cphi * cpsi + spsi * sphi) * u1 + in.force_N[0] / p.mass_kg;  // (1)
-  ds[kVy] = (sth * cphi * spsi - cpsi * sphi) * u1 + in.force_N[1] / p.mass_kg;  // (2)
-  ds[kVz] = (cth * cphi) * u1 - p.gravity_m_s2 + in.force_N[2] / p.mass_kg;      // (3)
+  const std::array<S, 3> thrust =
+      thrust_acceleration_from_trig(sphi, cphi, sth, cth, spsi, cpsi, u1);
+  ds[kVx] = thrust[0] + in.force_N[0] / p.mass_kg;                   // (1)
+  ds[kVy] = thrust[1] + in.force_N[1] / p.mass_kg;                   // (2)
+  ds[kVz] = thrust[2] - p.gravity_m_s2 + in.force_N[2] / p.mass_kg;  // (3)
   ds[kPhi] = pd;
   ds[kTheta] = td;
   ds[kPsi] = sd;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "control/rate_step_response.h"
 
@@ -91,6 +93,92 @@ TEST(AttitudeTest, ControllerKindNamesParse) {
   EXPECT_EQ(parse_attitude_controller_kind("adrc"), AttitudeControllerKind::kAdrc);
   EXPECT_EQ(parse_attitude_controller_kind("pid"), AttitudeControllerKind::kPid);
   EXPECT_THROW(parse_attitude_controller_kind("lqr"), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The contract every attitude axis controller must meet (one typed suite over ADRC and PID):
+//  - finite commands on a long run of bounded measurements;
+//  - reset() restores the initial state: a run after reset repeats the first run bit for bit;
+//  - on the single-axis plant (13)-(14) with a constant disturbance f (an unknown torque), the
+//    rate loop alone converges to the rate reference (ADRC: the ESO estimates f; PID: the
+//    integral), and the angle loop converges to the target angle.
+
+template <class C>
+struct AxisFactory;
+template <>
+struct AxisFactory<AdrcAxisController> {
+  static AdrcAxisController make() { return {table2_adrc_params()[kRoll], 1e-3, false}; }
+};
+template <>
+struct AxisFactory<PidAxisController> {
+  static PidAxisController make() { return {default_pid_params()[kRoll], 1e-3, false}; }
+};
+
+template <class C>
+class AxisControllerContract : public ::testing::Test {};
+using AxisControllers = ::testing::Types<AdrcAxisController, PidAxisController>;
+TYPED_TEST_SUITE(AxisControllerContract, AxisControllers);
+
+/// Closed loop of one roll axis: angle' = rate, rate' = f + u/I (exact for u held over T up to
+/// the angle's O(T²), which is the same for every controller).
+template <class C>
+std::pair<double, double> fly_axis(C& c, double target_rad, double f, int samples) {
+  const double T = 1e-3, inertia = VehicleParams{}.inertia_kg_m2[kRoll];
+  double angle = 0.0, rate = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    const double u = c.step({target_rad, angle, rate}).torque_Nm;
+    angle += T * rate + 0.5 * T * T * (f + u / inertia);
+    rate += T * (f + u / inertia);
+  }
+  return {angle, rate};
+}
+
+TYPED_TEST(AxisControllerContract, CommandsStayFinite) {
+  auto c = AxisFactory<TypeParam>::make();
+  for (int k = 0; k < 5000; ++k) {
+    const AxisCommand cmd = c.step({std::sin(0.001 * k), 0.3 * std::cos(0.002 * k), 2.0});
+    ASSERT_TRUE(std::isfinite(cmd.torque_Nm) && std::isfinite(cmd.rate_ref_rad_s)) << k;
+  }
+}
+
+TYPED_TEST(AxisControllerContract, ResetRepeatsTheFirstRun) {
+  auto c = AxisFactory<TypeParam>::make();
+  std::vector<double> first;
+  for (int k = 0; k < 300; ++k) first.push_back(c.step({0.2, 0.001 * k, 0.1}).torque_Nm);
+  c.reset();
+  for (int k = 0; k < 300; ++k) ASSERT_EQ(c.step({0.2, 0.001 * k, 0.1}).torque_Nm, first[k]) << k;
+}
+
+TYPED_TEST(AxisControllerContract, RateLoopRejectsAConstantDisturbance) {
+  auto c = AxisFactory<TypeParam>::make();
+  const double T = 1e-3, inertia = VehicleParams{}.inertia_kg_m2[kRoll], f = 20.0, v = 0.5;
+  double rate = 0.0;
+  for (int k = 0; k < 5000; ++k) rate += T * (f + c.step_rate(v, rate).torque_Nm / inertia);
+  EXPECT_NEAR(rate, v, 1e-3);
+}
+
+TYPED_TEST(AxisControllerContract, AngleLoopReachesTheTargetUnderAConstantDisturbance) {
+  auto c = AxisFactory<TypeParam>::make();
+  // Roll's outer loop (24) has kp = 1/s: after 15 s the error is about e^-15 of the step.
+  const auto [angle, rate] = fly_axis(c, 0.1, 20.0, 15000);
+  EXPECT_NEAR(angle, 0.1, 1e-3);
+  EXPECT_NEAR(rate, 0.0, 1e-3);
+}
+
+// The three-axis controllers are the same closed set: both kinds name themselves and reset.
+TEST(AttitudeTest, ThreeAxisControllersResetAndName) {
+  for (auto c : {make_adrc_attitude(table2_adrc_params(), 1e-3),
+                 make_pid_attitude(default_pid_params(), 1e-3)}) {
+    const std::array<AxisMeasurement, 3> m{AxisMeasurement{0.1, 0.0, 0.0},
+                                           AxisMeasurement{-0.1, 0.0, 0.0},
+                                           AxisMeasurement{3.0, -3.0, 0.0}};
+    const auto first = c.step(m);
+    c.step(m);
+    c.reset();
+    const auto again = c.step(m);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(again[i].torque_Nm, first[i].torque_Nm) << c.name();
+    EXPECT_EQ(c.name(), to_string(c.kind()));
+  }
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "model/plant.h"
+
 namespace qc {
 namespace {
 
@@ -14,9 +16,9 @@ constexpr double kG = 9.81;
 void expect_round_trip(double t1, double t2, double t3, double yaw, double tol) {
   const auto a = target_attitude(t1, t2, t3, yaw, kG, TargetAngleForm::kExact);
   const auto f = thrust_acceleration(a.roll_rad, a.pitch_rad, yaw, a.thrust_accel);
-  EXPECT_NEAR(f.ax, t1, tol);
-  EXPECT_NEAR(f.ay, t2, tol);
-  EXPECT_NEAR(f.az_plus_g, t3 + kG, tol);
+  EXPECT_NEAR(f[0], t1, tol);
+  EXPECT_NEAR(f[1], t2, tol);
+  EXPECT_NEAR(f[2], t3 + kG, tol);
 }
 
 TEST(TargetAnglesTest, ExactFormRoundTripsThroughEquations1To3) {
@@ -39,7 +41,7 @@ TEST(TargetAnglesTest, PrintedEquation12FailsTheRoundTrip) {
   const auto f =
       thrust_acceleration(printed.roll_rad, printed.pitch_rad, 0.0, printed.thrust_accel);
   // The printed form under-tilts: the realised horizontal acceleration is u1·sin(atan(sinθ)).
-  EXPECT_GT(std::abs(f.ax - 3.0), 0.1);
+  EXPECT_GT(std::abs(f[0] - 3.0), 0.1);
   // Both forms agree to first order for small tilt: relative error ~ θ²/2.
   const auto e_small = target_attitude(0.01, 0.0, 0.0, 0.0, kG, TargetAngleForm::kExact);
   const auto p_small = target_attitude(0.01, 0.0, 0.0, 0.0, kG, TargetAngleForm::kPrinted);

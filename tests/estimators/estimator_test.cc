@@ -5,9 +5,12 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
 
 #include "core/error.h"
+#include "model/fal.h"
 
 namespace qc {
 namespace {
@@ -166,6 +169,84 @@ TEST(EstimatorTest, FactoryNamesRoundTripAndBadOptionsThrow) {
   o.nonlinear.beta2 = 0.0;
   EXPECT_THROW(make_estimator(o), InvalidInput);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The contract every estimator must meet (one suite over every kind, as Crocoddyl runs one
+// suite over every model). Each property is derived, not measured:
+//  - reset(z1, z2) sets the state, and a run after reset repeats the first run bit for bit
+//    (the estimator keeps no other state);
+//  - no NaN or infinity over a long run with a bounded chirp measurement and noise;
+//  - with f = 0 and a constant input u the plant is ẋ1 = b0·u; nothing must be attributed to
+//    f: z2 -> 0 (the fixed point of every map has e1 = 0, then z2 = f = 0);
+//  - on a ramp f = r·t (ω = r constant) the error system (18)-(19) has the fixed point
+//    fal(e1) = -r/β2, e2 = β1·e1 (linear ESO: fal(e1) = e1, β2 = ω0²); the error settles there
+//    and does not grow.
+
+class EstimatorContract : public ::testing::TestWithParam<EstimatorKind> {};
+
+TEST_P(EstimatorContract, ResetSetsTheStateAndRepeatsARun) {
+  auto est = make_estimator(options_of(GetParam()));
+  est->reset(0.25, -3.0);
+  EXPECT_EQ(est->z1(), 0.25);
+  EXPECT_EQ(est->z2(), -3.0);
+  std::vector<double> first;
+  for (int k = 0; k < 300; ++k) {
+    est->update(std::sin(0.01 * k), 0.001 * std::cos(0.03 * k));
+    first.push_back(est->z2());
+  }
+  est->reset(0.25, -3.0);
+  for (int k = 0; k < 300; ++k) {
+    est->update(std::sin(0.01 * k), 0.001 * std::cos(0.03 * k));
+    ASSERT_EQ(est->z2(), first[std::size_t(k)]) << est->name() << " sample " << k;
+  }
+}
+
+TEST_P(EstimatorContract, StaysFiniteOnANoisyChirp) {
+  auto est = make_estimator(options_of(GetParam()));
+  est->reset(0.0, 0.0);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  for (int k = 0; k < 5000; ++k) {
+    const double t = k * kT;
+    est->update(std::sin(2.0 * kPi * (1.0 + 5.0 * t) * t) + noise(rng), 0.0);
+    ASSERT_TRUE(std::isfinite(est->z1()) && std::isfinite(est->z2())) << est->name() << " " << k;
+  }
+}
+
+TEST_P(EstimatorContract, InputEntersThroughB0) {
+  auto est = make_estimator(options_of(GetParam()));
+  est->reset(0.0, 0.0);
+  const double u = 0.002;  // b0·u = 1 rad/s²
+  for (int k = 0; k < 2000; ++k) est->update(kB0 * u * k * kT, u);
+  EXPECT_NEAR(est->z2(), 0.0, 1e-6) << est->name();
+}
+
+TEST_P(EstimatorContract, RampErrorSettlesAndDoesNotGrow) {
+  auto est = make_estimator(options_of(GetParam()));
+  est->reset(0.0, 0.0);
+  const double r = 50.0;  // f = r·t [rad/s²]; the plant held at x1 = 0 by u = -f/b0
+  double err_1s = 0.0;
+  for (int k = 0; k <= 2000; ++k) {
+    const double f = r * k * kT;
+    if (k == 1000) err_1s = est->z2() - f;
+    if (k == 2000) EXPECT_NEAR(est->z2() - f, err_1s, 1e-6 * r) << est->name();
+    est->update(0.0, -f / kB0);
+  }
+  const EstimatorOptions o = options_of(GetParam());
+  const double e1 =
+      is_nonlinear(o.kind)
+          ? -fal_inverse_nonnegative(r / o.nonlinear.beta2, o.nonlinear.alpha, o.nonlinear.delta1)
+          : -r / o.linear.beta2();
+  const double beta1 = is_nonlinear(o.kind) ? o.nonlinear.beta1 : o.linear.beta1();
+  EXPECT_NEAR(err_1s, beta1 * e1, 0.05 * std::abs(beta1 * e1)) << est->name();
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryEstimator, EstimatorContract, ::testing::ValuesIn(kAllKinds),
+                         [](const auto& info) {
+                           std::string n = to_string(info.param);
+                           for (auto& c : n) c = (c == '-') ? '_' : c;
+                           return n;
+                         });
 
 }  // namespace
 }  // namespace qc
