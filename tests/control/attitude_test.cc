@@ -152,8 +152,10 @@ TYPED_TEST(AxisControllerContract, ResetRepeatsTheFirstRun) {
 TYPED_TEST(AxisControllerContract, RateLoopRejectsAConstantDisturbance) {
   auto c = AxisFactory<TypeParam>::make();
   const double T = 1e-3, inertia = VehicleParams{}.inertia_kg_m2[kRoll], f = 20.0, v = 0.5;
+  // The slowest pole of either loop is the PID's integral corner, K/I/kPidIntegralCornerRatio
+  // = ln 9/(0.084 s)/30 = 0.87/s: after 20 s its share of the initial error is e^-17.
   double rate = 0.0;
-  for (int k = 0; k < 5000; ++k) rate += T * (f + c.step_rate(v, rate).torque_Nm / inertia);
+  for (int k = 0; k < 20000; ++k) rate += T * (f + c.step_rate(v, rate).torque_Nm / inertia);
   EXPECT_NEAR(rate, v, 1e-3);
 }
 

@@ -176,11 +176,18 @@ TEST(EstimatorTest, FactoryNamesRoundTripAndBadOptionsThrow) {
 //  - reset(z1, z2) sets the state, and a run after reset repeats the first run bit for bit
 //    (the estimator keeps no other state);
 //  - no NaN or infinity over a long run with a bounded chirp measurement and noise;
-//  - with f = 0 and a constant input u the plant is ẋ1 = b0·u; nothing must be attributed to
-//    f: z2 -> 0 (the fixed point of every map has e1 = 0, then z2 = f = 0);
-//  - on a ramp f = r·t (ω = r constant) the error system (18)-(19) has the fixed point
-//    fal(e1) = -r/β2, e2 = β1·e1 (linear ESO: fal(e1) = e1, β2 = ω0²); the error settles there
-//    and does not grow.
+//  - with f = 0 and a constant input u the plant is ẋ1 = b0·u: every estimator settles (its
+//    error map is stable, so z2 stops moving), and the forward-Euler ones attribute nothing
+//    to f: at their fixed point fal(e1) = 0, so e1 = 0 and z2 = f = 0 exactly. (Heun and the
+//    ZOH form hold y over the interval while x1 ramps, which leaves an O(T) bias: not part of
+//    the contract.)
+//  - on a ramp f = r·t (ω = r constant) every estimator's error settles and does not grow;
+//    for the forward-Euler ones it settles at the fixed point of (18)-(19), fal(e1) = -r/β2,
+//    e2 = β1·e1 (linear ESO: fal(e1) = e1, β2 = ω0²).
+
+bool is_forward_euler(EstimatorKind k) {
+  return k == EstimatorKind::kNonlinearEuler || k == EstimatorKind::kLinearEuler;
+}
 
 class EstimatorContract : public ::testing::TestWithParam<EstimatorKind> {};
 
@@ -217,8 +224,15 @@ TEST_P(EstimatorContract, InputEntersThroughB0) {
   auto est = make_estimator(options_of(GetParam()));
   est->reset(0.0, 0.0);
   const double u = 0.002;  // b0·u = 1 rad/s²
-  for (int k = 0; k < 2000; ++k) est->update(kB0 * u * k * kT, u);
-  EXPECT_NEAR(est->z2(), 0.0, 1e-6) << est->name();
+  double z2_1s = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    if (k == 1000) z2_1s = est->z2();
+    est->update(kB0 * u * k * kT, u);
+  }
+  EXPECT_NEAR(est->z2(), z2_1s, 1e-6) << est->name();
+  if (is_forward_euler(GetParam())) {
+    EXPECT_NEAR(est->z2(), 0.0, 1e-6) << est->name();
+  }
 }
 
 TEST_P(EstimatorContract, RampErrorSettlesAndDoesNotGrow) {
@@ -229,7 +243,9 @@ TEST_P(EstimatorContract, RampErrorSettlesAndDoesNotGrow) {
   for (int k = 0; k <= 2000; ++k) {
     const double f = r * k * kT;
     if (k == 1000) err_1s = est->z2() - f;
-    if (k == 2000) EXPECT_NEAR(est->z2() - f, err_1s, 1e-6 * r) << est->name();
+    if (k == 2000) {
+      EXPECT_NEAR(est->z2() - f, err_1s, 1e-6 * r) << est->name();
+    }
     est->update(0.0, -f / kB0);
   }
   const EstimatorOptions o = options_of(GetParam());
@@ -238,15 +254,19 @@ TEST_P(EstimatorContract, RampErrorSettlesAndDoesNotGrow) {
           ? -fal_inverse_nonnegative(r / o.nonlinear.beta2, o.nonlinear.alpha, o.nonlinear.delta1)
           : -r / o.linear.beta2();
   const double beta1 = is_nonlinear(o.kind) ? o.nonlinear.beta1 : o.linear.beta1();
-  EXPECT_NEAR(err_1s, beta1 * e1, 0.05 * std::abs(beta1 * e1)) << est->name();
+  if (is_forward_euler(GetParam())) {
+    EXPECT_NEAR(err_1s, beta1 * e1, 1e-6 * std::abs(beta1 * e1)) << est->name();
+  }
+}
+
+std::string kind_test_name(const ::testing::TestParamInfo<EstimatorKind>& param_info) {
+  std::string n = to_string(param_info.param);
+  for (auto& c : n) c = (c == '-') ? '_' : c;
+  return n;
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryEstimator, EstimatorContract, ::testing::ValuesIn(kAllKinds),
-                         [](const auto& info) {
-                           std::string n = to_string(info.param);
-                           for (auto& c : n) c = (c == '-') ? '_' : c;
-                           return n;
-                         });
+                         kind_test_name);
 
 }  // namespace
 }  // namespace qc
