@@ -39,11 +39,24 @@ struct InitialState {
   bool operator==(const InitialState&) const = default;
 };
 
-/// A run stops as diverged when the state leaves these bounds or becomes non-finite.
+/// A run stops as diverged when the plant state, or the observer and controller state, leaves
+/// these bounds or becomes non-finite (sim/closed_loop.h reports the first cause).
 struct DivergenceBounds {
   double max_position_error_m = 50.0;  ///< |position - reference| [m]
   double max_rate_rad_s = 100.0;       ///< any |Euler-angle rate| [rad/s]
   double max_tilt_deg = 90.0;          ///< tilt acos(cosφ cosθ) [deg]
+  /// Any |z1| of the ESO (16) [rad/s]. z1 estimates the body rate, which max_rate_rad_s
+  /// bounds at 100 rad/s: an estimate ten times beyond any rate the run allows is no estimate.
+  double max_observer_rate_rad_s = 1000.0;
+  /// Any |z2| of the ESO (17) [rad/s²]. z2 estimates the total disturbance f; the default
+  /// rotors give roll/pitch at most L·k_f·Ω_max²/I_x = 0.6 N·m / 2e-3 kg·m² = 300 rad/s² of
+  /// angular acceleration, and paper-sim's |f| stays below 1.1 rad/s²: 1e4 rad/s² is more
+  /// than 30 times what the vehicle can realise.
+  double max_observer_disturbance_rad_s2 = 1.0e4;
+  /// Any |commanded torque| u of (20) (ADRC) or of the rate PI (PID) [N·m]. The default rotors
+  /// apply at most 0.6 N·m (roll/pitch) and 0.16 N·m (yaw); a command above 10 N·m, more than
+  /// 15 times that, no longer describes a control action.
+  double max_torque_command_Nm = 10.0;
   void validate(const std::string& prefix = "bounds") const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const DivergenceBounds&) const = default;
@@ -111,8 +124,10 @@ struct SampleRecord {
 using SampleObserver = std::function<void(const SampleRecord&)>;
 
 struct SimulationOptions {
-  bool keep_log = true;                    ///< store decimated records in the result
-  SampleObserver observer{};               ///< optional, called at every sample
+  bool keep_log = true;  ///< store decimated records in the result
+  /// Optional, called at every sample the metrics cover (not at the one at which a diverged
+  /// run stopped, which is only logged).
+  SampleObserver observer{};
   std::function<void(double)> progress{};  ///< optional, called with fraction done
 };
 
@@ -134,12 +149,37 @@ struct SimulationMetrics {
   long samples = 0;
 };
 
+/// What stopped a run: the first bound (scenario [bounds]) exceeded, or the first non-finite
+/// value, in the order plant state, observer, commanded torque. Causes (the `cause` word):
+/// "plant-not-finite", "position-error", "rate", "tilt" (plant, checked on the state at the
+/// sample), "observer-not-finite", "observer-rate" (|z1|), "observer-disturbance" (|z2|),
+/// "torque-not-finite", "torque-command" (|u|) (controller, checked on the observer state z[k]
+/// and command u[k] of the sample), and "integration" (the integrator failed over the interval
+/// after the sample).
+struct Divergence {
+  std::string cause;
+  int axis = -1;  ///< the attitude axis (0 roll, 1 pitch, 2 yaw) or -1 for the whole state
+  double value = std::numeric_limits<double>::quiet_NaN();  ///< the offending value (SI units)
+  double bound = std::numeric_limits<double>::quiet_NaN();  ///< the bound it exceeded
+  std::string reason;                                       ///< a sentence with the numbers
+};
+
+/// Checks the state of sample `r` against `b` (see Divergence for the order of causes).
+/// `observer` says whether r.z1, r.z2 are an ESO's (ADRC) or unused (PID: NaN by design).
+/// Returns an empty cause when every value is finite and inside its bound.
+Divergence check_divergence(const DivergenceBounds& b, const SampleRecord& r, bool observer);
+
 struct SimulationResult {
-  std::vector<SampleRecord> log;  ///< decimated records (scenario.output.decimation)
+  /// Decimated records (scenario.output.decimation); when the run stopped early, the sample
+  /// at which it stopped is the last record whatever the decimation.
+  std::vector<SampleRecord> log;
+  /// Metrics over the samples before the one at which a diverged run stopped.
   SimulationMetrics metrics;
   bool diverged = false;
   double diverged_at_s = std::numeric_limits<double>::quiet_NaN();
   std::string diverged_reason;
+  Divergence divergence;        ///< the first cause (empty when the run did not diverge)
+  long stopped_at_sample = -1;  ///< index k of the sample at which the run stopped, or -1
   double simulated_s = 0.0;
   double wall_time_s = 0.0;
 };
