@@ -7,6 +7,7 @@
 #include "control/flight_controller.h"
 #include "core/angles.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "model/plant.h"
 #include "sim/integrator.h"
 
@@ -125,31 +126,101 @@ class MetricsAccumulator {
   std::array<double, 3> sum_angle2_{}, sum_eso2_{}, sum_torque2_{};
 };
 
-/// Empty when the state is inside the bounds, else the reason.
-std::string check_bounds(const DivergenceBounds& b, double cos_max_tilt,
-                         const PlantState<double>& x, const std::array<double, 3>& ref) {
+}  // namespace
+
+namespace {
+
+/// True (and `d` filled) when sample `r` leaves the bounds; nothing is built on the fast path.
+bool diverges(const DivergenceBounds& b, double cos_max_tilt, const SampleRecord& r, bool observer,
+              Divergence& d) {
+  const auto exceeds = [&d](const char* cause, int axis, double value, double bound,
+                            const std::string& what, const char* unit, const char* key) {
+    d.cause = cause;
+    d.axis = axis;
+    d.value = value;
+    d.bound = bound;
+    d.reason = what + " " + format_number(value) + " " + unit + " exceeds bounds." + key + " = " +
+               format_number(bound);
+  };
+  const auto not_finite = [&d](const char* cause, int axis, double value, const std::string& what) {
+    d.cause = cause;
+    d.axis = axis;
+    d.value = value;
+    d.reason = what + " is not finite (" + format_number(value, "nan") + ")";
+  };
+  const auto& x = r.state;
   for (int i = 0; i < kStateSize; ++i) {
-    if (!std::isfinite(x[i])) return "state component " + std::to_string(i) + " is not finite";
+    if (!std::isfinite(x[i])) {
+      not_finite("plant-not-finite", -1, x[i], "state component " + std::to_string(i));
+      return true;
+    }
   }
   double e2 = 0.0;
-  for (int i = 0; i < 3; ++i) e2 += square(x[kX + i] - ref[i]);
+  for (int i = 0; i < 3; ++i) e2 += square(x[kX + i] - r.ref_position_m[i]);
   if (const double e = std::sqrt(e2); e > b.max_position_error_m) {
-    return "position error " + std::to_string(e) +
-           " m exceeds bounds.max_position_error_m = " + std::to_string(b.max_position_error_m);
+    exceeds("position-error", -1, e, b.max_position_error_m, "position error", "m",
+            "max_position_error_m");
+    return true;
   }
   for (int i = 0; i < 3; ++i) {
     if (std::abs(x[kPhiDot + i]) > b.max_rate_rad_s) {
-      return std::string(axis_name(i)) + " rate " + std::to_string(x[kPhiDot + i]) +
-             " rad/s exceeds bounds.max_rate_rad_s = " + std::to_string(b.max_rate_rad_s);
+      exceeds("rate", i, x[kPhiDot + i], b.max_rate_rad_s, std::string(axis_name(i)) + " rate",
+              "rad/s", "max_rate_rad_s");
+      return true;
     }
   }
   // tilt > bound  <=>  cosφ cosθ < cos(bound), for bounds in (0, 180] deg.
   if (std::cos(x[kPhi]) * std::cos(x[kTheta]) < cos_max_tilt) {
-    const double tilt_deg = tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg;
-    return "tilt " + std::to_string(tilt_deg) +
-           " deg exceeds bounds.max_tilt_deg = " + std::to_string(b.max_tilt_deg);
+    exceeds("tilt", -1, tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg, b.max_tilt_deg, "tilt", "deg",
+            "max_tilt_deg");
+    return true;
   }
-  return {};
+  // Fast path (this runs every sample): |v| <= bound is false for NaN too, so one branch-free
+  // pass decides whether any observer or torque value needs the detailed checks below.
+  bool inside = true;
+  for (int i = 0; i < 3; ++i) {
+    inside &= std::abs(r.torque_cmd_Nm[i]) <= b.max_torque_command_Nm;
+    if (observer) {
+      inside &= std::abs(r.z1[i]) <= b.max_observer_rate_rad_s;
+      inside &= std::abs(r.z2[i]) <= b.max_observer_disturbance_rad_s2;
+    }
+  }
+  if (inside) return false;
+  // The strings of a message are built only when a bound is exceeded.
+  if (observer) {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(r.z1[i]) || !std::isfinite(r.z2[i])) {
+        const bool z1_bad = !std::isfinite(r.z1[i]);
+        not_finite("observer-not-finite", i, z1_bad ? r.z1[i] : r.z2[i],
+                   std::string(axis_name(i)) + " ESO " + (z1_bad ? "z1" : "z2"));
+        return true;
+      }
+      if (std::abs(r.z1[i]) > b.max_observer_rate_rad_s) {
+        exceeds("observer-rate", i, r.z1[i], b.max_observer_rate_rad_s,
+                std::string(axis_name(i)) + " ESO z1", "rad/s", "max_observer_rate_rad_s");
+        return true;
+      }
+      if (std::abs(r.z2[i]) > b.max_observer_disturbance_rad_s2) {
+        exceeds("observer-disturbance", i, r.z2[i], b.max_observer_disturbance_rad_s2,
+                std::string(axis_name(i)) + " ESO z2", "rad/s^2",
+                "max_observer_disturbance_rad_s2");
+        return true;
+      }
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(r.torque_cmd_Nm[i])) {
+      not_finite("torque-not-finite", i, r.torque_cmd_Nm[i],
+                 std::string(axis_name(i)) + " commanded torque");
+      return true;
+    }
+    if (std::abs(r.torque_cmd_Nm[i]) > b.max_torque_command_Nm) {
+      exceeds("torque-command", i, r.torque_cmd_Nm[i], b.max_torque_command_Nm,
+              std::string(axis_name(i)) + " commanded torque", "N m", "max_torque_command_Nm");
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -168,6 +239,9 @@ void DivergenceBounds::validate(const std::string& prefix) const {
   require_positive(prefix + ".max_position_error_m", max_position_error_m);
   require_positive(prefix + ".max_rate_rad_s", max_rate_rad_s);
   require_in_range(prefix + ".max_tilt_deg", max_tilt_deg, 1e-3, 180.0);
+  require_positive(prefix + ".max_observer_rate_rad_s", max_observer_rate_rad_s);
+  require_positive(prefix + ".max_observer_disturbance_rad_s2", max_observer_disturbance_rad_s2);
+  require_positive(prefix + ".max_torque_command_Nm", max_torque_command_Nm);
 }
 
 void OutputOptions::validate(const std::string& prefix) const {
@@ -192,6 +266,12 @@ void ClosedLoopSetup::validate() const {
   disturbance.validate("disturbance");
   bounds.validate("bounds");
   output.validate("output");
+}
+
+Divergence check_divergence(const DivergenceBounds& b, const SampleRecord& r, bool observer) {
+  Divergence d;
+  diverges(b, std::cos(b.max_tilt_deg / kRadToDeg), r, observer, d);
+  return d;
 }
 
 VehicleParams true_vehicle(const ClosedLoopSetup& scenario) {
@@ -231,19 +311,21 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
   }
   MetricsAccumulator metrics(T, scenario.vehicle.gravity_m_s2);
   HeldInputPlant plant{&plant_params, &disturbance, {}};
+  const bool has_observer = scenario.controller == AttitudeControllerKind::kAdrc;
   const double cos_max_tilt = std::cos(scenario.bounds.max_tilt_deg / kRadToDeg);
   const long progress_every = std::max(1L, n_samples / 100);
+  const auto stop = [&result](const SampleRecord& r, long k, Divergence d, bool keep) {
+    result.diverged = true;
+    result.diverged_at_s = r.t_s;
+    result.diverged_reason = d.reason;
+    result.divergence = std::move(d);
+    result.stopped_at_sample = k;
+    if (keep) result.log.push_back(r);  // the sample at which the run stopped, always logged
+  };
 
   for (long k = 0; k < n_samples; ++k) {
     const double t = double(k) * T;
     const FlightReference ref = reference.at(t);
-    const std::string reason = check_bounds(scenario.bounds, cos_max_tilt, x, ref.position_m);
-    if (!reason.empty()) {
-      result.diverged = true;
-      result.diverged_at_s = t;
-      result.diverged_reason = reason;
-      break;
-    }
     disturbance.advance_to_sample();
 
     FlightMeasurement meas;
@@ -286,6 +368,12 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
     r.rotor_speed_rad_s = alloc.speed_rad_s;
     r.saturated = alloc.saturated;
 
+    // Divergence: the plant state at the sample, then the observer state z[k] and command
+    // u[k] the controller used (the first cause stops the run; the sample is logged).
+    if (Divergence d; diverges(scenario.bounds, cos_max_tilt, r, has_observer, d)) {
+      stop(r, k, std::move(d), options.keep_log);
+      break;
+    }
     metrics.add(r, {dx[kVx], dx[kVy], dx[kVz]});
     if (options.observer) options.observer(r);
     if (options.keep_log && k % scenario.output.decimation == 0) result.log.push_back(r);
@@ -295,9 +383,11 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
     try {
       integrate_interval(scenario.integrator, plant, x, t, T, &dx);
     } catch (const NumericalFailure& e) {
-      result.diverged = true;
-      result.diverged_at_s = t;
-      result.diverged_reason = e.what();
+      Divergence d;
+      d.cause = "integration";
+      d.reason = e.what();
+      // The sample itself was recorded above; log it as the last one if decimation skipped it.
+      stop(r, k, std::move(d), options.keep_log && k % scenario.output.decimation != 0);
       break;
     }
     result.simulated_s = double(k + 1) * T;
