@@ -18,9 +18,82 @@
 #include <string>
 #include <vector>
 
-#include "scenario/scenario.h"
+#include "control/attitude.h"
+#include "control/position_law.h"
+#include "control/target_angles.h"
+#include "model/vehicle.h"
+#include "sim/disturbance.h"
+#include "sim/integrator.h"
+#include "sim/reference.h"
 
 namespace qc {
+
+/// Initial plant state (the ESO starts at zero, as the notes fix).
+struct InitialState {
+  std::array<double, 3> position_m{0.0, -5.0, 5.0};
+  std::array<double, 3> velocity_m_s{};
+  std::array<double, 3> angle_rad{};
+  std::array<double, 3> rate_rad_s{};
+  void validate(const std::string& prefix = "initial") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const InitialState&) const = default;
+};
+
+/// A run stops as diverged when the plant state, or the observer and controller state, leaves
+/// these bounds or becomes non-finite (sim/closed_loop.h reports the first cause).
+struct DivergenceBounds {
+  double max_position_error_m = 50.0;  ///< |position - reference| [m]
+  double max_rate_rad_s = 100.0;       ///< any |Euler-angle rate| [rad/s]
+  double max_tilt_deg = 90.0;          ///< tilt acos(cosφ cosθ) [deg]
+  /// Any |z1| of the ESO (16) [rad/s]. z1 estimates the body rate, which max_rate_rad_s
+  /// bounds at 100 rad/s: an estimate ten times beyond any rate the run allows is no estimate.
+  double max_observer_rate_rad_s = 1000.0;
+  /// Any |z2| of the ESO (17) [rad/s²]. z2 estimates the total disturbance f; the default
+  /// rotors give roll/pitch at most L·k_f·Ω_max²/I_x = 0.6 N·m / 2e-3 kg·m² = 300 rad/s² of
+  /// angular acceleration, and paper-sim's |f| stays below 1.1 rad/s²: 1e4 rad/s² is more
+  /// than 30 times what the vehicle can realise.
+  double max_observer_disturbance_rad_s2 = 1.0e4;
+  /// Any |commanded torque| u of (20) (ADRC) or of the rate PI (PID) [N·m]. The default rotors
+  /// apply at most 0.6 N·m (roll/pitch) and 0.16 N·m (yaw); a command above 10 N·m, more than
+  /// 15 times that, no longer describes a control action.
+  double max_torque_command_Nm = 10.0;
+  void validate(const std::string& prefix = "bounds") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const DivergenceBounds&) const = default;
+};
+
+struct OutputOptions {
+  int decimation = 10;  ///< trajectory.csv keeps every n-th sample
+  void validate(const std::string& prefix = "output") const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const OutputOptions&) const = default;
+};
+
+/// Everything one closed-loop run needs: the vehicle, the controller and its gains, the
+/// reference, the initial state, the integrator, the disturbances, the divergence bounds and
+/// the log decimation. qc::Scenario (scenario/scenario.h) is this set-up plus a file's name
+/// and description; the simulator sees only the set-up.
+struct ClosedLoopSetup {
+  double duration_s = 40.0;
+  double sample_period_s = 0.001;
+  VehicleParams vehicle{};
+  PositionGains position{};
+  TargetAngleForm target_angle_form = TargetAngleForm::kExact;
+  AttitudeControllerKind controller = AttitudeControllerKind::kAdrc;
+  std::array<AdrcAxisParams, 3> adrc = table2_adrc_params();
+  std::array<PidAxisParams, 3> pid = default_pid_params();
+  ReferenceParams reference{};
+  InitialState initial{};
+  IntegratorOptions integrator{};
+  DisturbanceParams disturbance{};
+  DivergenceBounds bounds{};
+  OutputOptions output{};
+
+  /// Throws InvalidInput naming the scenario key, its value and the allowed range.
+  void validate() const;
+  /// Field-by-field equality (used by the scenario round-trip tests).
+  bool operator==(const ClosedLoopSetup&) const = default;
+};
 
 /// Everything known at one sample.
 struct SampleRecord {
@@ -111,10 +184,11 @@ struct SimulationResult {
   double wall_time_s = 0.0;
 };
 
-/// Runs the closed loop of `scenario`. Throws InvalidInput for an invalid scenario.
-SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options = {});
+/// Runs the closed loop of `setup` (a qc::Scenario is one). Throws InvalidInput for an invalid
+/// set-up.
+SimulationResult simulate(const ClosedLoopSetup& setup, const SimulationOptions& options = {});
 
 /// The plant parameters after mismatch (nominal × scale).
-VehicleParams true_vehicle(const Scenario& scenario);
+VehicleParams true_vehicle(const ClosedLoopSetup& setup);
 
 }  // namespace qc
