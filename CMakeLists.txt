@@ -52,7 +52,7 @@ target_compile_definitions(quadcert_lib PUBLIC
   QUADCERT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(quadcert_lib
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
-         Threads::Threads
+         Threads::Threads qc::mpfi
   PRIVATE qc_warnings)
 if(TARGET NLopt::nlopt_cxx)
   target_link_libraries(quadcert_lib PUBLIC NLopt::nlopt_cxx)

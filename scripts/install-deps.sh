@@ -5,7 +5,7 @@
 set -eu
 PACKAGES="build-essential cmake ninja-build pkg-config libeigen3-dev libboost-dev \
 libnlopt-cxx-dev coinor-libipopt-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
-libtomlplusplus-dev nlohmann-json3-dev libginac-dev gnuplot-nox fonts-dejavu-core"
+libtomlplusplus-dev nlohmann-json3-dev libginac-dev libmpfi-dev gnuplot-nox fonts-dejavu-core"
 missing=""
 for p in $PACKAGES; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

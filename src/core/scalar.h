@@ -23,6 +23,16 @@ struct ScalarTraits<double> {
   static double value(double x) { return x; }
 };
 
+/// True for the interval scalars (core/interval.h, core/mpfi_interval.h specialise it): the
+/// piecewise functions of the model have interval overloads for them that decide branches
+/// soundly instead of on one value.
+template <class S>
+inline constexpr bool kIsIntervalScalar = false;
+
+/// A scalar whose values are enclosures (see kIsIntervalScalar).
+template <class S>
+concept IntervalScalar = kIsIntervalScalar<S>;
+
 /// The point value of a scalar.
 template <class S>
 double value_of(const S& x) {

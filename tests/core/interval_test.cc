@@ -19,11 +19,11 @@ TEST(IntervalTest, ArithmeticEnclosesThePointResults) {
   EXPECT_TRUE((a - b).contains(-4.0) && (a - b).contains(1.5));
   EXPECT_TRUE((a * b).contains(-3.0) && (a * b).contains(6.0));
   EXPECT_TRUE((a / b).contains(-2.0) && (a / b).contains(4.0));
-  // 0.1 + 0.2 is not representable: the enclosure must contain the exact decimal sum's
-  // neighbours on both sides of the rounded double.
+  // The exact sum of the doubles 0.1 and 0.2 is not a double (its last bit falls off): the
+  // enclosure is the two doubles around it, one of them the rounded sum.
   const Interval s = Interval(0.1) + Interval(0.2);
-  EXPECT_LT(s.lo(), 0.1 + 0.2);
-  EXPECT_GT(s.hi(), 0.1 + 0.2);
+  EXPECT_EQ(std::nextafter(s.lo(), 1.0), s.hi());
+  EXPECT_TRUE(s.lo() == 0.1 + 0.2 || s.hi() == 0.1 + 0.2);
 }
 
 TEST(IntervalTest, DivisionByAnIntervalContainingZeroThrows) {
@@ -32,9 +32,96 @@ TEST(IntervalTest, DivisionByAnIntervalContainingZeroThrows) {
 
 TEST(IntervalTest, SquareHasNoDependencyProblem) {
   const Interval x(-1.0, 2.0);
-  EXPECT_LE(square(x).lo(), 0.0);
-  EXPECT_GE(square(x).lo(), -1e-300);
+  EXPECT_EQ(square(x).lo(), 0.0);
+  EXPECT_EQ(square(x).hi(), 4.0);
   EXPECT_LT((x * x).lo(), -1.0);  // the naive product is wider
+}
+
+TEST(IntervalTest, ExactResultsStayExact) {
+  // Every one of these results is a double, so the enclosure must be that point.
+  EXPECT_EQ(square(Interval(-1.0, 1.0)), Interval(0.0, 1.0));
+  EXPECT_EQ(sqrt(square(Interval(3.0)) + square(Interval(4.0))), Interval(5.0));
+  EXPECT_EQ(Interval(0.5) + Interval(0.25), Interval(0.75));
+  EXPECT_EQ(Interval(3.0) * Interval(-7.0), Interval(-21.0));
+  EXPECT_EQ(Interval(1.0) / Interval(4.0), Interval(0.25));
+  EXPECT_EQ(Interval(0.0) * Interval::whole(), Interval(0.0));
+  EXPECT_EQ(pow(Interval(-2.0, 3.0), 3), Interval(-8.0, 27.0));
+  EXPECT_EQ(pow(Interval(-2.0, 3.0), 2), Interval(0.0, 9.0));
+  EXPECT_EQ(sin(Interval(0.0)), Interval(0.0));
+  EXPECT_EQ(cos(Interval(0.0)), Interval(1.0));
+  EXPECT_EQ(exp(Interval(0.0)), Interval(1.0));
+  EXPECT_EQ(log(Interval(1.0)), Interval(0.0));
+  EXPECT_EQ(atan(Interval(0.0)), Interval(0.0));
+  EXPECT_EQ(pow(Interval(4.0, 9.0), 0.5), Interval(2.0, 3.0));
+}
+
+TEST(IntervalTest, InexactResultsWidenByOneUlpOnTheirSide) {
+  // 1/3 rounds down to the nearest double d < 1/3, so the enclosure is [d, next(d)].
+  const Interval third = Interval(1.0) / Interval(3.0);
+  EXPECT_EQ(third.lo(), 1.0 / 3.0);
+  EXPECT_EQ(third.hi(), std::nextafter(1.0 / 3.0, 1.0));
+  // sqrt(2) is irrational: the enclosure is the two doubles around it.
+  const Interval r2 = sqrt(Interval(2.0));
+  EXPECT_LT(r2.lo(), r2.hi());
+  EXPECT_EQ(std::nextafter(r2.lo(), 2.0), r2.hi());
+  EXPECT_LT(r2.lo() * r2.lo(), 2.0 + 1e-15);
+}
+
+TEST(IntervalTest, HullIntersectBisectMidRad) {
+  const Interval a(-1.0, 2.0), b(1.0, 5.0);
+  EXPECT_EQ(hull(a, b), Interval(-1.0, 5.0));
+  ASSERT_TRUE(intersect(a, b).has_value());
+  EXPECT_EQ(*intersect(a, b), Interval(1.0, 2.0));
+  EXPECT_FALSE(intersect(a, Interval(3.0, 4.0)).has_value());
+  const auto [l, r] = bisect(a);
+  EXPECT_EQ(l, Interval(-1.0, 0.5));
+  EXPECT_EQ(r, Interval(0.5, 2.0));
+  EXPECT_EQ(a.mid(), 0.5);
+  EXPECT_EQ(a.rad(), 1.5);
+  EXPECT_EQ(a.width(), 3.0);
+  EXPECT_TRUE(a.contains(Interval(0.0, 1.0)));
+  EXPECT_FALSE(a.interior_contains(Interval(-1.0, 1.0)));
+  EXPECT_TRUE(is_subset(Interval(0.0, 1.0), a));
+  EXPECT_EQ(Interval::whole().mid(), 0.0);
+  EXPECT_EQ(min(a, b), Interval(-1.0, 2.0));
+  EXPECT_EQ(max(a, b), Interval(1.0, 5.0));
+}
+
+TEST(IntervalTest, SinAndCosContainTheirExtremaInside) {
+  // [1, 2] contains π/2: sin reaches 1 there; sin(1), sin(2) are both < 1.
+  EXPECT_EQ(sin(Interval(1.0, 2.0)).hi(), 1.0);
+  EXPECT_GT(sin(Interval(1.0, 2.0)).lo(), 0.84);
+  // [3, 3.5] contains π: cos reaches -1 there.
+  EXPECT_EQ(cos(Interval(3.0, 3.5)).lo(), -1.0);
+  // [0.1, 1.5] contains no extremum of sin: the range is [sin 0.1, sin 1.5] (widened).
+  const Interval s = sin(Interval(0.1, 1.5));
+  EXPECT_LT(s.hi(), 1.0);
+  EXPECT_NEAR(s.lo(), std::sin(0.1), 1e-15);
+  EXPECT_EQ(sin(Interval(0.0, 7.0)), Interval(-1.0, 1.0));
+  EXPECT_EQ(cos(Interval(1e300, 1.1e300)), Interval(-1.0, 1.0));
+}
+
+TEST(IntervalTest, Atan2FromCornersOrTheWholeCircle) {
+  const Interval q = atan2(Interval(1.0, 2.0), Interval(1.0, 2.0));
+  EXPECT_NEAR(q.lo(), std::atan2(1.0, 2.0), 1e-15);
+  EXPECT_NEAR(q.hi(), std::atan2(2.0, 1.0), 1e-15);
+  // Upper half plane crossing x = 0: from atan2(1, 1) to atan2(1, -1).
+  const Interval u = atan2(Interval(1.0, 2.0), Interval(-1.0, 1.0));
+  EXPECT_NEAR(u.lo(), kPi / 4.0, 4e-15);  // within the 4-ulp widening
+  EXPECT_NEAR(u.hi(), 3.0 * kPi / 4.0, 4e-15);
+  // Touching the negative x axis from above ends at π; straddling it gives the whole circle.
+  EXPECT_TRUE(atan2(Interval(0.0, 1.0), Interval(-2.0, -1.0)).contains(kPi));
+  EXPECT_LE(atan2(Interval(-1.0, 1.0), Interval(-2.0, -1.0)).lo(), -kPi);
+  EXPECT_EQ(atan2(Interval(0.0), Interval(1.0, 2.0)), Interval(0.0));
+}
+
+TEST(IntervalTest, DomainsAreIntersectedAndEmptyOnesThrow) {
+  EXPECT_EQ(sqrt(Interval(-1e-17, 4.0)), Interval(0.0, 2.0));
+  EXPECT_THROW(sqrt(Interval(-2.0, -1.0)), NumericalFailure);
+  EXPECT_THROW(asin(Interval(1.5, 2.0)), NumericalFailure);
+  EXPECT_THROW(log1p(Interval(-3.0, -2.0)), NumericalFailure);
+  EXPECT_TRUE(asin(Interval(0.5, 3.0)).contains(kPi / 2.0));
+  EXPECT_EQ(log(Interval(0.0, 1.0)).lo(), -std::numeric_limits<double>::infinity());
 }
 
 TEST(IntervalTest, BranchingOnANonDegenerateIntervalThrows) {
@@ -49,6 +136,19 @@ class IntervalEnclosureTest : public ::testing::Test {
   std::mt19937_64 rng{20191201};
   double uniform(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(rng); }
 };
+
+TEST_F(IntervalEnclosureTest, FalWithAnIntervalDeltaEnclosesEveryDelta) {
+  for (int trial = 0; trial < 200; ++trial) {
+    const double c = uniform(-0.05, 0.05), r = uniform(0.0, 0.03);
+    const double d0 = uniform(0.0, 0.04), dr = uniform(0.0, 0.01);
+    const Interval box(c - r, c + r), delta(d0, d0 + dr);
+    const Interval y = fal(box, 0.5, delta);
+    for (int k = 0; k < 20; ++k) {
+      const double e = uniform(box.lo(), box.hi()), d = uniform(delta.lo(), delta.hi());
+      ASSERT_TRUE(y.contains(fal(e, 0.5, d))) << e << " " << d;
+    }
+  }
+}
 
 TEST_F(IntervalEnclosureTest, FalEnclosesPointValuesOnBothBranches) {
   for (int trial = 0; trial < 200; ++trial) {
