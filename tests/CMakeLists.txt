@@ -12,6 +12,10 @@ foreach(test_source IN LISTS QC_TEST_SOURCES)
   target_compile_definitions(${target} PRIVATE
     QUADCERT_BINARY="$<TARGET_FILE:quadcert>"
     QUADCERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(QUADCERT_SANITIZE)
+    # Sanitised builds run the long sweeps (interval_soundness_test) on fewer points.
+    target_compile_definitions(${target} PRIVATE QUADCERT_SANITIZED=1)
+  endif()
   add_dependencies(${target} quadcert)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
