@@ -13,6 +13,12 @@
 ///   V1' = -l·[m·atan s + n·atan w]² - k·n·x̃2·atan w                    (checked by
 ///   proofs/theorem1_check.cc and by hand in proofs/theorem1.md).
 /// x̃1 in [m], x̃2 in [m/s], V1 in [m²/s²]·(gain units), V1' per second.
+///
+/// Forms that interval arithmetic bounds well (issue 8 §3): x̃2² is square(x̃2); Φ is even and
+/// increasing in |Δ|, and its interval overload evaluates it at the bounds of |Δ| (so V1 >= 0
+/// is visible on any box); the proof's k·n·x̃2·atan(l·x̃2) is the even |x̃2|·|atan(l·x̃2)|
+/// (equal for l >= 0, as Theorem 1 assumes), a product of two non-negative factors. On double
+/// these are the same numbers as the textbook forms (|a|·|b| = |a·b| exactly in IEEE 754).
 
 #include <array>
 #include <cmath>
@@ -22,20 +28,33 @@
 
 namespace qc {
 
-/// Φ(Δ) = Δ·atan Δ - ½·ln(1 + Δ²), the antiderivative of atan with Φ(0) = 0. Written with
-/// log1p so that it keeps its relative accuracy for small Δ (Φ ≈ Δ²/2).
-template <class S>
-S atan_antiderivative(const S& d) {
-  using std::atan;
-  using std::log1p;
-  return d * atan(d) - 0.5 * log1p(square(d));
-}
-
-/// Same as atan_antiderivative when atan(Δ) is already known (the hot loop reuses it).
+/// Φ(Δ) = Δ·atan Δ - ½·ln(1 + Δ²) when atan(Δ) is already known (the hot loop reuses it).
+/// Written with log1p so that it keeps its relative accuracy for small Δ (Φ ≈ Δ²/2).
 template <class S>
 S atan_antiderivative_given_atan(const S& d, const S& atan_d) {
   using std::log1p;
   return d * atan_d - 0.5 * log1p(square(d));
+}
+
+/// Φ(Δ) = Δ·atan Δ - ½·ln(1 + Δ²), the antiderivative of atan with Φ(0) = 0.
+template <class S>
+S atan_antiderivative(const S& d) {
+  using std::atan;
+  return atan_antiderivative_given_atan(d, S(atan(d)));
+}
+
+/// Φ on an interval: Φ is even and increasing in |Δ| (Φ' = atan has the sign of Δ), so its
+/// range is [Φ(min |Δ|), Φ(max |Δ|)]; both are the formula above on point intervals, and the
+/// lower bound is clipped at 0 because Φ >= 0 everywhere.
+template <IntervalScalar I>
+I atan_antiderivative(const I& d) {
+  using std::abs;
+  using std::atan;
+  const I a = abs(d);
+  const I a_lo = lower_point(a), a_hi = upper_point(a);
+  const I lo = atan_antiderivative_given_atan(a_lo, I(atan(a_lo)));
+  const I hi = atan_antiderivative_given_atan(a_hi, I(atan(a_hi)));
+  return hull(max(lo, I(0.0)), hi);
 }
 
 /// V1(x̃1, x̃2) of Theorem 1.
@@ -43,7 +62,7 @@ template <class S>
 S position_v1(const PositionAxisGains& g, const S& e1, const S& e2) {
   const S s = g.k * e1 + g.l * e2;
   const S w = g.l * e2;
-  return g.m * atan_antiderivative(s) + g.n * atan_antiderivative(w) + 0.5 * g.k * e2 * e2;
+  return g.m * atan_antiderivative(s) + g.n * atan_antiderivative(w) + 0.5 * g.k * square(e2);
 }
 
 /// ∇V1 = (∂V1/∂x̃1, ∂V1/∂x̃2).
@@ -70,12 +89,14 @@ S position_v1_dot_along(const PositionAxisGains& g, const S& e1, const S& e2, co
   return grad[0] * e2 + grad[1] * a;
 }
 
-/// The proof's closed form of V1' along (7)-(9), from atan s and atan w.
+/// The proof's closed form of V1' along (7)-(9), from atan s and atan w, in the even form
+/// -l·q² - k·n·|x̃2|·|atan w| (x̃2·atan(l·x̃2) >= 0 for l >= 0; see the file comment).
 template <class S>
 S position_v1_dot_closed_form_given_atan(const PositionAxisGains& g, const S& e2, const S& atan_s,
                                          const S& atan_w) {
+  using std::abs;
   const S q = g.m * atan_s + g.n * atan_w;
-  return -g.l * q * q - g.k * g.n * e2 * atan_w;
+  return -g.l * square(q) - g.k * g.n * (abs(e2) * abs(atan_w));
 }
 
 /// The proof's closed form V1' = -l·[m·atan s + n·atan w]² - k·n·x̃2·atan w along (7)-(9).

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "control/attitude.h"
-#include "lyapunov/fast_atan.h"
+#include "core/simd_scalar.h"
 #include "lyapunov/position_lyapunov.h"
 #include "scenario/scenario.h"
 

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+
+#include "core/interval.h"
 
 namespace qc {
 namespace {
@@ -66,6 +69,45 @@ TEST(PositionLyapunovTest, ConstantPerturbationMakesV1DotPositiveNearOrigin) {
   const double along =
       position_v1_dot_along(kTable1X, 0.0, eps, position_error_accel(kTable1X, 0.0, eps) + d);
   EXPECT_GT(along, 0.0);
+}
+
+}  // namespace
+}  // namespace qc
+
+namespace qc {
+namespace {
+
+// Issue 8 §3: near the origin the interval forms must show what the proof shows, V1 >= 0 and
+// V1' <= 0, on the box [-0.01, 0.01]² with Table 1's x gains (the textbook forms enclose V1 to
+// [-0.076, 0.051] and V1' to [-2.07, 2.07] there).
+TEST(PositionLyapunovIntervalTest, V1AndItsClosedFormDerivativeHaveTheirSignsNearTheOrigin) {
+  const PositionAxisGains g;  // Table 1 (x axis): m = 5, n = 0.5, k = 2.3, l = 7.5
+  const Interval box(-0.01, 0.01);
+  const Interval v1 = position_v1(g, box, box);
+  const Interval v1dot = position_v1_dot_closed_form(g, box, box);
+  EXPECT_GE(v1.lo(), 0.0);
+  EXPECT_LE(v1dot.hi(), 0.0);
+  // And they are not trivially wide: V1 <= m·Φ(0.098) + n·Φ(0.075) + ½k·1e-4 < 0.03.
+  EXPECT_LT(v1.hi(), 0.03);
+  // Φ is even and increasing in |Δ|: on [-a, b] its enclosure is [0, Φ(max(a, b))].
+  const Interval phi = atan_antiderivative(Interval(-0.5, 2.0));
+  EXPECT_EQ(phi.lo(), 0.0);
+  EXPECT_NEAR(phi.hi(), atan_antiderivative(2.0), 1e-14);  // a few ulps of widening
+  EXPECT_GT(atan_antiderivative(Interval(1.0, 2.0)).lo(), 0.0);
+}
+
+TEST(PositionLyapunovIntervalTest, EvenFormsGiveTheTextbookDoubles) {
+  const PositionAxisGains g;
+  for (double e1 : {-1.3, -0.01, 0.0, 0.2, 3.0}) {
+    for (double e2 : {-2.0, -1e-3, 0.0, 0.7, 4.0}) {
+      const double s = g.k * e1 + g.l * e2, w = g.l * e2;
+      const double q = g.m * std::atan(s) + g.n * std::atan(w);
+      // Equal up to the rounding of -l·(q·q) versus (-l·q)·q: a few ulps of |V1'|.
+      const double textbook = -g.l * q * q - g.k * g.n * e2 * std::atan(w);
+      EXPECT_NEAR(position_v1_dot_closed_form(g, e1, e2), textbook,
+                  4e-16 * std::fabs(textbook) + 1e-300);
+    }
+  }
 }
 
 }  // namespace

@@ -1,15 +1,16 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// @file
-/// Fast double-precision arctangent and log1p for the checker's hot loop, two lanes at a time
-/// on baseline x86-64 (SSE2, GCC vector extensions, no -march flag), and thin scalar types
-/// that make the templated equations (qc::position_virtual_control of (9), V1 of
+/// The SIMD scalar of the core layer: fast double-precision arctangent and log1p for the
+/// Lyapunov checker's hot loop, two lanes at a time on baseline x86-64 (SSE2, GCC vector
+/// extensions, no -march flag), and thin scalar types (qc::FastAtanReal, qc::Fast<N>) that make
+/// the templated equations (qc::position_virtual_control of (9), V1 of
 /// lyapunov/position_lyapunov.h) use them, so that every equation is still written once.
 ///
 /// atan: Cephes' algorithm (S. Moshier): reduce |x| to [0, 0.66] with
 /// atan x = π/2 - atan(1/x) for |x| > tan(3π/8) and atan x = π/4 + atan((x-1)/(x+1)) for
 /// |x| > 0.66, then a (4, 5) rational approximation in x². Cephes states a peak relative error
-/// of 1.9e-16 over the whole line; tests/lyapunov/fast_atan_test.cc measures it against
+/// of 1.9e-16 over the whole line; tests/core/simd_scalar_test.cc measures it against
 /// std::atan (max error <= 2 ulp asserted). The reduction is done by selects, so both lanes
 /// run the same instructions.
 ///
@@ -27,6 +28,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+
+#include "core/scalar.h"
 
 namespace qc {
 
@@ -160,8 +163,12 @@ struct FastAtanReal {
   double v;
   FastAtanReal(double x = 0.0) : v(x) {}  // NOLINT: implicit, like a scalar
 };
-inline double value_of(const FastAtanReal& x) { return x.v; }
+template <>
+struct ScalarTraits<FastAtanReal> {
+  static double value(const FastAtanReal& x) { return x.v; }
+};
 inline FastAtanReal atan(const FastAtanReal& x) { return atan_fast(x.v); }
+inline FastAtanReal abs(const FastAtanReal& x) { return std::fabs(x.v); }
 inline FastAtanReal operator+(FastAtanReal a, FastAtanReal b) { return a.v + b.v; }
 inline FastAtanReal operator-(FastAtanReal a, FastAtanReal b) { return a.v - b.v; }
 inline FastAtanReal operator*(FastAtanReal a, FastAtanReal b) { return a.v * b.v; }
@@ -196,6 +203,9 @@ struct Fast {
   }
   friend Fast atan(const Fast& x) {
     return map(x, [](Part p) { return atan_fast_lanes<2>(p); });
+  }
+  friend Fast abs(const Fast& x) {
+    return map(x, [](Part p) { return abs_lanes<2>(p); });
   }
   friend Fast log1p(const Fast& x) {
     return map(x, [](Part p) { return log1p_fast_lanes<2>(p); });

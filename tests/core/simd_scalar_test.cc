@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/fast_atan.h"
+#include "core/simd_scalar.h"
 
 #include <gtest/gtest.h>
 
