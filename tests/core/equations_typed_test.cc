@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: MIT
+// Every equation that is a templated free function, instantiated on double, qc::AutoDiff,
+// qc::Interval and qc::MpfiInterval (issue 8 §1), with the checks of tests/support/
+// typed_equation.h: AD against finite differences, interval enclosures against 128-bit MPFI
+// values at random points, widths that shrink with the box.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "../support/typed_equation.h"
+#include "control/eso.h"
+#include "control/nlsef.h"
+#include "control/position_law.h"
+#include "control/target_angles.h"
+#include "lyapunov/inner_loop_lyapunov.h"
+#include "lyapunov/position_lyapunov.h"
+#include "model/fal.h"
+#include "model/plant.h"
+
+namespace qc {
+namespace {
+
+using typed_equation::expect_ad_matches_fd;
+using typed_equation::expect_interval_encloses;
+using typed_equation::expect_widths_shrink;
+
+constexpr int kSamples = 50;
+constexpr double kFdStep = 1e-6;
+/// Central differences with h = 1e-6 on these smooth O(1)-scaled functions: truncation
+/// h²·|f'''|/6 plus rounding eps·|f|/h, both below 1e-6 relative.
+constexpr double kFdTol = 1e-6;
+
+/// Runs the three checks on one equation at one point, with a box of radius r about it.
+template <class F>
+void check_equation(const std::string& name, F f, const std::vector<double>& x0, double r) {
+  expect_ad_matches_fd(name, f, x0, kFdStep, kFdTol);
+  std::vector<Interval> box;
+  for (double c : x0) box.emplace_back(c - r, c + r);
+  expect_interval_encloses(name, f, box, kSamples, 20191201);
+  expect_widths_shrink(name, f, x0, r);
+}
+
+const PositionAxisGains kGains;  // Table 1 (x)
+const EsoGains kEso;
+const NlsefGains kNlsef;
+
+TEST(EquationsTypedTest, PositionLawNineTen) {
+  check_equation(
+      "(9)/(10)",
+      [](const auto& x) {
+        using S = std::decay_t<decltype(x[0])>;
+        return std::vector<S>{position_virtual_control(kGains, x[0], x[1], 0.3)};
+      },
+      {0.2, -0.4}, 0.01);
+}
+
+TEST(EquationsTypedTest, TargetAnglesElevenTwelveBothForms) {
+  for (TargetAngleForm form : {TargetAngleForm::kPrinted, TargetAngleForm::kExact}) {
+    check_equation(
+        "(11)/(12)",
+        [form](const auto& x) {
+          using S = std::decay_t<decltype(x[0])>;
+          const TargetAttitude<S> t = target_attitude(x[0], x[1], x[2], x[3], 9.81, form);
+          return std::vector<S>{t.roll_rad, t.pitch_rad, t.thrust_accel};
+        },
+        {0.8, -0.5, 0.3, 0.4}, 0.01);
+  }
+}
+
+TEST(EquationsTypedTest, EsoSixteenSeventeenOnBothFalBranches) {
+  for (double z1 : {0.5, 0.003}) {  // |e1| > δ1 and |e1| < δ1
+    check_equation(
+        "(16)-(17)",
+        [](const auto& x) {
+          using S = std::decay_t<decltype(x[0])>;
+          const auto d = eso_rhs(kEso, x[0], x[1], x[2], x[3]);
+          return std::vector<S>{d[0], d[1]};
+        },
+        {z1, 2.0, 0.0, 0.1}, 1e-4);
+  }
+}
+
+TEST(EquationsTypedTest, FalAndNlsefTwenty) {
+  check_equation(
+      "fal",
+      [](const auto& x) {
+        using S = std::decay_t<decltype(x[0])>;
+        return std::vector<S>{fal(x[0], 0.5, 0.01), fal(x[0], 0.25, 0.01)};
+      },
+      {0.3}, 0.01);
+  check_equation(
+      "(20)",
+      [](const auto& x) {
+        using S = std::decay_t<decltype(x[0])>;
+        return std::vector<S>{nlsef(kNlsef, kEso.b0, x[0], x[1], x[2])};
+      },
+      {1.0, 0.4, 3.0}, 0.01);
+}
+
+TEST(EquationsTypedTest, V1AndItsDerivatives) {
+  check_equation(
+      "V1",
+      [](const auto& x) {
+        using S = std::decay_t<decltype(x[0])>;
+        return std::vector<S>{position_v1(kGains, x[0], x[1]),
+                              position_v1_dot_along(kGains, x[0], x[1], x[2]),
+                              position_v1_dot_closed_form(kGains, x[0], x[1])};
+      },
+      {0.3, -0.2, 0.5}, 0.01);
+}
+
+TEST(EquationsTypedTest, V3AndItsClosedFormDerivative) {
+  check_equation(
+      "V3",
+      [](const auto& x) {
+        using S = std::decay_t<decltype(x[0])>;
+        return std::vector<S>{inner_loop_v3(x[0]),
+                              inner_loop_v3_dot_closed_form(kEso, kNlsef, x[0], x[1], x[2])};
+      },
+      {0.2, 1.0, 0.01}, 0.01);
+}
+
+TEST(EquationsTypedTest, PlantOneToSix) {
+  const VehicleParams p;
+  check_equation(
+      "(1)-(6)",
+      [&p](const auto& x) {
+        using S = std::decay_t<decltype(x[0])>;
+        PlantState<S> s{};
+        for (int i = 0; i < kStateSize; ++i) s[i] = x[i];
+        // Constants as x·0 + c: an AutoDiff constant then carries a zero derivative vector of
+        // the full size (Eigen's AutoDiffScalar crashes in Release on mixing an empty
+        // derivative vector with a sized one inside plant_rhs' expressions).
+        const auto constant = [&x](double c) { return S(x[0] * 0.0 + c); };
+        PlantInput<S> in;
+        in.wrench.thrust_N = x[kStateSize];
+        in.wrench.torque_Nm = {constant(0.01), constant(-0.02), constant(0.005)};
+        in.gyro_speed_rad_s = constant(3.0);
+        in.force_N = {constant(0.0), constant(0.0), constant(0.0)};
+        in.torque_Nm = in.force_N;
+        PlantState<S> ds{};
+        plant_rhs(p, s, in, ds);
+        return std::vector<S>(ds.begin(), ds.end());
+      },
+      {0.1, 0.2, 1.0, 0.3, -0.1, 0.2, 0.05, -0.1, 0.3, 0.2, -0.3, 0.1, 20.0}, 0.01);
+}
+
+}  // namespace
+}  // namespace qc
