@@ -12,7 +12,9 @@
 #include <mpfr.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <random>
@@ -76,15 +78,26 @@ class IntervalSoundnessTest : public ::testing::Test {
                       << "] misses the exact value, rounded " << d << " (ternary " << t << ")";
       }
     }
-    // The ulp distance of the rounded-to-nearest double from the enclosure's far bound, for
-    // the report: how much of the widening was used.
-    if (t != 0 && std::isfinite(d) && d != 0.0) {
-      const double ulp = std::nextafter(std::fabs(d), inf) - std::fabs(d);
-      max_margin_ulps_ = std::max(max_margin_ulps_, std::min(d - e.lo(), e.hi() - d) / ulp);
+    // For the report: the fewest doubles between the exact value's neighbours and a bound
+    // (4 ulp of widening minus libm's error, in steps), skipping bounds clamped to a range end.
+    const auto clamped = [](double b) {
+      return std::fabs(b) == 1.0 || std::fabs(b) == std::nextafter(kPi / 2.0, 4.0) ||
+             std::fabs(b) == std::nextafter(kPi, 4.0) || b == 0.0 || !std::isfinite(b);
+    };
+    if (ok && t != 0) {
+      if (!clamped(e.lo())) min_margin_ = std::min(min_margin_, ordered(below) - ordered(e.lo()));
+      if (!clamped(e.hi())) min_margin_ = std::min(min_margin_, ordered(e.hi()) - ordered(above));
     }
   }
+  /// The position of a double in the ordered sequence of doubles (a difference counts ulps).
+  static std::int64_t ordered(double x) {
+    std::int64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b < 0 ? -(b & 0x7fffffffffffffffLL) : b;
+  }
   void finish(const char* name) {
-    std::printf("[ soundness ] %-8s %d points, %d misses\n", name, checked_, failures_);
+    std::printf("[ soundness ] %-8s %d points, %d misses, smallest margin %lld ulp\n", name,
+                checked_, failures_, static_cast<long long>(min_margin_));
     EXPECT_EQ(failures_, 0) << name;
     EXPECT_GE(checked_, kPointsPerFunction) << name;
   }
@@ -138,7 +151,7 @@ class IntervalSoundnessTest : public ::testing::Test {
   mpfr_t x_, y_, r_;
   mpfr_t half_pi_, tmp_;  ///< π/2 to kPiBits, and a scratch value of that precision
   int checked_ = 0, failures_ = 0;
-  double max_margin_ulps_ = 0.0;
+  std::int64_t min_margin_ = std::numeric_limits<std::int64_t>::max();
 
  private:
   mpfr_exp_t saved_emin_{}, saved_emax_{};
