@@ -96,8 +96,12 @@ class IntervalSoundnessTest : public ::testing::Test {
     return b < 0 ? -(b & 0x7fffffffffffffffLL) : b;
   }
   void finish(const char* name) {
-    std::printf("[ soundness ] %-8s %d points, %d misses, smallest margin %lld ulp\n", name,
-                checked_, failures_, static_cast<long long>(min_margin_));
+    if (min_margin_ == std::numeric_limits<std::int64_t>::max()) {  // not measured (fal)
+      std::printf("[ soundness ] %-8s %d points, %d misses\n", name, checked_, failures_);
+    } else {
+      std::printf("[ soundness ] %-8s %d points, %d misses, smallest margin %lld ulp\n", name,
+                  checked_, failures_, static_cast<long long>(min_margin_));
+    }
     EXPECT_EQ(failures_, 0) << name;
     EXPECT_GE(checked_, kPointsPerFunction) << name;
   }
