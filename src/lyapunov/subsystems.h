@@ -19,7 +19,7 @@
 
 #include "control/attitude.h"
 #include "control/error_systems.h"
-#include "lyapunov/fast_atan.h"
+#include "core/simd_scalar.h"
 #include "lyapunov/position_lyapunov.h"
 #include "scenario/scenario.h"
 
