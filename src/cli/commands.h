@@ -6,6 +6,11 @@
 /// qc::InvalidInput for bad input (main() turns it into exit status 2) and set `exit_code`.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "core/interrupt.h"
 
 namespace qc::cli {
 
@@ -20,5 +25,23 @@ void register_estimator_bench(CLI::App& app, int& exit_code);  // cli/estimator_
 
 /// True when stderr is a terminal: long runs show progress only then.
 bool show_progress();
+
+/// Seconds since the program started (the whole command's wall time).
+double command_wall_time_s();
+
+/// "wall time: computation X s, whole command Y s".
+std::string wall_time_line(double computation_s);
+
+/// A seed option: decimal digits only, in [0, 2^64 - 1] (CLI11's unsigned conversion would
+/// wrap "-1" to 2^64 - 1 and read "010" as octal). Throws InvalidInput naming the option.
+std::uint64_t parse_seed(const std::string& text, const std::string& option);
+
+/// A progress bar on stderr, "COMMAND: STAGE [####......]  40%", called with (stage, fraction);
+/// empty (no output) when stderr is not a terminal.
+std::function<void(const std::string&, double)> progress_printer(const std::string& command);
+
+/// Cleans up after an interrupt (core/interrupt.h), says on stderr what was stopped, removed
+/// and kept, and returns the exit status 128 + signal.
+int report_interrupt(const Interrupted& e);
 
 }  // namespace qc::cli

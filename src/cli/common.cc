@@ -1,10 +1,92 @@
 // SPDX-License-Identifier: MIT
 #include <unistd.h>
 
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
 #include "cli/commands.h"
+#include "core/error.h"
+#include "core/format.h"
+#include "core/interrupt.h"
+#include "report/output_folder.h"
 
 namespace qc::cli {
 
+namespace {
+
+/// Width of the progress bar on stderr [characters].
+constexpr int kProgressBarWidth = 30;
+
+/// When the program started (static initialisation, before main()).
+const auto g_program_start = std::chrono::steady_clock::now();
+
+}  // namespace
+
 bool show_progress() { return ::isatty(STDERR_FILENO) == 1; }
+
+double command_wall_time_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - g_program_start).count();
+}
+
+std::uint64_t parse_seed(const std::string& text, const std::string& option) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, value);
+  const bool digits_only =
+      !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits_only || r.ec != std::errc() || r.ptr != end) {
+    throw InvalidInput(option + " = " + text + ": must be an integer in [0, 18446744073709551615]");
+  }
+  return value;
+}
+
+std::function<void(const std::string&, double)> progress_printer(const std::string& command) {
+  if (!show_progress()) return {};
+  return [command, last_stage = std::string(), last_percent = -1](const std::string& stage,
+                                                                  double fraction) mutable {
+    const int percent = static_cast<int>(fraction * 100.0);
+    if (stage == last_stage && percent == last_percent) return;
+    if (stage != last_stage && !last_stage.empty()) std::fputc('\n', stderr);
+    last_stage = stage;
+    last_percent = percent;
+    const int filled = static_cast<int>(fraction * kProgressBarWidth);
+    std::string bar(static_cast<std::size_t>(std::max(0, filled)), '#');
+    bar.resize(kProgressBarWidth, '.');
+    std::fprintf(stderr, "\r%s: %s [%s] %3d%%", command.c_str(), stage.c_str(), bar.c_str(),
+                 percent);
+    if (percent >= 100) {
+      std::fputc('\n', stderr);
+      last_stage.clear();
+    }
+    std::fflush(stderr);
+  };
+}
+
+std::string wall_time_line(double computation_s) {
+  return "wall time: computation " + format_significant(computation_s, 3) + " s, whole command " +
+         format_significant(command_wall_time_s(), 3) + " s";
+}
+
+int report_interrupt(const Interrupted& e) {
+  const CleanupReport cleaned = clean_up_after_interrupt();
+  if (show_progress()) std::fputc('\n', stderr);
+  std::cerr << "quadcert: " << e.what() << ": stopped";
+  if (cleaned.stopped_children > 0)
+    std::cerr << "; stopped " << cleaned.stopped_children << " child process(es)";
+  std::cerr << "; removed " << cleaned.removed_files.size() << " temporary file(s)";
+  const auto kept = output_files_written();
+  if (kept.empty()) {
+    std::cerr << "; kept: no file of this run\n";
+  } else {
+    std::cerr << "; kept " << kept.size() << " complete file(s) of this run:";
+    for (const auto& f : kept) std::cerr << " " << f.string();
+    std::cerr << " (listed in " << kOutputManifestFile
+              << ", removed by the next run into the same folder)\n";
+  }
+  return e.exit_status();
+}
 
 }  // namespace qc::cli

@@ -2,9 +2,9 @@
 /// @file
 /// `quadcert estimator-bench [--config FILE] [--out DIR] [--quick] [--no-plots]`: the estimator
 /// benchmark of estimators/bench.h. Writes DIR/estimators.json, DIR/estimators.md and the PNGs
-/// (estimators/bench_report.h). Exit status 0 when the paper's ESO with Table 2 gains is stable
-/// at every configured sample period, 1 when it is not (a finding), 2 for bad input (nothing
-/// is written).
+/// (report/estimator_bench_report.h). Exit status 0 when the paper's ESO with Table 2 gains is
+/// stable at every configured sample period, 1 when it is not (a finding), 2 for bad input (nothing
+/// is written), 3 an I/O or internal failure, 130 / 143 stopped by SIGINT / SIGTERM.
 
 #include <filesystem>
 #include <iostream>
@@ -12,8 +12,10 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "estimators/bench.h"
-#include "estimators/bench_report.h"
+#include "report/estimator_bench_report.h"
+#include "report/output_folder.h"
 
 namespace qc::cli {
 
@@ -31,28 +33,26 @@ int run_estimator_bench_command(const EstimatorBenchArgs& a) {
       a.config.empty() ? EstimatorBenchOptions{} : load_bench_config(a.config);
   if (a.quick) options = quick_options(options);
   options.validate();
-  if (show_progress()) {
-    options.progress = [last = -1](double fraction) mutable {
-      const int percent = static_cast<int>(fraction * 100.0);
-      if (percent != last) {
-        last = percent;
-        std::cerr << "\restimator-bench: " << percent << " %" << std::flush;
-      }
-    };
-  }
+  check_output_folder(a.out, "--out");
+  const auto bar = progress_printer("estimator-bench");
+  if (bar) options.progress = [bar](double fraction) { bar("estimator jobs", fraction); };
   const EstimatorBenchResult result = run_estimator_bench(options);
-  if (show_progress()) std::cerr << "\n";
-  const BenchOutputs out = write_bench_outputs(result, a.out, !a.no_plots);
+  if (bar) bar("estimator jobs", 1.0);
+  const OutputFolder folder(a.out);
+  std::function<void(double)> plot_progress;
+  if (bar) plot_progress = [bar](double fraction) { bar("plotting", fraction); };
+  const BenchOutputs out = write_bench_outputs(result, a.out, !a.no_plots, plot_progress);
   for (const auto& e : out.plot_errors)
     std::cerr << "estimator-bench: plot not rendered: " << e << "\n";
   for (const auto& f : result.findings) std::cout << f << "\n";
   std::cout << "Replay of the simulator's ESO: max |z2 difference| = "
-            << result.replay.max_abs_z2_difference << "\n"
+            << format_number(result.replay.max_abs_z2_difference) << "\n"
             << "Verdict: the paper's ESO with Table 2 gains is "
             << (result.paper_eso_stable_at_all_periods ? "stable" : "NOT stable")
             << " at every configured sample period.\n"
             << "Wrote " << out.files.size() << " files to " << a.out << " ("
-            << result.records.size() << " records, " << result.wall_time_s << " s)\n";
+            << result.records.size() << " records)\n"
+            << wall_time_line(result.wall_time_s) << "\n";
   return result.paper_eso_stable_at_all_periods ? kExitOk : kExitClaimViolated;
 }
 
@@ -66,7 +66,10 @@ void register_estimator_bench(CLI::App& app, int& exit_code) {
       "discrete stability at T = 1 ms and 2 ms)");
   sub->add_option("--config", args->config,
                   "TOML configuration (every key: reports/estimator-bench/default-config.toml)");
-  sub->add_option("--out", args->out, "output folder")->capture_default_str();
+  sub->add_option("--out", args->out,
+                  "output folder (created; checked before the run; the files an earlier quadcert "
+                  "run wrote there, listed in DIR/.quadcert-manifest, are removed first)")
+      ->capture_default_str();
   sub->add_flag("--quick", args->quick, "reduced sweep for smoke tests (a few seconds)");
   sub->add_flag("--no-plots", args->no_plots, "skip the gnuplot PNGs");
   sub->callback([args, &exit_code] { exit_code = run_estimator_bench_command(*args); });

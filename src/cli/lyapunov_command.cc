@@ -17,9 +17,11 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "lyapunov/lyapunov_check.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
+#include "report/output_folder.h"
 #include "scenario/scenario_toml.h"
 
 namespace qc::cli {
@@ -31,6 +33,18 @@ namespace fs = std::filesystem;
 /// At most this many distinct trajectories are replayed for plots (each plot is one gnuplot
 /// run; the defaults need about 20).
 constexpr std::size_t kMaxPlots = 40;
+
+/// Bounds on the sizes that multiply work and memory (bad input above them, exit status 2).
+/// 10,000 idealised x trajectories take 5-7 s on 2 cores (README, Benchmarks), so 10^5 samples
+/// (6·10^5 trajectories) take about 10 minutes.
+constexpr long kMaxSamples = 100000;
+/// One full closed-loop trajectory takes 8-10 ms: 10^4 of them about a minute on 2 cores.
+constexpr long kMaxClosedLoopSamples = 10000;
+/// A horizon of 1000 s is 10^6 RK4 steps of 1 ms per trajectory (the defaults: 5-20 s).
+constexpr double kMaxHorizonS = 1000.0;
+/// Most RK4 steps of one check in total, (6·samples·horizon + closed·horizon) / T: 10^10 steps
+/// are about 10 minutes on 2 cores (3·10^7 steps/s measured by lyapunov_bench).
+constexpr double kMaxTotalSteps = 1e10;
 
 struct LyapunovCli {
   std::string scenario = "paper-sim";
@@ -52,22 +66,8 @@ struct LyapunovCli {
   int threads = 0;
 };
 
-std::string shell_quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789-_=./:,+") == std::string::npos) {
-    return s;
-  }
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+/// A number as the replay command writes it (shortest form that reads back).
+std::string num(double v) { return format_number(v); }
 
 std::string replay_command(const LyapunovCli& c, long index) {
   std::string cmd = "quadcert lyapunov-check --scenario " + shell_quote(c.scenario);
@@ -86,17 +86,21 @@ LyapunovCheckOptions to_options(const LyapunovCli& c) {
   LyapunovCheckOptions o;
   o.samples = c.samples;
   o.closed_loop_samples = c.closed_samples;
-  try {
-    std::size_t pos = 0;
-    o.seed = std::stoull(c.seed, &pos);
-    if (pos != c.seed.size()) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    throw InvalidInput("--seed = " + c.seed + ": must be a non-negative integer");
-  }
+  o.seed = parse_seed(c.seed, "--seed");
+  require(c.samples <= kMaxSamples, "--samples", c.samples,
+          "at most " + std::to_string(kMaxSamples) +
+              " (6 idealised trajectories per sample: about 10 minutes on 2 cores, and the heat "
+              "map keeps about 2.4 kB per sample)");
+  require(c.closed_samples <= kMaxClosedLoopSamples, "--closed-loop-samples", c.closed_samples,
+          "at most " + std::to_string(kMaxClosedLoopSamples) +
+              " (one 10 s closed-loop run takes about 10 ms: 10^4 runs about a minute)");
   o.sampler = parse_sampler_kind(c.sampler);
   o.selection = parse_trajectory_selection(c.trajectory);
   if (c.horizon_given) {
     require_positive("--horizon", c.horizon);
+    require(c.horizon <= kMaxHorizonS, "--horizon", c.horizon,
+            "at most " + num(kMaxHorizonS) +
+                " s (10^6 steps of 1 ms per trajectory; the default horizons are 5-20 s)");
     o.error_horizon_s = o.inner_horizon_s = o.closed_horizon_s = c.horizon;
     // The settle times must stay inside a short horizon.
     o.inner_settle_s = std::fmin(o.inner_settle_s, 0.5 * c.horizon);
@@ -124,25 +128,39 @@ LyapunovCheckOptions to_options(const LyapunovCli& c) {
   return o;
 }
 
+/// Throws InvalidInput when the check would take more than kMaxTotalSteps RK4 steps.
+void check_total_work(const LyapunovCheckOptions& o, const Scenario& sc) {
+  const double h = o.error_step_s > 0.0 ? o.error_step_s : sc.sample_period_s;
+  const double steps = (3.0 * double(o.samples) * (o.error_horizon_s + o.inner_horizon_s) +
+                        double(o.closed_loop_samples) * o.closed_horizon_s) /
+                       h;
+  require(steps <= kMaxTotalSteps, "--samples x --horizon", format_significant(steps, 3) + " steps",
+          "at most " + format_significant(kMaxTotalSteps, 3) +
+              " RK4 steps in total ((3 samples (error horizon + inner horizon) + closed-loop "
+              "samples x closed horizon) / T; about 10 minutes on 2 cores)");
+}
+
 /// Column numbers (1-based) of V and V' in the replay CSV of a claim's trajectory.
 struct PlotColumns {
   int v, vdot, vdot2;
   std::string v_name, vdot_name, vdot2_name;
+  int vdot_closed = 0;  ///< the closed-form V1' when it is a separate column (0: none)
 };
 
 PlotColumns plot_columns(const TrajectoryRef& ref, const ClaimEntry& c) {
   if (ref.kind == TrajectoryRef::kErrorSystem)
-    return {4, 5, 7, "V1", "V1' (along)", "V1' (differenced)"};
+    return {4, 5, 7, "V1", "V1' (along)", "V1' (differenced)", 6};
   if (ref.kind == TrajectoryRef::kInnerLoop)
     return {11, 12, 13, "V3", "V3' (closed form)", "V3' (differenced)"};
   const char* pos[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     if (c.axis == pos[a])
-      return {4 + 6 * a, 5 + 6 * a, 7 + 6 * a, "V1", "V1' (actual accel)", "V1' (differenced)"};
+      return {4 + 6 * a,           5 + 6 * a, 7 + 6 * a, "V1", "V1' (actual accel)",
+              "V1' (differenced)", 6 + 6 * a};
     if (c.axis == axis_name(a))
       return {23 + 6 * a, 24 + 6 * a, 25 + 6 * a, "V3", "V3' (closed form)", "V3' (differenced)"};
   }
-  return {4, 5, 7, "V1", "V1' (actual accel)", "V1' (differenced)"};
+  return {4, 5, 7, "V1", "V1' (actual accel)", "V1' (differenced)", 6};
 }
 
 void write_plots(const Scenario& sc, const LyapunovCheckOptions& o, LyapunovCheckResult& res,
@@ -173,12 +191,19 @@ void write_plots(const Scenario& sc, const LyapunovCheckOptions& o, LyapunovChec
        << gnuplot_quote(c.id + " / " + c.system + " / " + c.axis + " (trajectory " +
                         std::to_string(c.plot_trajectory) + ")")
        << "\nset grid\nset xlabel 't [s]'\n"
+       << "set ylabel " << gnuplot_quote(pc.v_name) << " noenhanced\n"
        << "plot " << gnuplot_quote(fs::absolute(csv_of[c.plot_trajectory]))
        << " every 5 using 1:" << pc.v << " with lines title " << gnuplot_quote(pc.v_name) << "\n"
+       << "set ylabel " << gnuplot_quote("d" + pc.v_name + "/dt") << " noenhanced\n"
        << "plot " << gnuplot_quote(fs::absolute(csv_of[c.plot_trajectory]))
        << " every 5 using 1:" << pc.vdot << " with lines title " << gnuplot_quote(pc.vdot_name)
        << ", '' every 5 using 1:" << pc.vdot2 << " with lines title "
-       << gnuplot_quote(pc.vdot2_name) << ", 0 with lines lc 'black' notitle\n"
+       << gnuplot_quote(pc.vdot2_name);
+    if (pc.vdot_closed > 0 && pc.vdot_closed != pc.vdot) {
+      gp << ", '' every 5 using 1:" << pc.vdot_closed << " with lines dt 2 title "
+         << gnuplot_quote("V1' (closed form, ideal attitude)");
+    }
+    gp << ", 0 with lines lc 'black' notitle\n"
        << "unset multiplot\n";
     const PlotResult pr = render_png(gp.str(), dir / name, dir);
     if (!pr.rendered)
@@ -216,18 +241,28 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
       "lyapunov-check", "Check Theorems 1 and 2 and the ESO condition along sampled trajectories");
   sub->add_option("--scenario", cli->scenario, "scenario name or TOML file")->capture_default_str();
   sub->add_option("--set", cli->sets, "override a scenario key: KEY=VALUE (repeatable)");
-  sub->add_option("--samples", cli->samples, "idealised trajectories per axis and subsystem")
+  sub->add_option("--samples", cli->samples,
+                  "idealised trajectories per axis and subsystem (at most " +
+                      std::to_string(kMaxSamples) + ")")
       ->capture_default_str();
-  sub->add_option("--closed-loop-samples", cli->closed_samples, "full closed-loop runs")
+  sub->add_option("--closed-loop-samples", cli->closed_samples,
+                  "full closed-loop runs (at most " + std::to_string(kMaxClosedLoopSamples) + ")")
       ->capture_default_str();
-  sub->add_option("--seed", cli->seed, "seed of the random sampler and of the disturbances")
+  sub->add_option("--seed", cli->seed,
+                  "seed of the random sampler and of the disturbances, in [0, 2^64 - 1]")
+      ->type_name("UINT")
       ->capture_default_str();
-  sub->add_option("--out", cli->out, "output folder")->capture_default_str();
+  sub->add_option("--out", cli->out,
+                  "output folder (created; checked before the run; the files an earlier quadcert "
+                  "run wrote there, listed in DIR/.quadcert-manifest, are removed first, except "
+                  "with --replay, which adds replay-INDEX.csv)")
+      ->capture_default_str();
   sub->add_option("--trajectory", cli->trajectory, "ideal | closed-loop | all")
       ->capture_default_str();
   sub->add_option(
       "--horizon", cli->horizon,
-      "horizon of every trajectory [s] (default: error system 20, inner loop 5, closed loop 10)");
+      "horizon of every trajectory [s] (default: error system 20, inner loop 5, closed loop 10; "
+      "at most 1000)");
   sub->add_option("--sampler", cli->sampler, "halton | random")->capture_default_str();
   sub->add_option("--replay", cli->replay,
                   "rerun only trajectory INDEX and write DIR/replay-INDEX.csv");
@@ -251,16 +286,27 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
     // Validate everything before anything is written.
     const LyapunovCheckOptions options = to_options(*cli);
     const Scenario scenario = load_scenario(cli->scenario, cli->sets);
+    check_total_work(options, scenario);
     const fs::path dir(cli->out);
+    check_output_folder(dir, "--out");
     if (cli->replay_given) {
       const std::string csv = replay_trajectory_csv(scenario, options, cli->replay);
+      const OutputFolder folder(dir, OutputFolder::Mode::kAdd);  // beside the check it replays
       const fs::path p = dir / ("replay-" + std::to_string(cli->replay) + ".csv");
       write_file_atomic(p, csv);
       std::cout << "replayed trajectory " << cli->replay << ": " << p.string() << "\n";
       exit_code = kExitOk;
       return;
     }
-    LyapunovCheckResult res = run_lyapunov_check(scenario, options);
+    LyapunovCheckOptions run_options = options;
+    const auto bar = progress_printer("lyapunov-check");
+    if (bar) {
+      run_options.progress = [bar](long done, long count) {
+        bar("trajectories", double(done) / double(count));
+      };
+    }
+    LyapunovCheckResult res = run_lyapunov_check(scenario, run_options);
+    const OutputFolder folder(dir);
     for (auto& c : res.claims) {
       if (c.counterexample && c.counterexample->trajectory) {
         c.counterexample->replay = replay_command(*cli, *c.counterexample->trajectory);
@@ -310,7 +356,9 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
       std::cout << "\n";
     }
     std::cout << "wrote " << (dir / "lyapunov.json").string() << " (" << res.trajectories
-              << " trajectories, " << res.wall_time_s << " s on " << res.threads << " threads)\n";
+              << " trajectories, " << format_significant(res.wall_time_s, 3) << " s on "
+              << res.threads << " threads)\n"
+              << wall_time_line(res.wall_time_s) << "\n";
     exit_code = res.any_violated() ? kExitClaimViolated : kExitOk;
   });
 }

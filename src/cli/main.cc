@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// The quadcert program: parses arguments and dispatches to the library. Exit status:
-/// 0 success (every checked claim holds), 1 a run diverged or a claim is violated, 2 bad input.
+/// 0 success (every checked claim holds), 1 a run diverged or a claim is violated, 2 bad input,
+/// 3 an I/O or internal failure, 130 / 143 stopped by SIGINT / SIGTERM (core/interrupt.h).
 
 #include <CLI/CLI.hpp>
 #include <exception>
@@ -11,6 +12,7 @@
 #include "core/error.h"
 
 int main(int argc, char** argv) {
+  qc::install_interrupt_handlers();
   CLI::App app{"quadcert: verifies the stability claims of Yuan et al. 2019 (ADRC quadrotor)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", QUADCERT_VERSION);
@@ -20,6 +22,8 @@ int main(int argc, char** argv) {
   qc::cli::register_estimator_bench(app, exit_code);
   try {
     app.parse(argc, argv);
+  } catch (const qc::Interrupted& e) {
+    return qc::cli::report_interrupt(e);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : qc::cli::kExitBadInput;

@@ -6,6 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+
+#include "core/format.h"
 
 namespace qc {
 
@@ -24,12 +27,16 @@ class NumericalFailure : public std::runtime_error {
 };
 
 namespace detail {
+/// A value as messages show it: a double in the shortest form that reads back (-9.81, 0.05).
 template <class T>
 std::string describe_value(const T& value) {
-  std::ostringstream os;
-  os.precision(17);
-  os << value;
-  return os.str();
+  if constexpr (std::is_floating_point_v<T>) {
+    return format_number(static_cast<double>(value), "nan");
+  } else {
+    std::ostringstream os;
+    os << value;
+    return os.str();
+  }
 }
 }  // namespace detail
 

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "lyapunov/inner_loop_lyapunov.h"
 #include "model/plant.h"
 #include "sim/closed_loop.h"
@@ -92,18 +93,18 @@ std::vector<std::string> LyapunovBoxes::names() {
 
 void LyapunovBoxes::set(const std::string& name, double lo, double hi) {
   SampleRange* boxes[] = {&error_e1,
-                       &error_e2,
-                       &inner_x1,
-                       &inner_f0,
-                       &inner_omega_amplitude,
-                       &inner_omega_frequency,
-                       &inner_v_amplitude,
-                       &inner_v_frequency,
-                       &inner_b_scale,
-                       &closed_position,
-                       &closed_velocity,
-                       &closed_angle,
-                       &closed_rate};
+                          &error_e2,
+                          &inner_x1,
+                          &inner_f0,
+                          &inner_omega_amplitude,
+                          &inner_omega_frequency,
+                          &inner_v_amplitude,
+                          &inner_v_frequency,
+                          &inner_b_scale,
+                          &closed_position,
+                          &closed_velocity,
+                          &closed_angle,
+                          &closed_rate};
   const auto all = names();
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (all[i] == name) {
@@ -686,10 +687,12 @@ LyapunovCheckResult run_lyapunov_check(const Scenario& scenario, const LyapunovC
     if (idx < 6 * n) order.push_back(idx);
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
-  std::mutex failure_mutex;
+  std::mutex failure_mutex;  // also serialises o.progress
+  std::size_t jobs_done = 0;
   const auto worker = [&] {
     try {
       for (std::size_t q; (q = next.fetch_add(1)) < order.size();) {
+        throw_if_interrupted();
         const long idx = order[q];
         const TrajectoryRef ref = locate_trajectory(o, idx);
         if (ref.kind == TrajectoryRef::kErrorSystem) {
@@ -713,6 +716,10 @@ LyapunovCheckResult run_lyapunov_check(const Scenario& scenario, const LyapunovC
               run_inner_loop(inner_loop_run(scenario, o, ref.axis, ref.j));
         } else {
           cl[std::size_t(ref.j)] = run_closed_loop(scenario, o, ref.j);
+        }
+        if (o.progress) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          o.progress(long(++jobs_done), long(order.size()));
         }
       }
     } catch (...) {

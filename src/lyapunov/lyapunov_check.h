@@ -18,6 +18,7 @@
 /// pure function of (options, scenario, index), and reductions run in index order.
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -88,6 +89,8 @@ struct LyapunovCheckOptions {
   int threads = 0;               ///< 0: std::thread::hardware_concurrency()
   long heat_map_stride = 200;    ///< every n-th sample of the x error system kept for the map
   LyapunovBoxes boxes{};
+  /// Optional: called (serialised) with (trajectory jobs done, jobs) after each job.
+  std::function<void(long, long)> progress{};
   /// Throws InvalidInput naming the option and value.
   void validate() const;
 };
@@ -119,7 +122,8 @@ struct LyapunovCheckResult {
   nlohmann::json to_json() const;
 };
 
-/// Runs the check. Throws InvalidInput for bad options.
+/// Runs the check. Throws InvalidInput for bad options, qc::Interrupted (core/interrupt.h) when
+/// a signal arrives (polled before each trajectory job).
 LyapunovCheckResult run_lyapunov_check(const Scenario& scenario,
                                        const LyapunovCheckOptions& options);
 

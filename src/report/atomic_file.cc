@@ -1,36 +1,29 @@
 // SPDX-License-Identifier: MIT
 #include "report/atomic_file.h"
 
-#include <unistd.h>
-
 #include <fstream>
 #include <stdexcept>
+
+#include "core/interrupt.h"
+#include "report/output_folder.h"
 
 namespace qc {
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
   namespace fs = std::filesystem;
+  throw_if_interrupted();
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  const fs::path tmp =
-      path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
+  TemporaryFile tmp(path);  // removed by its destructor unless committed
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot open " + tmp.string() + " for writing");
+    std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot open " + tmp.path().string() + " for writing");
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(tmp);
-      throw std::runtime_error("cannot write " + tmp.string());
-    }
+    if (!out) throw std::runtime_error("cannot write " + tmp.path().string());
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string() + ": " +
-                             ec.message());
-  }
+  throw_if_interrupted();
+  tmp.commit();
+  note_output_file(path);
 }
 
 }  // namespace qc

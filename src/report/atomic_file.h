@@ -9,7 +9,9 @@
 
 namespace qc {
 
-/// Writes `content` to `path` atomically (temp file + rename). Creates parent folders.
+/// Writes `content` to `path` atomically (qc::TemporaryFile + rename). Creates parent folders.
+/// Reports the finished file to the open output folder (report/output_folder.h). Throws
+/// qc::Interrupted after a signal (the temporary file is removed).
 /// Throws std::runtime_error naming the path on failure.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 

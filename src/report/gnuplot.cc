@@ -1,17 +1,73 @@
 // SPDX-License-Identifier: MIT
 #include "report/gnuplot.h"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
-#include <cstdlib>
+#include <cerrno>
 #include <fstream>
 #include <sstream>
+#include <vector>
+
+#include "core/interrupt.h"
+#include "report/output_folder.h"
 
 namespace qc {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/// Exit status of the child when exec failed (the shell's "command not found").
+constexpr int kExecFailedStatus = 127;
+
+/// Runs `argv` in `workdir` with stdout to /dev/null and stderr to `stderr_path` ("" : also
+/// /dev/null); returns its wait status. The child is registered so that a signal stops it;
+/// after a signal this reaps it and throws qc::Interrupted. Throws std::runtime_error when no
+/// process can be started.
+int run_child(const std::vector<std::string>& argv, const fs::path& workdir,
+              const fs::path& stderr_path) {
+  throw_if_interrupted();
+  // Everything the child needs is prepared before fork(): after it, only async-signal-safe
+  // calls (chdir, open, dup2, execv, _exit).
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const std::string dir = workdir.empty() ? std::string(".") : workdir.string();
+  const std::string err = stderr_path.empty() ? std::string("/dev/null") : stderr_path.string();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("cannot start " + argv[0] + ": fork failed");
+  if (pid == 0) {
+    // Signals the parent catches are reset by exec; the mask is inherited: clear it.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int null_fd = ::open("/dev/null", O_RDWR);
+    const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (::chdir(dir.c_str()) != 0 || null_fd < 0 || err_fd < 0) _exit(kExecFailedStatus);
+    ::dup2(null_fd, STDIN_FILENO);
+    ::dup2(null_fd, STDOUT_FILENO);
+    ::dup2(err_fd, STDERR_FILENO);
+    ::execvp(args[0], args.data());
+    _exit(kExecFailedStatus);
+  }
+  const bool registered = register_child_process(pid);
+  if (test_hold_requested("plot") && argv.size() > 1 && argv[1] != "--version") {
+    test_hold("plot", "(gnuplot pid " + std::to_string(pid) + ")");
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) break;
+    if (interrupt_requested()) ::kill(pid, SIGTERM);  // also when the table was full
+  }
+  if (registered) unregister_child_process(pid);
+  throw_if_interrupted();
+  return status;
+}
+
+}  // namespace
 
 std::string gnuplot_quote(const fs::path& p) {
   std::string out = "'";
@@ -25,49 +81,55 @@ std::string gnuplot_quote(const fs::path& p) {
 }
 
 bool gnuplot_available() {
-  const std::string cmd = std::string(QUADCERT_GNUPLOT) + " --version > /dev/null 2>&1";
-  return std::system(cmd.c_str()) == 0;
+  try {
+    const int status = run_child({QUADCERT_GNUPLOT, "--version"}, ".", "");
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 PlotResult render_png(const std::string& script, const fs::path& png_path,
                       const fs::path& workdir) {
   PlotResult result;
   fs::create_directories(png_path.parent_path().empty() ? fs::path(".") : png_path.parent_path());
-  const std::string pid = std::to_string(::getpid());
-  const fs::path tmp_png =
-      png_path.parent_path() / ("." + png_path.filename().string() + ".tmp." + pid);
-  const fs::path script_path =
-      png_path.parent_path() / ("." + png_path.stem().string() + ".gp.tmp." + pid);
-  const fs::path err_path = script_path.string() + ".err";
+  // Removed by their destructors on every path out (an interrupt included).
+  TemporaryFile tmp_png(png_path);
+  TemporaryFile script_file(png_path.parent_path() / (png_path.stem().string() + ".gp"));
+  TemporaryFile err_file(png_path.parent_path() / (png_path.stem().string() + ".gp.err"));
   std::string text = script;
   const std::string placeholder = "@OUTPUT@";
   for (std::size_t pos; (pos = text.find(placeholder)) != std::string::npos;) {
-    text.replace(pos, placeholder.size(), gnuplot_quote(fs::absolute(tmp_png)));
+    text.replace(pos, placeholder.size(), gnuplot_quote(fs::absolute(tmp_png.path())));
   }
+  // The interrupt test keeps gnuplot running long enough to be interrupted.
+  if (test_hold_requested("plot")) text = "pause 30\n" + text;
   {
-    std::ofstream out(script_path);
+    std::ofstream out(script_file.path());
     out << text << "\n";
   }
-  const std::string cmd = "cd " + gnuplot_quote(fs::absolute(workdir)) + " && " +
-                          std::string(QUADCERT_GNUPLOT) + " " +
-                          gnuplot_quote(fs::absolute(script_path)) + " > /dev/null 2> " +
-                          gnuplot_quote(fs::absolute(err_path));
-  const int status = std::system(cmd.c_str());
-  std::ifstream err(err_path);
+  const int status = run_child({QUADCERT_GNUPLOT, fs::absolute(script_file.path()).string()},
+                               workdir, fs::absolute(err_file.path()));
+  std::ifstream err(err_file.path());
   std::stringstream ss;
   ss << err.rdbuf();
   result.message = ss.str();
   std::error_code ec;
-  fs::remove(script_path, ec);
-  fs::remove(err_path, ec);
-  if (status == 0 && fs::exists(tmp_png) && fs::file_size(tmp_png) > 0) {
-    fs::rename(tmp_png, png_path, ec);
-    result.rendered = !ec;
-    if (ec) result.message = ec.message();
-  } else {
-    fs::remove(tmp_png, ec);
-    if (result.message.empty())
-      result.message = "gnuplot exited with status " + std::to_string(status);
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (ok && fs::exists(tmp_png.path()) && fs::file_size(tmp_png.path(), ec) > 0) {
+    try {
+      tmp_png.commit();
+      result.rendered = true;
+      note_output_file(png_path);
+    } catch (const std::exception& e) {
+      result.message = e.what();
+    }
+  } else if (result.message.empty()) {
+    result.message = WIFEXITED(status)
+                         ? "gnuplot exited with status " + std::to_string(WEXITSTATUS(status))
+                         : "gnuplot was stopped by signal " + std::to_string(WTERMSIG(status));
   }
   return result;
 }

@@ -6,6 +6,7 @@
 
 #include "control/attitude.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "report/gnuplot.h"
 #include "report/trajectory_csv.h"
 #include "sim/claims.h"
@@ -18,6 +19,8 @@ namespace {
 constexpr int kWidthPx = 1200;
 constexpr int kHeightPx = 800;
 constexpr int kFontPt = 11;
+/// The error panels show at least this multiple of the ±0.02 m band (its lines stay inside).
+constexpr double kBandMarginFactor = 1.5;
 
 /// "using" clause of columns by name (1-based indices of trajectory.csv).
 std::string cols(const std::string& x, const std::string& y) {
@@ -61,6 +64,9 @@ std::string error_panel(const std::string& title, const std::string& column,
   s << "set title '" << title << "'\n"
     << "set ylabel '" << ylabel << "'\n"
     << "set key bottom right\n"
+    // At least 1.5x the band on each side, so that the ±0.02 m lines never lie on the frame.
+    << "set yrange [*<" << -kBandMarginFactor * kPaperPositionErrorBoundM << ":"
+    << kBandMarginFactor * kPaperPositionErrorBoundM << "<*]\n"
     << "set object 1 rect from graph 0, first " << -kPaperPositionErrorBoundM
     << " to graph 1, first " << kPaperPositionErrorBoundM
     << " fc rgb '#c8f0c8' fs solid 0.6 noborder behind\n"
@@ -71,7 +77,7 @@ std::string error_panel(const std::string& title, const std::string& column,
     << "     " << kPaperPositionErrorBoundM << " with lines dt 2 lc rgb '#008000' title '±"
     << kPaperPositionErrorBoundM << " m (paper 5.1, after 3 s)', \\\n"
     << "     " << -kPaperPositionErrorBoundM << " with lines dt 2 lc rgb '#008000' notitle\n"
-    << "unset object 1\nunset arrow 1\nset key top right\n";
+    << "unset object 1\nunset arrow 1\nset key top right\nset autoscale y\n";
   return s.str();
 }
 
@@ -155,11 +161,15 @@ std::string simulation_figure_script(const std::string& name, const FigureOption
   throw InvalidInput("unknown figure " + name);
 }
 
-std::map<std::string, std::string> render_simulation_figures(const std::filesystem::path& out_dir,
-                                                             const FigureOptions& options) {
+std::map<std::string, std::string> render_simulation_figures(
+    const std::filesystem::path& out_dir, const FigureOptions& options,
+    const std::function<void(double)>& progress) {
   std::map<std::string, std::string> status;
   const bool available = gnuplot_available();
-  for (const auto& name : simulation_figure_names()) {
+  const auto& names = simulation_figure_names();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string& name = names[k];
+    if (progress) progress(double(k) / double(names.size()));
     if (!available) {
       status[name] = std::string("not rendered: gnuplot (") + QUADCERT_GNUPLOT +
                      ") cannot be run; install the Debian package gnuplot-nox";
@@ -169,10 +179,13 @@ std::map<std::string, std::string> render_simulation_figures(const std::filesyst
       const PlotResult r =
           render_png(simulation_figure_script(name, options), out_dir / name, out_dir);
       status[name] = r.rendered ? std::string("rendered") : "not rendered: " + r.message;
+    } catch (const Interrupted&) {
+      throw;
     } catch (const std::exception& e) {
       status[name] = std::string("not rendered: ") + e.what();
     }
   }
+  if (progress) progress(1.0);
   return status;
 }
 

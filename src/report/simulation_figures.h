@@ -12,6 +12,7 @@
 /// A figure that cannot be rendered is reported, never fatal.
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -33,7 +34,9 @@ std::string simulation_figure_script(const std::string& name, const FigureOption
 
 /// Renders every figure into `out_dir` (which holds options.csv_file). Returns, per figure
 /// name, "rendered" or the reason it was not (gnuplot missing, gnuplot's error output).
-std::map<std::string, std::string> render_simulation_figures(const std::filesystem::path& out_dir,
-                                                             const FigureOptions& options);
+/// Calls `progress` with the fraction of figures done. Throws qc::Interrupted after a signal.
+std::map<std::string, std::string> render_simulation_figures(
+    const std::filesystem::path& out_dir, const FigureOptions& options,
+    const std::function<void(double)>& progress = {});
 
 }  // namespace qc

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "report/simulation_report.h"
 
-#include <cstdio>
+#include <cmath>
 #include <sstream>
 
+#include "core/format.h"
 #include "report/atomic_file.h"
 #include "report/simulation_figures.h"
 #include "report/trajectory_csv.h"
@@ -15,10 +16,18 @@ namespace {
 constexpr const char* kTrajectoryFile = "trajectory.csv";
 constexpr const char* kSummaryFile = "summary.json";
 
+/// Significant digits of the metrics in the text summary.
+constexpr int kTextDigits = 6;
+
+/// A duration within this fraction of a sample of a whole number of samples is a multiple of T
+/// (40 / 0.001 is 40000 up to rounding of the division, far below 1e-6).
+constexpr double kWholeSampleTolerance = 1e-6;
+
+/// "0.118022 m"; an undefined metric (NaN) is "n/a", without a unit.
 std::string fmt(double v, const char* unit) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g %s", v, unit);
-  return buf;
+  if (std::isnan(v)) return "n/a";
+  const std::string number = format_significant(v, kTextDigits);
+  return *unit == '\0' ? number : number + " " + unit;
 }
 
 }  // namespace
@@ -28,7 +37,12 @@ RunReport write_run_report(const Scenario& scenario, const SimulationResult& res
   RunReport report;
   report.out_dir = options.out_dir;
   report.claims = single_run_claims(result);
-  write_file_atomic(options.out_dir / kTrajectoryFile, trajectory_csv(result.log));
+  std::function<void(double)> csv_progress, plot_progress;
+  if (options.progress) {
+    csv_progress = [&options](double f) { options.progress("writing trajectory.csv", f); };
+    plot_progress = [&options](double f) { options.progress("plotting", f); };
+  }
+  write_trajectory_csv(options.out_dir / kTrajectoryFile, result.log, csv_progress);
   if (options.render_plots) {
     FigureOptions fig;
     fig.csv_file = kTrajectoryFile;
@@ -36,7 +50,7 @@ RunReport write_run_report(const Scenario& scenario, const SimulationResult& res
     fig.run_label = options.run_label.empty()
                         ? scenario.name + ", " + to_string(scenario.controller)
                         : options.run_label;
-    report.plots = render_simulation_figures(options.out_dir, fig);
+    report.plots = render_simulation_figures(options.out_dir, fig, plot_progress);
   } else {
     for (const auto& name : simulation_figure_names()) report.plots[name] = "skipped: --no-plots";
   }
@@ -53,10 +67,18 @@ std::string run_report_text(const Scenario& scenario, const SimulationResult& re
   const SimulationMetrics& m = result.metrics;
   std::ostringstream s;
   s << "scenario " << scenario.name << ", controller " << to_string(scenario.controller)
-    << ", T = " << scenario.sample_period_s << " s, simulated " << result.simulated_s << " of "
-    << scenario.duration_s << " s in " << fmt(result.wall_time_s, "s") << "\n";
+    << ", T = " << format_number(scenario.sample_period_s) << " s, simulated "
+    << format_number(result.simulated_s) << " of " << format_number(result.planned_duration_s)
+    << " s in " << fmt(result.wall_time_s, "s") << "\n";
+  const double samples_requested = scenario.duration_s / scenario.sample_period_s;
+  if (std::abs(samples_requested - double(result.planned_samples)) > kWholeSampleTolerance) {
+    s << "  duration " << format_number(scenario.duration_s) << " s rounded to "
+      << result.planned_samples << " samples of T (" << format_number(result.planned_duration_s)
+      << " s; summary.json duration_s_rounded)\n";
+  }
   if (result.diverged) {
-    s << "  DIVERGED at t = " << result.diverged_at_s << " s: " << result.diverged_reason << "\n";
+    s << "  DIVERGED at t = " << format_number(result.diverged_at_s)
+      << " s: " << result.diverged_reason << "\n";
   } else {
     s << "  diverged: no\n";
   }

@@ -7,6 +7,7 @@
 /// write_file_atomic / render_png, so an interrupted run never leaves a truncated file.
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ struct RunReportOptions {
   bool render_plots = true;       ///< false: no PNGs; summary.json says they were skipped
   std::string command_line;       ///< written into summary.json
   std::string run_label;          ///< added to figure titles (default: "<scenario>, <controller>")
+  /// Optional: called with the stage ("writing trajectory.csv", "plotting") and the fraction
+  /// of it done (a progress bar on a terminal).
+  std::function<void(const std::string&, double)> progress{};
 };
 
 struct RunReport {
@@ -33,8 +37,8 @@ struct RunReport {
 };
 
 /// Writes trajectory.csv, then the figures (they read it), then summary.json.
-/// Throws std::runtime_error when a file cannot be written; a figure that cannot be rendered is
-/// only reported in `plots`.
+/// Throws std::runtime_error when a file cannot be written, qc::Interrupted after a signal (no
+/// temporary file is left); a figure that cannot be rendered is only reported in `plots`.
 RunReport write_run_report(const Scenario& scenario, const SimulationResult& result,
                            const RunReportOptions& options);
 

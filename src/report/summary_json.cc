@@ -40,7 +40,10 @@ Json summary_json(const Scenario& scenario, const SimulationResult& result,
   j["controller"] = to_string(scenario.controller);
   j["seed"] = scenario.disturbance.seed;
   j["sample_period_s"] = scenario.sample_period_s;
-  j["duration_s"] = scenario.duration_s;
+  j["duration_s"] = scenario.duration_s;  // as requested
+  // The run covers a whole number of samples: duration_s / T rounded to the nearest integer.
+  j["duration_s_rounded"] = result.planned_duration_s;
+  j["samples_planned"] = result.planned_samples;
   j["simulated_s"] = result.simulated_s;
   j["samples"] = m.samples;
   j["diverged"] = result.diverged;

@@ -3,11 +3,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <stdexcept>
 
 #include "control/attitude.h"
+#include "core/interrupt.h"
 #include "model/plant.h"
+#include "report/output_folder.h"
 
 namespace qc {
 
@@ -145,25 +148,66 @@ std::string csv_number(double value) {
   return buf;
 }
 
-std::string trajectory_csv(const std::vector<SampleRecord>& log) {
-  const auto& cols = columns();
+namespace {
+
+std::string header_row() {
   std::string out;
-  // A row is at most ~17 characters per column.
-  constexpr std::size_t kCharsPerCellEstimate = 17;
-  out.reserve((log.size() + 1) * cols.size() * kCharsPerCellEstimate);
+  const auto& cols = columns();
   for (std::size_t j = 0; j < cols.size(); ++j) {
     if (j > 0) out += ',';
     out += cols[j].name;
   }
-  out += '\n';
-  for (const auto& r : log) {
-    for (std::size_t j = 0; j < cols.size(); ++j) {
-      if (j > 0) out += ',';
-      out += csv_number(cols[j].value(r));
-    }
-    out += '\n';
+  return out + '\n';
+}
+
+void append_row(std::string& out, const SampleRecord& r) {
+  const auto& cols = columns();
+  for (std::size_t j = 0; j < cols.size(); ++j) {
+    if (j > 0) out += ',';
+    out += csv_number(cols[j].value(r));
   }
+  out += '\n';
+}
+
+}  // namespace
+
+std::string trajectory_csv(const std::vector<SampleRecord>& log) {
+  std::string out;
+  // A row is at most ~17 characters per column.
+  constexpr std::size_t kCharsPerCellEstimate = 17;
+  out.reserve((log.size() + 1) * columns().size() * kCharsPerCellEstimate);
+  out += header_row();
+  for (const auto& r : log) append_row(out, r);
   return out;
+}
+
+void write_trajectory_csv(const std::filesystem::path& path, const std::vector<SampleRecord>& log,
+                          const std::function<void(double)>& progress) {
+  throw_if_interrupted();
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  TemporaryFile tmp(path);  // removed by its destructor unless committed
+  {
+    std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot open " + tmp.path().string() + " for writing");
+    std::string chunk = header_row();
+    for (std::size_t k = 0; k < log.size(); ++k) {
+      append_row(chunk, log[k]);
+      if ((k + 1) % kCsvRowsPerPoll == 0 || k + 1 == log.size()) {
+        out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+        chunk.clear();
+        if (!out) throw std::runtime_error("cannot write " + tmp.path().string());
+        if (progress) progress(double(k + 1) / double(log.size()));
+        test_hold("csv", "(" + tmp.path().string() + ")");
+        throw_if_interrupted();
+      }
+    }
+    out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp.path().string());
+  }
+  throw_if_interrupted();
+  tmp.commit();
+  note_output_file(path);
 }
 
 }  // namespace qc

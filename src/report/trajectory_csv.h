@@ -6,6 +6,8 @@
 /// Numbers are written with 10 significant digits; NaN is written as `nan` (z1, z2 of the PID
 /// baseline), infinities as `inf` / `-inf`.
 
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,17 @@ int trajectory_csv_column(const std::string& name);
 
 /// The whole CSV text: the header, then one row per record of `log`.
 std::string trajectory_csv(const std::vector<SampleRecord>& log);
+
+/// Writes trajectory_csv(log) to `path` row by row through a qc::TemporaryFile (the memory of
+/// one row, not of the whole text), renamed into place when complete and reported to the open
+/// output folder. Polls for an interrupt every kCsvRowsPerPoll rows (qc::Interrupted; the
+/// temporary file is removed) and calls `progress` with the fraction written. Throws
+/// std::runtime_error when the file cannot be written.
+void write_trajectory_csv(const std::filesystem::path& path, const std::vector<SampleRecord>& log,
+                          const std::function<void(double)>& progress = {});
+
+/// Rows written between two interrupt polls and progress calls (about 1 ms of writing).
+inline constexpr std::size_t kCsvRowsPerPoll = 1000;
 
 /// One number as written in the CSV ("%.10g"; "nan", "inf", "-inf").
 std::string csv_number(double value);

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "scenario/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
+#include "core/format.h"
 
 namespace qc {
 
@@ -48,8 +50,22 @@ void Scenario::validate() const {
   require_positive("scenario.duration_s", duration_s);
   require(std::isfinite(sample_period_s) && sample_period_s > 0.0 && sample_period_s <= 0.1,
           "scenario.sample_period_s", sample_period_s, "in (0, 0.1]");
-  require(duration_s / sample_period_s <= 1e8, "scenario.duration_s", duration_s,
-          "at most 1e8 sample periods");
+  require(duration_s >= sample_period_s, "scenario.duration_s", duration_s,
+          ">= scenario.sample_period_s = " + format_number(sample_period_s) +
+              " (a run of at least one sample)");
+  require(duration_s / sample_period_s <= kMaxScenarioSamples, "scenario.duration_s", duration_s,
+          "at most " + format_number(kMaxScenarioSamples) + " sample periods (" +
+              format_number(kMaxScenarioSamples * sample_period_s) +
+              " s at this T): about a minute of computation at 2000x real time");
+  const double logged_rows = duration_s / (sample_period_s * std::max(1, output.decimation));
+  require(
+      logged_rows <= kMaxScenarioLoggedRows, "scenario.duration_s", duration_s,
+      "at most " + format_number(kMaxScenarioLoggedRows) +
+          " logged rows of trajectory.csv (duration_s / (sample_period_s * "
+          "output.decimation); that is " +
+          format_number(kMaxScenarioLoggedRows * sample_period_s * std::max(1, output.decimation)) +
+          " s here): each row takes about 0.5 kB of memory and 0.8 kB of CSV; raise "
+          "output.decimation for a longer run");
   vehicle.validate("vehicle");
   position.validate("position");
   for (int i = 0; i < 3; ++i) {

@@ -19,6 +19,14 @@
 
 namespace qc {
 
+/// Most sample periods one run may have (Scenario::validate): 1e8 samples take about a minute
+/// at the simulator's 2000x real time (README, Benchmarks), 1e5 s at T = 1 ms.
+inline constexpr double kMaxScenarioSamples = 1e8;
+/// Most logged rows (duration / (T · output.decimation)) one run may keep: a row takes about
+/// 0.5 kB in memory and 0.8 kB in trajectory.csv, so 1e6 rows are 0.5 GB and 0.8 GB (10^4 s of
+/// paper-sim at the default decimation 10).
+inline constexpr double kMaxScenarioLoggedRows = 1e6;
+
 /// How the plant is integrated between controller samples.
 enum class IntegratorMethod { kRk4, kDopri5 };
 IntegratorMethod parse_integrator_method(const std::string& name);

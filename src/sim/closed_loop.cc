@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "sim/closed_loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "control/flight_controller.h"
 #include "core/angles.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "model/plant.h"
 #include "sim/integrator.h"
 
@@ -161,11 +163,15 @@ VehicleParams true_vehicle(const Scenario& scenario) {
   return v;
 }
 
+long sample_count(const Scenario& scenario) {
+  return std::max(1L, std::lround(scenario.duration_s / scenario.sample_period_s));
+}
+
 SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options) {
   scenario.validate();
   const auto wall_start = std::chrono::steady_clock::now();
   const double T = scenario.sample_period_s;
-  const long n_samples = std::lround(scenario.duration_s / T);
+  const long n_samples = sample_count(scenario);
   const VehicleParams plant_params = true_vehicle(scenario);
 
   FlightControllerParams fcp;
@@ -186,6 +192,8 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   }
 
   SimulationResult result;
+  result.planned_samples = n_samples;
+  result.planned_duration_s = double(n_samples) * T;
   if (options.keep_log) {
     result.log.reserve(static_cast<std::size_t>(n_samples / scenario.output.decimation + 2));
   }
@@ -195,6 +203,7 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   const long progress_every = std::max(1L, n_samples / 100);
 
   for (long k = 0; k < n_samples; ++k) {
+    if (k % kSimulateInterruptPollSamples == 0) throw_if_interrupted();
     const double t = double(k) * T;
     const FlightReference ref = reference.at(t);
     const std::string reason = check_bounds(scenario.bounds, cos_max_tilt, x, ref.position_m);

@@ -50,6 +50,9 @@ struct SampleRecord {
 /// Called at every sample (not decimated): hooks for checkers that must not store the run.
 using SampleObserver = std::function<void(const SampleRecord&)>;
 
+/// Samples between two polls for an interrupt in simulate() (about 0.5 ms of computation).
+inline constexpr long kSimulateInterruptPollSamples = 1024;
+
 struct SimulationOptions {
   bool keep_log = true;                    ///< store decimated records in the result
   SampleObserver observer{};               ///< optional, called at every sample
@@ -81,10 +84,20 @@ struct SimulationResult {
   double diverged_at_s = std::numeric_limits<double>::quiet_NaN();
   std::string diverged_reason;
   double simulated_s = 0.0;
+  /// The run as planned: sample_count(scenario) samples, planned_samples·T seconds (the
+  /// scenario's duration rounded to a whole number of samples).
+  long planned_samples = 0;
+  double planned_duration_s = 0.0;
   double wall_time_s = 0.0;
 };
 
-/// Runs the closed loop of `scenario`. Throws InvalidInput for an invalid scenario.
+/// The number of samples of a run: scenario.duration_s / T rounded to the nearest integer
+/// (halves away from zero), at least 1 (Scenario::validate asks duration_s >= T).
+long sample_count(const Scenario& scenario);
+
+/// Runs the closed loop of `scenario`. Throws InvalidInput for an invalid scenario, and
+/// qc::Interrupted (core/interrupt.h) when a signal arrives (polled every
+/// kSimulateInterruptPollSamples samples).
 SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options = {});
 
 /// The plant parameters after mismatch (nominal × scale).

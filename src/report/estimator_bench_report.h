@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// @file
-/// Output of the estimator benchmark: estimators.json (every number, NaN written as null),
-/// estimators.md (Markdown tables and the findings), and gnuplot PNGs:
+/// Output of the estimator benchmark (estimators/bench.h), in the report layer: estimators.json
+/// (every number, NaN written as null), estimators.md (Markdown tables and the findings), and
+/// gnuplot PNGs:
 ///   signal_<name>.png        z2 against f for each signal at the default gains, per T;
 ///   convergence_vs_gain.png  convergence time (absolute band, step, no noise) against κ;
 ///   noise_gain_vs_gain.png   noise gain (step, largest noise level) against κ;
 ///   map_T<ms>ms.png          where each estimator converges over (κ, δ1), per T.
 
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -29,8 +31,10 @@ struct BenchOutputs {
   std::vector<std::string> plot_errors;      ///< plots that gnuplot could not render
 };
 
-/// Writes every output into `dir` (created), each file atomically. Plots only if `plots`.
+/// Writes every output into `dir` (created), each file atomically. Plots only if `plots`;
+/// `progress` is called with the fraction of plots done. Throws qc::Interrupted after a signal.
 BenchOutputs write_bench_outputs(const EstimatorBenchResult& result,
-                                 const std::filesystem::path& dir, bool plots);
+                                 const std::filesystem::path& dir, bool plots,
+                                 const std::function<void(double)>& progress = {});
 
 }  // namespace qc

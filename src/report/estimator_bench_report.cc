@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/bench_report.h"
+#include "report/estimator_bench_report.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "control/attitude.h"
+#include "core/format.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
 
@@ -20,20 +21,21 @@ namespace {
 /// divergent estimate leaves the frame instead of flattening the true f.
 constexpr double kPlotRangePad = 0.5;
 
-std::string num(double v, int precision = 3) {
+/// Significant digits in the Markdown tables and titles (%g style: 1400, 2.9e+04).
+constexpr int kTableDigits = 3;
+/// Significant digits of the numbers in the plots' inline data.
+constexpr int kDataDigits = 9;
+
+/// A table cell: an undefined value (NaN, infinite) is "—".
+std::string num(double v, int precision = kTableDigits) {
   if (!std::isfinite(v)) return "—";
-  std::ostringstream os;
-  os.precision(precision);
-  os << v;
-  return os.str();
+  return format_significant(v, precision);
 }
 
+/// Inline plot data: NaN for what gnuplot must skip.
 std::string data_num(double v) {
   if (!std::isfinite(v)) return "NaN";
-  std::ostringstream os;
-  os.precision(9);
-  os << v;
-  return os.str();
+  return format_significant(v, kDataDigits);
 }
 
 std::string ms(double t) { return num(t * 1e3) + " ms"; }
@@ -524,7 +526,8 @@ std::string map_plot(const EstimatorBenchResult& r, int p) {
 
 }  // namespace
 
-BenchOutputs write_bench_outputs(const EstimatorBenchResult& r, const fs::path& dir, bool plots) {
+BenchOutputs write_bench_outputs(const EstimatorBenchResult& r, const fs::path& dir, bool plots,
+                                 const std::function<void(double)>& progress) {
   BenchOutputs out;
   fs::create_directories(dir);
   {
@@ -554,7 +557,9 @@ BenchOutputs write_bench_outputs(const EstimatorBenchResult& r, const fs::path& 
     name << "map_T" << num(r.options.sample_periods_s[p] * 1e3) << "ms.png";
     scripts.emplace_back(name.str(), map_plot(r, p));
   }
-  for (const auto& [name, script] : scripts) {
+  for (std::size_t k = 0; k < scripts.size(); ++k) {
+    const auto& [name, script] = scripts[k];
+    if (progress) progress(double(k) / double(scripts.size()));
     const auto res = render_png(script, dir / name, dir);
     if (res.rendered) {
       out.files.push_back(dir / name);
@@ -562,6 +567,7 @@ BenchOutputs write_bench_outputs(const EstimatorBenchResult& r, const fs::path& 
       out.plot_errors.push_back(name + ": " + res.message);
     }
   }
+  if (progress) progress(1.0);
   return out;
 }
 

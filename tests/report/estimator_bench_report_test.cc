@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/bench_report.h"
+#include "report/estimator_bench_report.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
