@@ -20,8 +20,9 @@
 /// level σ and added to the measurement, y[k] = x1[k] + σ·n[k]: every estimator, gain, signal
 /// and level sees the same noise (common random numbers). The seed is reported.
 ///
-/// Determinism: cases run on `threads` std::threads, each result stored at its case's index,
-/// so results do not depend on the thread count or scheduling.
+/// Determinism: cases run on `threads` threads of qc::parallel_for (core/parallel.h), each
+/// result stored at its case's index, so results do not depend on the thread count or
+/// scheduling. A signal stops the hand-out of cases (qc::Interrupted, core/interrupt.h).
 
 #include <array>
 #include <cstdint>
@@ -43,6 +44,17 @@ std::string to_string(Omega0Match match);
 
 /// ω0* of the linear ESO matched to nonlinear gains `g` (see the file comment). [rad/s]
 double matched_omega0(const EsoGains& g, Omega0Match match);
+
+/// Longest synthetic or recorded signal [s]: the traces keep t, f and z2 of every
+/// (estimator, signal, T), 84 series in the default configuration, 100 MB at 60 s and 1 ms.
+inline constexpr double kMaxBenchDurationS = 60.0;
+/// Longest closed-loop check [s] (three simulator runs at about 2000x real time).
+inline constexpr double kMaxBenchClosedLoopS = 3600.0;
+/// Most points per axis of the convergence map (200 x 200 x 12 runs of duration_s).
+inline constexpr int kMaxBenchMapPoints = 200;
+/// Most estimator updates of one benchmark: 1e10 at about 12 ns each is two minutes on one core
+/// (README, Benchmarks); the default configuration needs 2.6e7.
+inline constexpr double kMaxBenchEstimatorSteps = 1e10;
 
 struct EstimatorBenchOptions {
   // Run
@@ -77,8 +89,11 @@ struct EstimatorBenchOptions {
   MetricOptions metrics{};
   std::function<void(double)> progress{};  ///< optional, fraction done
 
-  /// Throws InvalidInput naming the config key (non-positive T or gain, empty sweep, ...).
+  /// Throws InvalidInput naming the config key (non-positive T or gain, empty sweep, a size
+  /// above the kMaxBench* bounds, ...).
   void validate() const;
+  /// Estimator updates the benchmark runs (every case x the longest signal / the shortest T).
+  double total_estimator_steps() const;
 };
 
 /// The --quick reductions of `base` (a smoke test of a few seconds): 0.3 s runs, κ in
