@@ -19,6 +19,7 @@
 #include "core/format.h"
 #include "core/interrupt.h"
 #include "core/parallel.h"
+#include "scenario/toml_reader.h"
 #include "sim/closed_loop.h"
 
 namespace qc {
@@ -205,6 +206,9 @@ EstimatorBenchOptions quick_options(EstimatorBenchOptions o) {
 
 namespace {
 
+/// Reads the configuration's keys with the scenario reader's machinery
+/// (scenario/toml_reader.h): every problem names "<file>:<line>:<column>: <key>", and the
+/// place that set each key is kept for the range errors of validate().
 class ConfigReader {
  public:
   ConfigReader(const toml::table& root, std::string source)
@@ -213,114 +217,142 @@ class ConfigReader {
   void check_keys(const toml::table& t, const std::string& prefix,
                   const std::set<std::string>& allowed) const {
     for (const auto& [k, v] : t) {
-      const std::string key =
-          prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (!allowed.count(std::string(k.str()))) {
-        throw InvalidInput(source_ + ": " + key + ": unknown key");
+        std::string known;
+        for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+        throw InvalidInput(toml_location(source_, k.source()) + ": unknown key '" +
+                           join(prefix, std::string(k.str())) + "' (known keys" +
+                           (prefix.empty() ? "" : " of [" + prefix + "]") + ": " + known + ")");
       }
     }
   }
   const toml::table* table(const std::string& name) const {
     const auto* node = root_.get(name);
     if (node == nullptr) return nullptr;
-    if (!node->is_table()) throw InvalidInput(source_ + ": " + name + ": must be a table");
+    if (!node->is_table()) fail(*node, name, "expected a table");
     return node->as_table();
-  }
-  static double number(const toml::node& n, const std::string& key, const std::string& src) {
-    if (auto d = n.value<double>()) return *d;
-    throw InvalidInput(src + ": " + key + ": must be a number");
   }
   void get(const toml::table& t, const std::string& prefix, const std::string& k,
            double& out) const {
-    if (const auto* n = t.get(k)) out = number(*n, join(prefix, k), source_);
+    if (const auto* n = found(t, prefix, k)) out = number(*n, join(prefix, k));
   }
   void get(const toml::table& t, const std::string& prefix, const std::string& k, int& out) const {
-    if (const auto* n = t.get(k)) {
-      if (auto v = n->value<int64_t>()) {
-        out = static_cast<int>(*v);
-        return;
-      }
-      throw InvalidInput(source_ + ": " + join(prefix, k) + ": must be an integer");
+    if (const auto* n = found(t, prefix, k)) {
+      const auto v = n->value<int64_t>();
+      if (!n->is_integer() || !v || *v < std::numeric_limits<int>::min() ||
+          *v > std::numeric_limits<int>::max())
+        fail(*n, join(prefix, k), "expected an integer");
+      out = static_cast<int>(*v);
     }
   }
   void get(const toml::table& t, const std::string& prefix, const std::string& k, bool& out) const {
-    if (const auto* n = t.get(k)) {
-      if (auto v = n->value<bool>()) {
-        out = *v;
-        return;
-      }
-      throw InvalidInput(source_ + ": " + join(prefix, k) + ": must be true or false");
+    if (const auto* n = found(t, prefix, k)) {
+      if (!n->is_boolean()) fail(*n, join(prefix, k), "expected true or false");
+      out = *n->value<bool>();
     }
   }
   void get(const toml::table& t, const std::string& prefix, const std::string& k, std::string& out,
            bool& present) const {
     present = false;
-    if (const auto* n = t.get(k)) {
-      if (auto v = n->value<std::string>()) {
-        out = *v;
-        present = true;
-        return;
-      }
-      throw InvalidInput(source_ + ": " + join(prefix, k) + ": must be a string");
+    if (const auto* n = found(t, prefix, k)) {
+      if (!n->is_string()) fail(*n, join(prefix, k), "expected a string");
+      out = *n->value<std::string>();
+      present = true;
     }
   }
   void get(const toml::table& t, const std::string& prefix, const std::string& k,
            std::vector<double>& out) const {
-    if (const auto* n = t.get(k)) {
+    if (const auto* n = found(t, prefix, k)) {
       const auto* a = n->as_array();
-      if (a == nullptr) throw InvalidInput(source_ + ": " + join(prefix, k) + ": must be an array");
+      if (a == nullptr) fail(*n, join(prefix, k), "expected an array of numbers");
       out.clear();
-      for (const auto& e : *a) out.push_back(number(e, join(prefix, k), source_));
+      for (const auto& e : *a) out.push_back(number(e, join(prefix, k)));
     }
   }
   bool get_strings(const toml::table& t, const std::string& prefix, const std::string& k,
                    std::vector<std::string>& out) const {
-    const auto* n = t.get(k);
+    const auto* n = found(t, prefix, k);
     if (n == nullptr) return false;
     const auto* a = n->as_array();
-    if (a == nullptr) throw InvalidInput(source_ + ": " + join(prefix, k) + ": must be an array");
+    if (a == nullptr) fail(*n, join(prefix, k), "expected an array of strings");
     out.clear();
     for (const auto& e : *a) {
-      auto v = e.value<std::string>();
-      if (!v) throw InvalidInput(source_ + ": " + join(prefix, k) + ": must hold strings");
-      out.push_back(*v);
+      if (!e.is_string()) fail(e, join(prefix, k), "expected an array of strings");
+      out.push_back(*e.value<std::string>());
     }
     return true;
   }
   template <std::size_t N, class T>
   void get_fixed(const toml::table& t, const std::string& prefix, const std::string& k,
                  std::array<T, N>& out) const {
+    const auto* n = t.get(k);
+    if (n == nullptr) return;
     std::vector<double> v;
     get(t, prefix, k, v);
-    if (t.get(k) == nullptr) return;
-    require(v.size() == N, source_ + ": " + join(prefix, k), v.size(),
-            "an array of " + std::to_string(N) + " numbers");
-    for (std::size_t i = 0; i < N; ++i) out[i] = static_cast<T>(v[i]);
+    if (v.size() != N)
+      fail(*n, join(prefix, k), "expected an array of " + std::to_string(N) + " numbers");
+    for (std::size_t i = 0; i < N; ++i) {
+      if constexpr (std::is_integral_v<T>) {
+        if (v[i] != std::floor(v[i]) || std::abs(v[i]) > double(std::numeric_limits<T>::max()))
+          fail(*n, join(prefix, k), "expected integers");
+      }
+      out[i] = static_cast<T>(v[i]);
+    }
   }
   static std::string join(const std::string& p, const std::string& k) {
     return p.empty() ? k : p + "." + k;
   }
-  const std::string& source() const { return source_; }
+  /// "<file>:<line>:<column>" of a node.
+  std::string where(const toml::node& n) const { return toml_location(source_, n.source()); }
+  /// Where each key read so far was set.
+  const TomlOrigins& origins() const { return origins_; }
 
  private:
+  /// The node of key k (nullptr when absent); records where it was set.
+  const toml::node* found(const toml::table& t, const std::string& prefix,
+                          const std::string& k) const {
+    const auto* n = t.get(k);
+    if (n != nullptr) origins_[join(prefix, k)] = toml_location(source_, n->source());
+    return n;
+  }
+  [[noreturn]] void fail(const toml::node& n, const std::string& key,
+                         const std::string& expected) const {
+    throw InvalidInput(toml_location(source_, n.source()) + ": " + key + ": " + expected +
+                       ", got " + describe_toml_type(n));
+  }
+  double number(const toml::node& n, const std::string& key) const {
+    if (const auto d = toml_number(n)) return *d;
+    fail(n, key, "expected a number");
+  }
+
   const toml::table& root_;
   std::string source_;
+  mutable TomlOrigins origins_;
 };
+
+EstimatorBenchOptions read_bench_config(const ConfigReader& r, const toml::table& root);
 
 }  // namespace
 
 EstimatorBenchOptions parse_bench_config(const std::string& text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
-       << e.description();
-    throw InvalidInput(os.str());
-  }
-  EstimatorBenchOptions o;
+  const toml::table root = parse_toml(text, source);
   ConfigReader r(root, source);
+  try {
+    EstimatorBenchOptions o = read_bench_config(r, root);
+    o.validate();
+    return o;
+  } catch (const InvalidInput& e) {
+    // Messages of the reader already start with "<file>:"; the others (enum names, ranges)
+    // get the place that set their key.
+    if (std::string(e.what()).rfind(source + ":", 0) == 0) throw;
+    throw InvalidInput(at_origin(e, r.origins(), source));
+  }
+}
+
+namespace {
+
+EstimatorBenchOptions read_bench_config(const ConfigReader& r, const toml::table& root) {
+  EstimatorBenchOptions o;
   r.check_keys(root, "",
                {"duration_s", "sample_periods_s", "seed", "threads", "estimators", "omega0_match",
                 "drive", "closed_loop_duration_s", "gains", "map", "signals", "metrics"});
@@ -328,7 +360,9 @@ EstimatorBenchOptions parse_bench_config(const std::string& text, const std::str
   r.get(root, "", "sample_periods_s", o.sample_periods_s);
   if (const auto* n = root.get("seed")) {
     auto v = n->value<int64_t>();
-    if (!v || *v < 0) throw InvalidInput(source + ": seed: must be a non-negative integer");
+    if (!n->is_integer() || !v || *v < 0)
+      throw InvalidInput(r.where(*n) + ": seed: expected an integer >= 0, got " +
+                         (n->is_integer() ? std::to_string(*v) : describe_toml_type(*n)));
     o.seed = static_cast<std::uint64_t>(*v);
   }
   r.get(root, "", "threads", o.threads);
@@ -382,7 +416,7 @@ EstimatorBenchOptions parse_bench_config(const std::string& text, const std::str
       else if (s == "yaw")
         o.recorded_axis = kYaw;
       else
-        throw InvalidInput(source + ": signals.recorded_axis = \"" + s +
+        throw InvalidInput("signals.recorded_axis = \"" + s +
                            "\": must be \"roll\", \"pitch\" or \"yaw\"");
     }
     r.get(*sg, "signals", "recorded_duration_s", o.recorded_duration_s);
@@ -400,9 +434,10 @@ EstimatorBenchOptions parse_bench_config(const std::string& text, const std::str
     r.get(*mt, "metrics", "divergence_factor", o.metrics.divergence_factor);
     r.get(*mt, "metrics", "divergence_floor", o.metrics.divergence_floor);
   }
-  o.validate();
   return o;
 }
+
+}  // namespace
 
 EstimatorBenchOptions load_bench_config(const std::string& path) {
   std::ifstream in(path);

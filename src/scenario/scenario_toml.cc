@@ -19,6 +19,8 @@
 #include <system_error>
 #include <utility>
 
+#include "scenario/toml_reader.h"
+
 namespace qc {
 namespace {
 
@@ -316,39 +318,12 @@ const Schema& schema() {
 // ---------------------------------------------------------------------------------------------
 
 std::string location(const std::string& source, const toml::source_region& region) {
-  return source + ":" + std::to_string(region.begin.line) + ":" +
-         std::to_string(region.begin.column);
+  return toml_location(source, region);
 }
 
-std::string describe_type(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a floating-point number";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-    case toml::node_type::time:
-    case toml::node_type::date_time:
-      return "a date/time";
-    case toml::node_type::array:
-      return "an array of " + std::to_string(node.as_array()->size());
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::none:
-      break;
-  }
-  return "nothing";
-}
+std::string describe_type(const toml::node& node) { return describe_toml_type(node); }
 
-std::optional<double> as_number(const toml::node& node) {
-  if (const auto* f = node.as_floating_point()) return f->get();
-  if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
-  return std::nullopt;
-}
+std::optional<double> as_number(const toml::node& node) { return toml_number(node); }
 
 std::string element_key(const std::string& key, std::size_t index) {
   return key + "[" + std::to_string(index) + "]";
@@ -470,13 +445,7 @@ class Reader {
     } catch (const ScenarioError&) {
       throw;
     } catch (const InvalidInput& e) {
-      const std::string message = e.what();
-      const std::string key = message.substr(0, message.find(" = "));
-      auto it = origin_.find(key);
-      if (it == origin_.end() && !key.empty() && key.back() == ']') {
-        it = origin_.find(key.substr(0, key.rfind('[')));
-      }
-      throw ScenarioError((it == origin_.end() ? source_ : it->second) + ": " + message);
+      throw ScenarioError(at_origin(e, origin_, source_));
     }
     return s_;
   }
@@ -710,13 +679,7 @@ Scenario load_scenario(const std::string& name_or_file, const std::vector<std::s
 
 Scenario parse_scenario(const std::string& toml_text, const std::string& source,
                         const std::vector<std::string>& overrides) {
-  toml::table file;
-  try {
-    file = toml::parse(std::string_view(toml_text), std::string_view(source));
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(location(source, e.source()) +
-                        ": malformed TOML: " + std::string(e.description()));
-  }
+  const toml::table file = parse_toml<ScenarioError>(toml_text, source);
   Reader reader(source, base_scenario(file, source));
   reader.read_table(file, "");
   for (const auto& text : overrides) reader.apply_override(text);
