@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "control/attitude.h"
+#include "core/format.h"
 #include "report/atomic_file.h"
 
 namespace qc {
@@ -56,13 +57,7 @@ std::vector<Row> metric_rows(const SimulationResult& a, const SimulationResult& 
   return rows;
 }
 
-std::string cell(double v) {
-  if (std::isnan(v)) return "n/a";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", kTableDigits, v);
-  return buf;
-}
+std::string cell(double v) { return format_significant(v, kTableDigits); }
 
 std::string ratio(double a, double p) {
   if (!std::isfinite(a) || !std::isfinite(p) || p == 0.0) return "n/a";
@@ -110,14 +105,20 @@ std::string gains_section(const Scenario& s) {
     md << "These come from the scenario's `pid` section and differ from the project's defaults "
           "(`qc::default_pid_params()`). ";
   }
-  md << "The defaults were tuned as follows (src/control/attitude.cc): for the rate plant "
-        "I·ω' = M a proportional rate gain K gives a first-order loop with 10-90 % rise time "
-        "ln(9)·I/K; K = ln(9)·I_nominal/t_r with I_nominal = 1/b0 and t_r the rise time of the "
-        "ADRC inner loop (Table 2 gains, exact-b0 plant) on an undisturbed 1 rad/s rate step ("
+  md << "The defaults were tuned as follows (`qc::default_pid_params`, src/control/attitude.cc): "
+        "for the rate plant I·ω' = M a proportional rate gain K gives a first-order loop with "
+        "10-90 % rise time ln(9)·I/K; rate kp = K = ln(9)·I/t_r with I the vehicle's nominal "
+        "moment of inertia about the axis (`vehicle.inertia_*_kg_m2`: "
+     << cell(s.vehicle.inertia_kg_m2[0]) << ", " << cell(s.vehicle.inertia_kg_m2[1]) << ", "
+     << cell(s.vehicle.inertia_kg_m2[2])
+     << " kg m^2) and t_r the rise time of the ADRC inner loop (Table 2 gains, exact-b0 plant) "
+        "on an undisturbed 1 rad/s rate step ("
      << cell(kPidTargetRiseTimeRollS) << " s roll, " << cell(kPidTargetRiseTimePitchS)
      << " s pitch, " << cell(kPidTargetRiseTimeYawS)
-     << " s yaw), so that the two inner loops are equally fast; the integral gain puts its "
-        "corner one decade below the loop bandwidth (ki = kp·(kp/I)/10), and kd = 0.\n\n";
+     << " s yaw), so that the two inner loops are equally fast; the integral gain puts the PI "
+        "corner "
+     << cell(kPidIntegralCornerRatio) << " times below the loop bandwidth K/I (rate ki = kp·(kp/I)/"
+     << cell(kPidIntegralCornerRatio) << "), and kd = 0.\n\n";
   if (angle_identical) {
     md << "The angle loops are identical: both controllers use the PD outer loop (24) with the "
           "Table 2 gains p and d of the scenario's `adrc` section; only the inner rate loop "

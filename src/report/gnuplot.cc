@@ -2,6 +2,7 @@
 #include "report/gnuplot.h"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -37,10 +38,18 @@ int run_child(const std::vector<std::string>& argv, const fs::path& workdir,
   args.push_back(nullptr);
   const std::string dir = workdir.empty() ? std::string(".") : workdir.string();
   const std::string err = stderr_path.empty() ? std::string("/dev/null") : stderr_path.string();
+  // SIGINT and SIGTERM are blocked across fork(): the child first restores their default
+  // action and then unblocks them, so a signal sent to it before exec ends it instead of
+  // running the parent's handler in the child.
+  sigset_t interrupts, previous;
+  sigemptyset(&interrupts);
+  sigaddset(&interrupts, SIGINT);
+  sigaddset(&interrupts, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &interrupts, &previous);
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("cannot start " + argv[0] + ": fork failed");
   if (pid == 0) {
-    // Signals the parent catches are reset by exec; the mask is inherited: clear it.
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
@@ -53,6 +62,8 @@ int run_child(const std::vector<std::string>& argv, const fs::path& workdir,
     ::execvp(args[0], args.data());
     _exit(kExecFailedStatus);
   }
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  if (pid < 0) throw std::runtime_error("cannot start " + argv[0] + ": fork failed");
   const bool registered = register_child_process(pid);
   if (test_hold_requested("plot") && argv.size() > 1 && argv[1] != "--version") {
     test_hold("plot", "(gnuplot pid " + std::to_string(pid) + ")");

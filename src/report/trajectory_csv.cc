@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "control/attitude.h"
+#include "core/format.h"
 #include "core/interrupt.h"
 #include "model/plant.h"
 #include "report/output_folder.h"
@@ -141,11 +142,7 @@ int trajectory_csv_column(const std::string& name) {
 }
 
 std::string csv_number(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", kCsvSignificantDigits, value);
-  return buf;
+  return format_significant(value, kCsvSignificantDigits, "nan");
 }
 
 namespace {

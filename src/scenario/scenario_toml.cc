@@ -19,6 +19,7 @@
 #include <system_error>
 #include <utility>
 
+#include "core/format.h"
 #include "scenario/toml_reader.h"
 
 namespace qc {
@@ -589,9 +590,7 @@ Scenario base_scenario(const toml::table& file, const std::string& source) {
 
 /// Shortest text that reads back as exactly `value` (std::to_chars), as a TOML float.
 std::string format_double(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  std::string text(buffer, result.ptr);
+  std::string text = format_number(value, "nan");
   if (text.find_first_of(".eni") == std::string::npos) text += ".0";  // 1400 -> 1400.0
   return text;
 }

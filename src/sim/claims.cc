@@ -5,18 +5,18 @@
 #include <limits>
 #include <sstream>
 
+#include "core/format.h"
+
 namespace qc {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+/// Significant digits of the numbers in a claim's detail text.
+constexpr int kDetailDigits = 6;
+
+std::string num(double v) { return format_significant(v, kDetailDigits, "nan"); }
 
 }  // namespace
 

@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: MIT
+// Bad input to every subcommand exits with 2 and writes nothing, and is rejected before the
+// computation (a bad --out costs no run).
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class BadInputCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("qc_bad_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add);
+    fs::remove_all(dir_);
+  }
+
+  /// Runs `quadcert <args>` in dir_ (stdout, stderr into files outside it); returns the exit
+  /// status.
+  int run(const std::string& args) {
+    const std::string cmd = "cd '" + dir_.string() + "' && '" + QUADCERT_BINARY + "' " + args +
+                            " > '" + out_file().string() + "' 2> '" + err_file().string() + "'";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  fs::path out_file() const { return dir_.string() + ".stdout"; }
+  fs::path err_file() const { return dir_.string() + ".stderr"; }
+  std::string err() const {
+    std::ifstream in(err_file());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  /// The files in dir_ (nothing may have been written).
+  std::size_t entries() const {
+    return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
+  }
+  /// Exit status 2, an error message containing `needle`, and dir_ unchanged (`before` entries).
+  void expect_bad(const std::string& args, const std::string& needle, std::size_t before = 0) {
+    EXPECT_EQ(run(args), 2) << args << "\n" << err();
+    EXPECT_NE(err().find(needle), std::string::npos) << args << "\n" << err();
+    EXPECT_EQ(entries(), before) << args;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(BadInputCliTest, EmptyOutIsBadInputForEverySubcommand) {
+  expect_bad("simulate --duration 0.01 --no-plots --out ''", "--out = '': must name a folder");
+  expect_bad("lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots --out ''",
+             "--out = ''");
+  expect_bad("estimator-bench --quick --no-plots --out ''", "--out = ''");
+}
+
+TEST_F(BadInputCliTest, OutThatIsARegularFileIsRejectedBeforeTheComputation) {
+  std::ofstream(dir_ / "file") << "user data\n";
+  // The default lyapunov-check takes seconds; the rejection must come before it.
+  const auto start = std::chrono::steady_clock::now();
+  expect_bad("lyapunov-check --out file", "exists and is not a folder", 1);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 5.0);
+  expect_bad("simulate --out file", "exists and is not a folder", 1);
+  expect_bad("estimator-bench --quick --out file/sub", "is not a folder", 1);
+  std::ifstream in(dir_ / "file");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "user data");
+}
+
+TEST_F(BadInputCliTest, OutInAFolderThatCannotBeWrittenIsRejected) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root may write into any folder";
+  fs::create_directories(dir_ / "ro");
+  fs::permissions(dir_ / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+  expect_bad("simulate --duration 0.01 --out ro/run", "cannot be created in", 1);
+  expect_bad("simulate --duration 0.01 --out ro", "cannot be written", 1);
+}
+
+TEST_F(BadInputCliTest, NegativeOrNonDecimalSeedIsRejected) {
+  expect_bad("lyapunov-check --seed -1 --out run", "--seed = -1: must be an integer in [0, ");
+  expect_bad("lyapunov-check --seed 0x10 --out run", "--seed = 0x10");
+  expect_bad("lyapunov-check --seed 18446744073709551616 --out run", "--seed");
+}
+
+TEST_F(BadInputCliTest, SeedIsAnUnsignedIntegerInTheHelp) {
+  ASSERT_EQ(run("lyapunov-check --help"), 0);
+  std::ifstream in(out_file());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string help = ss.str();
+  const auto at = help.find("--seed");
+  ASSERT_NE(at, std::string::npos);
+  const std::string line = help.substr(at, help.find('\n', at) - at);
+  EXPECT_NE(line.find("UINT"), std::string::npos) << line;
+}
+
+TEST_F(BadInputCliTest, SizesThatWouldExhaustMemoryOrTimeAreBoundedWithTheReason) {
+  expect_bad("lyapunov-check --samples 1000000000000 --out run",
+             "--samples = 1000000000000: "
+             "must be at most 100000");
+  expect_bad("lyapunov-check --closed-loop-samples 100000000000 --out run",
+             "--closed-loop-samples = 100000000000: must be at most 10000");
+  expect_bad("lyapunov-check --horizon 1e9 --out run", "--horizon = 1e+09: must be at most 1000");
+  expect_bad("lyapunov-check --horizon 1e300 --out run", "--horizon = 1e+300");
+  // Each within its own bound, together too much work.
+  expect_bad("lyapunov-check --samples 100000 --horizon 1000 --out run", "RK4 steps in total");
+  expect_bad("simulate --duration 1e300 --out run", "must be at most 1e+08 sample periods");
+  expect_bad("simulate --duration 20000 --out run", "logged rows");
+  std::ofstream(dir_.string() + ".map.toml") << "[map]\npoints = [100000, 100000]\n";
+  expect_bad("estimator-bench --config '" + dir_.string() + ".map.toml' --out run",
+             ".map.toml:2:10: map.points = 100000: must be at most 200");
+  std::ofstream(dir_.string() + ".dur.toml") << "duration_s = 1e300\n";
+  expect_bad("estimator-bench --config '" + dir_.string() + ".dur.toml' --out run",
+             ".dur.toml:1:14: duration_s = 1e+300: must be at most 60 s");
+  fs::remove(dir_.string() + ".map.toml");
+  fs::remove(dir_.string() + ".dur.toml");
+}
+
+TEST_F(BadInputCliTest, DurationShorterThanOneSampleIsRejected) {
+  expect_bad("simulate --duration 0.0001 --out run", "must be >= scenario.sample_period_s = 0.001");
+}
+
+TEST_F(BadInputCliTest, MessagesShowNumbersInTheirShortestForm) {
+  expect_bad("simulate --set vehicle.gravity_m_s2=-9.81 --out run", "= -9.81:");
+  EXPECT_EQ(err().find("9.8100000000000005"), std::string::npos) << err();
+}
+
+TEST_F(BadInputCliTest, DurationNotAMultipleOfTIsRoundedAndSaidSo) {
+  ASSERT_EQ(run("simulate --duration 0.0015 --no-plots --out run"), 0) << err();
+  std::ifstream in(out_file());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  // 0.0015 / 0.001 = 1.5 rounds (half away from zero) to 2 samples.
+  EXPECT_NE(ss.str().find("simulated 0.002 of 0.002 s"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("duration 0.0015 s rounded to 2 samples"), std::string::npos);
+  std::ifstream js(dir_ / "run/summary.json");
+  std::stringstream j;
+  j << js.rdbuf();
+  EXPECT_NE(j.str().find("\"duration_s_rounded\": 0.002"), std::string::npos);
+  EXPECT_NE(j.str().find("\"samples_planned\": 2"), std::string::npos);
+  // Undefined metrics read "n/a", never "nan m".
+  EXPECT_NE(ss.str().find("position error at 3 s:           n/a"), std::string::npos) << ss.str();
+  EXPECT_EQ(ss.str().find("nan"), std::string::npos) << ss.str();
+}
+
+}  // namespace
