@@ -54,7 +54,7 @@ inline constexpr double kMaxBenchClosedLoopS = 3600.0;
 /// Most points per axis of the convergence map (200 x 200 x 12 runs of duration_s).
 inline constexpr int kMaxBenchMapPoints = 200;
 /// Most estimator updates of one benchmark: 1e10 at about 12 ns each is two minutes on one core
-/// (README, Benchmarks); the default configuration needs 2.6e7.
+/// (README, Benchmarks); the default configuration needs 4.1e7.
 inline constexpr double kMaxBenchEstimatorSteps = 1e10;
 
 struct EstimatorBenchOptions {

@@ -135,3 +135,39 @@ TEST(BenchTest, MatchedOmega0FollowsItsDefinition) {
 
 }  // namespace
 }  // namespace qc
+
+namespace qc {
+namespace {
+
+std::string bench_error(const std::string& toml) {
+  try {
+    parse_bench_config(toml, "test.toml");
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BenchTest, ConfigErrorsGiveTheFileLineAndColumn) {
+  EXPECT_EQ(bench_error("duration_s = 1.0\nbogus = 1\n").rfind("test.toml:2:1: ", 0), 0u)
+      << bench_error("duration_s = 1.0\nbogus = 1\n");
+  // A range error is reported where the value was set (line 2, column 9 of "beta1 = 0.0").
+  EXPECT_EQ(bench_error("[gains]\nbeta1 = 0.0\n").rfind("test.toml:2:9: gains.beta1 = 0", 0), 0u)
+      << bench_error("[gains]\nbeta1 = 0.0\n");
+  EXPECT_EQ(bench_error("[map]\npoints = [201, 3]\n").rfind("test.toml:2:10: map.points = 201", 0),
+            0u)
+      << bench_error("[map]\npoints = [201, 3]\n");
+}
+
+TEST(BenchTest, TheDefaultConfigurationsSizeIsCountedCaseByCase) {
+  // 6 variants (2 nonlinear, 2 linear x 2 matchings) x 2 periods x (7 signals x 6 scales x
+  // 5 delta1 x 3 noise levels + 17 x 13 map points + 3 stability rows), each 4 s (the longest
+  // signal, the recording) at T = 1 ms.
+  const EstimatorBenchOptions o;
+  EXPECT_DOUBLE_EQ(o.total_estimator_steps(),
+                   6.0 * 2.0 * (7.0 * 6.0 * 5.0 * 3.0 + 17.0 * 13.0 + 3.0) * 4.0 / 0.001);
+  EXPECT_LE(o.total_estimator_steps(), kMaxBenchEstimatorSteps);
+}
+
+}  // namespace
+}  // namespace qc
