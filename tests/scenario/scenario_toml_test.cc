@@ -467,7 +467,8 @@ TEST(ScenarioTomlTest, RangeErrorOfAKeyNotInTheFileNamesTheSource) {
   // duration_s = 40 s (default) with T = 1e-7 s is 4e8 samples > 1e8; duration_s is not in
   // the file, so the message is located at the file only.
   const std::string e = parse_error("[scenario]\nsample_period_s = 1e-7\n");
-  EXPECT_EQ(e.rfind("t.toml: scenario.duration_s = 40: must be at most 1e8 sample periods", 0), 0u)
+  EXPECT_EQ(e.rfind("t.toml: scenario.duration_s = 40: must be at most 1e+08 sample periods", 0),
+            0u)
       << e;
 }
 
