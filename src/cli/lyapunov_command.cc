@@ -14,10 +14,12 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "lyapunov/lyapunov_check.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
 #include "report/lyapunov_report.h"
+#include "report/output_folder.h"
 #include "scenario/scenario_toml.h"
 
 namespace qc::cli {
@@ -47,20 +49,50 @@ struct LyapunovCli {
   int threads = 0;
 };
 
+/// Bounds on the sizes that multiply work and memory (bad input above them, exit status 2).
+/// 10,000 idealised x trajectories take 5-7 s on 2 cores (README, Benchmarks), so 10^5 samples
+/// (6·10^5 trajectories) take about 10 minutes.
+constexpr long kMaxSamples = 100000;
+/// One full closed-loop trajectory takes 8-10 ms: 10^4 of them about a minute on 2 cores.
+constexpr long kMaxClosedLoopSamples = 10000;
+/// A horizon of 1000 s is 10^6 RK4 steps of 1 ms per trajectory (the defaults: 5-20 s).
+constexpr double kMaxHorizonS = 1000.0;
+/// Most RK4 steps of one check in total, (3·samples·(error + inner horizon) + closed·closed
+/// horizon) / T: 10^10 steps are about 10 minutes on 2 cores (3·10^7 steps/s, lyapunov_bench).
+constexpr double kMaxTotalSteps = 1e10;
+
+/// Throws InvalidInput when the check would take more than kMaxTotalSteps RK4 steps.
+void check_total_work(const LyapunovCheckOptions& o, const Scenario& sc) {
+  const double h = o.error_step_s > 0.0 ? o.error_step_s : sc.sample_period_s;
+  const double steps = (3.0 * double(o.samples) * (o.error_horizon_s + o.inner_horizon_s) +
+                        double(o.closed_loop_samples) * o.closed_horizon_s) /
+                       h;
+  require(steps <= kMaxTotalSteps, "--samples x --horizon", format_significant(steps, 3) + " steps",
+          "at most " + format_significant(kMaxTotalSteps, 3) +
+              " RK4 steps in total ((3 samples (error horizon + inner horizon) + closed-loop "
+              "samples x closed horizon) / T; about 10 minutes on 2 cores)");
+}
+
 LyapunovCheckOptions to_options(const LyapunovCli& c) {
   LyapunovCheckOptions o;
   o.samples = c.samples;
   o.closed_loop_samples = c.closed_samples;
-  try {
-    std::size_t pos = 0;
-    o.seed = std::stoull(c.seed, &pos);
-    if (pos != c.seed.size()) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    throw InvalidInput("--seed = " + c.seed + ": must be a non-negative integer");
-  }
+  o.seed = parse_seed(c.seed, "--seed");
+  require(c.samples <= kMaxSamples, "--samples", c.samples,
+          "at most " + std::to_string(kMaxSamples) +
+              " (6 idealised trajectories per sample: about 10 minutes on 2 cores, and the heat "
+              "map keeps about 2.4 kB per sample)");
+  require(c.closed_samples <= kMaxClosedLoopSamples, "--closed-loop-samples", c.closed_samples,
+          "at most " + std::to_string(kMaxClosedLoopSamples) +
+              " (one 10 s closed-loop run takes about 10 ms: 10^4 runs about a minute)");
   o.sampler = parse_sampler_kind(c.sampler);
   o.selection = parse_trajectory_selection(c.trajectory);
-  if (c.horizon_given) o.set_horizon(c.horizon);
+  if (c.horizon_given) {
+    require(!(c.horizon > kMaxHorizonS), "--horizon", c.horizon,
+            "at most " + format_number(kMaxHorizonS) +
+                " s (10^6 steps of 1 ms per trajectory; the default horizons are 5-20 s)");
+    o.set_horizon(c.horizon);
+  }
   o.zeta0 = c.zeta0;
   o.accel_perturbation = c.accel_perturbation;
   o.ideal_attitude_tolerance = c.ideal_attitude_tolerance;
@@ -76,21 +108,33 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
   auto cli = std::make_shared<LyapunovCli>();
   auto* sub = app.add_subcommand(
       "lyapunov-check", "Check Theorems 1 and 2 and the ESO condition along sampled trajectories");
-  sub->footer(std::string("Exit status: ") + kLyapunovExitRule + "; 2 bad input.");
+  sub->footer(std::string("Exit status: ") + kLyapunovExitRule +
+              "; 2 bad input; 3 an I/O or internal failure; 130 / 143 stopped by SIGINT / "
+              "SIGTERM.");
   sub->add_option("--scenario", cli->scenario, "scenario name or TOML file")->capture_default_str();
   sub->add_option("--set", cli->sets, "override a scenario key: KEY=VALUE (repeatable)");
-  sub->add_option("--samples", cli->samples, "idealised trajectories per axis and subsystem")
+  sub->add_option("--samples", cli->samples,
+                  "idealised trajectories per axis and subsystem (at most " +
+                      std::to_string(kMaxSamples) + ")")
       ->capture_default_str();
-  sub->add_option("--closed-loop-samples", cli->closed_samples, "full closed-loop runs")
+  sub->add_option("--closed-loop-samples", cli->closed_samples,
+                  "full closed-loop runs (at most " + std::to_string(kMaxClosedLoopSamples) + ")")
       ->capture_default_str();
-  sub->add_option("--seed", cli->seed, "seed of the random sampler and of the disturbances")
+  sub->add_option("--seed", cli->seed,
+                  "seed of the random sampler and of the disturbances, in [0, 2^64 - 1]")
+      ->type_name("UINT")
       ->capture_default_str();
-  sub->add_option("--out", cli->out, "output folder")->capture_default_str();
+  sub->add_option("--out", cli->out,
+                  "output folder (created; checked before the run; the files an earlier quadcert "
+                  "run wrote there, listed in DIR/.quadcert-manifest, are removed first, except "
+                  "with --replay, which adds replay-INDEX.csv)")
+      ->capture_default_str();
   sub->add_option("--trajectory", cli->trajectory, "ideal | closed-loop | all")
       ->capture_default_str();
   sub->add_option(
       "--horizon", cli->horizon,
-      "horizon of every trajectory [s] (default: error system 20, inner loop 5, closed loop 10)");
+      "horizon of every trajectory [s] (default: error system 20, inner loop 5, closed loop 10; "
+      "at most 1000)");
   sub->add_option("--sampler", cli->sampler, "halton | random")->capture_default_str();
   sub->add_option("--replay", cli->replay,
                   "rerun only trajectory INDEX and write DIR/replay-INDEX.csv");
@@ -118,16 +162,27 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
     // Validate everything before anything is written.
     const LyapunovCheckOptions options = to_options(*cli);
     const Scenario scenario = load_scenario(cli->scenario, cli->sets);
+    check_total_work(options, scenario);
     const fs::path dir(cli->out);
+    check_output_folder(dir, "--out");
     if (cli->replay_given) {
       const std::string csv = replay_trajectory_csv(scenario, options, cli->replay);
+      const OutputFolder folder(dir, OutputFolder::Mode::kAdd);  // beside the check it replays
       const fs::path p = dir / ("replay-" + std::to_string(cli->replay) + ".csv");
       write_file_atomic(p, csv);
       std::cout << "replayed trajectory " << cli->replay << ": " << p.string() << "\n";
       exit_code = kExitOk;
       return;
     }
-    LyapunovCheckResult res = run_lyapunov_check(scenario, options);
+    LyapunovCheckOptions run_options = options;
+    const auto bar = progress_printer("lyapunov-check");
+    if (bar) {
+      run_options.progress = [bar](long done, long count) {
+        bar("trajectories", double(done) / double(count));
+      };
+    }
+    LyapunovCheckResult res = run_lyapunov_check(scenario, run_options);
+    const OutputFolder folder(dir);
     const LyapunovInvocation inv{cli->scenario, cli->sets, cli->out};
     attach_replay_commands(res, inv, options);
     write_file_atomic(dir / "lyapunov.json",
@@ -138,7 +193,9 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
     }
     std::cout << lyapunov_text(res);
     std::cout << "wrote " << (dir / "lyapunov.json").string() << " (" << res.trajectories
-              << " trajectories, " << res.wall_time_s << " s on " << res.threads << " threads)\n";
+              << " trajectories, " << format_significant(res.wall_time_s, 3) << " s on "
+              << res.threads << " threads)\n"
+              << wall_time_line(res.wall_time_s) << "\n";
     exit_code = res.counts().all_shown() ? kExitOk : kExitClaimViolated;
   });
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/parallel.h"
 #include "lyapunov/closed_loop_run.h"
 #include "lyapunov/inner_loop_lyapunov.h"
@@ -61,6 +62,8 @@ LyapunovCheckResult run_lyapunov_check(const Scenario& scenario, const LyapunovC
 
   ParallelOptions po;
   po.threads = o.threads;
+  po.stop_requested = [] { return interrupt_requested(); };
+  if (o.progress) po.progress = o.progress;
   const int threads = parallel_thread_count(long(jobs.size()), po);
   // Closed-loop runs are the longest jobs: start them first so that they do not end last.
   std::vector<long> order;
@@ -95,6 +98,7 @@ LyapunovCheckResult run_lyapunov_check(const Scenario& scenario, const LyapunovC
     }
   };
   parallel_for(long(order.size()), job, po);
+  throw_if_interrupted();  // the pool stopped handing out jobs: the result would be partial
 
   LyapunovCheckResult res;
   res.threads = threads;

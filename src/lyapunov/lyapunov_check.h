@@ -39,7 +39,8 @@ struct LyapunovCheckResult {
   VerdictCounts counts() const;
 };
 
-/// Runs the check. Throws InvalidInput for bad options.
+/// Runs the check. Throws InvalidInput for bad options, qc::Interrupted (core/interrupt.h) when
+/// a signal arrives (no further job is started).
 LyapunovCheckResult run_lyapunov_check(const Scenario& scenario,
                                        const LyapunovCheckOptions& options);
 

@@ -7,6 +7,7 @@
 /// command line that replays one trajectory.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -83,7 +84,9 @@ struct LyapunovCheckOptions {
   double closed_settle_s = 1.0;  ///< the same in the closed loop [s]
   int omega_components = 3;      ///< sinusoids in ω(t)
   int threads = 0;               ///< 0: std::thread::hardware_concurrency()
-  long heat_map_stride = 200;    ///< every n-th sample of the x error system kept for the map
+  /// Optional: called (serialised) with (trajectory jobs done, jobs) after each job.
+  std::function<void(long, long)> progress{};
+  long heat_map_stride = 200;  ///< every n-th sample of the x error system kept for the map
   LyapunovBoxes boxes{};
   /// Throws InvalidInput naming the option and value.
   void validate() const;

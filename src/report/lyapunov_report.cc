@@ -35,21 +35,23 @@ Json values_to_json(const nlohmann::json& values) {
 struct PlotColumns {
   int v, vdot, vdot2;
   std::string v_name, vdot_name, vdot2_name;
+  int vdot_closed = 0;  ///< the closed-form V1' when it is a separate column (0: none)
 };
 
 PlotColumns plot_columns(const TrajectoryRef& ref, const ClaimEntry& c) {
   if (ref.kind == TrajectoryRef::kErrorSystem)
-    return {4, 5, 7, "V1", "V1' (along)", "V1' (differenced)"};
+    return {4, 5, 7, "V1", "V1' (along)", "V1' (differenced)", 6};
   if (ref.kind == TrajectoryRef::kInnerLoop)
     return {11, 12, 13, "V3", "V3' (closed form)", "V3' (differenced)"};
   const char* pos[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     if (c.axis == pos[a])
-      return {4 + 6 * a, 5 + 6 * a, 7 + 6 * a, "V1", "V1' (actual accel)", "V1' (differenced)"};
+      return {4 + 6 * a,           5 + 6 * a, 7 + 6 * a, "V1", "V1' (actual accel)",
+              "V1' (differenced)", 6 + 6 * a};
     if (c.axis == axis_name(a))
       return {23 + 6 * a, 24 + 6 * a, 25 + 6 * a, "V3", "V3' (closed form)", "V3' (differenced)"};
   }
-  return {4, 5, 7, "V1", "V1' (actual accel)", "V1' (differenced)"};
+  return {4, 5, 7, "V1", "V1' (actual accel)", "V1' (differenced)", 6};
 }
 
 }  // namespace
@@ -83,12 +85,20 @@ std::vector<std::string> write_lyapunov_plots(const Scenario& sc, const Lyapunov
        << gnuplot_quote(c.id + " / " + c.system + " / " + c.axis + " (trajectory " +
                         std::to_string(c.plot_trajectory) + ")")
        << "\nset grid\nset xlabel 't [s]'\n"
+       << "set ylabel " << gnuplot_quote(pc.v_name) << " noenhanced\n"
        << "plot " << gnuplot_quote(fs::absolute(csv_of[c.plot_trajectory]))
        << " every 5 using 1:" << pc.v << " with lines title " << gnuplot_quote(pc.v_name) << "\n"
+       << "set ylabel " << gnuplot_quote("d" + pc.v_name + "/dt") << " noenhanced\n"
        << "plot " << gnuplot_quote(fs::absolute(csv_of[c.plot_trajectory]))
        << " every 5 using 1:" << pc.vdot << " with lines title " << gnuplot_quote(pc.vdot_name)
        << ", '' every 5 using 1:" << pc.vdot2 << " with lines title "
-       << gnuplot_quote(pc.vdot2_name) << ", 0 with lines lc 'black' notitle\n"
+       << gnuplot_quote(pc.vdot2_name);
+    if (pc.vdot_closed > 0 && pc.vdot_closed != pc.vdot) {
+      // The closed form of V1' (ideal attitude, Theorem 1's system), beside the realised one.
+      gp << ", '' every 5 using 1:" << pc.vdot_closed << " with lines dt 2 title "
+         << gnuplot_quote("V1' (closed form)");
+    }
+    gp << ", 0 with lines lc 'black' notitle\n"
        << "unset multiplot\n";
     const PlotResult pr = render_png(gp.str(), dir / name, dir);
     if (!pr.rendered) problems.push_back("plot " + name + " not rendered: " + pr.message);

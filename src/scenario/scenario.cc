@@ -1,7 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "scenario/scenario.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.h"
+#include "core/format.h"
 
 namespace qc {
 

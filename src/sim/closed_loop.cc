@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "sim/closed_loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -8,6 +9,7 @@
 #include "core/angles.h"
 #include "core/error.h"
 #include "core/format.h"
+#include "core/interrupt.h"
 #include "model/plant.h"
 #include "sim/integrator.h"
 
@@ -252,8 +254,22 @@ void ClosedLoopSetup::validate() const {
   require_positive("scenario.duration_s", duration_s);
   require(std::isfinite(sample_period_s) && sample_period_s > 0.0 && sample_period_s <= 0.1,
           "scenario.sample_period_s", sample_period_s, "in (0, 0.1]");
-  require(duration_s / sample_period_s <= 1e8, "scenario.duration_s", duration_s,
-          "at most 1e8 sample periods");
+  require(duration_s >= sample_period_s, "scenario.duration_s", duration_s,
+          ">= scenario.sample_period_s = " + format_number(sample_period_s) +
+              " (a run of at least one sample)");
+  require(duration_s / sample_period_s <= kMaxSetupSamples, "scenario.duration_s", duration_s,
+          "at most " + format_number(kMaxSetupSamples) + " sample periods (" +
+              format_number(kMaxSetupSamples * sample_period_s) +
+              " s at this T): about a minute of computation at 2000x real time");
+  const double logged_rows = duration_s / (sample_period_s * std::max(1, output.decimation));
+  require(
+      logged_rows <= kMaxSetupLoggedRows, "scenario.duration_s", duration_s,
+      "at most " + format_number(kMaxSetupLoggedRows) +
+          " logged rows of trajectory.csv (duration_s / (sample_period_s * "
+          "output.decimation); that is " +
+          format_number(kMaxSetupLoggedRows * sample_period_s * std::max(1, output.decimation)) +
+          " s here): each row takes about 0.5 kB of memory and 0.8 kB of CSV; raise "
+          "output.decimation for a longer run");
   vehicle.validate("vehicle");
   position.validate("position");
   for (int i = 0; i < 3; ++i) {
@@ -281,11 +297,15 @@ VehicleParams true_vehicle(const ClosedLoopSetup& scenario) {
   return v;
 }
 
+long sample_count(const ClosedLoopSetup& setup) {
+  return std::max(1L, std::lround(setup.duration_s / setup.sample_period_s));
+}
+
 SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptions& options) {
   scenario.validate();
   const auto wall_start = std::chrono::steady_clock::now();
   const double T = scenario.sample_period_s;
-  const long n_samples = std::lround(scenario.duration_s / T);
+  const long n_samples = sample_count(scenario);
   const VehicleParams plant_params = true_vehicle(scenario);
 
   FlightControllerParams fcp;
@@ -306,6 +326,8 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
   }
 
   SimulationResult result;
+  result.planned_samples = n_samples;
+  result.planned_duration_s = double(n_samples) * T;
   if (options.keep_log) {
     result.log.reserve(static_cast<std::size_t>(n_samples / scenario.output.decimation + 2));
   }
@@ -324,6 +346,7 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
   };
 
   for (long k = 0; k < n_samples; ++k) {
+    if (k % kSimulateInterruptPollSamples == 0) throw_if_interrupted();
     const double t = double(k) * T;
     const FlightReference ref = reference.at(t);
     disturbance.advance_to_sample();

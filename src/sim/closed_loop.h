@@ -69,6 +69,14 @@ struct OutputOptions {
   bool operator==(const OutputOptions&) const = default;
 };
 
+/// Most sample periods one run may have (ClosedLoopSetup::validate): 1e8 samples take about a
+/// minute at the simulator's 2000x real time (README, Benchmarks), 1e5 s at T = 1 ms.
+inline constexpr double kMaxSetupSamples = 1e8;
+/// Most logged rows (duration / (T · output.decimation)) one run may keep: a row takes about
+/// 0.5 kB in memory and 0.8 kB in trajectory.csv, so 1e6 rows are 0.5 GB and 0.8 GB (10^4 s of
+/// paper-sim at the default decimation 10).
+inline constexpr double kMaxSetupLoggedRows = 1e6;
+
 /// Everything one closed-loop run needs: the vehicle, the controller and its gains, the
 /// reference, the initial state, the integrator, the disturbances, the divergence bounds and
 /// the log decimation. qc::Scenario (scenario/scenario.h) is this set-up plus a file's name
@@ -122,6 +130,9 @@ struct SampleRecord {
 
 /// Called at every sample (not decimated): hooks for checkers that must not store the run.
 using SampleObserver = std::function<void(const SampleRecord&)>;
+
+/// Samples between two polls for an interrupt in simulate() (about 0.5 ms of computation).
+inline constexpr long kSimulateInterruptPollSamples = 1024;
 
 struct SimulationOptions {
   bool keep_log = true;  ///< store decimated records in the result
@@ -181,11 +192,20 @@ struct SimulationResult {
   Divergence divergence;        ///< the first cause (empty when the run did not diverge)
   long stopped_at_sample = -1;  ///< index k of the sample at which the run stopped, or -1
   double simulated_s = 0.0;
+  /// The run as planned: sample_count(scenario) samples, planned_samples·T seconds (the
+  /// scenario's duration rounded to a whole number of samples).
+  long planned_samples = 0;
+  double planned_duration_s = 0.0;
   double wall_time_s = 0.0;
 };
 
+/// The number of samples of a run: duration_s / T rounded to the nearest integer (halves away
+/// from zero), at least 1 (ClosedLoopSetup::validate asks duration_s >= T).
+long sample_count(const ClosedLoopSetup& setup);
+
 /// Runs the closed loop of `setup` (a qc::Scenario is one). Throws InvalidInput for an invalid
-/// set-up.
+/// set-up, and qc::Interrupted (core/interrupt.h) when a signal arrives (polled every
+/// kSimulateInterruptPollSamples samples).
 SimulationResult simulate(const ClosedLoopSetup& setup, const SimulationOptions& options = {});
 
 /// The plant parameters after mismatch (nominal × scale).
