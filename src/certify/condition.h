@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// A condition of the gain-region certifier: a claim about the controller's parameters that is
+/// decided box by box. A condition reads a fixed list of named values (scenario keys such as
+/// `attitude.roll.beta1`, or its own keys such as `theorem2_23.m1`), in the order of keys(),
+/// and computes margins: the claim holds at a point when every margin is > 0 (strict) or
+/// >= 0 (non-strict).
+///
+/// Evaluated on qc::Interval values, the margins are enclosures over the whole box (outward
+/// rounding), which makes the decision rigorous:
+///  - every margin's lower bound > 0 (>= 0 if non-strict): certified for every point of the box;
+///  - some margin's upper bound <= 0 (< 0 if non-strict): the claim fails at every point of
+///    the box (falsified);
+///  - otherwise undecided.
+/// Each condition computes its margins with one function template, evaluate_margins<S>, that
+/// calls the project's templated equations; the double and interval evaluations are the same
+/// code instantiated twice.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/interval.h"
+#include "core/verdict.h"
+
+namespace qc {
+
+/// One margin of a condition: the claim needs margin > 0 (strict) or >= 0.
+struct MarginSpec {
+  std::string name;     ///< e.g. "jury_det_roll"
+  std::string meaning;  ///< what it is, in maths ("1 - |det A|")
+  bool strict = true;   ///< > 0 (true) or >= 0 (false)
+};
+
+/// One value a condition reads, with its unit for axis labels and reports.
+struct ConditionInput {
+  std::string key;   ///< scenario key or condition key
+  std::string unit;  ///< SI unit, "-" for dimensionless
+};
+
+/// Outcome of deciding one box.
+struct BoxDecision {
+  Verdict verdict = Verdict::kUndecided;  ///< certified, falsified or undecided
+  std::vector<Interval> margins;          ///< the enclosures that decide it (the certificate)
+  /// Smallest lower bound over the margins (the certified slack) [margin units].
+  double worst_margin_lo = 0.0;
+};
+
+/// A condition decided on boxes (see the file comment). Implementations are immutable after
+/// construction and safe to call from several threads at once.
+class Condition {
+ public:
+  virtual ~Condition() = default;
+  /// The condition's name in configs and reports ("eso-linear-discrete").
+  virtual std::string name() const = 0;
+  /// The paper's claim it checks, and what a certificate does and does not say.
+  virtual std::string claim() const = 0;
+  /// The values it reads, in the order of the vectors passed to evaluate().
+  virtual std::vector<ConditionInput> inputs() const = 0;
+  virtual std::vector<MarginSpec> margin_specs() const = 0;
+  /// Margins in double (a point evaluation: fast, not rigorous).
+  virtual std::vector<double> evaluate(const std::vector<double>& values) const = 0;
+  /// Margin enclosures over a box of values (rigorous).
+  virtual std::vector<Interval> evaluate(const std::vector<Interval>& values) const = 0;
+  /// Decides one box (default: from the margin enclosures as in the file comment). Conditions
+  /// that search over states inside a box of parameters (v1-decrease) override it.
+  virtual BoxDecision decide(const std::vector<Interval>& values) const;
+};
+
+/// Decision from margin enclosures and their specs (the rule of the file comment).
+BoxDecision decide_from_margins(const std::vector<Interval>& margins,
+                                const std::vector<MarginSpec>& specs);
+
+/// The verdict of a point from rigorous enclosures at that point (point intervals):
+/// certified (the claim provably holds there), falsified (provably fails) or undecided (the
+/// enclosure straddles the threshold).
+Verdict point_verdict(const Condition& condition, const std::vector<double>& point);
+
+/// Implements evaluate() twice from one template `Derived::template margins<S>(values)`.
+template <class Derived>
+class TemplatedCondition : public Condition {
+ public:
+  std::vector<double> evaluate(const std::vector<double>& values) const override {
+    return static_cast<const Derived*>(this)->template margins<double>(values);
+  }
+  std::vector<Interval> evaluate(const std::vector<Interval>& values) const override {
+    return static_cast<const Derived*>(this)->template margins<Interval>(values);
+  }
+};
+
+}  // namespace qc

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// The branch and bound of the gain-region certifier: splits an N-dimensional box of named
+/// parameters until every box is certified, falsified or undecided at the configured depth or
+/// width (certify/condition.h says what each verdict proves).
+///
+/// Rule: a box that is undecided is split in two at the midpoint of the dimension of largest
+/// relative width (width over the initial range's width; the lowest index on ties), unless it
+/// is at max_depth or every dimension is already at most min_relative_width. The boxes are
+/// processed level by level; within a level they are decided in parallel (core/parallel.h),
+/// each into its own slot, and the children are queued in slot order, so that the leaves, their
+/// order and every number reported do not depend on the thread count.
+///
+/// Volumes are relative: a leaf's volume is the product of its relative widths, so the
+/// certified, falsified and undecided fractions add up to 1 (the leaves tile the box; adjacent
+/// leaves share only faces, of volume zero).
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "certify/condition.h"
+
+namespace qc {
+
+/// One dimension of the box: a value the condition reads and its range.
+struct ParameterRange {
+  std::string key;   ///< scenario key or condition key (`attitude.roll.beta1`, `theorem2_23.m1`)
+  std::string unit;  ///< SI unit for labels
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+/// Options of certify_region.
+struct RegionOptions {
+  std::vector<ParameterRange> parameters;  ///< the box (1 or more dimensions)
+  /// Values of the condition's inputs that are not box dimensions (from the scenario, the
+  /// condition's defaults or the config).
+  std::map<std::string, double> fixed;
+  /// The point reported as "the paper's point" (one value per box dimension); empty: none.
+  std::vector<double> reference_point;
+  int max_depth = 24;                       ///< splits along any path, >= 1
+  double min_relative_width = 1.0 / 256.0;  ///< no split below this relative width, in (0, 1]
+  int threads = 0;                          ///< 0: all cores
+  /// Throws InvalidInput on an empty or inverted range, a non-finite bound, duplicate keys,
+  /// max_depth < 1 or min_relative_width outside (0, 1].
+  void validate() const;
+};
+
+/// A leaf of the branch and bound.
+struct RegionLeaf {
+  std::vector<Interval> box;  ///< one interval per parameter
+  int depth = 0;
+  BoxDecision decision;
+  /// For a falsified box: its midpoint, where the claim fails (double and point-interval check
+  /// agree). For an undecided box: its midpoint if the claim provably fails there (a
+  /// counterexample inside a box that is not wholly falsified), otherwise empty.
+  std::optional<std::vector<double>> witness;
+  double relative_volume = 0.0;  ///< product of relative widths
+};
+
+/// Verdict and margins of one point (the paper's point).
+struct PointResult {
+  std::vector<double> point;
+  Verdict verdict = Verdict::kUndecided;  ///< from point-interval enclosures (rigorous)
+  std::vector<double> margins;            ///< in double
+  std::vector<Interval> margin_enclosures;
+};
+
+/// Result of certify_region.
+struct RegionResult {
+  std::string condition;
+  std::vector<ParameterRange> parameters;
+  std::vector<MarginSpec> margin_specs;
+  std::vector<RegionLeaf> leaves;  ///< in a deterministic order
+  long boxes_evaluated = 0;        ///< every box decided, leaves and split ones
+  double certified_fraction = 0.0;
+  double falsified_fraction = 0.0;
+  double undecided_fraction = 0.0;
+  long counterexamples_in_undecided = 0;  ///< undecided leaves with a witness
+  std::optional<PointResult> reference;   ///< the paper's point, if given
+  /// Index into leaves of the certified leaf with the smallest worst_margin_lo (the tightest
+  /// certificate), if any leaf is certified.
+  std::optional<std::size_t> tightest_certified;
+  double seconds = 0.0;  ///< wall time
+};
+
+/// Runs the branch and bound of the file comment. Throws InvalidInput when the options are
+/// bad, when a box parameter is not one of the condition's inputs (the condition does not apply
+/// to it), or when an input has neither a box range nor a fixed value.
+RegionResult certify_region(const Condition& condition, const RegionOptions& options);
+
+/// Values of the condition's inputs (in inputs() order) at a point of the box, and over a box.
+std::vector<double> condition_values(const Condition& condition, const RegionOptions& options,
+                                     const std::vector<double>& point);
+std::vector<Interval> condition_values(const Condition& condition, const RegionOptions& options,
+                                       const std::vector<Interval>& box);
+
+}  // namespace qc
