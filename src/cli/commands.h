@@ -17,6 +17,7 @@ inline constexpr int kExitFailure = 3;  ///< an internal or I/O failure
 void register_simulate(CLI::App& app, int& exit_code);         // cli/simulate_command.cc
 void register_lyapunov_check(CLI::App& app, int& exit_code);   // cli/lyapunov_command.cc
 void register_estimator_bench(CLI::App& app, int& exit_code);  // cli/estimator_bench_command.cc
+void register_gain_region(CLI::App& app, int& exit_code);      // cli/gain_region_command.cc
 
 /// True when stderr is a terminal: long runs show progress only then.
 bool show_progress();

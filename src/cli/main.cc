@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   qc::cli::register_simulate(app, exit_code);
   qc::cli::register_lyapunov_check(app, exit_code);
   qc::cli::register_estimator_bench(app, exit_code);
+  qc::cli::register_gain_region(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

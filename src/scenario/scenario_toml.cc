@@ -769,4 +769,22 @@ std::string scenario_to_toml(const Scenario& scenario) {
   return out;
 }
 
+std::map<std::string, double> scenario_numbers(const Scenario& scenario) {
+  Scenario s = scenario;  // the accessors take a mutable Scenario
+  std::map<std::string, double> out;
+  for (const Field& f : schema().fields()) {
+    if (f.kind == Kind::kNumber) out.emplace(f.full(), f.number(s));
+  }
+  return out;
+}
+
+void set_scenario_number(Scenario& scenario, const std::string& key, double value) {
+  const Field* f = schema().find(key);
+  if (f == nullptr || f->kind != Kind::kNumber) {
+    throw ScenarioError(key +
+                        ": not a number key of the scenario (scenarios/README.md lists them)");
+  }
+  f->number(scenario) = value;
+}
+
 }  // namespace qc

@@ -11,6 +11,7 @@
 /// paper_sim_scenario() unless the file sets `[scenario] base = "paper-experiment"`
 /// (paper_experiment_scenario()). `base` can be set only in a file.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -51,5 +52,14 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& source,
 /// same double: parse_scenario(scenario_to_toml(s)) == s exactly (round trip). Throws
 /// InvalidInput for a seed above 2^63 - 1 (TOML integers are signed 64-bit).
 std::string scenario_to_toml(const Scenario& scenario);
+
+/// Every number key of the schema ("attitude.roll.beta1", "scenario.sample_period_s", ...) with
+/// its value in `scenario`, for analyses that name parameters by their scenario key
+/// (gain-region).
+std::map<std::string, double> scenario_numbers(const Scenario& scenario);
+
+/// Sets the number key `key` of `scenario` to `value` (not validated here: call
+/// Scenario::validate()). Throws ScenarioError for a key that is not a number key.
+void set_scenario_number(Scenario& scenario, const std::string& key, double value);
 
 }  // namespace qc

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+#include "certify/gain_region.h"
+
+#include "core/error.h"
+
+namespace qc {
+
+RegionOptions region_options_for(const Condition& condition, const GainRegionOptions& o) {
+  RegionOptions r;
+  r.parameters = o.parameters;
+  const auto inputs = condition.inputs();
+  for (auto& p : r.parameters) {
+    for (const auto& in : inputs) {
+      if (in.key == p.key) p.unit = in.unit;
+    }
+  }
+  r.fixed = o.values;
+  for (const auto& p : o.parameters) {
+    const auto ref = o.reference.find(p.key);
+    const auto val = o.values.find(p.key);
+    if (ref != o.reference.end()) {
+      r.reference_point.push_back(ref->second);
+    } else if (val != o.values.end()) {
+      r.reference_point.push_back(val->second);
+    } else {
+      r.reference_point.clear();  // no paper point for this parameter: report none
+      break;
+    }
+  }
+  if (r.reference_point.size() != r.parameters.size()) r.reference_point.clear();
+  r.max_depth = o.max_depth;
+  r.min_relative_width = o.resolution >= 1 ? 1.0 / double(o.resolution) : 0.0;
+  r.threads = o.threads;
+  return r;
+}
+
+void GainRegionOptions::validate() const {
+  if (conditions.empty()) throw InvalidInput("conditions: none given (known: eso-condition, ...)");
+  require(max_depth >= 1, "max_depth", max_depth, ">= 1");
+  require(resolution >= 1, "resolution", resolution, ">= 1");
+  require(threads >= 0, "threads", threads, ">= 0 (0: all cores)");
+  for (const auto& name : conditions) {
+    const auto c = make_condition(name, settings);
+    const RegionOptions r = region_options_for(*c, *this);
+    r.validate();
+    (void)condition_values(*c, r, std::vector<double>(r.parameters.size(), 0.0));  // binds
+  }
+}
+
+GainRegionResult run_gain_region(const GainRegionOptions& options) {
+  options.validate();
+  GainRegionResult out;
+  out.options = options;
+  for (const auto& name : options.conditions) {
+    const auto c = make_condition(name, options.settings);
+    const RegionOptions r = region_options_for(*c, options);
+    if (out.regions.empty()) out.options.parameters = r.parameters;  // with units
+    out.regions.push_back(certify_region(*c, r));
+    out.claims.push_back(c->claim());
+  }
+  return out;
+}
+
+}  // namespace qc

@@ -1,0 +1,379 @@
+// SPDX-License-Identifier: MIT
+#include "report/gain_region_report.h"
+
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+
+#include "core/format.h"
+#include "report/atomic_file.h"
+#include "report/gnuplot.h"
+
+namespace qc {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+/// Colours of the verdicts (see the file comment for their greyscale luminances).
+constexpr const char* kCertifiedColour = "#1b3a6b";
+constexpr const char* kUndecidedColour = "#e08214";
+constexpr const char* kFalsifiedColour = "#fff3b0";
+/// How many counterexamples region.json and index.html list per condition.
+constexpr std::size_t kListedCounterexamples = 5;
+
+Json interval_json(const Interval& x) { return Json::array({x.lo(), x.hi()}); }
+
+Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string replay_command(const GainRegionReportContext& ctx, const RegionResult& r,
+                           const std::vector<double>& point) {
+  std::string cmd = ctx.replay_base;
+  for (std::size_t j = 0; j < r.parameters.size(); ++j) {
+    cmd +=
+        " --set " + shell_quote("reference." + r.parameters[j].key + "=" + format_number(point[j]));
+  }
+  return cmd;
+}
+
+/// Leaves of the 2-D (or 1-D) slice through the reference point.
+bool in_slice(const RegionLeaf& leaf, const std::vector<double>& reference) {
+  for (std::size_t j = 2; j < leaf.box.size(); ++j) {
+    if (j >= reference.size() || !leaf.box[j].contains(reference[j])) return false;
+  }
+  return true;
+}
+
+std::vector<double> slice_point(const RegionResult& r) {
+  if (r.reference) return r.reference->point;
+  std::vector<double> p;
+  for (const auto& q : r.parameters) p.push_back(0.5 * (q.lo + q.hi));
+  return p;
+}
+
+std::string axis_label(const ParameterRange& p) {
+  return p.key + " [" + (p.unit.empty() ? "-" : p.unit) + "]";
+}
+
+std::string gp_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+/// Renders the map of one condition to `png`; returns the gnuplot message when it fails.
+PlotResult render_map(const RegionResult& r, const fs::path& png, const fs::path& dir) {
+  const std::vector<double> ref = slice_point(r);
+  const bool two_d = r.parameters.size() >= 2;
+  const fs::path data = dir / ("." + png.stem().string() + ".dat");
+  {
+    std::ofstream out(data);
+    out.precision(17);
+    for (const auto& leaf : r.leaves) {
+      if (!in_slice(leaf, ref)) continue;
+      const char* colour = leaf.decision.verdict == Verdict::kCertified
+                               ? kCertifiedColour
+                               : (leaf.decision.verdict == Verdict::kFalsified ? kFalsifiedColour
+                                                                               : kUndecidedColour);
+      const double ylo = two_d ? leaf.box[1].lo() : 0.0;
+      const double yhi = two_d ? leaf.box[1].hi() : 1.0;
+      out << leaf.box[0].lo() << ' ' << leaf.box[0].hi() << ' ' << ylo << ' ' << yhi << ' '
+          << std::stoul(colour + 1, nullptr, 16) << '\n';
+    }
+  }
+  std::ostringstream gp;
+  gp.precision(17);
+  gp << "set terminal pngcairo noenhanced size 900,700 font 'DejaVu Sans,11'\nset output "
+        "@OUTPUT@\n";
+  gp << "set title " << gp_string(r.condition) << "\n";
+  gp << "set xlabel " << gp_string(axis_label(r.parameters[0])) << "\n";
+  if (two_d) {
+    gp << "set ylabel " << gp_string(axis_label(r.parameters[1])) << "\n";
+  } else {
+    gp << "unset ytics\n";
+  }
+  gp << "set xrange [" << r.parameters[0].lo << ":" << r.parameters[0].hi << "]\n";
+  if (two_d) {
+    gp << "set yrange [" << r.parameters[1].lo << ":" << r.parameters[1].hi << "]\n";
+  } else {
+    gp << "set yrange [0:1]\n";
+  }
+  gp << "set key outside below horizontal\n";
+  gp << "plot " << gnuplot_quote(data.filename())
+     << " using (($1+$2)/2):(($3+$4)/2):1:2:3:4:5 with boxxyerror fs solid 1.0 "
+        "noborder lc rgb variable notitle, \\\n";
+  gp << "  keyentry with boxes fs solid 1.0 lc rgb '" << kCertifiedColour
+     << "' title 'certified', \\\n";
+  gp << "  keyentry with boxes fs solid 1.0 lc rgb '" << kUndecidedColour
+     << "' title 'undecided', \\\n";
+  gp << "  keyentry with boxes fs solid 1.0 border lc rgb '#000000' lc rgb '" << kFalsifiedColour
+     << "' title 'falsified'";
+  if (r.reference) {
+    const double y = two_d ? ref[1] : 0.5;
+    gp << ", \\\n  '+' using (" << ref[0] << "):(" << y
+       << ") every ::0::0 with points pt 7 ps 2.2 lc rgb '#ffffff' notitle, \\\n";
+    gp << "  '+' using (" << ref[0] << "):(" << y
+       << ") every ::0::0 with points pt 7 ps 1.4 lc rgb '#000000' title \"paper's point\"";
+  }
+  gp << "\n";
+  PlotResult p = render_png(gp.str(), png, dir);
+  std::error_code ec;
+  fs::remove(data, ec);
+  return p;
+}
+
+}  // namespace
+
+std::string base64_encode(const std::string& bytes) {
+  static const char* const kAlphabet =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const std::uint32_t v = (std::uint32_t(std::uint8_t(bytes[i])) << 16) |
+                            (std::uint32_t(std::uint8_t(bytes[i + 1])) << 8) |
+                            std::uint32_t(std::uint8_t(bytes[i + 2]));
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  const std::size_t rest = bytes.size() - i;
+  if (rest > 0) {
+    std::uint32_t v = std::uint32_t(std::uint8_t(bytes[i])) << 16;
+    if (rest == 2) v |= std::uint32_t(std::uint8_t(bytes[i + 1])) << 8;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += rest == 2 ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string gain_region_config_hash(const GainRegionOptions& o) {
+  Json c;
+  c["conditions"] = o.conditions;
+  Json params = Json::array();
+  for (const auto& p : o.parameters) params.push_back({p.key, p.lo, p.hi});
+  c["parameters"] = params;
+  c["values"] = o.values;
+  c["reference"] = o.reference;
+  c["attitude_axes"] = o.settings.attitude_axes;
+  c["position_axis"] = o.settings.position_axis;
+  c["max_depth"] = o.max_depth;
+  c["resolution"] = o.resolution;
+  const std::string text = c.dump();
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
+  for (const char ch : text) {
+    h ^= std::uint8_t(ch);
+    h *= 1099511628211ull;  // FNV-1a 64 prime
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+Json gain_region_json(const GainRegionResult& result, const GainRegionReportContext& ctx) {
+  const GainRegionOptions& o = result.options;
+  Json j;
+  j["tool"] = "quadcert gain-region";
+  j["version"] = QUADCERT_VERSION;
+  j["command"] = ctx.command_line;
+  j["config_hash"] = gain_region_config_hash(o);
+  j["source"] = o.source;
+  Json params = Json::array();
+  for (const auto& p : o.parameters) {
+    params.push_back({{"key", p.key}, {"unit", p.unit}, {"min", p.lo}, {"max", p.hi}});
+  }
+  j["parameters"] = params;
+  j["max_depth"] = o.max_depth;
+  j["resolution"] = o.resolution;
+  j["attitude_axes"] = o.settings.attitude_axes;
+  j["position_axis"] = o.settings.position_axis;
+  Json findings = Json::array();
+  Json conds = Json::array();
+  for (std::size_t ci = 0; ci < result.regions.size(); ++ci) {
+    const RegionResult& r = result.regions[ci];
+    Json c;
+    c["name"] = r.condition;
+    c["claim"] = result.claims[ci];
+    Json specs = Json::array();
+    for (const auto& m : r.margin_specs) {
+      specs.push_back({{"name", m.name}, {"meaning", m.meaning}, {"strict", m.strict}});
+    }
+    c["margins"] = specs;
+    c["fractions"] = {{"certified", r.certified_fraction},
+                      {"falsified", r.falsified_fraction},
+                      {"undecided", r.undecided_fraction}};
+    c["boxes_evaluated"] = r.boxes_evaluated;
+    c["leaves"] = r.leaves.size();
+    c["seconds"] = r.seconds;
+    c["counterexamples_in_undecided"] = r.counterexamples_in_undecided;
+    Json finding = {{"condition", r.condition}, {"claim", result.claims[ci]}};
+    if (r.reference) {
+      Json ref;
+      ref["point"] = r.reference->point;
+      ref["verdict"] = to_string(r.reference->verdict);
+      Json ms = Json::array();
+      for (double m : r.reference->margins) ms.push_back(number_or_null(m));
+      ref["margins"] = ms;
+      Json me = Json::array();
+      for (const auto& m : r.reference->margin_enclosures) me.push_back(interval_json(m));
+      ref["margin_enclosures"] = me;
+      ref["replay"] = replay_command(ctx, r, r.reference->point);
+      c["reference"] = ref;
+      finding["papers_point_verdict"] = to_string(r.reference->verdict);
+      finding["papers_point_margins"] = ms;
+    }
+    finding["certified_fraction"] = r.certified_fraction;
+    finding["falsified_fraction"] = r.falsified_fraction;
+    findings.push_back(finding);
+    if (r.tightest_certified) {
+      const RegionLeaf& t = r.leaves[*r.tightest_certified];
+      Json box = Json::array();
+      for (const auto& x : t.box) box.push_back(interval_json(x));
+      c["tightest_certified"] = {{"box", box}, {"worst_margin_lo", t.decision.worst_margin_lo}};
+    }
+    Json cex = Json::array();
+    Json leaves = Json::array();
+    for (const auto& leaf : r.leaves) {
+      Json l;
+      Json box = Json::array();
+      for (const auto& x : leaf.box) box.push_back(interval_json(x));
+      l["box"] = box;
+      l["verdict"] = to_string(leaf.decision.verdict);
+      Json me = Json::array();
+      for (const auto& m : leaf.decision.margins) me.push_back(interval_json(m));
+      l["margins"] = me;
+      if (leaf.witness) {
+        l["witness"] = *leaf.witness;
+        if (cex.size() < kListedCounterexamples) {
+          cex.push_back({{"point", *leaf.witness},
+                         {"in", to_string(leaf.decision.verdict)},
+                         {"replay", replay_command(ctx, r, *leaf.witness)}});
+        }
+      }
+      leaves.push_back(l);
+    }
+    c["counterexamples"] = cex;
+    c["leaf_list"] = leaves;
+    conds.push_back(c);
+  }
+  j["findings"] = findings;
+  j["conditions"] = conds;
+  return j;
+}
+
+void write_gain_region_report(const GainRegionResult& result, const GainRegionReportContext& ctx,
+                              const fs::path& dir) {
+  fs::create_directories(dir);
+  const Json j = gain_region_json(result, ctx);
+  write_file_atomic(dir / "region.json", j.dump(2) + "\n");
+
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+       "<title>quadcert gain-region</title>\n<style>body{font-family:sans-serif;max-width:"
+       "1000px;margin:2em auto;padding:0 1em}table{border-collapse:collapse}td,th{border:1px "
+       "solid #999;padding:3px 8px;text-align:left}code{background:#f2f2f2}"
+       "img{max-width:100%}</style></head><body>\n";
+  h << "<h1>quadcert gain-region</h1>\n<p>Command: <code>" << html_escape(ctx.command_line)
+    << "</code><br>Configuration hash: <code>" << j["config_hash"].get<std::string>()
+    << "</code> &middot; source: " << html_escape(result.options.source) << "</p>\n";
+  h << "<p>Certified boxes are proved by interval arithmetic with outward rounding for every "
+       "point of the box; falsified boxes violate the condition at every point (their midpoint "
+       "is re-checked with a point enclosure); undecided boxes are neither at the configured "
+       "depth and resolution (a counterexample inside one is listed when its midpoint "
+       "fails).</p>\n";
+  h << "<h2>Findings</h2>\n<table><tr><th>condition</th><th>claim</th><th>paper's point</th>"
+       "<th>margins there</th><th>certified</th><th>falsified</th><th>undecided</th></tr>\n";
+  for (std::size_t ci = 0; ci < result.regions.size(); ++ci) {
+    const RegionResult& r = result.regions[ci];
+    h << "<tr><td>" << html_escape(r.condition) << "</td><td>" << html_escape(result.claims[ci])
+      << "</td><td>" << (r.reference ? to_string(r.reference->verdict) : "n/a") << "</td><td>";
+    if (r.reference) {
+      for (std::size_t m = 0; m < r.reference->margins.size(); ++m) {
+        h << html_escape(r.margin_specs[m].name) << " = "
+          << format_significant(r.reference->margins[m], 6) << "<br>";
+      }
+    }
+    h << "</td><td>" << format_significant(100.0 * r.certified_fraction, 4) << " %</td><td>"
+      << format_significant(100.0 * r.falsified_fraction, 4) << " %</td><td>"
+      << format_significant(100.0 * r.undecided_fraction, 4) << " %</td></tr>\n";
+  }
+  h << "</table>\n";
+  for (std::size_t ci = 0; ci < result.regions.size(); ++ci) {
+    const RegionResult& r = result.regions[ci];
+    h << "<h2>" << html_escape(r.condition) << "</h2>\n<p>" << html_escape(result.claims[ci])
+      << "</p>\n";
+    const fs::path png = dir / ("map-" + r.condition + ".png");
+    if (ctx.render_maps) {
+      const PlotResult p = render_map(r, png, dir);
+      if (p.rendered) {
+        std::ifstream in(png, std::ios::binary);
+        std::ostringstream bytes;
+        bytes << in.rdbuf();
+        h << "<img alt=\"region map of " << html_escape(r.condition)
+          << "\" src=\"data:image/png;base64," << base64_encode(bytes.str()) << "\">\n";
+      } else {
+        h << "<p>map not rendered: " << html_escape(p.message) << "</p>\n";
+      }
+    }
+    h << "<p>Boxes decided: " << r.boxes_evaluated << " (" << r.leaves.size() << " leaves) in "
+      << format_significant(r.seconds, 3) << " s. Margins: ";
+    for (const auto& m : r.margin_specs) {
+      h << "<code>" << html_escape(m.name) << "</code> = " << html_escape(m.meaning)
+        << (m.strict ? " &gt; 0" : " &ge; 0") << "; ";
+    }
+    h << "</p>\n";
+    if (r.tightest_certified) {
+      const RegionLeaf& t = r.leaves[*r.tightest_certified];
+      h << "<p>Tightest certified box: ";
+      for (std::size_t d = 0; d < t.box.size(); ++d) {
+        h << html_escape(r.parameters[d].key) << " in [" << format_significant(t.box[d].lo(), 6)
+          << ", " << format_significant(t.box[d].hi(), 6) << "] ";
+      }
+      h << "with smallest margin lower bound " << format_significant(t.decision.worst_margin_lo, 4)
+        << ".</p>\n";
+    }
+    const auto& cex = j["conditions"][ci]["counterexamples"];
+    if (!cex.empty()) {
+      h << "<p>Counterexamples (replay):</p><ul>\n";
+      for (const auto& c : cex) {
+        h << "<li><code>" << html_escape(c["replay"].get<std::string>()) << "</code></li>\n";
+      }
+      h << "</ul>\n";
+    }
+  }
+  h << "</body></html>\n";
+  write_file_atomic(dir / "index.html", h.str());
+}
+
+}  // namespace qc

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// Reports of `quadcert gain-region`: DIR/region.json (every leaf with its verdict and its
+/// certificate, the volume fractions, the paper's point, the tightest margin, the findings, the
+/// command and a configuration hash) and DIR/index.html, self-contained: each condition's region
+/// map is a PNG rendered by gnuplot and embedded as a base64 data URI.
+///
+/// Maps show a 2-D slice (the first two parameters) through the reference point: the leaves
+/// whose other intervals contain the reference point's coordinates. One parameter gives a 1-D
+/// strip. Colours: certified dark blue, undecided mid orange, falsified pale yellow, whose
+/// luminances (about 0.2, 0.55 and 0.9) stay distinct in greyscale; the paper's point is a
+/// black circle with a white ring.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "certify/gain_region.h"
+
+namespace qc {
+
+/// What the report needs beyond the result.
+struct GainRegionReportContext {
+  std::string command_line;  ///< the command that made the run
+  std::string replay_base;   ///< "quadcert gain-region --preset X" (replay commands extend it)
+  bool render_maps = true;   ///< false: no gnuplot (JSON and HTML without images)
+};
+
+/// region.json's content (see the file comment).
+nlohmann::ordered_json gain_region_json(const GainRegionResult& result,
+                                        const GainRegionReportContext& context);
+
+/// The hash of the configuration (conditions, box, fixed values read, settings, depth,
+/// resolution; not the thread count): 16 hex digits of FNV-1a 64 over its canonical JSON.
+std::string gain_region_config_hash(const GainRegionOptions& options);
+
+/// Writes region.json, the maps (map-<condition>.png) and index.html into `dir` (created).
+/// Throws std::runtime_error on an I/O failure.
+void write_gain_region_report(const GainRegionResult& result,
+                              const GainRegionReportContext& context,
+                              const std::filesystem::path& dir);
+
+/// RFC 4648 base64 of `bytes`.
+std::string base64_encode(const std::string& bytes);
+
+}  // namespace qc

@@ -1,0 +1,286 @@
+// SPDX-License-Identifier: MIT
+#include "scenario/gain_region_toml.h"
+
+#include <toml++/toml.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string_view>
+
+#include "scenario/scenario_toml.h"
+
+namespace qc {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Presets: TOML texts read by the same reader as a file.
+// ---------------------------------------------------------------------------------------------
+
+struct Preset {
+  const char* name;
+  const char* text;
+};
+
+// The ranges are chosen to contain Table 2 / Table 1 and the boundaries derived in
+// proofs/errata.md (Findings); the depths keep each preset near a few seconds.
+const Preset kPresets[] = {
+    {"eso-gains",
+     R"(# beta1, beta2 of the roll ESO at the scenario's delta1 and T (Table 2: 1400, 29000)
+scenario = "paper-sim"
+conditions = ["eso-condition"]
+attitude_axes = ["roll"]
+max_depth = 20
+resolution = 256
+[parameters]
+"attitude.roll.beta1" = [1.0, 4000.0]
+"attitude.roll.beta2" = [0.0, 4.0e5]
+)"},
+};
+
+// ---------------------------------------------------------------------------------------------
+// Reading
+// ---------------------------------------------------------------------------------------------
+
+std::string location(const std::string& source, const toml::node& node) {
+  const auto& r = node.source();
+  const std::string path = r.path ? std::string(*r.path) : source;
+  if (path.rfind("--set", 0) == 0) return path;
+  return path + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
+}
+
+const std::set<std::string> kTopKeys = {
+    "scenario",  "scenario_set", "conditions", "attitude_axes", "position_axis",
+    "max_depth", "resolution",   "parameters", "values",        "reference"};
+
+class ConfigReader {
+ public:
+  explicit ConfigReader(std::string source) : source_(std::move(source)) {}
+
+  GainRegionOptions read(toml::table& file) {
+    for (const auto& [k, node] : file) {
+      const std::string key(k.str());
+      if (kTopKeys.count(key) == 0) {
+        std::string known;
+        for (const auto& t : kTopKeys) known += (known.empty() ? "" : ", ") + t;
+        fail(node, key, "unknown key (known: " + known + ")");
+      }
+    }
+    GainRegionOptions o;
+    o.source = source_;
+    std::string scenario_name = "paper-sim";
+    std::vector<std::string> scenario_set;
+    if (const auto* n = file.get("scenario")) scenario_name = string(*n, "scenario");
+    if (const auto* n = file.get("scenario_set")) scenario_set = strings(*n, "scenario_set");
+    Scenario scenario;
+    try {
+      scenario = load_scenario(scenario_name, scenario_set);
+    } catch (const InvalidInput& e) {
+      const toml::node* n = file.get("scenario");
+      throw GainRegionConfigError((n ? location(source_, *n) + ": " : source_ + ": ") +
+                                  "scenario: " + e.what());
+    }
+    o.values = scenario_numbers(scenario);
+    if (const auto* n = file.get("conditions")) o.conditions = strings(*n, "conditions");
+    if (o.conditions.empty()) {
+      const toml::node* n = file.get("conditions");
+      std::string known;
+      for (const auto& c : condition_names()) known += (known.empty() ? "" : ", ") + c;
+      throw GainRegionConfigError((n ? location(source_, *n) : source_) +
+                                  ": conditions: none given (known: " + known + ")");
+    }
+    for (const auto& c : o.conditions) {
+      for (const auto& [key, value] : condition_defaults(c)) o.values[key] = value;
+    }
+    if (const auto* n = file.get("attitude_axes"))
+      o.settings.attitude_axes = strings(*n, "attitude_axes");
+    if (const auto* n = file.get("position_axis"))
+      o.settings.position_axis = string(*n, "position_axis");
+    if (const auto* n = file.get("max_depth")) o.max_depth = positive_int(*n, "max_depth");
+    if (const auto* n = file.get("resolution")) o.resolution = positive_int(*n, "resolution");
+    const auto known_value = [&](const std::string& key) { return o.values.count(key) > 0; };
+    if (const auto* n = file.get("parameters")) {
+      const auto* t = table(*n, "parameters");
+      for (const auto& [k, node] : *t) {
+        const std::string key(k.str());
+        const std::string full = "parameters." + key;
+        if (!known_value(key)) fail(node, full, unknown_parameter(key, o));
+        const auto* arr = node.as_array();
+        if (arr == nullptr || arr->size() != 2) fail(node, full, "expected [min, max]");
+        const double lo = number(*arr->get(0), full + "[0]");
+        const double hi = number(*arr->get(1), full + "[1]");
+        if (!(lo < hi)) {
+          fail(node, full,
+               "range [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                   "] is empty or inverted (need min < max)");
+        }
+        o.parameters.push_back({key, "", lo, hi});
+      }
+    }
+    if (o.parameters.empty()) {
+      throw GainRegionConfigError(source_ + ": parameters: no ranges given");
+    }
+    if (const auto* n = file.get("values")) {
+      for (const auto& [k, node] : *table(*n, "values")) {
+        const std::string key(k.str());
+        if (!known_value(key)) fail(node, "values." + key, unknown_parameter(key, o));
+        o.values[key] = number(node, "values." + key);
+      }
+    }
+    if (const auto* n = file.get("reference")) {
+      for (const auto& [k, node] : *table(*n, "reference")) {
+        const std::string key(k.str());
+        if (!known_value(key)) fail(node, "reference." + key, unknown_parameter(key, o));
+        o.reference[key] = number(node, "reference." + key);
+      }
+    }
+    try {
+      o.validate();
+    } catch (const InvalidInput& e) {
+      throw GainRegionConfigError(source_ + ": " + e.what());
+    }
+    return o;
+  }
+
+ private:
+  [[noreturn]] void fail(const toml::node& node, const std::string& key,
+                         const std::string& problem) const {
+    throw GainRegionConfigError(location(source_, node) + ": " + key + ": " + problem);
+  }
+  static std::string unknown_parameter(const std::string& key, const GainRegionOptions& o) {
+    (void)o;
+    return "unknown parameter \"" + key +
+           "\" (a number key of the scenario, scenarios/README.md, or a key of a condition)";
+  }
+  std::string string(const toml::node& n, const std::string& key) const {
+    const auto* s = n.as_string();
+    if (s == nullptr) fail(n, key, "expected a string");
+    return s->get();
+  }
+  std::vector<std::string> strings(const toml::node& n, const std::string& key) const {
+    const auto* a = n.as_array();
+    if (a == nullptr) fail(n, key, "expected an array of strings");
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      out.push_back(string(*a->get(i), key + "[" + std::to_string(i) + "]"));
+    }
+    return out;
+  }
+  int positive_int(const toml::node& n, const std::string& key) const {
+    const auto* v = n.as_integer();
+    if (v == nullptr) fail(n, key, "expected an integer");
+    if (v->get() < 1 || v->get() > (1 << 20)) fail(n, key, "must be in [1, 1048576]");
+    return int(v->get());
+  }
+  double number(const toml::node& n, const std::string& key) const {
+    double v = 0.0;
+    if (const auto* f = n.as_floating_point()) {
+      v = f->get();
+    } else if (const auto* i = n.as_integer()) {
+      v = double(i->get());
+    } else {
+      fail(n, key, "expected a number");
+    }
+    if (!std::isfinite(v)) fail(n, key, "must be finite");
+    return v;
+  }
+  const toml::table* table(const toml::node& n, const std::string& key) const {
+    const auto* t = n.as_table();
+    if (t == nullptr) fail(n, key, "expected a table");
+    return t;
+  }
+
+  std::string source_;
+};
+
+/// Applies `key=value` to the parsed file: a top-level key, or `<table>.<entry>` for the tables
+/// parameters, values and reference (whose entries are dotted scenario keys).
+void apply_override(toml::table& file, const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw GainRegionConfigError("--set " + text + ": expected KEY=VALUE");
+  }
+  const std::string key = text.substr(0, eq);
+  std::string value = text.substr(eq + 1);
+  const std::string where = "--set " + text;
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, std::string_view(where));
+  } catch (const toml::parse_error&) {
+    try {  // unquoted text for a string key
+      toml::table t;
+      t.insert("v", value);
+      parsed = std::move(t);
+    } catch (...) {
+      throw GainRegionConfigError(where + ": cannot read the value");
+    }
+  }
+  toml::node* v = parsed.get("v");
+  const auto dot = key.find('.');
+  const std::string head = key.substr(0, dot);
+  if (dot != std::string::npos &&
+      (head == "parameters" || head == "values" || head == "reference")) {
+    if (!file.contains(head)) file.insert(head, toml::table{});
+    auto* t = file.get_as<toml::table>(head);
+    if (t == nullptr) throw GainRegionConfigError(where + ": " + head + " is not a table");
+    t->insert_or_assign(key.substr(dot + 1), std::move(*v));
+    return;
+  }
+  if (kTopKeys.count(key) == 0 || key == "parameters" || key == "values" || key == "reference") {
+    throw GainRegionConfigError(where + ": " + key +
+                                ": unknown key (a top-level key, or parameters.KEY, values.KEY, "
+                                "reference.KEY)");
+  }
+  file.insert_or_assign(key, std::move(*v));
+}
+
+}  // namespace
+
+GainRegionOptions parse_gain_region_config(const std::string& toml_text, const std::string& source,
+                                           const std::vector<std::string>& overrides) {
+  toml::table file;
+  try {
+    file = toml::parse(std::string_view(toml_text), std::string_view(source));
+  } catch (const toml::parse_error& e) {
+    throw GainRegionConfigError(source + ":" + std::to_string(e.source().begin.line) + ":" +
+                                std::to_string(e.source().begin.column) +
+                                ": malformed TOML: " + std::string(e.description()));
+  }
+  for (const auto& o : overrides) apply_override(file, o);
+  return ConfigReader(source).read(file);
+}
+
+GainRegionOptions load_gain_region_config(const std::string& path,
+                                          const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw GainRegionConfigError(path + ": cannot open config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_gain_region_config(text.str(), path, overrides);
+}
+
+std::vector<std::string> gain_region_preset_names() {
+  std::vector<std::string> out;
+  for (const auto& p : kPresets) out.emplace_back(p.name);
+  return out;
+}
+
+std::string gain_region_preset_text(const std::string& name) {
+  for (const auto& p : kPresets) {
+    if (name == p.name) return p.text;
+  }
+  std::string known;
+  for (const auto& n : gain_region_preset_names()) known += (known.empty() ? "" : ", ") + n;
+  throw GainRegionConfigError("preset \"" + name + "\": unknown (known: " + known + ")");
+}
+
+GainRegionOptions gain_region_preset(const std::string& name,
+                                     const std::vector<std::string>& overrides) {
+  GainRegionOptions o =
+      parse_gain_region_config(gain_region_preset_text(name), "preset " + name, overrides);
+  o.source = "preset " + name;
+  return o;
+}
+
+}  // namespace qc

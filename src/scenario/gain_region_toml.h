@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// Configs of `quadcert gain-region`: strict-key TOML read into qc::GainRegionOptions, and the
+/// built-in presets (TOML texts read by the same reader). Keys:
+///
+///   scenario = "paper-sim"            # scenario the fixed values and the paper's point come from
+///   scenario_set = ["attitude.roll.delta1=0.005"]   # overrides of that scenario (its --set)
+///   conditions = ["eso-linear-discrete"]            # certify/conditions.h
+///   attitude_axes = ["roll"]          # axes the attitude conditions check
+///   position_axis = "x"               # axis of v1-decrease
+///   max_depth = 24                    # splits along a path, >= 1
+///   resolution = 256                  # smallest relative width 1/resolution, >= 1
+///   [parameters]                      # the box: key = [min, max], min < max
+///   "attitude.roll.beta1" = [100.0, 4000.0]
+///   [values]                          # fixed values of inputs (condition keys or scenario keys)
+///   "theorem2_23.m1" = 5.0
+///   [reference]                       # the point marked as the paper's (default: the scenario's)
+///
+/// `--set KEY=VALUE` overrides one key: a top-level key (`max_depth=12`), or an entry of a table
+/// (`parameters.attitude.roll.beta1=[0,5000]`, `values.theorem2_23.m1=3`). Every error names the
+/// file:line:column (or the --set) and the key.
+
+#include <string>
+#include <vector>
+
+#include "certify/gain_region.h"
+#include "core/error.h"
+
+namespace qc {
+
+/// A config that could not be read. what() = "<file>:<line>:<column>: <key>: <problem>".
+class GainRegionConfigError : public InvalidInput {
+ public:
+  using InvalidInput::InvalidInput;
+};
+
+/// Parses config text; `source` names it in messages.
+GainRegionOptions parse_gain_region_config(const std::string& toml_text, const std::string& source,
+                                           const std::vector<std::string>& overrides = {});
+/// Reads a config file.
+GainRegionOptions load_gain_region_config(const std::string& path,
+                                          const std::vector<std::string>& overrides = {});
+/// Names of the built-in presets.
+std::vector<std::string> gain_region_preset_names();
+/// The TOML text of a preset; throws GainRegionConfigError (listing the names) if unknown.
+std::string gain_region_preset_text(const std::string& name);
+/// A preset read by parse_gain_region_config.
+GainRegionOptions gain_region_preset(const std::string& name,
+                                     const std::vector<std::string>& overrides = {});
+
+}  // namespace qc
