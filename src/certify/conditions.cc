@@ -2,7 +2,12 @@
 #include "certify/conditions.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
 
+#include "certify/interval_bridge.h"  // before the equations: pow on Interval
+#include "control/eso.h"
 #include "core/error.h"
 
 namespace qc {
@@ -56,11 +61,106 @@ class EsoConditionCondition : public TemplatedCondition<EsoConditionCondition> {
   std::vector<std::string> axes_;
 };
 
+/// The largest power of two <= x (x > 0): scaling by it is exact in binary floating point.
+double power_of_two_at_most(double x) {
+  int exp = 0;
+  std::frexp(x, &exp);  // x = f·2^exp, f in [0.5, 1)
+  return std::ldexp(1.0, exp - 1);
+}
+
+/// Lower end of a scalar (the value of a double).
+double lower(double x) { return x; }
+double lower(const Interval& x) { return x.lo(); }
+
+/// eso-linear-discrete: the forward-Euler ESO error map at period T in fal's linear region has
+/// spectral radius < 1, by the Jury conditions on its characteristic polynomial
+/// p(λ) = λ² - tr·λ + det:  1 - det > 0, 1 + det > 0, p(1) > 0, p(-1) > 0 (equivalent to
+/// |det| < 1 and |tr| < 1 + det).
+class EsoLinearDiscreteCondition : public TemplatedCondition<EsoLinearDiscreteCondition> {
+ public:
+  explicit EsoLinearDiscreteCondition(std::vector<std::string> axes) : axes_(std::move(axes)) {}
+  std::string name() const override { return "eso-linear-discrete"; }
+  std::string claim() const override {
+    return "the ESO (16)-(17) as it runs (forward Euler at T) is stable in fal's linear region "
+           "|e1| <= delta1: spectral radius of the error map (18)-(19) < 1 (Jury). A certificate "
+           "covers small errors only (eso-discrete-roa goes beyond)";
+  }
+  std::vector<ConditionInput> inputs() const override {
+    std::vector<ConditionInput> in{{"scenario.sample_period_s", "s"}};
+    for (const auto& a : axes_) {
+      in.push_back({"attitude." + a + ".beta1", "1/s"});
+      in.push_back({"attitude." + a + ".beta2", "rad^0.5/s^2.5"});
+      in.push_back({"attitude." + a + ".eso_alpha", "-"});
+      in.push_back({"attitude." + a + ".delta1", "rad/s"});
+    }
+    return in;
+  }
+  std::vector<MarginSpec> margin_specs() const override {
+    std::vector<MarginSpec> m;
+    for (const auto& a : axes_) {
+      m.push_back({"one_minus_det_" + a, "1 - det A", true});
+      m.push_back({"one_plus_det_" + a, "1 + det A", true});
+      m.push_back({"p_at_1_" + a, "p(1) = (1 - A00)(1 - A11) - A01 A10", true});
+      m.push_back({"p_at_minus_1_" + a, "p(-1) = (1 + A00)(1 + A11) - A01 A10", true});
+    }
+    return m;
+  }
+  template <class S>
+  std::vector<S> margins(const std::vector<S>& v) const {
+    const S& t = v[0];
+    std::vector<S> out;
+    for (std::size_t i = 0; i < axes_.size(); ++i) {
+      EsoGainsOf<S> g;
+      g.beta1 = v[1 + 4 * i];
+      g.beta2 = v[2 + 4 * i];
+      g.alpha = v[3 + 4 * i];
+      g.delta1 = v[4 + 4 * i];
+      const double delta_lo = lower(g.delta1);
+      if (!(delta_lo > 0.0)) {
+        // No linear region on this box (δ1 = 0 is in it): nothing to decide here.
+        for (int k = 0; k < 4; ++k) out.push_back(undecided_margin<S>());
+        continue;
+      }
+      // The map's matrix, column by column: the one error map (eso_error_euler_step, ω = 0)
+      // evaluated on ε·(unit vector), divided by ε, with ε a power of two inside the linear
+      // region for every δ1 of the box (so fal is linear there and the scaling is exact).
+      const double eps = power_of_two_at_most(delta_lo);
+      const S e(eps), zero(0.0), inv_eps(1.0 / eps);
+      const auto c0 = eso_error_euler_step(g, t, e, zero, zero);
+      const auto c1 = eso_error_euler_step(g, t, zero, e, zero);
+      const S a00 = c0[0] * inv_eps, a10 = c0[1] * inv_eps;
+      const S a01 = c1[0] * inv_eps, a11 = c1[1] * inv_eps;
+      const S det = a00 * a11 - a01 * a10;
+      out.push_back(S(1.0) - det);
+      out.push_back(S(1.0) + det);
+      out.push_back((S(1.0) - a00) * (S(1.0) - a11) - a01 * a10);
+      out.push_back((S(1.0) + a00) * (S(1.0) + a11) - a01 * a10);
+    }
+    return out;
+  }
+
+ private:
+  template <class S>
+  static S undecided_margin() {
+    if constexpr (std::is_same_v<S, Interval>) {
+      return Interval(-std::numeric_limits<double>::infinity(),
+                      std::numeric_limits<double>::infinity());
+    } else {
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  std::vector<std::string> axes_;
+};
+
 }  // namespace
 
-std::vector<std::string> condition_names() { return {"eso-condition"}; }
+std::vector<std::string> condition_names() { return {"eso-linear-discrete", "eso-condition"}; }
 
 std::unique_ptr<Condition> make_condition(const std::string& name, const ConditionSettings& s) {
+  if (name == "eso-linear-discrete") {
+    check_attitude_axes(s);
+    return std::make_unique<EsoLinearDiscreteCondition>(s.attitude_axes);
+  }
   if (name == "eso-condition") {
     check_attitude_axes(s);
     return std::make_unique<EsoConditionCondition>(s.attitude_axes);
