@@ -9,10 +9,16 @@
 #include "certify/interval_bridge.h"  // before the equations: pow on Interval
 #include "control/eso.h"
 #include "core/error.h"
+#include "model/fal.h"
 
 namespace qc {
 
 namespace {
+
+/// Illustrative defaults of theorem2-23 (the paper states neither M1 nor ζ0): M1 = 10 rad/s²,
+/// ζ0 = 0.1 rad/s, for which (23) asks α1 >= 10/sqrt(0.1) ≈ 31.6 (σ1 = 0.5, δ2 = 0.01).
+constexpr double kTheorem223DefaultM1 = 10.0;
+constexpr double kTheorem223DefaultZeta0 = 0.1;
 
 const std::vector<std::string> kAttitudeAxes = {"roll", "pitch", "yaw"};
 
@@ -152,14 +158,63 @@ class EsoLinearDiscreteCondition : public TemplatedCondition<EsoLinearDiscreteCo
   std::vector<std::string> axes_;
 };
 
+/// theorem2-23: condition (23), α1·fal(ζ0, σ1, δ2) >= M1, with M1 and ζ0 given (condition
+/// keys). δ2 and σ1 are fixed values (the interval fal of core/interval.h takes them as doubles).
+class Theorem223Condition : public TemplatedCondition<Theorem223Condition> {
+ public:
+  explicit Theorem223Condition(std::string axis) : axis_(std::move(axis)) {}
+  std::string name() const override { return "theorem2-23"; }
+  std::string claim() const override {
+    return "condition (23) of Theorem 2: alpha1 fal(zeta0, sigma1, delta2) >= M1, with M1 (the "
+           "bound on |v' + beta1 e1|) and zeta0 GIVEN as theorem2_23.m1 and "
+           "theorem2_23.zeta0_rad_s; a certificate relative to a given M1 is not a certificate "
+           "of the loop (M1 is not derived here)";
+  }
+  std::vector<ConditionInput> inputs() const override {
+    return {{"attitude." + axis_ + ".alpha1", "(rad/s)^(1-sigma1)/s"},
+            {"attitude." + axis_ + ".sigma1", "-"},
+            {"attitude." + axis_ + ".delta2", "rad/s"},
+            {"theorem2_23.m1", "rad/s^2"},
+            {"theorem2_23.zeta0_rad_s", "rad/s"}};
+  }
+  std::vector<MarginSpec> margin_specs() const override {
+    return {{"alpha1_fal_zeta0_minus_m1", "alpha1 fal(zeta0, sigma1, delta2) - M1", false}};
+  }
+  template <class S>
+  std::vector<S> margins(const std::vector<S>& v) const {
+    const double sigma1 = fixed_value(v[1], "attitude." + axis_ + ".sigma1");
+    const double delta2 = fixed_value(v[2], "attitude." + axis_ + ".delta2");
+    return {v[0] * fal(v[4], sigma1, delta2) - v[3]};
+  }
+
+ private:
+  static double fixed_value(double x, const std::string&) { return x; }
+  static double fixed_value(const Interval& x, const std::string& key) {
+    if (!x.degenerate()) {
+      throw InvalidInput("theorem2-23: " + key + " must be a fixed value, not a range");
+    }
+    return x.lo();
+  }
+  std::string axis_;
+};
+
 }  // namespace
 
-std::vector<std::string> condition_names() { return {"eso-linear-discrete", "eso-condition"}; }
+std::vector<std::string> condition_names() {
+  return {"eso-linear-discrete", "eso-condition", "theorem2-23"};
+}
 
 std::unique_ptr<Condition> make_condition(const std::string& name, const ConditionSettings& s) {
   if (name == "eso-linear-discrete") {
     check_attitude_axes(s);
     return std::make_unique<EsoLinearDiscreteCondition>(s.attitude_axes);
+  }
+  if (name == "theorem2-23") {
+    check_attitude_axes(s);
+    if (s.attitude_axes.size() != 1) {
+      throw InvalidInput("theorem2-23: give exactly one attitude axis (attitude_axes)");
+    }
+    return std::make_unique<Theorem223Condition>(s.attitude_axes[0]);
   }
   if (name == "eso-condition") {
     check_attitude_axes(s);
@@ -171,7 +226,11 @@ std::unique_ptr<Condition> make_condition(const std::string& name, const Conditi
 }
 
 std::map<std::string, double> condition_defaults(const std::string& name) {
-  (void)name;
+  if (name == "theorem2-23") {
+    // Not the paper's values (it gives neither): an illustrative M1 and ζ0, to be overridden.
+    return {{"theorem2_23.m1", kTheorem223DefaultM1},
+            {"theorem2_23.zeta0_rad_s", kTheorem223DefaultZeta0}};
+  }
   return {};
 }
 

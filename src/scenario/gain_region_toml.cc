@@ -29,13 +29,23 @@ const Preset kPresets[] = {
     {"eso-gains",
      R"(# beta1, beta2 of the roll ESO at the scenario's delta1 and T (Table 2: 1400, 29000)
 scenario = "paper-sim"
-conditions = ["eso-condition"]
+conditions = ["eso-linear-discrete", "eso-condition"]
 attitude_axes = ["roll"]
-max_depth = 20
+max_depth = 24
 resolution = 256
 [parameters]
 "attitude.roll.beta1" = [1.0, 4000.0]
 "attitude.roll.beta2" = [0.0, 4.0e5]
+)"},
+    {"alpha1-m1", R"(# alpha1 of the roll NLSEF against M1 of condition (23) at a given zeta0
+scenario = "paper-sim"
+conditions = ["theorem2-23"]
+attitude_axes = ["roll"]
+max_depth = 24
+resolution = 256
+[parameters]
+"attitude.roll.alpha1" = [0.5, 60.0]
+"theorem2_23.m1" = [0.0, 20.0]
 )"},
 };
 
