@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/interval.h"
+#include "core/mpfi_interval.h"
 #include "core/verdict.h"
 
 namespace qc {
@@ -63,6 +64,8 @@ class Condition {
   virtual std::vector<double> evaluate(const std::vector<double>& values) const = 0;
   /// Margin enclosures over a box of values (rigorous).
   virtual std::vector<Interval> evaluate(const std::vector<Interval>& values) const = 0;
+  /// The same enclosures computed with MPFI at the precision of the values (--recheck).
+  virtual std::vector<MpfiInterval> evaluate(const std::vector<MpfiInterval>& values) const = 0;
   /// Decides one box (default: from the margin enclosures as in the file comment). Conditions
   /// that search over states inside a box of parameters (v1-decrease) override it.
   virtual BoxDecision decide(const std::vector<Interval>& values) const;
@@ -86,6 +89,9 @@ class TemplatedCondition : public Condition {
   }
   std::vector<Interval> evaluate(const std::vector<Interval>& values) const override {
     return static_cast<const Derived*>(this)->template margins<Interval>(values);
+  }
+  std::vector<MpfiInterval> evaluate(const std::vector<MpfiInterval>& values) const override {
+    return static_cast<const Derived*>(this)->template margins<MpfiInterval>(values);
   }
 };
 

@@ -6,9 +6,9 @@
 #include <limits>
 #include <type_traits>
 
-#include "certify/interval_bridge.h"  // before the equations: pow on Interval
 #include "control/eso.h"
 #include "core/error.h"
+#include "core/mpfi_interval.h"
 #include "model/fal.h"
 
 namespace qc {
@@ -75,8 +75,14 @@ double power_of_two_at_most(double x) {
 }
 
 /// Lower end of a scalar (the value of a double).
-double lower(double x) { return x; }
-double lower(const Interval& x) { return x.lo(); }
+template <class S>
+double lower(const S& x) {
+  if constexpr (IntervalScalar<S>) {
+    return x.lo();
+  } else {
+    return x;
+  }
+}
 
 /// eso-linear-discrete: the forward-Euler ESO error map at period T in fal's linear region has
 /// spectral radius < 1, by the Jury conditions on its characteristic polynomial
@@ -148,9 +154,11 @@ class EsoLinearDiscreteCondition : public TemplatedCondition<EsoLinearDiscreteCo
  private:
   template <class S>
   static S undecided_margin() {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
     if constexpr (std::is_same_v<S, Interval>) {
-      return Interval(-std::numeric_limits<double>::infinity(),
-                      std::numeric_limits<double>::infinity());
+      return Interval(-kInf, kInf);
+    } else if constexpr (std::is_same_v<S, MpfiInterval>) {
+      return MpfiInterval(-kInf, kInf, MpfiInterval::kDoublePrecisionBits);
     } else {
       return std::numeric_limits<double>::quiet_NaN();
     }
@@ -189,7 +197,8 @@ class Theorem223Condition : public TemplatedCondition<Theorem223Condition> {
 
  private:
   static double fixed_value(double x, const std::string&) { return x; }
-  static double fixed_value(const Interval& x, const std::string& key) {
+  template <IntervalScalar I>
+  static double fixed_value(const I& x, const std::string& key) {
     if (!x.degenerate()) {
       throw InvalidInput("theorem2-23: " + key + " must be a fixed value, not a range");
     }

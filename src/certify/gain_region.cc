@@ -57,6 +57,7 @@ GainRegionResult run_gain_region(const GainRegionOptions& options) {
     if (out.regions.empty()) out.options.parameters = r.parameters;  // with units
     out.regions.push_back(certify_region(*c, r));
     out.claims.push_back(c->claim());
+    if (options.recheck) out.rechecks.push_back(recheck_certified(*c, r, out.regions.back()));
   }
   return out;
 }

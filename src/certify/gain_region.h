@@ -31,6 +31,7 @@ struct GainRegionOptions {
   int max_depth = 24;    ///< >= 1
   int resolution = 256;  ///< smallest relative width 1/resolution, >= 1
   int threads = 0;       ///< 0: all cores
+  bool recheck = false;  ///< re-evaluate every certified box with MPFI (recheck_certified)
   /// Throws InvalidInput (naming the key) on anything run_gain_region would reject: unknown
   /// condition, bad range, a parameter a condition does not read, a missing value, a depth or
   /// resolution < 1.
@@ -39,9 +40,10 @@ struct GainRegionOptions {
 
 /// One condition's result with the options it ran under.
 struct GainRegionResult {
-  GainRegionOptions options;          ///< with units filled in
-  std::vector<RegionResult> regions;  ///< one per condition, in options order
-  std::vector<std::string> claims;    ///< Condition::claim() per condition
+  GainRegionOptions options;            ///< with units filled in
+  std::vector<RegionResult> regions;    ///< one per condition, in options order
+  std::vector<std::string> claims;      ///< Condition::claim() per condition
+  std::vector<RecheckResult> rechecks;  ///< per condition when options.recheck, else empty
 };
 
 /// Decides every condition over the box. Throws InvalidInput on bad options (before any work).

@@ -236,4 +236,42 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o) {
   return r;
 }
 
+RecheckResult recheck_certified(const Condition& c, const RegionOptions& o,
+                                const RegionResult& result, long precision_bits) {
+  const Binding binding = bind(c, o);
+  const auto specs = c.margin_specs();
+  RecheckResult out;
+  out.precision_bits = precision_bits;
+  std::vector<char> ok(result.leaves.size(), 1);
+  ParallelOptions po;
+  po.threads = o.threads;
+  parallel_for(
+      long(result.leaves.size()),
+      [&](long i) {
+        const RegionLeaf& leaf = result.leaves[std::size_t(i)];
+        if (leaf.decision.verdict != Verdict::kCertified) return;
+        std::vector<MpfiInterval> box;
+        for (const auto& x : leaf.box) box.emplace_back(x, precision_bits);
+        std::vector<MpfiInterval> values;
+        for (std::size_t k = 0; k < binding.dimension.size(); ++k) {
+          values.push_back(binding.dimension[k] >= 0 ? box[std::size_t(binding.dimension[k])]
+                                                     : MpfiInterval(binding.fixed[k]));
+        }
+        std::vector<Interval> margins;
+        for (const auto& m : c.evaluate(values)) margins.push_back(m.to_interval());
+        ok[std::size_t(i)] = decide_from_margins(margins, specs).verdict == Verdict::kCertified;
+      },
+      po);
+  for (std::size_t i = 0; i < result.leaves.size(); ++i) {
+    if (result.leaves[i].decision.verdict != Verdict::kCertified) continue;
+    ++out.certified_boxes;
+    if (ok[i]) {
+      ++out.agreed;
+    } else {
+      out.disagreements.push_back(i);
+    }
+  }
+  return out;
+}
+
 }  // namespace qc

@@ -92,6 +92,20 @@ struct RegionResult {
 /// to it), or when an input has neither a box range nor a fixed value.
 RegionResult certify_region(const Condition& condition, const RegionOptions& options);
 
+/// Result of recheck_certified.
+struct RecheckResult {
+  long precision_bits = 0;                 ///< MPFI precision used
+  long certified_boxes = 0;                ///< certified leaves re-evaluated
+  long agreed = 0;                         ///< of which MPFI also certifies
+  std::vector<std::size_t> disagreements;  ///< leaf indices where it does not
+};
+
+/// Re-evaluates every certified leaf's margins with qc::MpfiInterval at `precision_bits`
+/// (the same templated margins, MPFR's correctly rounded outward bounds) and checks that they
+/// certify it too (--recheck). Disagreement means a bug in one of the two interval types.
+RecheckResult recheck_certified(const Condition& condition, const RegionOptions& options,
+                                const RegionResult& result, long precision_bits = 113);
+
 /// Values of the condition's inputs (in inputs() order) at a point of the box, and over a box.
 std::vector<double> condition_values(const Condition& condition, const RegionOptions& options,
                                      const std::vector<double>& point);

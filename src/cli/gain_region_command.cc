@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// `quadcert gain-region [--config FILE | --preset NAME] [--set KEY=VALUE]... [--out DIR]
-/// [--threads N] [--no-maps]`: certified gain regions (certify/gain_region.h). Writes
+/// [--threads N] [--no-maps] [--recheck]`: certified gain regions (certify/gain_region.h). Writes
 /// DIR/region.json and DIR/index.html (report/gain_region_report.h). Exit status 0 when the
 /// paper's point is not falsified under any condition, 1 when it is (a finding), 2 for bad input
 /// (nothing is written).
@@ -28,6 +28,7 @@ struct GainRegionArgs {
   std::string out = "out/gain-region";
   int threads = 0;
   bool no_maps = false;
+  bool recheck = false;
 };
 
 int run_gain_region_command(const GainRegionArgs& a) {
@@ -40,6 +41,7 @@ int run_gain_region_command(const GainRegionArgs& a) {
   GainRegionOptions options = a.config.empty() ? gain_region_preset(a.preset, a.sets)
                                                : load_gain_region_config(a.config, a.sets);
   options.threads = a.threads;
+  options.recheck = a.recheck;
   options.validate();
   GainRegionReportContext ctx;
   ctx.replay_base =
@@ -51,6 +53,14 @@ int run_gain_region_command(const GainRegionArgs& a) {
   const GainRegionResult result = run_gain_region(options);
   write_gain_region_report(result, ctx, a.out);
   bool paper_point_falsified = false;
+  bool recheck_failed = false;
+  for (std::size_t i = 0; i < result.rechecks.size(); ++i) {
+    const RecheckResult& rc = result.rechecks[i];
+    std::cout << result.regions[i].condition << ": MPFI recheck at " << rc.precision_bits
+              << " bits: " << rc.agreed << " of " << rc.certified_boxes
+              << " certified boxes agree\n";
+    recheck_failed = recheck_failed || !rc.disagreements.empty();
+  }
   for (const auto& r : result.regions) {
     std::cout << r.condition << ": certified " << format_significant(100 * r.certified_fraction, 4)
               << " %, falsified " << format_significant(100 * r.falsified_fraction, 4)
@@ -63,6 +73,10 @@ int run_gain_region_command(const GainRegionArgs& a) {
     std::cout << "\n";
   }
   std::cout << "Wrote " << a.out << "/region.json and " << a.out << "/index.html\n";
+  if (recheck_failed) {
+    std::cerr << "gain-region: the MPFI recheck disagrees with a certificate (internal failure)\n";
+    return kExitFailure;
+  }
   return paper_point_falsified ? kExitClaimViolated : kExitOk;
 }
 
@@ -83,6 +97,8 @@ void register_gain_region(CLI::App& app, int& exit_code) {
   sub->add_option("--threads", args->threads, "worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-maps", args->no_maps, "skip the gnuplot maps");
+  sub->add_flag("--recheck", args->recheck,
+                "re-evaluate every certified box with MPFI (113 bits); exit 3 on disagreement");
   sub->callback([args, &exit_code] { exit_code = run_gain_region_command(*args); });
 }
 

@@ -237,6 +237,13 @@ Json gain_region_json(const GainRegionResult& result, const GainRegionReportCont
     c["leaves"] = r.leaves.size();
     c["seconds"] = r.seconds;
     c["counterexamples_in_undecided"] = r.counterexamples_in_undecided;
+    if (ci < result.rechecks.size()) {
+      const RecheckResult& rc = result.rechecks[ci];
+      c["recheck"] = {{"precision_bits", rc.precision_bits},
+                      {"certified_boxes", rc.certified_boxes},
+                      {"agreed", rc.agreed},
+                      {"disagreements", rc.disagreements.size()}};
+    }
     Json finding = {{"condition", r.condition}, {"claim", result.claims[ci]}};
     if (r.reference) {
       Json ref;

@@ -37,6 +37,17 @@ resolution = 256
 "attitude.roll.beta1" = [1.0, 4000.0]
 "attitude.roll.beta2" = [0.0, 4.0e5]
 )"},
+    {"eso-delta-T",
+     R"(# delta1 and T of the roll ESO at Table 2's beta1, beta2 (the paper: T = 1 ms, 2 ms)
+scenario = "paper-sim"
+conditions = ["eso-linear-discrete"]
+attitude_axes = ["roll"]
+max_depth = 24
+resolution = 256
+[parameters]
+"attitude.roll.delta1" = [0.0005, 0.02]
+"scenario.sample_period_s" = [0.0002, 0.003]
+)"},
     {"alpha1-m1", R"(# alpha1 of the roll NLSEF against M1 of condition (23) at a given zeta0
 scenario = "paper-sim"
 conditions = ["theorem2-23"]
