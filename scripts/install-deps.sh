@@ -2,10 +2,12 @@
 # SPDX-License-Identifier: MIT
 # Installs the Debian 12 packages quadcert needs, if any is missing. Run as root (or with sudo).
 # fonts-dejavu-core: a font for gnuplot's pngcairo terminal (a minimal image may have none).
+# chromium: the headless browser the gain-region report test opens index.html in (optional: the
+# test is skipped without it).
 set -eu
 PACKAGES="build-essential cmake ninja-build pkg-config libeigen3-dev libboost-dev \
 libnlopt-cxx-dev coinor-libipopt-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
-libtomlplusplus-dev nlohmann-json3-dev libginac-dev libmpfi-dev gnuplot-nox fonts-dejavu-core"
+libtomlplusplus-dev nlohmann-json3-dev libginac-dev libmpfi-dev gnuplot-nox fonts-dejavu-core chromium"
 missing=""
 for p in $PACKAGES; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+#include "report/gain_region_report.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "report/gnuplot.h"
+#include "scenario/gain_region_toml.h"
+
+namespace qc {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Inverse of base64_encode (RFC 4648), for checking the embedded images.
+std::string base64_decode(const std::string& text) {
+  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  unsigned value = 0;
+  int bits = 0;
+  for (const char c : text) {
+    if (c == '=') break;
+    const auto pos = alphabet.find(c);
+    if (pos == std::string::npos) return "";
+    value = (value << 6) | unsigned(pos);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out += char((value >> bits) & 0xff);
+    }
+  }
+  return out;
+}
+
+class GainRegionReportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("qc_gain_region_report_" + std::string(info->name()) + "_" +
+                                        std::to_string(::getpid()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  GainRegionResult small_run() const {
+    GainRegionOptions o = gain_region_preset("eso-gains", {"max_depth=10", "resolution=16"});
+    o.threads = 2;
+    return run_gain_region(o);
+  }
+  fs::path dir_;
+};
+
+TEST(Base64Test, EncodesTheRfc4648TestVectors) {
+  EXPECT_EQ(base64_encode(""), "");
+  EXPECT_EQ(base64_encode("f"), "Zg==");
+  EXPECT_EQ(base64_encode("fo"), "Zm8=");
+  EXPECT_EQ(base64_encode("foo"), "Zm9v");
+  EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
+}
+
+TEST_F(GainRegionReportTest, RegionJsonHasFractionsSummingToOneAndThePapersPoint) {
+  const GainRegionResult r = small_run();
+  write_gain_region_report(
+      r,
+      {"quadcert gain-region --preset eso-gains", "quadcert gain-region --preset eso-gains", false},
+      dir_);
+  const auto j = nlohmann::json::parse(read_file(dir_ / "region.json"));
+  EXPECT_EQ(j["config_hash"].get<std::string>().size(), 16u);
+  ASSERT_EQ(j["conditions"].size(), 2u);
+  for (const auto& c : j["conditions"]) {
+    const double sum = c["fractions"]["certified"].get<double>() +
+                       c["fractions"]["falsified"].get<double>() +
+                       c["fractions"]["undecided"].get<double>();
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+    EXPECT_TRUE(c.contains("reference"));
+  }
+  // Table 2 roll at 1 ms: linear-region stable, but β2 < ¾β1².
+  EXPECT_EQ(j["conditions"][0]["reference"]["verdict"], "certified");
+  EXPECT_EQ(j["conditions"][1]["reference"]["verdict"], "falsified");
+}
+
+TEST_F(GainRegionReportTest, TheHashChangesWithTheConfigurationButNotTheThreads) {
+  GainRegionOptions a = gain_region_preset("eso-gains");
+  GainRegionOptions b = a;
+  b.threads = 7;
+  EXPECT_EQ(gain_region_config_hash(a), gain_region_config_hash(b));
+  b.max_depth = 3;
+  EXPECT_NE(gain_region_config_hash(a), gain_region_config_hash(b));
+}
+
+TEST_F(GainRegionReportTest, IndexHtmlEmbedsDecodablePngsAndRendersInHeadlessChromium) {
+  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  const GainRegionResult r = small_run();
+  write_gain_region_report(
+      r,
+      {"quadcert gain-region --preset eso-gains", "quadcert gain-region --preset eso-gains", true},
+      dir_);
+  const std::string html = read_file(dir_ / "index.html");
+  const std::string prefix = "src=\"data:image/png;base64,";
+  int images = 0;
+  for (auto pos = html.find(prefix); pos != std::string::npos; pos = html.find(prefix, pos + 1)) {
+    const auto begin = pos + prefix.size();
+    const std::string png = base64_decode(html.substr(begin, html.find('"', begin) - begin));
+    ASSERT_GE(png.size(), 8u);
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    ++images;
+  }
+  EXPECT_EQ(images, 2);  // one map per condition
+  if (std::system("command -v chromium > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh installs it)";
+  }
+  // A copy with a script that records, after load, how many images decoded with a size.
+  std::string probe = html;
+  probe.replace(probe.rfind("</body>"), 7,
+                "<script>window.addEventListener('load',()=>{const i=[...document.images];"
+                "document.title='loaded '+i.filter(x=>x.complete&&x.naturalWidth>0).length+' of '"
+                "+i.length;});</script></body>");
+  std::ofstream(dir_ / "probe.html") << probe;
+  const fs::path profile = dir_ / "chromium-profile";
+  const std::string flags =
+      "--headless --no-sandbox --disable-gpu --disable-background-networking "
+      "--disable-component-update --disable-sync --no-first-run "
+      "--user-data-dir='" +
+      profile.string() + "'";
+  const std::string dump = "timeout 60 chromium " + flags + " --dump-dom 'file://" +
+                           (dir_ / "probe.html").string() + "' > '" + (dir_ / "dom.html").string() +
+                           "' 2> /dev/null";
+  ASSERT_EQ(std::system(dump.c_str()), 0);
+  EXPECT_NE(read_file(dir_ / "dom.html").find("<title>loaded 2 of 2</title>"), std::string::npos);
+  const fs::path shot = dir_ / "screenshot.png";
+  const std::string screenshot =
+      "timeout 60 chromium " + flags + " --window-size=1000,1400 --screenshot='" + shot.string() +
+      "' 'file://" + (dir_ / "index.html").string() + "' > /dev/null 2>&1";
+  ASSERT_EQ(std::system(screenshot.c_str()), 0);
+  ASSERT_TRUE(fs::exists(shot));
+  EXPECT_GT(fs::file_size(shot), 10000u);  // a rendered page, not a blank one
+  // Keep the screenshot beside the test binary's working folder for a person to look at.
+  std::error_code ec;
+  fs::copy_file(shot, fs::current_path() / "gain_region_report_screenshot.png",
+                fs::copy_options::overwrite_existing, ec);
+}
+
+}  // namespace
+}  // namespace qc

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+#include "scenario/gain_region_toml.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace qc {
+namespace {
+
+const char* const kGood = R"(conditions = ["eso-condition"]
+attitude_axes = ["roll"]
+max_depth = 12
+resolution = 32
+[parameters]
+"attitude.roll.beta1" = [1.0, 4000.0]
+"attitude.roll.beta2" = [0.0, 4.0e5]
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_gain_region_config(text, "cfg.toml", sets);
+  } catch (const GainRegionConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(GainRegionTomlTest, ReadsAConfigWithTheScenarioValuesAsFixedValuesAndPaperPoint) {
+  const GainRegionOptions o = parse_gain_region_config(kGood, "cfg.toml");
+  ASSERT_EQ(o.parameters.size(), 2u);
+  EXPECT_EQ(o.parameters[0].key, "attitude.roll.beta1");
+  EXPECT_EQ(o.parameters[1].hi, 4.0e5);
+  EXPECT_EQ(o.max_depth, 12);
+  EXPECT_EQ(o.resolution, 32);
+  EXPECT_EQ(o.values.at("attitude.roll.beta1"), 1.4e3);  // Table 2, the paper's point
+  EXPECT_EQ(o.values.at("scenario.sample_period_s"), 1e-3);
+}
+
+TEST(GainRegionTomlTest, SetOverridesTopLevelKeysAndTableEntries) {
+  const GainRegionOptions o =
+      parse_gain_region_config(kGood, "cfg.toml",
+                               {"max_depth=3", "parameters.attitude.roll.beta1=[10, 20]",
+                                "values.scenario.sample_period_s=0.002"});
+  EXPECT_EQ(o.max_depth, 3);
+  EXPECT_EQ(o.parameters[0].lo, 10.0);
+  EXPECT_EQ(o.parameters[0].hi, 20.0);
+  EXPECT_EQ(o.values.at("scenario.sample_period_s"), 0.002);
+}
+
+TEST(GainRegionTomlTest, BadInputIsRejectedWithTheLocationAndTheKey) {
+  std::string e = error_of(std::string(kGood) + "bogus = 1\n");
+  EXPECT_NE(e.find("cfg.toml:8:"), std::string::npos) << e;  // bogus sits after [parameters]
+  e = error_of(std::string("colour = 1\n") + kGood);
+  EXPECT_NE(e.find("cfg.toml:1:10: colour: unknown key"), std::string::npos) << e;
+  e = error_of(kGood, {"parameters.attitude.roll.beta1=[5, 1]"});
+  EXPECT_NE(e.find("empty or inverted"), std::string::npos) << e;
+  e = error_of(kGood, {"parameters.attitude.roll.beta1=[5, 5]"});
+  EXPECT_NE(e.find("empty or inverted"), std::string::npos) << e;
+  e = error_of(kGood, {"parameters.attitude.roll.gamma9=[0, 1]"});
+  EXPECT_NE(e.find("unknown parameter \"attitude.roll.gamma9\""), std::string::npos) << e;
+  e = error_of(
+      std::string(kGood).replace(std::string(kGood).find("max_depth = 12"), 14, "max_depth = 0"));
+  EXPECT_NE(e.find("max_depth"), std::string::npos) << e;
+  e = error_of(kGood, {"resolution=0"});
+  EXPECT_NE(e.find("resolution"), std::string::npos) << e;
+  e = error_of(kGood, {"parameters.scenario.sample_period_s=[0.001, 0.002]"});
+  EXPECT_NE(e.find("does not apply to parameter scenario.sample_period_s"), std::string::npos) << e;
+  e = error_of(kGood, {"conditions=[\"warp-drive\"]"});
+  EXPECT_NE(e.find("unknown"), std::string::npos) << e;
+  e = error_of("conditions = [\"eso-condition\"\n");
+  EXPECT_NE(e.find("malformed TOML"), std::string::npos) << e;
+}
+
+TEST(GainRegionTomlTest, EveryPresetReadsAndValidates) {
+  EXPECT_GE(gain_region_preset_names().size(), 3u);
+  for (const auto& name : gain_region_preset_names()) {
+    const GainRegionOptions o = gain_region_preset(name);
+    EXPECT_FALSE(o.parameters.empty()) << name;
+    EXPECT_NO_THROW(o.validate()) << name;
+  }
+  EXPECT_THROW(gain_region_preset("no-such-preset"), GainRegionConfigError);
+}
+
+}  // namespace
+}  // namespace qc
