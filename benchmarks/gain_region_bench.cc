@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// Boxes decided per second by the gain-region branch and bound, per condition (counter
+/// "boxes/s"), on one thread and on two; and the 256 × 256 slice of the ESO gain plane (the
+/// eso-gains preset at resolution 256, and 512) with its undecided fraction (counter
+/// "undecided_%").
+
+#include <benchmark/benchmark.h>
+
+#include "certify/gain_region.h"
+#include "scenario/gain_region_toml.h"
+
+namespace {
+
+void run_preset(benchmark::State& state, const std::string& preset, const std::string& condition,
+                int resolution) {
+  qc::GainRegionOptions o = qc::gain_region_preset(
+      preset, {"conditions=[\"" + condition + "\"]", "resolution=" + std::to_string(resolution)});
+  o.threads = int(state.range(0));
+  long boxes = 0;
+  double undecided = 0.0;
+  for (auto _ : state) {
+    const qc::GainRegionResult r = qc::run_gain_region(o);
+    boxes += r.regions[0].boxes_evaluated;
+    undecided = r.regions[0].undecided_fraction;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["boxes/s"] = benchmark::Counter(double(boxes), benchmark::Counter::kIsRate);
+  state.counters["undecided_%"] = 100.0 * undecided;
+}
+
+void BM_EsoLinearDiscrete256(benchmark::State& s) {
+  run_preset(s, "eso-gains", "eso-linear-discrete", 256);
+}
+void BM_EsoLinearDiscrete512(benchmark::State& s) {
+  run_preset(s, "eso-gains", "eso-linear-discrete", 512);
+}
+void BM_EsoDeltaT256(benchmark::State& s) { run_preset(s, "eso-delta-T", "eso-linear-discrete", 256); }
+void BM_EsoCondition256(benchmark::State& s) { run_preset(s, "eso-gains", "eso-condition", 256); }
+void BM_Theorem223(benchmark::State& s) { run_preset(s, "alpha1-m1", "theorem2-23", 256); }
+
+BENCHMARK(BM_EsoLinearDiscrete256)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EsoLinearDiscrete512)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EsoDeltaT256)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EsoCondition256)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Theorem223)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
