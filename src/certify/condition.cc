@@ -36,6 +36,12 @@ BoxDecision Condition::decide(const std::vector<Interval>& values) const {
   return decide_from_margins(evaluate(values), margin_specs());
 }
 
+BoxDecision Condition::decide(const std::vector<MpfiInterval>& values) const {
+  std::vector<Interval> margins;
+  for (const auto& m : evaluate(values)) margins.push_back(m.to_interval());
+  return decide_from_margins(margins, margin_specs());
+}
+
 Verdict point_verdict(const Condition& condition, const std::vector<double>& point) {
   std::vector<Interval> box(point.begin(), point.end());
   return condition.decide(box).verdict;

@@ -17,6 +17,7 @@
 /// calls the project's templated equations; the double and interval evaluations are the same
 /// code instantiated twice.
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,6 +70,19 @@ class Condition {
   /// Decides one box (default: from the margin enclosures as in the file comment). Conditions
   /// that search over states inside a box of parameters (v1-decrease) override it.
   virtual BoxDecision decide(const std::vector<Interval>& values) const;
+  /// The same decision from MPFI enclosures (--recheck); default: from the margins.
+  virtual BoxDecision decide(const std::vector<MpfiInterval>& values) const;
+  /// Condition-specific numbers derived from the leaves (e.g. the largest certified sublevel
+  /// set of eso-discrete-roa), written to the reports. `leaf_values` are the values over each
+  /// leaf (inputs() order) and `touches_boundary` whether the leaf touches the outer box.
+  virtual std::map<std::string, double> summarize(
+      const std::vector<std::vector<Interval>>& leaf_values, const std::vector<Verdict>& verdicts,
+      const std::vector<bool>& touches_boundary) const {
+    (void)leaf_values;
+    (void)verdicts;
+    (void)touches_boundary;
+    return {};
+  }
 };
 
 /// Decision from margin enclosures and their specs (the rule of the file comment).

@@ -232,6 +232,21 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o) {
     p.margin_enclosures = d.margins;
     r.reference = std::move(p);
   }
+  {
+    std::vector<std::vector<Interval>> leaf_values;
+    std::vector<Verdict> verdicts;
+    std::vector<bool> touches;
+    for (const auto& leaf : r.leaves) {
+      leaf_values.push_back(values_of(binding, leaf.box));
+      verdicts.push_back(leaf.decision.verdict);
+      bool t = false;
+      for (std::size_t j = 0; j < dims; ++j) {
+        t = t || leaf.box[j].lo() <= o.parameters[j].lo || leaf.box[j].hi() >= o.parameters[j].hi;
+      }
+      touches.push_back(t);
+    }
+    r.summary = c.summarize(leaf_values, verdicts, touches);
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -239,7 +254,6 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o) {
 RecheckResult recheck_certified(const Condition& c, const RegionOptions& o,
                                 const RegionResult& result, long precision_bits) {
   const Binding binding = bind(c, o);
-  const auto specs = c.margin_specs();
   RecheckResult out;
   out.precision_bits = precision_bits;
   std::vector<char> ok(result.leaves.size(), 1);
@@ -257,9 +271,7 @@ RecheckResult recheck_certified(const Condition& c, const RegionOptions& o,
           values.push_back(binding.dimension[k] >= 0 ? box[std::size_t(binding.dimension[k])]
                                                      : MpfiInterval(binding.fixed[k]));
         }
-        std::vector<Interval> margins;
-        for (const auto& m : c.evaluate(values)) margins.push_back(m.to_interval());
-        ok[std::size_t(i)] = decide_from_margins(margins, specs).verdict == Verdict::kCertified;
+        ok[std::size_t(i)] = c.decide(values).verdict == Verdict::kCertified;
       },
       po);
   for (std::size_t i = 0; i < result.leaves.size(); ++i) {

@@ -84,7 +84,8 @@ struct RegionResult {
   /// Index into leaves of the certified leaf with the smallest worst_margin_lo (the tightest
   /// certificate), if any leaf is certified.
   std::optional<std::size_t> tightest_certified;
-  double seconds = 0.0;  ///< wall time
+  double seconds = 0.0;                   ///< wall time
+  std::map<std::string, double> summary;  ///< Condition::summarize() of the leaves
 };
 
 /// Runs the branch and bound of the file comment. Throws InvalidInput when the options are

@@ -237,6 +237,9 @@ Json gain_region_json(const GainRegionResult& result, const GainRegionReportCont
     c["leaves"] = r.leaves.size();
     c["seconds"] = r.seconds;
     c["counterexamples_in_undecided"] = r.counterexamples_in_undecided;
+    Json summary = Json::object();
+    for (const auto& [k, v] : r.summary) summary[k] = number_or_null(v);
+    c["summary"] = summary;
     if (ci < result.rechecks.size()) {
       const RecheckResult& rc = result.rechecks[ci];
       c["recheck"] = {{"precision_bits", rc.precision_bits},
@@ -360,6 +363,13 @@ void write_gain_region_report(const GainRegionResult& result, const GainRegionRe
         << (m.strict ? " &gt; 0" : " &ge; 0") << "; ";
     }
     h << "</p>\n";
+    if (!r.summary.empty()) {
+      h << "<p>Summary: ";
+      for (const auto& [k, v] : r.summary) {
+        h << "<code>" << html_escape(k) << "</code> = " << format_significant(v, 6) << "; ";
+      }
+      h << "</p>\n";
+    }
     if (r.tightest_certified) {
       const RegionLeaf& t = r.leaves[*r.tightest_certified];
       h << "<p>Tightest certified box: ";

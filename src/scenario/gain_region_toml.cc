@@ -48,6 +48,17 @@ resolution = 256
 "attitude.roll.delta1" = [0.0005, 0.02]
 "scenario.sample_period_s" = [0.0002, 0.003]
 )"},
+    {"eso-roa",
+     R"(# region of attraction of the roll ESO error map (omega = 0) at Table 2 and the scenario's T
+scenario = "paper-sim"
+conditions = ["eso-discrete-roa"]
+attitude_axes = ["roll"]
+max_depth = 40
+resolution = 65536
+[parameters]
+"eso_discrete_roa.e1_rad_s" = [-2.0, 2.0]
+"eso_discrete_roa.e2_rad_s2" = [-2000.0, 2000.0]
+)"},
     {"alpha1-m1", R"(# alpha1 of the roll NLSEF against M1 of condition (23) at a given zeta0
 scenario = "paper-sim"
 conditions = ["theorem2-23"]
