@@ -93,7 +93,8 @@ TEST(EsoLinearDiscreteTest, TableTwoRollIsStableAtOneMillisecondAndUnstableAtTwo
 TEST(EsoConditionTest, MarginIsBeta2MinusThreeQuartersBeta1Squared) {
   const auto c = make_condition("eso-condition", {});
   EXPECT_DOUBLE_EQ(c->evaluate(std::vector<double>{100.0, 8000.0})[0], 500.0);
-  EXPECT_EQ(point_verdict(*c, {100.0, 7500.0}), Verdict::kUndecided);  // = 0, strict: boundary
+  // On the boundary the strict inequality fails, and the exact interval product shows it.
+  EXPECT_EQ(point_verdict(*c, {100.0, 7500.0}), Verdict::kFalsified);
   EXPECT_EQ(point_verdict(*c, {100.0, 7501.0}), Verdict::kCertified);
 }
 
@@ -134,6 +135,73 @@ TEST(ConditionsTest, UnknownNamesAndAxesAreRejected) {
   ConditionSettings s;
   s.attitude_axes = {"heave"};
   EXPECT_THROW(make_condition("eso-condition", s), InvalidInput);
+}
+
+}  // namespace
+}  // namespace qc
+
+namespace qc {
+namespace {
+
+RegionOptions roa_box(double t) {
+  RegionOptions o;
+  o.parameters = {{"eso_discrete_roa.e1_rad_s", "", -2.0, 2.0},
+                  {"eso_discrete_roa.e2_rad_s2", "", -2000.0, 2000.0}};
+  o.fixed = {{"scenario.sample_period_s", t},
+             {"attitude.roll.beta1", 1.4e3},
+             {"attitude.roll.beta2", 2.9e4},
+             {"attitude.roll.eso_alpha", 0.5},
+             {"attitude.roll.delta1", 0.01}};
+  o.max_depth = 40;
+  o.min_relative_width = 1.0 / 65536.0;
+  return o;
+}
+
+TEST(EsoDiscreteRoaTest, CertifiedLeavesDecreaseVAtSampledPointsAndTheLevelSetIsInsideTheBox) {
+  const auto c = make_condition("eso-discrete-roa", {});
+  const RegionOptions o = roa_box(1e-3);
+  const RegionResult r = certify_region(*c, o);
+  ASSERT_EQ(r.summary.at("linear_part_schur_stable"), 1.0);
+  const double level = r.summary.at("certified_level");
+  EXPECT_GT(level, 0.0);
+  // {V < c} inside the box: its extents are below the box's half-widths.
+  EXPECT_LE(r.summary.at("certified_max_abs_e1_rad_s"), 2.0);
+  EXPECT_LE(r.summary.at("certified_max_abs_e2_rad_s2"), 2000.0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double p00 = r.summary.at("P00"), p01 = r.summary.at("P01"), p11 = r.summary.at("P11");
+  const auto v = [&](double e1, double e2) {
+    return p00 * e1 * e1 + 2 * p01 * e1 * e2 + p11 * e2 * e2;
+  };
+  // The error map at a point, written out from (18)-(19) by hand for the test (fal, α = 1/2).
+  const auto step = [](double e1, double e2) {
+    const double t = 1e-3, d = 0.01;
+    const double f =
+        std::abs(e1) <= d ? e1 / std::sqrt(d) : std::copysign(std::sqrt(std::abs(e1)), e1);
+    return std::pair<double, double>{e1 + t * (e2 - 1.4e3 * e1), e2 - t * 2.9e4 * f};
+  };
+  int checked = 0;
+  for (const auto& leaf : r.leaves) {
+    if (leaf.decision.verdict != Verdict::kCertified) continue;
+    for (int k = 0; k < 3; ++k) {
+      const double e1 = leaf.box[0].lo() + u(rng) * leaf.box[0].width();
+      const double e2 = leaf.box[1].lo() + u(rng) * leaf.box[1].width();
+      if (e1 == 0.0 && e2 == 0.0) continue;
+      const auto [n1, n2] = step(e1, e2);
+      EXPECT_LT(v(n1, n2), v(e1, e2) * (1 + 1e-12)) << e1 << ", " << e2;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST(EsoDiscreteRoaTest, AtTwoMillisecondsTheLinearPartIsUnstableAndNothingIsCertified) {
+  const auto c = make_condition("eso-discrete-roa", {});
+  RegionOptions o = roa_box(2e-3);
+  o.min_relative_width = 1.0 / 8.0;
+  const RegionResult r = certify_region(*c, o);
+  EXPECT_EQ(r.summary.at("linear_part_schur_stable"), 0.0);
+  EXPECT_EQ(r.certified_fraction, 0.0);
 }
 
 }  // namespace
