@@ -35,7 +35,9 @@ void BM_EsoLinearDiscrete256(benchmark::State& s) {
 void BM_EsoLinearDiscrete512(benchmark::State& s) {
   run_preset(s, "eso-gains", "eso-linear-discrete", 512);
 }
-void BM_EsoDeltaT256(benchmark::State& s) { run_preset(s, "eso-delta-T", "eso-linear-discrete", 256); }
+void BM_EsoDeltaT256(benchmark::State& s) {
+  run_preset(s, "eso-delta-T", "eso-linear-discrete", 256);
+}
 void BM_EsoCondition256(benchmark::State& s) { run_preset(s, "eso-gains", "eso-condition", 256); }
 void BM_Theorem223(benchmark::State& s) { run_preset(s, "alpha1-m1", "theorem2-23", 256); }
 
