@@ -57,21 +57,43 @@ I atan_antiderivative(const I& d) {
   return hull(max(lo, I(0.0)), hi);
 }
 
+/// The combination of Theorem 1's V1 from Φ(s) and Φ(w): V1 = m·Φ(s) + n·Φ(w) + ½·k·x̃2²,
+/// written once; position_v1 and position_v1_given_atans differ only in how they evaluate Φ.
+template <class S>
+S position_v1_from_phis(const PositionAxisGains& g, const S& e2, const S& phi_s, const S& phi_w) {
+  return g.m * phi_s + g.n * phi_w + 0.5 * g.k * square(e2);
+}
+
 /// V1(x̃1, x̃2) of Theorem 1.
 template <class S>
 S position_v1(const PositionAxisGains& g, const S& e1, const S& e2) {
-  const S s = g.k * e1 + g.l * e2;
-  const S w = g.l * e2;
-  return g.m * atan_antiderivative(s) + g.n * atan_antiderivative(w) + 0.5 * g.k * square(e2);
+  return position_v1_from_phis(g, e2, S(atan_antiderivative(sliding_argument(g, e1, e2))),
+                               S(atan_antiderivative(velocity_argument(g, e2))));
+}
+
+/// V1 when atan s and atan w are already known (the checker's hot loop has them from the RK4
+/// stage): the same expression as position_v1, with Φ evaluated from the given arctangents.
+template <class S>
+S position_v1_given_atans(const PositionAxisGains& g, const S& e1, const S& e2, const S& atan_s,
+                          const S& atan_w) {
+  return position_v1_from_phis(
+      g, e2, S(atan_antiderivative_given_atan(sliding_argument(g, e1, e2), atan_s)),
+      S(atan_antiderivative_given_atan(velocity_argument(g, e2), atan_w)));
+}
+
+/// ∇V1 from atan s and atan w: (m·k·atan s, m·l·atan s + n·l·atan w + k·x̃2).
+template <class S>
+std::array<S, 2> position_v1_gradient_given_atans(const PositionAxisGains& g, const S& e2,
+                                                  const S& atan_s, const S& atan_w) {
+  return {g.m * g.k * atan_s, g.m * g.l * atan_s + g.n * g.l * atan_w + g.k * e2};
 }
 
 /// ∇V1 = (∂V1/∂x̃1, ∂V1/∂x̃2).
 template <class S>
 std::array<S, 2> position_v1_gradient(const PositionAxisGains& g, const S& e1, const S& e2) {
   using std::atan;
-  const S as = atan(S(g.k * e1 + g.l * e2));
-  const S aw = atan(S(g.l * e2));
-  return {g.m * g.k * as, g.m * g.l * as + g.n * g.l * aw + g.k * e2};
+  return position_v1_gradient_given_atans(g, e2, S(atan(sliding_argument(g, e1, e2))),
+                                          S(atan(velocity_argument(g, e2))));
 }
 
 /// The acceleration error of the error system under (9): x̃2' = τ - ẍ^d (eq. (8) corrected,

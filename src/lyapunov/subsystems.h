@@ -80,13 +80,9 @@ struct V1Candidate {
   PositionAxisGains g;
   template <class S>
   CandidateValueOf<S> operator()(const ErrorPointOf<S>& p) const {
-    const S s = sliding_argument(g, p.e1, p.e2);
-    const S w = velocity_argument(g, p.e2);
-    const S v = g.m * atan_antiderivative_given_atan(s, p.atan_s) +
-                g.n * atan_antiderivative_given_atan(w, p.atan_w) + 0.5 * g.k * p.e2 * p.e2;
-    const S g1 = g.m * g.k * p.atan_s;
-    const S g2 = g.m * g.l * p.atan_s + g.n * g.l * p.atan_w + g.k * p.e2;
-    return {v, g1 * p.e2 + g2 * p.accel,
+    const S v = position_v1_given_atans(g, p.e1, p.e2, p.atan_s, p.atan_w);
+    const std::array<S, 2> grad = position_v1_gradient_given_atans(g, p.e2, p.atan_s, p.atan_w);
+    return {v, grad[0] * p.e2 + grad[1] * p.accel,
             position_v1_dot_closed_form_given_atan(g, p.e2, p.atan_s, p.atan_w)};
   }
 };
