@@ -3,50 +3,35 @@
 // computation (a bad --out costs no run).
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "../support/cli_run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-class BadInputCliTest : public ::testing::Test {
+/// stdout and stderr go into files outside dir_, so dir_ shows exactly what quadcert wrote.
+class BadInputCliTest : public qc::test::CliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("qc_bad_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+  BadInputCliTest() {
+    stdout_target_ = out_file().string();
+    stderr_target_ = err_file().string();
   }
-  void TearDown() override {
-    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add);
-    fs::remove_all(dir_);
-  }
-
-  /// Runs `quadcert <args>` in dir_ (stdout, stderr into files outside it); returns the exit
-  /// status.
-  int run(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + QUADCERT_BINARY + "' " + args +
-                            " > '" + out_file().string() + "' 2> '" + err_file().string() + "'";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  ~BadInputCliTest() override {
+    std::error_code ignored;
+    fs::remove(out_file(), ignored);
+    fs::remove(err_file(), ignored);
   }
   fs::path out_file() const { return dir_.string() + ".stdout"; }
   fs::path err_file() const { return dir_.string() + ".stderr"; }
-  std::string err() const {
-    std::ifstream in(err_file());
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  std::string err() const { return qc::test::read_text(err_file()); }
   /// The files in dir_ (nothing may have been written).
   std::size_t entries() const {
     return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
@@ -57,8 +42,6 @@ class BadInputCliTest : public ::testing::Test {
     EXPECT_NE(err().find(needle), std::string::npos) << args << "\n" << err();
     EXPECT_EQ(entries(), before) << args;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(BadInputCliTest, EmptyOutIsBadInputForEverySubcommand) {

@@ -18,21 +18,14 @@
 #include <thread>
 #include <vector>
 
+#include "../support/cli_run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
 class InterruptCliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("qc_int_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   struct Outcome {
     int exit_status = -1;  ///< -1: killed by a signal or not started
     std::string stderr_text;
@@ -94,7 +87,8 @@ class InterruptCliTest : public ::testing::Test {
     return found;
   }
 
-  fs::path dir_;
+  qc::test::TempDir temp_{"qc_int_"};
+  fs::path dir_ = temp_.path();
 };
 
 TEST_F(InterruptCliTest, SigintDuringTheCsvWriteExits130AndLeavesNoTemporaryFile) {

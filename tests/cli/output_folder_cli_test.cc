@@ -2,44 +2,21 @@
 // A reused --out folder describes one run: the files the previous quadcert run wrote there
 // (its .quadcert-manifest) are removed, a user's other files are kept.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "../support/cli_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-class OutputFolderCliTest : public ::testing::Test {
+/// stdout is not kept (only the files in the --out folder matter here).
+class OutputFolderCliTest : public qc::test::CliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("qc_outdir_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  int run(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + QUADCERT_BINARY + "' " + args +
-                            " > /dev/null 2> '" + dir_.string() + "/stderr.txt'";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string read(const fs::path& p) const {
-    std::ifstream in(dir_ / p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-
-  fs::path dir_;
+  OutputFolderCliTest() { stdout_target_ = "/dev/null"; }
 };
 
 TEST_F(OutputFolderCliTest, ASecondRunRemovesTheFirstRunsFilesAndKeepsTheUsersFiles) {

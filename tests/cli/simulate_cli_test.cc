@@ -2,47 +2,20 @@
 // End-to-end tests of `quadcert simulate`: run the built program (QUADCERT_BINARY) in a fresh
 // folder and read what it wrote.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
+
+#include "../support/cli_run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-class SimulateCliTest : public ::testing::Test {
+class SimulateCliTest : public qc::test::CliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("qc_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  /// Runs `quadcert <args>` in dir_; returns the exit status; stdout/stderr kept in files.
-  int run(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + QUADCERT_BINARY + "' " + args +
-                            " > stdout.txt 2> stderr.txt";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string read(const fs::path& p) const {
-    std::ifstream in(dir_ / p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
   nlohmann::json json(const fs::path& p) const { return nlohmann::json::parse(read(p)); }
-
-  fs::path dir_;
 };
 
 TEST_F(SimulateCliTest, ShortRunWritesEveryFileIntoTheDefaultFolder) {

@@ -2,24 +2,15 @@
 #include "lyapunov/lyapunov_check.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
+#include "../support/cli_run.h"
 #include "core/error.h"
 
 namespace qc {
 namespace {
-
-/// A folder name unique to this test and process (tests run in parallel under ctest -j).
-std::filesystem::path unique_temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::filesystem::temp_directory_path() /
-         ("qc_lyapunov_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-          std::to_string(::getpid()));
-}
 
 LyapunovCheckOptions small_options() {
   LyapunovCheckOptions o;
@@ -173,30 +164,25 @@ TEST(LyapunovCheckTest, TrajectoryIndicesAreLaidOutByKind) {
 }
 
 TEST(LyapunovCheckCliTest, BadInputExitsWithStatus2AndWritesNothing) {
-  namespace fs = std::filesystem;
-  const fs::path out = unique_temp_dir();
-  fs::remove_all(out);
-  const std::string bin = QUADCERT_BINARY;
+  const test::TempDir tmp("qc_lyapunov_");
+  const std::filesystem::path out = tmp.path() / "out";
   for (const std::string args :
        {"--samples 0", "--box error.e1=1,-1", "--horizon nan", "--sampler sobol"}) {
-    const std::string cmd =
-        bin + " lyapunov-check --out " + out.string() + " " + args + " > /dev/null 2>&1";
-    const int status = std::system(cmd.c_str());
-    EXPECT_EQ(WEXITSTATUS(status), 2) << args;
-    EXPECT_FALSE(fs::exists(out)) << args;
+    EXPECT_EQ(test::run_quadcert(tmp.path(), "lyapunov-check --out out " + args, "/dev/null",
+                                 "/dev/null"),
+              2)
+        << args;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
   }
 }
 
 TEST(LyapunovCheckCliTest, ReplayWritesTheTrajectoryCsv) {
-  namespace fs = std::filesystem;
-  const fs::path out = unique_temp_dir();
-  fs::remove_all(out);
-  const std::string cmd = std::string(QUADCERT_BINARY) +
-                          " lyapunov-check --samples 4 --horizon 1 --out " + out.string() +
-                          " --replay 5 > /dev/null 2>&1";
-  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
-  EXPECT_TRUE(fs::exists(out / "replay-5.csv"));
-  fs::remove_all(out);
+  const test::TempDir tmp("qc_lyapunov_");
+  EXPECT_EQ(
+      test::run_quadcert(tmp.path(), "lyapunov-check --samples 4 --horizon 1 --out out --replay 5",
+                         "/dev/null", "/dev/null"),
+      0);
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "out/replay-5.csv"));
 }
 
 }  // namespace
