@@ -16,6 +16,7 @@
 #include "estimators/bench.h"
 #include "report/estimator_bench_report.h"
 #include "report/output_folder.h"
+#include "scenario/estimator_bench_toml.h"
 
 namespace qc::cli {
 

@@ -102,11 +102,6 @@ struct EstimatorBenchOptions {
 /// 5 x 4 map, 3 s closed-loop checks.
 EstimatorBenchOptions quick_options(EstimatorBenchOptions base);
 
-/// Reads a TOML configuration (see reports/estimator-bench/default-config.toml for every key).
-/// Throws InvalidInput naming the key for an unknown key, a wrong type or a bad value.
-EstimatorBenchOptions parse_bench_config(const std::string& toml_text, const std::string& source);
-EstimatorBenchOptions load_bench_config(const std::string& path);
-
 /// One estimator as compared: kind, and for a linear kind the ω0 matching.
 struct EstimatorVariant {
   EstimatorKind kind = EstimatorKind::kNonlinearEuler;
