@@ -272,6 +272,9 @@ RecheckResult recheck_certified(const Condition& c, const RegionOptions& o,
                                                      : MpfiInterval(binding.fixed[k]));
         }
         ok[std::size_t(i)] = c.decide(values).verdict == Verdict::kCertified;
+        box.clear();
+        values.clear();
+        release_mpfr_thread_caches();  // this job may run on a worker thread that then exits
       },
       po);
   for (std::size_t i = 0; i < result.leaves.size(); ++i) {

@@ -8,6 +8,12 @@
 #include "core/error.h"
 
 namespace qc {
+
+void release_mpfr_thread_caches() {
+  mpfr_free_cache2(MPFR_FREE_LOCAL_CACHE);
+  mpfr_free_pool();
+}
+
 namespace {
 
 /// MPFR's smallest precision.

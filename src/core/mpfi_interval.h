@@ -72,6 +72,12 @@ class MpfiInterval {
   mpfi_t v_;
 };
 
+/// Frees MPFR's per-thread caches (constants such as π at the precisions used, and its mpz
+/// pool). MPFR keeps them in thread-local storage and never frees them for a thread that
+/// exits, which LeakSanitizer rightly reports: a worker thread that evaluated MpfiInterval
+/// calls this before it returns (or after each job).
+void release_mpfr_thread_caches();
+
 MpfiInterval hull(const MpfiInterval& a, const MpfiInterval& b);
 bool certainly_le(const MpfiInterval& a, const MpfiInterval& b);
 bool certainly_lt(const MpfiInterval& a, const MpfiInterval& b);
