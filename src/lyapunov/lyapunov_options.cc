@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "lyapunov/lyapunov_options.h"
 
+#include <array>
 #include <cmath>
 
 #include "core/error.h"
@@ -44,20 +45,30 @@ std::vector<std::string> LyapunovBoxes::names() {
           "closed.rate"};
 }
 
+namespace {
+
+/// The boxes of `b` in names() order (the one list of LyapunovBoxes' members).
+template <class Boxes>
+auto box_members(Boxes& b) {
+  return std::array{&b.error_e1,
+                    &b.error_e2,
+                    &b.inner_x1,
+                    &b.inner_f0,
+                    &b.inner_omega_amplitude,
+                    &b.inner_omega_frequency,
+                    &b.inner_v_amplitude,
+                    &b.inner_v_frequency,
+                    &b.inner_b_scale,
+                    &b.closed_position,
+                    &b.closed_velocity,
+                    &b.closed_angle,
+                    &b.closed_rate};
+}
+
+}  // namespace
+
 void LyapunovBoxes::set(const std::string& name, double lo, double hi) {
-  SampleRange* boxes[] = {&error_e1,
-                          &error_e2,
-                          &inner_x1,
-                          &inner_f0,
-                          &inner_omega_amplitude,
-                          &inner_omega_frequency,
-                          &inner_v_amplitude,
-                          &inner_v_frequency,
-                          &inner_b_scale,
-                          &closed_position,
-                          &closed_velocity,
-                          &closed_angle,
-                          &closed_rate};
+  const auto boxes = box_members(*this);
   const auto all = names();
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (all[i] == name) {
@@ -144,32 +155,8 @@ void LyapunovBoxes::set_from_spec(const std::string& spec) {
 
 std::vector<std::string> LyapunovBoxes::non_default_specs() const {
   const LyapunovBoxes d{};
-  const SampleRange* mine[] = {&error_e1,
-                               &error_e2,
-                               &inner_x1,
-                               &inner_f0,
-                               &inner_omega_amplitude,
-                               &inner_omega_frequency,
-                               &inner_v_amplitude,
-                               &inner_v_frequency,
-                               &inner_b_scale,
-                               &closed_position,
-                               &closed_velocity,
-                               &closed_angle,
-                               &closed_rate};
-  const SampleRange* def[] = {&d.error_e1,
-                              &d.error_e2,
-                              &d.inner_x1,
-                              &d.inner_f0,
-                              &d.inner_omega_amplitude,
-                              &d.inner_omega_frequency,
-                              &d.inner_v_amplitude,
-                              &d.inner_v_frequency,
-                              &d.inner_b_scale,
-                              &d.closed_position,
-                              &d.closed_velocity,
-                              &d.closed_angle,
-                              &d.closed_rate};
+  const auto mine = box_members(*this);
+  const auto def = box_members(d);
   const auto all = names();
   std::vector<std::string> out;
   for (std::size_t i = 0; i < all.size(); ++i) {

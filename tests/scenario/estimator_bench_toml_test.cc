@@ -20,15 +20,6 @@ std::string error_of(const std::string& toml) {
   return "";
 }
 
-std::string bench_error(const std::string& toml) {
-  try {
-    parse_bench_config(toml, "test.toml");
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(EstimatorBenchTomlTest, DefaultConfigFileEqualsTheBuiltInDefaults) {
   const auto f = load_bench_config(std::string(QUADCERT_SOURCE_DIR) +
                                    "/reports/estimator-bench/default-config.toml");
@@ -85,14 +76,13 @@ TEST(EstimatorBenchTomlTest, ConfigErrorsNameTheKey) {
 }
 
 TEST(EstimatorBenchTomlTest, ConfigErrorsGiveTheFileLineAndColumn) {
-  EXPECT_EQ(bench_error("duration_s = 1.0\nbogus = 1\n").rfind("test.toml:2:1: ", 0), 0u)
-      << bench_error("duration_s = 1.0\nbogus = 1\n");
+  EXPECT_EQ(error_of("duration_s = 1.0\nbogus = 1\n").rfind("test.toml:2:1: ", 0), 0u)
+      << error_of("duration_s = 1.0\nbogus = 1\n");
   // A range error is reported where the value was set (line 2, column 9 of "beta1 = 0.0").
-  EXPECT_EQ(bench_error("[gains]\nbeta1 = 0.0\n").rfind("test.toml:2:9: gains.beta1 = 0", 0), 0u)
-      << bench_error("[gains]\nbeta1 = 0.0\n");
-  EXPECT_EQ(bench_error("[map]\npoints = [201, 3]\n").rfind("test.toml:2:10: map.points = 201", 0),
-            0u)
-      << bench_error("[map]\npoints = [201, 3]\n");
+  EXPECT_EQ(error_of("[gains]\nbeta1 = 0.0\n").rfind("test.toml:2:9: gains.beta1 = 0", 0), 0u)
+      << error_of("[gains]\nbeta1 = 0.0\n");
+  EXPECT_EQ(error_of("[map]\npoints = [201, 3]\n").rfind("test.toml:2:10: map.points = 201", 0), 0u)
+      << error_of("[map]\npoints = [201, 3]\n");
 }
 
 }  // namespace
