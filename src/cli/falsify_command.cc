@@ -76,7 +76,15 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
   }
   const FalsifyResult result = run_falsify(problem, methods, options);
   FalsifyReportInput in{&problem, &options, spec.method,
-                        replay_command(spec, options.budget, options.seed, a.out)};
+                        replay_command(spec, options.budget, options.seed, a.out), ""};
+  if (problem.system == FalsifySystem::kClosedLoop) {
+    // The replay of a closed-loop search is the simulate run of its best disturbance.
+    in.rerun = in.replay;
+    const std::string dir = a.out;
+    in.replay = "quadcert simulate --scenario " + shell_quote(dir + "/scenario.toml") +
+                " --disturbance-file " + shell_quote(dir + "/disturbance.csv") + " --out " +
+                shell_quote(dir + "/replay") + " --no-plots";
+  }
   const auto plots = write_falsify_outputs(in, result, a.out, !a.no_plots);
   for (const auto& [name, st] : plots) {
     if (st != "rendered") std::cerr << "falsify: " << name << " " << st << "\n";
@@ -100,11 +108,11 @@ void register_falsify(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<FalsifyArgs>();
   auto* sub = app.add_subcommand(
       "falsify", "Search for the worst disturbance of a class (NLopt, Ipopt, random sampling)");
-  sub->add_option("--system", args->spec.system, "error-system | inner-loop");
+  sub->add_option("--system", args->spec.system, "error-system | inner-loop | closed-loop");
   sub->add_option("--axis", args->spec.axis, "x|y|z (error-system), roll|pitch|yaw (inner-loop)");
   sub->add_option("--objective", args->spec.objective,
                   "peak-position-error | v1dot (error-system); peak-eso-error | m1 | v3dot | "
-                  "zeta-peak (inner-loop)");
+                  "zeta-peak (inner-loop); spec (closed-loop)");
   sub->add_option("--class", args->spec.disturbance_class,
                   "piecewise-constant | piecewise-linear | sinusoids");
   sub->add_option("--set", args->sets, "KEY=VALUE: a class bound or set-up value (repeatable)");
@@ -112,7 +120,8 @@ void register_falsify(CLI::App& app, int& exit_code) {
                   "random | isres | crs2 | direct-l | mlsl | ipopt | all (default all)");
   sub->add_option("--budget", args->budget, "simulations per method (default 500)");
   sub->add_option("--seed", args->seed, "RNG seed (default 1)");
-  sub->add_option("--scenario", args->spec.scenario, "scenario name or file for gains and T");
+  sub->add_option("--scenario", args->spec.scenario,
+                  "scenario name or file for gains and T (closed-loop: the scenario simulated)");
   sub->add_option("--problem", args->problem_file, "TOML problem file (strict keys)");
   sub->add_option("--out", args->out, "output folder")->capture_default_str();
   sub->add_flag("--no-plots", args->no_plots, "skip the gnuplot PNGs");

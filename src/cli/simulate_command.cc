@@ -14,6 +14,7 @@
 #include "report/compare_report.h"
 #include "report/output_folder.h"
 #include "report/simulation_report.h"
+#include "scenario/disturbance_csv.h"
 #include "scenario/scenario_toml.h"
 #include "sim/closed_loop.h"
 
@@ -26,6 +27,7 @@ struct SimulateArgs {
   std::vector<std::string> overrides;
   std::string out_dir = "out/simulate";
   std::optional<double> duration_s;
+  std::string disturbance_file;  ///< --disturbance-file (empty: none)
   bool compare = false;
   bool no_plots = false;
 };
@@ -35,6 +37,7 @@ std::string command_line(const SimulateArgs& a) {
   std::string cmd = "quadcert simulate --scenario " + shell_quote(a.scenario);
   for (const auto& o : a.overrides) cmd += " --set " + shell_quote(o);
   if (a.duration_s) cmd += " --duration " + shell_quote(format_number(*a.duration_s));
+  if (!a.disturbance_file.empty()) cmd += " --disturbance-file " + shell_quote(a.disturbance_file);
   cmd += " --out " + shell_quote(a.out_dir);
   if (a.compare) cmd += " --compare";
   if (a.no_plots) cmd += " --no-plots";
@@ -42,8 +45,9 @@ std::string command_line(const SimulateArgs& a) {
 }
 
 /// Runs one scenario (the computation), timed.
-SimulationResult run_one(const Scenario& s, double& computation_s) {
+SimulationResult run_one(const Scenario& s, const DisturbanceSeries* added, double& computation_s) {
   SimulationOptions opt;
+  opt.added_disturbance = added;
   if (const auto bar = progress_printer("simulate")) {
     const std::string stage = "simulating " + s.name + " (" + to_string(s.controller) + ")";
     opt.progress = [bar, stage](double fraction) { bar(stage, fraction); };
@@ -80,11 +84,16 @@ void run_simulate(const SimulateArgs& args, int& exit_code) {
     }
   }
   scenario.validate();
+  std::optional<DisturbanceSeries> added;
+  if (!args.disturbance_file.empty()) {
+    added = load_disturbance_series_csv(args.disturbance_file, scenario.sample_period_s);
+  }
+  const DisturbanceSeries* added_ptr = added ? &*added : nullptr;
   const std::filesystem::path out(args.out_dir);
   check_output_folder(out, "--out");
   double computation_s = 0.0;
   if (!args.compare) {
-    const SimulationResult result = run_one(scenario, computation_s);
+    const SimulationResult result = run_one(scenario, added_ptr, computation_s);
     const OutputFolder folder(out);
     write_one(scenario, result, out, args);
     std::cout << wall_time_line(computation_s) << "\n";
@@ -97,10 +106,10 @@ void run_simulate(const SimulateArgs& args, int& exit_code) {
   pid.controller = AttitudeControllerKind::kPid;
   adrc.validate();
   pid.validate();
-  const SimulationResult a = run_one(adrc, computation_s);
+  const SimulationResult a = run_one(adrc, added_ptr, computation_s);
   const OutputFolder folder(out);
   const RunReport ra = write_one(adrc, a, out / "adrc", args);
-  const SimulationResult p = run_one(pid, computation_s);
+  const SimulationResult p = run_one(pid, added_ptr, computation_s);
   const RunReport rp = write_one(pid, p, out / "pid", args);
   const CompareReport cmp = write_compare_report(out, scenario, a, p, ra.summary, rp.summary);
   std::cout << "claim " << cmp.claim.id << ": " << to_string(cmp.claim.verdict) << " ("
@@ -139,6 +148,11 @@ void register_simulate(CLI::App& app, int& exit_code) {
                   "Simulated time [s], at least one sample period T: shorthand for --set "
                   "scenario.duration_s=S, applied after every --set; rounded to the nearest whole "
                   "number of samples (stdout and summary.json duration_s_rounded say so)");
+  sub->add_option("--disturbance-file", args->disturbance_file,
+                  "CSV of an added force/torque series (the disturbance.csv that quadcert falsify "
+                  "--system closed-loop writes: t_s,force_x_N,force_y_N,force_z_N,torque_roll_Nm,"
+                  "torque_pitch_Nm,torque_yaw_Nm, row k at t = k*T), held over each sample on top "
+                  "of the scenario's disturbances; zero after its last row");
   sub->add_flag("--compare", args->compare,
                 "Run ADRC and the PID baseline on the same scenario and disturbances: DIR/adrc, "
                 "DIR/pid, DIR/compare.md, DIR/compare.json");

@@ -12,11 +12,13 @@
 #include "lyapunov/position_lyapunov.h"
 #include "lyapunov/subsystems.h"
 #include "model/fal.h"
+#include "model/plant.h"
 
 namespace qc {
 
 namespace {
 constexpr double kTwoPi = 2.0 * kPi;
+constexpr double kDegPerRad = 180.0 / kPi;
 /// The value of an objective whose domain no sample reached (v1dot with no sample at the
 /// radius, v3dot with none outside ζ0*): below every value a sample can give, and finite so
 /// that every optimiser can compare it.
@@ -36,7 +38,15 @@ long steps_of(double horizon_s, double step_s, const std::string& key) {
 }  // namespace
 
 const char* to_string(FalsifySystem s) {
-  return s == FalsifySystem::kErrorSystem ? "error-system" : "inner-loop";
+  switch (s) {
+    case FalsifySystem::kErrorSystem:
+      return "error-system";
+    case FalsifySystem::kInnerLoop:
+      return "inner-loop";
+    case FalsifySystem::kClosedLoop:
+      return "closed-loop";
+  }
+  return "?";
 }
 
 const char* to_string(FalsifyObjective o) {
@@ -53,6 +63,8 @@ const char* to_string(FalsifyObjective o) {
       return "v3dot";
     case FalsifyObjective::kZetaPeak:
       return "zeta-peak";
+    case FalsifyObjective::kSpec:
+      return "spec";
   }
   return "?";
 }
@@ -60,23 +72,29 @@ const char* to_string(FalsifyObjective o) {
 FalsifySystem parse_falsify_system(const std::string& word) {
   if (word == "error-system") return FalsifySystem::kErrorSystem;
   if (word == "inner-loop") return FalsifySystem::kInnerLoop;
+  if (word == "closed-loop") return FalsifySystem::kClosedLoop;
   throw InvalidInput("system = " + word +
-                     ": unknown system (allowed: error-system, inner-loop; closed-loop is not "
-                     "implemented yet)");
+                     ": unknown system (allowed: error-system, inner-loop, closed-loop)");
 }
 
 FalsifyObjective parse_falsify_objective(const std::string& word) {
   for (auto o : {FalsifyObjective::kPeakPositionError, FalsifyObjective::kV1dot,
                  FalsifyObjective::kPeakEsoError, FalsifyObjective::kM1, FalsifyObjective::kV3dot,
-                 FalsifyObjective::kZetaPeak}) {
+                 FalsifyObjective::kZetaPeak, FalsifyObjective::kSpec}) {
     if (word == to_string(o)) return o;
   }
   throw InvalidInput("objective = " + word +
                      ": unknown objective (allowed: peak-position-error, v1dot, peak-eso-error, "
-                     "m1, v3dot, zeta-peak)");
+                     "m1, v3dot, zeta-peak, spec)");
 }
 
 int parse_falsify_axis(FalsifySystem system, const std::string& word) {
+  if (system == FalsifySystem::kClosedLoop) {
+    if (word == falsify_axis_name(system, 0)) return 0;
+    throw InvalidInput("axis = " + word +
+                       ": system closed-loop has no axis (select channels with --set "
+                       "channels=force.x,torque.roll)");
+  }
   for (int i = 0; i < 3; ++i) {
     if (word == falsify_axis_name(system, i)) return i;
   }
@@ -86,6 +104,7 @@ int parse_falsify_axis(FalsifySystem system, const std::string& word) {
 }
 
 const char* falsify_axis_name(FalsifySystem system, int axis) {
+  if (system == FalsifySystem::kClosedLoop) return "all";
   return system == FalsifySystem::kErrorSystem ? kErrorAxes[axis] : axis_name(axis);
 }
 
@@ -93,6 +112,21 @@ void FalsifyProblem::validate() {
   require(axis >= 0 && axis <= 2, "axis", axis, "0, 1 or 2");
   const bool position_objective =
       objective == FalsifyObjective::kPeakPositionError || objective == FalsifyObjective::kV1dot;
+  if (system == FalsifySystem::kClosedLoop || objective == FalsifyObjective::kSpec) {
+    if (system != FalsifySystem::kClosedLoop) {
+      throw InvalidInput(std::string("objective = spec: does not fit system ") + to_string(system) +
+                         " (spec needs system closed-loop)");
+    }
+    if (objective != FalsifyObjective::kSpec) {
+      throw InvalidInput(std::string("objective = ") + to_string(objective) +
+                         ": does not fit system closed-loop (allowed: spec)");
+    }
+    require(!std::isinf(threshold), "threshold", threshold, "finite (or unset)");
+    closed.validate();
+    disturbance.horizon_s = closed.scenario.duration_s;
+    disturbance.validate();
+    return;
+  }
   if (system == FalsifySystem::kErrorSystem && !position_objective) {
     throw InvalidInput(std::string("objective = ") + to_string(objective) +
                        ": does not fit system error-system (allowed: peak-position-error, v1dot)");
@@ -147,6 +181,7 @@ double FalsifyProblem::claim_threshold() const {
   switch (objective) {
     case FalsifyObjective::kV1dot:
     case FalsifyObjective::kV3dot:
+    case FalsifyObjective::kSpec:
       return 0.0;
     case FalsifyObjective::kM1:
       return inner.params.nlsef.alpha1 *
@@ -172,11 +207,46 @@ std::string FalsifyProblem::claim() const {
       return "Theorem 2: V3' < 0 wherever |zeta| > zeta0* (after settle_s)";
     case FalsifyObjective::kZetaPeak:
       return "no sample reaches |zeta| > zeta0* (the V3' check is vacuous)";
+    case FalsifyObjective::kSpec:
+      return "spec " + closed.spec.text() + " on scenario " + closed.scenario_name +
+             " (value = -robustness; above 0: the run violates the spec)";
   }
   return "";
 }
 
+std::vector<double> FalsifyProblem::lower() const {
+  return system == FalsifySystem::kClosedLoop ? closed_loop_lower(closed, disturbance)
+                                              : disturbance.lower();
+}
+
+std::vector<double> FalsifyProblem::upper() const {
+  return system == FalsifySystem::kClosedLoop ? closed_loop_upper(closed, disturbance)
+                                              : disturbance.upper();
+}
+
+std::vector<std::string> FalsifyProblem::parameter_names() const {
+  return system == FalsifySystem::kClosedLoop ? closed_loop_parameter_names(closed, disturbance)
+                                              : disturbance.parameter_names();
+}
+
 namespace {
+
+// ---- closed loop -------------------------------------------------------------------------------
+
+Evaluation evaluate_closed_loop(const FalsifyProblem& pr, const std::vector<double>& p) {
+  const ClosedLoopRun run = run_closed_loop(pr.closed, pr.disturbance, p, false);
+  const double metric = spec_metric(pr.closed.spec, run.result);
+  const double rho = pr.closed.spec.robustness(metric);
+  Evaluation ev;
+  ev.value = run.result.diverged ? kDivergedSpecValue : -rho;
+  ev.finite = run.result.diverged || std::isfinite(rho);
+  ev.peak_time_s = run.result.simulated_s;
+  ev.extras.push_back({"metric_value", metric});
+  ev.extras.push_back({"robustness", run.result.diverged ? -kDivergedSpecValue : rho});
+  ev.extras.push_back({"diverged", run.result.diverged ? 1.0 : 0.0});
+  ev.extras.push_back({"diverged_at_s", run.result.diverged_at_s});
+  return ev;
+}
 
 // ---- error system ----------------------------------------------------------------------------
 
@@ -305,6 +375,11 @@ Evaluation evaluate_inner_loop(const FalsifyProblem& pr, const Disturbance& dist
 }  // namespace
 
 Evaluation evaluate(const FalsifyProblem& problem, const std::vector<double>& p) {
+  if (problem.system == FalsifySystem::kClosedLoop) {
+    Evaluation ev = evaluate_closed_loop(problem, p);
+    if (!ev.finite) ev.value = kUnreached;
+    return ev;
+  }
   const Disturbance dist(problem.disturbance, p);
   Evaluation ev = problem.system == FalsifySystem::kErrorSystem
                       ? evaluate_error_system(problem, dist)
@@ -318,12 +393,34 @@ Evaluation evaluate(const FalsifyProblem& problem, const std::vector<double>& p)
 
 std::array<const char*, 2> response_columns(const FalsifyProblem& problem) {
   if (problem.system == FalsifySystem::kErrorSystem) return {"e1_m", "e2_m_s"};
+  if (problem.system == FalsifySystem::kClosedLoop) return {"position_error_m", "tilt_deg"};
   return {"zeta_rad_s", problem.inner.eso_error_component == 1 ? "eso_e1_rad_s" : "eso_e2_rad_s2"};
 }
 
 std::vector<ResponseRow> response(const FalsifyProblem& problem, const std::vector<double>& p) {
-  const Disturbance dist(problem.disturbance, p);
   std::vector<ResponseRow> out;
+  if (problem.system == FalsifySystem::kClosedLoop) {
+    const ClosedLoopRun run = run_closed_loop(problem.closed, problem.disturbance, p, true);
+    const double T = run.scenario.sample_period_s;
+    for (const SampleRecord& r : run.result.log) {
+      double e2 = 0.0;
+      for (int i = 0; i < 3; ++i)
+        e2 += square(r.state[std::size_t(kX + i)] - r.ref_position_m[std::size_t(i)]);
+      double d = 0.0;
+      if (!problem.closed.channels.empty()) {
+        const auto k = std::size_t(std::lround(r.t_s / T));
+        const int ch = problem.closed.channels[0];
+        d = k < run.series.force_N.size() ? (ch < 3 ? run.series.force_N[k][std::size_t(ch)]
+                                                    : run.series.torque_Nm[k][std::size_t(ch - 3)])
+                                          : 0.0;
+      }
+      out.push_back(
+          {r.t_s, d, std::sqrt(e2),
+           tilt_rad(r.state[std::size_t(kPhi)], r.state[std::size_t(kTheta)]) * kDegPerRad});
+    }
+    return out;
+  }
+  const Disturbance dist(problem.disturbance, p);
   if (problem.system == FalsifySystem::kErrorSystem) {
     run_error_system(problem.error, dist, [&](double t, double e1, double e2, double d, double) {
       out.push_back({t, d, e1, e2});

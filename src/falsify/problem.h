@@ -10,7 +10,10 @@
 ///  - inner-loop (axis roll, pitch, yaw): the real qc::AdrcAxisController::step_rate at T on the
 ///    plant (14) x1' = f + b·u with f' = ω(t) = d(t), (14) integrated exactly over each held
 ///    interval (the class gives ∫f exactly), analysed by qc::analyse_inner_series (the same
-///    Theorem 2 quantities as lyapunov-check).
+///    Theorem 2 quantities as lyapunov-check);
+///  - closed-loop (no axis): qc::simulate on a scenario with the class added on force/torque
+///    channels and scenario parameters as search variables (falsify/closed_loop.h); objective
+///    spec, -robustness of a threshold specification on a summary metric.
 /// A value above the objective's claim threshold is a counterexample to that claim.
 
 #include <array>
@@ -20,18 +23,28 @@
 
 #include "control/attitude.h"
 #include "control/position_law.h"
+#include "falsify/closed_loop.h"
 #include "falsify/disturbance_class.h"
 
 namespace qc {
 
-enum class FalsifySystem { kErrorSystem, kInnerLoop };
-enum class FalsifyObjective { kPeakPositionError, kV1dot, kPeakEsoError, kM1, kV3dot, kZetaPeak };
+enum class FalsifySystem { kErrorSystem, kInnerLoop, kClosedLoop };
+enum class FalsifyObjective {
+  kPeakPositionError,
+  kV1dot,
+  kPeakEsoError,
+  kM1,
+  kV3dot,
+  kZetaPeak,
+  kSpec
+};
 
-const char* to_string(FalsifySystem s);     ///< "error-system", "inner-loop"
+const char* to_string(FalsifySystem s);     ///< "error-system", "inner-loop", "closed-loop"
 const char* to_string(FalsifyObjective o);  ///< "peak-position-error", "v1dot", ...
 FalsifySystem parse_falsify_system(const std::string& word);        ///< throws InvalidInput
 FalsifyObjective parse_falsify_objective(const std::string& word);  ///< throws InvalidInput
-/// "x", "y", "z" for the error system, "roll", "pitch", "yaw" for the inner loop -> 0, 1, 2.
+/// "x", "y", "z" for the error system, "roll", "pitch", "yaw" for the inner loop -> 0, 1, 2
+/// (closed-loop has no axis: only its default "all" -> 0).
 /// Throws InvalidInput naming the allowed axes of `system`.
 int parse_falsify_axis(FalsifySystem system, const std::string& word);
 const char* falsify_axis_name(FalsifySystem system, int axis);
@@ -71,6 +84,7 @@ struct FalsifyProblem {
   DisturbanceClass disturbance{};
   ErrorSystemSetup error{};
   InnerLoopSetup inner{};
+  ClosedLoopFalsifySetup closed{};
   double threshold = std::numeric_limits<double>::quiet_NaN();
 
   /// Throws InvalidInput when the objective does not fit the system, a set-up value is out of
@@ -80,6 +94,11 @@ struct FalsifyProblem {
   double claim_threshold() const;
   /// The claim a value above claim_threshold() defeats, in words.
   std::string claim() const;
+  /// The box of the parameter vector (the class's, or for closed-loop one class block per
+  /// channel and the search variables) and its names.
+  std::vector<double> lower() const;
+  std::vector<double> upper() const;
+  std::vector<std::string> parameter_names() const;
 };
 
 /// One evaluation: the objective's value and what it is made of.
@@ -95,7 +114,9 @@ struct Evaluation {
 Evaluation evaluate(const FalsifyProblem& problem, const std::vector<double>& p);
 
 /// One row of the response to a disturbance: t, d(t), and the system's two states (x̃1, x̃2
-/// for the error system; ζ and the ESO error e1 or e2 for the inner loop).
+/// for the error system; ζ and the ESO error e1 or e2 for the inner loop; for closed-loop, d
+/// is the first selected channel (0 if none), y1 the position error [m], y2 the tilt [deg],
+/// at the scenario's logged samples).
 struct ResponseRow {
   double t_s, d, y1, y2;
 };

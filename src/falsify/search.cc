@@ -153,7 +153,7 @@ std::string run_nlopt(nlopt::algorithm algorithm, Recorder& rec, std::vector<dou
 MethodResult run_random(const FalsifyProblem& pr, const SearchOptions& o) {
   MethodResult r;
   r.method = FalsifyMethod::kRandom;
-  const auto lo = pr.disturbance.lower(), hi = pr.disturbance.upper();
+  const auto lo = pr.lower(), hi = pr.upper();
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::vector<std::vector<double>> samples(std::size_t(o.budget), std::vector<double>(lo.size()));
@@ -174,7 +174,7 @@ MethodResult run_random(const FalsifyProblem& pr, const SearchOptions& o) {
 MethodResult run_nlopt_method(const FalsifyProblem& pr, FalsifyMethod m, const SearchOptions& o) {
   MethodResult r;
   r.method = m;
-  const auto lo = pr.disturbance.lower(), hi = pr.disturbance.upper();
+  const auto lo = pr.lower(), hi = pr.upper();
   nlopt::srand(o.seed);  // NLopt's stochastic methods draw from its own (global) seeded RNG
   Recorder rec{&pr, &r, 0, -std::numeric_limits<double>::infinity(), {}};
   const long polish = std::lround(double(o.budget) * o.polish_fraction);

@@ -6,6 +6,8 @@
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
 #include "report/trajectory_csv.h"
+#include "scenario/disturbance_csv.h"
+#include "scenario/scenario_toml.h"
 
 namespace qc {
 
@@ -32,6 +34,42 @@ nlohmann::json class_json(const DisturbanceClass& c) {
       j["frequency_hi_hz"] = c.frequency_hi_hz;
       break;
   }
+  return j;
+}
+
+/// The closed-loop part of falsify.json: scenario, channels, search variables and the spec
+/// with the best run's metric and robustness.
+nlohmann::json closed_loop_json(const FalsifyProblem& p, const MethodResult* best) {
+  nlohmann::json j;
+  j["scenario"] = p.closed.scenario_name;
+  nlohmann::json ch = nlohmann::json::array();
+  for (int c : p.closed.channels) ch.push_back(closed_loop_channel_name(c));
+  j["channels"] = ch;
+  nlohmann::json vars = nlohmann::json::object();
+  for (const auto& v : p.closed.variables) vars[v.name] = {v.lo, v.hi};
+  j["search_variables"] = vars;
+  nlohmann::json sp;
+  sp["text"] = p.closed.spec.text();
+  sp["metric"] = p.closed.spec.metric;
+  sp["relation"] = p.closed.spec.at_most ? "<=" : ">=";
+  sp["bound"] = p.closed.spec.bound;
+  sp["sign"] = std::string("robustness = ") +
+               (p.closed.spec.at_most ? "bound - metric" : "metric - bound") +
+               "; negative: the run violates the spec. The search maximises -robustness, so "
+               "best_value = -robustness (> 0: counterexample). A diverged run violates every "
+               "spec (robustness null, diverged true).";
+  if (best != nullptr && best->produced_value) {
+    double metric = std::numeric_limits<double>::quiet_NaN(), diverged = 0.0;
+    for (const auto& [k, v] : best->best.extras) {
+      if (k == "metric_value") metric = v;
+      if (k == "diverged") diverged = v;
+    }
+    sp["metric_value"] = std::isfinite(metric) ? nlohmann::json(metric) : nlohmann::json(nullptr);
+    sp["diverged"] = diverged != 0.0;
+    sp["robustness"] =
+        diverged != 0.0 ? nlohmann::json(nullptr) : nlohmann::json(-best->best_value);
+  }
+  j["spec"] = sp;
   return j;
 }
 
@@ -69,7 +107,7 @@ nlohmann::json method_json(const FalsifyProblem& problem, const MethodResult& r,
   j["produced_value"] = r.produced_value;
   j["best_value"] = r.produced_value ? nlohmann::json(r.best_value) : nlohmann::json(nullptr);
   nlohmann::json params = nlohmann::json::object();
-  const auto names = problem.disturbance.parameter_names();
+  const auto names = problem.parameter_names();
   for (std::size_t i = 0; i < r.best_parameters.size() && i < names.size(); ++i)
     params[names[i]] = r.best_parameters[i];
   j["best_parameters"] = params;
@@ -159,6 +197,10 @@ nlohmann::json falsify_json(const FalsifyReportInput& in, const FalsifyResult& r
                   : "no member of the class found within the budget defeats the claim; a "
                     "search proves nothing";
   j["verdict"] = v;
+  if (p.system == FalsifySystem::kClosedLoop) {
+    j["closed_loop"] = closed_loop_json(p, best);
+    j["rerun"] = in.rerun;
+  }
   j["replay"] = in.replay;
   return j;
 }
@@ -184,7 +226,19 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
     r << csv_number(row.t_s) << "," << csv_number(row.d) << "," << csv_number(row.y1) << ","
       << csv_number(row.y2) << "\n";
   }
-  write_file_atomic(dir / "disturbance.csv", d.str());
+  if (p.system == FalsifySystem::kClosedLoop) {
+    // The exact added series and the effective scenario of the best run: the replay inputs.
+    const ClosedLoopRun run = run_closed_loop(p.closed, p.disturbance, best.best_parameters, false);
+    Scenario sc;
+    static_cast<ClosedLoopSetup&>(sc) = run.scenario;
+    sc.name = p.closed.scenario_name;
+    sc.description = "quadcert falsify best run on " + p.closed.scenario_name + " (" +
+                     p.closed.spec.text() + "); replay with " + in.replay;
+    write_file_atomic(dir / "disturbance.csv", disturbance_series_csv(run.series));
+    write_file_atomic(dir / "scenario.toml", scenario_to_toml(sc));
+  } else {
+    write_file_atomic(dir / "disturbance.csv", d.str());
+  }
   write_file_atomic(dir / "response.csv", r.str());
   if (!plots) return status;
   const std::string title = std::string(to_string(p.system)) + " / " + to_string(p.objective) +

@@ -4,7 +4,10 @@
 /// The outputs of `quadcert falsify` (falsify/search.h): DIR/falsify.json, DIR/disturbance.csv
 /// (the best disturbance as a time series on the system's grid), DIR/response.csv (the
 /// response it causes), DIR/history.csv (best value against evaluations, per method) and the
-/// gnuplot PNGs disturbance.png, response.png, history.png.
+/// gnuplot PNGs disturbance.png, response.png, history.png. For closed-loop, disturbance.csv is
+/// the added series of the best run (scenario/disturbance_csv.h, exact) and DIR/scenario.toml
+/// the effective scenario of that run (search variables applied), which `quadcert simulate
+/// --scenario DIR/scenario.toml --disturbance-file DIR/disturbance.csv` replays bit for bit.
 
 #include <filesystem>
 #include <map>
@@ -20,7 +23,9 @@ struct FalsifyReportInput {
   const FalsifyProblem* problem = nullptr;
   const SearchOptions* options = nullptr;
   std::string method_word;  ///< the --method word ("all" or one method)
-  std::string replay;       ///< the command line that reproduces the run
+  std::string replay;       ///< the command line that reproduces the run (closed-loop: the
+                            ///< quadcert simulate run of the best disturbance)
+  std::string rerun;        ///< closed-loop: the falsify command line itself ("" otherwise)
 };
 
 /// One method's entry (the keys of the issue: method, budget, evaluations, best_value, ...).

@@ -60,23 +60,18 @@ Json summary_json(const Scenario& scenario, const SimulationResult& result,
       result.stopped_at_sample >= 0 ? Json(result.stopped_at_sample) : Json(nullptr);
   j["stopped_at_s"] =
       result.stopped_at_sample >= 0 ? json_number(result.diverged_at_s) : Json(nullptr);
-  j["position_error_at_3s_m"] = json_number(m.position_error_at_3s_m);
-  j["max_position_error_after_3s_m"] = json_number(m.max_position_error_after_3s_m);
-  j["max_xy_axis_error_after_3s_m"] = json_number(m.max_xy_axis_error_after_3s_m);
-  j["rms_position_error_after_10s_m"] = json_number(m.rms_position_error_after_10s_m);
-  j["rms_accel_error_m_s2"] = json_number(m.rms_accel_error_m_s2);
-  j["max_tilt_deg"] = json_number(m.max_tilt_deg);
-  j["max_target_tilt_deg"] = json_number(m.max_target_tilt_deg);
-  j["min_vertical_accel_command_m_s2"] = json_number(m.min_vertical_accel_command_m_s2);
-  j["rotor_saturation_fraction"] = json_number(m.rotor_saturation_fraction);
+  // The metrics by their summary names (sim/closed_loop.h named_metrics; the falsify spec
+  // objective reads the same list).
   Json axes;
-  for (int i = 0; i < 3; ++i) {
-    Json a;
-    a["rms_angle_error_rad"] = json_number(m.rms_angle_error_rad[i]);
-    a["rms_eso_error_after_1s"] = json_number(m.rms_eso_error_after_1s[i]);
-    a["max_abs_f"] = json_number(m.max_abs_f[i]);
-    a["rms_torque_Nm"] = json_number(m.rms_torque_Nm[i]);
-    axes[axis_name(i)] = a;
+  const std::string axes_prefix = "axes.";
+  for (const auto& [name, value] : named_metrics(m)) {
+    if (name.rfind(axes_prefix, 0) == 0) {
+      const auto dot = name.find('.', axes_prefix.size());
+      axes[name.substr(axes_prefix.size(), dot - axes_prefix.size())][name.substr(dot + 1)] =
+          json_number(value);
+    } else {
+      j[name] = json_number(value);
+    }
   }
   j["axes"] = axes;
   j["wall_time_s"] = result.wall_time_s;

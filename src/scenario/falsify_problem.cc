@@ -45,8 +45,10 @@ const std::vector<SettingKey>& setting_table() {
        [](FalsifyProblem& p, double v) { p.disturbance.frequency_hi_hz = v; }},
       {"threshold", "the claim's bound (value above it: counterexample)",
        [](FalsifyProblem& p, double v) { p.threshold = v; }},
-      {"horizon_s", "simulated horizon [s]",
-       [](FalsifyProblem& p, double v) { p.error.horizon_s = p.inner.horizon_s = v; }},
+      {"horizon_s", "simulated horizon [s] (closed-loop: the scenario's duration_s)",
+       [](FalsifyProblem& p, double v) {
+         p.error.horizon_s = p.inner.horizon_s = p.closed.scenario.duration_s = v;
+       }},
       {"step_s", "error-system RK4 step [s]",
        [](FalsifyProblem& p, double v) { p.error.step_s = v; }},
       {"start_s", "error-system: peak counted from here [s]",
@@ -87,10 +89,41 @@ const std::vector<SettingKey>& setting_table() {
   return t;
 }
 
+/// The closed-loop keys whose value is text, not a number.
+constexpr const char* kChannelsKey = "channels";
+constexpr const char* kSpecKey = "spec";
+constexpr const char* kSearchPrefix = "search.";
+
 std::string allowed_keys() {
   std::string s;
   for (const auto& k : setting_table()) s += (s.empty() ? "" : ", ") + std::string(k.key);
-  return s;
+  return s + ", and for closed-loop channels, spec, search.NAME";
+}
+
+/// Applies a closed-loop text setting; false if `key` is not one.
+bool apply_text_setting(FalsifyProblem& p, const std::string& key, const std::string& value) {
+  const bool text_key = key == kChannelsKey || key == kSpecKey || key.rfind(kSearchPrefix, 0) == 0;
+  if (!text_key) return false;
+  if (p.system != FalsifySystem::kClosedLoop) {
+    throw InvalidInput("--set " + key + "=" + value + ": applies to system closed-loop only");
+  }
+  if (key == kChannelsKey) {
+    p.closed.channels = parse_closed_loop_channels(value);
+  } else if (key == kSpecKey) {
+    p.closed.spec = parse_threshold_spec(value);
+  } else {
+    const std::string name = key.substr(std::string(kSearchPrefix).size());
+    SearchVariable v = parse_search_variable(name, value, "--set " + key);
+    auto& vars = p.closed.variables;
+    const auto it = std::find_if(vars.begin(), vars.end(),
+                                 [&](const SearchVariable& x) { return x.name == v.name; });
+    if (it != vars.end()) {
+      *it = v;  // a later setting replaces an earlier one, as for every key
+    } else {
+      vars.push_back(v);
+    }
+  }
+  return true;
 }
 
 double parse_number(const std::string& key, const std::string& text) {
@@ -122,7 +155,7 @@ std::pair<std::string, std::string> split_falsify_setting(const std::string& tex
 
 FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
   if (spec.system.empty())
-    throw InvalidInput("system: missing (allowed: error-system, inner-loop)");
+    throw InvalidInput("system: missing (allowed: error-system, inner-loop, closed-loop)");
   if (spec.objective.empty()) throw InvalidInput("objective: missing");
   if (spec.disturbance_class.empty())
     throw InvalidInput("class: missing (allowed: piecewise-constant, piecewise-linear, sinusoids)");
@@ -138,7 +171,10 @@ FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
   p.inner.params = sc.adrc[std::size_t(p.axis)];
   p.inner.sample_period_s = sc.sample_period_s;
   p.inner.b_true = 1.0 / sc.vehicle.inertia_kg_m2[std::size_t(p.axis)];
+  p.closed.scenario = sc;
+  p.closed.scenario_name = sc.name;
   for (const auto& [key, value] : spec.settings) {
+    if (apply_text_setting(p, key, value)) continue;
     const auto& t = setting_table();
     const auto it =
         std::find_if(t.begin(), t.end(), [&](const SettingKey& k) { return key == k.key; });
@@ -199,6 +235,22 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
     const auto* t = n->as_table();
     if (t == nullptr) throw InvalidInput(path + ": set must be a table");
     for (const auto& [k, node] : *t) {
+      // channels, spec and search.NAME are text (search.NAME = "LO,HI"); the rest numbers.
+      if (const auto text = node.value_exact<std::string>()) {
+        s.settings.emplace_back(std::string(k.str()), *text);
+        continue;
+      }
+      if (const auto* sub = node.as_table(); sub != nullptr && k.str() == "search") {
+        for (const auto& [sk, sn] : *sub) {
+          const auto text2 = sn.value_exact<std::string>();
+          if (!text2) {
+            throw InvalidInput(path + ": set.search." + std::string(sk.str()) +
+                               " must be a string \"LO,HI\"");
+          }
+          s.settings.emplace_back("search." + std::string(sk.str()), *text2);
+        }
+        continue;
+      }
       const auto v = node.value<double>();
       if (!v) throw InvalidInput(path + ": set." + std::string(k.str()) + " must be a number");
       s.settings.emplace_back(std::string(k.str()), format_number(*v));

@@ -24,10 +24,6 @@ constexpr double kRmsStartS = 10.0;
 constexpr double kEsoSettleS = 1.0;
 constexpr double kRadToDeg = 180.0 / kPi;
 
-double tilt_rad(double roll, double pitch) {
-  return std::acos(std::clamp(std::cos(roll) * std::cos(pitch), -1.0, 1.0));
-}
-
 AttitudeController make_attitude(const ClosedLoopSetup& s) {
   if (s.controller == AttitudeControllerKind::kAdrc) {
     return make_adrc_attitude(s.adrc, s.sample_period_s);
@@ -284,6 +280,32 @@ void ClosedLoopSetup::validate() const {
   output.validate("output");
 }
 
+double tilt_rad(double roll, double pitch) {
+  return std::acos(std::clamp(std::cos(roll) * std::cos(pitch), -1.0, 1.0));
+}
+
+std::vector<std::pair<std::string, double>> named_metrics(const SimulationMetrics& m) {
+  std::vector<std::pair<std::string, double>> out = {
+      {"position_error_at_3s_m", m.position_error_at_3s_m},
+      {"max_position_error_after_3s_m", m.max_position_error_after_3s_m},
+      {"max_xy_axis_error_after_3s_m", m.max_xy_axis_error_after_3s_m},
+      {"rms_position_error_after_10s_m", m.rms_position_error_after_10s_m},
+      {"rms_accel_error_m_s2", m.rms_accel_error_m_s2},
+      {"max_tilt_deg", m.max_tilt_deg},
+      {"max_target_tilt_deg", m.max_target_tilt_deg},
+      {"min_vertical_accel_command_m_s2", m.min_vertical_accel_command_m_s2},
+      {"rotor_saturation_fraction", m.rotor_saturation_fraction}};
+  for (int i = 0; i < 3; ++i) {
+    const std::string a = std::string("axes.") + axis_name(i) + ".";
+    const auto k = std::size_t(i);
+    out.emplace_back(a + "rms_angle_error_rad", m.rms_angle_error_rad[k]);
+    out.emplace_back(a + "rms_eso_error_after_1s", m.rms_eso_error_after_1s[k]);
+    out.emplace_back(a + "max_abs_f", m.max_abs_f[k]);
+    out.emplace_back(a + "rms_torque_Nm", m.rms_torque_Nm[k]);
+  }
+  return out;
+}
+
 Divergence check_divergence(const DivergenceBounds& b, const SampleRecord& r, bool observer) {
   Divergence d;
   diverges(b, std::cos(b.max_tilt_deg / kRadToDeg), r, observer, d);
@@ -315,7 +337,7 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
   fcp.target_angle_form = scenario.target_angle_form;
   FlightController controller(fcp, make_attitude(scenario));
   ReferenceGenerator reference(scenario.reference);
-  DisturbanceModel disturbance(scenario.disturbance, T);
+  DisturbanceModel disturbance(scenario.disturbance, T, options.added_disturbance);
 
   PlantState<double> x{};
   for (int i = 0; i < 3; ++i) {

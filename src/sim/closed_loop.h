@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/attitude.h"
@@ -140,6 +141,9 @@ struct SimulationOptions {
   /// run stopped, which is only logged).
   SampleObserver observer{};
   std::function<void(double)> progress{};  ///< optional, called with fraction done
+  /// Optional (not owned): a force/torque series added on top of the scenario's disturbances
+  /// (sim/disturbance.h DisturbanceSeries; its T must be the scenario's).
+  const DisturbanceSeries* added_disturbance = nullptr;
 };
 
 /// Metrics over every sample of the run (not the decimated log).
@@ -159,6 +163,14 @@ struct SimulationMetrics {
   double rms_accel_error_m_s2 = std::numeric_limits<double>::quiet_NaN();  ///< after 3 s
   long samples = 0;
 };
+
+/// Tilt of the body z axis from the vertical, acos(cosφ cosθ) [rad].
+double tilt_rad(double roll, double pitch);
+
+/// The metrics by the names summary.json gives them (report/summary_json.h writes them from
+/// this list): the top-level ones ("max_tilt_deg", ...) in summary order, then per axis
+/// "axes.<roll|pitch|yaw>.<rms_angle_error_rad|rms_eso_error_after_1s|max_abs_f|rms_torque_Nm>".
+std::vector<std::pair<std::string, double>> named_metrics(const SimulationMetrics& m);
 
 /// What stopped a run: the first bound (scenario [bounds]) exceeded, or the first non-finite
 /// value, in the order plant state, observer, commanded torque. Causes (the `cause` word):

@@ -52,10 +52,28 @@ bool DisturbanceParams::none() const {
   return true;
 }
 
-DisturbanceModel::DisturbanceModel(const DisturbanceParams& params, double sample_period_s)
-    : params_(params), sample_period_s_(sample_period_s), rng_(params.seed) {
+void DisturbanceSeries::validate() const {
+  require_positive("disturbance series sample_period_s", sample_period_s);
+  require(force_N.size() == torque_Nm.size(), "disturbance series rows", double(torque_Nm.size()),
+          "as many torque rows as force rows (" + std::to_string(force_N.size()) + ")");
+  for (std::size_t k = 0; k < force_N.size(); ++k) {
+    require_finite3("disturbance series row " + std::to_string(k) + " force_N", force_N[k]);
+    require_finite3("disturbance series row " + std::to_string(k) + " torque_Nm", torque_Nm[k]);
+  }
+}
+
+DisturbanceModel::DisturbanceModel(const DisturbanceParams& params, double sample_period_s,
+                                   const DisturbanceSeries* added)
+    : params_(params), sample_period_s_(sample_period_s), rng_(params.seed), added_(added) {
   params_.validate();
   require_positive("sample_period_s", sample_period_s);
+  if (added_ != nullptr) {
+    added_->validate();
+    require(added_->sample_period_s == sample_period_s, "disturbance series sample_period_s",
+            added_->sample_period_s,
+            "equal to the scenario's sample period " + std::to_string(sample_period_s) + " s");
+    has_force_ = has_torque_ = true;
+  }
   // Skip the transcendental calls of the deterministic parts when they are all zero (the
   // simulator evaluates the force at every integrator stage).
   for (int i = 0; i < 3; ++i) {
@@ -88,6 +106,12 @@ void DisturbanceModel::advance_to_sample() {
                          : 0.0;
   }
   started_ = true;
+  ++sample_;
+  if (added_ != nullptr) {
+    const bool in = std::size_t(sample_) < added_->force_N.size();
+    added_force_ = in ? added_->force_N[std::size_t(sample_)] : std::array<double, 3>{};
+    added_torque_ = in ? added_->torque_Nm[std::size_t(sample_)] : std::array<double, 3>{};
+  }
 }
 
 std::array<double, 3> DisturbanceModel::force_N(double t_s) const {
@@ -101,7 +125,7 @@ std::array<double, 3> DisturbanceModel::force_N(double t_s) const {
   std::array<double, 3> out{};
   for (int i = 0; i < 3; ++i) {
     out[i] = f.constant_N[i] + f.sine_amplitude_N[i] * sine + f.gust_amplitude_N[i] * gust +
-             turbulence_[i];
+             turbulence_[i] + added_force_[i];
   }
   return out;
 }
@@ -111,7 +135,8 @@ std::array<double, 3> DisturbanceModel::torque_Nm(double t_s) const {
   if (!has_torque_) return {};
   const double sine = std::sin(2.0 * kPi * q.sine_frequency_hz * t_s);
   std::array<double, 3> out{};
-  for (int i = 0; i < 3; ++i) out[i] = q.constant_Nm[i] + q.sine_amplitude_Nm[i] * sine;
+  for (int i = 0; i < 3; ++i)
+    out[i] = q.constant_Nm[i] + q.sine_amplitude_Nm[i] * sine + added_torque_[i];
   return out;
 }
 

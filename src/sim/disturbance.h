@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace qc {
 
@@ -71,10 +72,27 @@ struct DisturbanceParams {
   bool operator==(const DisturbanceParams&) const = default;
 };
 
+/// An added disturbance given as a time series on the controller's sample grid (the hook of
+/// `quadcert falsify --system closed-loop` and `quadcert simulate --disturbance-file`): row k
+/// is the earth-frame force [N] and body torque [N·m] added over [kT, (k+1)T) on top of the
+/// scenario's own disturbances, sampled and held like the turbulence. Rows beyond the end of
+/// the series add nothing.
+struct DisturbanceSeries {
+  double sample_period_s = 0.001;                  ///< T of the rows [s]
+  std::vector<std::array<double, 3>> force_N{};    ///< per row, x y z (earth frame) [N]
+  std::vector<std::array<double, 3>> torque_Nm{};  ///< per row, roll pitch yaw (body) [N·m]
+  /// Throws InvalidInput unless T > 0, both columns have the same length and every value is
+  /// finite.
+  void validate() const;
+};
+
 /// The disturbance signals along one run. Deterministic for a given seed.
 class DisturbanceModel {
  public:
-  DisturbanceModel(const DisturbanceParams& params, double sample_period_s);
+  /// `added` (optional, not owned, must outlive the model) is held sample by sample on top of
+  /// `params`; its sample period must equal `sample_period_s` (else InvalidInput).
+  DisturbanceModel(const DisturbanceParams& params, double sample_period_s,
+                   const DisturbanceSeries* added = nullptr);
   /// Advances the sampled parts (turbulence, noise) to sample k; call once per sample, in order.
   void advance_to_sample();
   /// External force at time t (continuous parts at t, turbulence held from the last sample).
@@ -92,6 +110,10 @@ class DisturbanceModel {
   bool has_force_ = false;   ///< any constant, sine or gust force configured
   bool has_torque_ = false;  ///< any constant or sine torque configured
   std::array<double, 3> turbulence_{};
+  const DisturbanceSeries* added_ = nullptr;
+  long sample_ = -1;                     ///< index of the current sample
+  std::array<double, 3> added_force_{};  ///< the added series' row of the current sample
+  std::array<double, 3> added_torque_{};
   std::array<double, 3> angle_noise_{};
   std::array<double, 3> rate_noise_{};
 };
