@@ -67,4 +67,69 @@ TEST_F(FalsifyCliTest, BadInputExitsTwoAndWritesNothing) {
   }
 }
 
+/// A fast closed-loop problem: paper-sim for 1 s, force x and roll torque, an initial offset.
+const std::string kClosed =
+    "falsify --system closed-loop --objective spec --class piecewise-constant --set bound=0.2 "
+    "--set pieces=2 --set horizon_s=1 --set channels=force.x,torque.roll "
+    "--set search.initial.x=-0.1,0.1 --set 'spec=max_tilt_deg<=1' --budget 4 --method random "
+    "--no-plots --out out";
+
+TEST_F(FalsifyCliTest, ClosedLoopReplayCommandReproducesTheSpecMetricBitForBit) {
+  // paper-sim starts 5 m from the circle: the tilt exceeds 1 deg, so the spec is violated.
+  ASSERT_EQ(run(kClosed), 1) << read("stderr.txt");
+  const auto j = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_EQ(j["verdict"]["word"], "counterexample");
+  const auto& spec = j["closed_loop"]["spec"];
+  EXPECT_EQ(spec["metric"], "max_tilt_deg");
+  const double metric = spec["metric_value"].get<double>();
+  EXPECT_EQ(spec["robustness"].get<double>(), 1.0 - metric);
+  EXPECT_EQ(j["best_value"].get<double>(), metric - 1.0);  // best_value = -robustness
+  EXPECT_EQ(j["best_parameters"].size(), 5u);
+  const std::string replay = j["replay"];
+  ASSERT_EQ(replay.rfind("quadcert simulate ", 0), 0u) << replay;
+  ASSERT_NE(replay.find("--disturbance-file out/disturbance.csv"), std::string::npos) << replay;
+  ASSERT_EQ(run(replay.substr(std::string("quadcert ").size())), 0) << read("stderr.txt");
+  const auto summary = nlohmann::json::parse(read("out/replay/summary.json"));
+  EXPECT_EQ(summary["max_tilt_deg"].get<double>(), metric);  // exact, not near
+}
+
+TEST_F(FalsifyCliTest, ClosedLoopBadInputExitsTwoAndWritesNothing) {
+  const std::string base =
+      "falsify --out out --budget 2 --system closed-loop --objective spec --class "
+      "piecewise-constant --set horizon_s=1 ";
+  for (const std::string& args : {
+           base + "--set channels=force.w",           // unknown channel
+           base + "--set 'spec=tilt<=30'",            // unknown metric
+           base + "--set spec=max_tilt_deg",          // no relation
+           base + "--set search.initial.x=0.5,-0.5",  // inverted
+           base + "--set search.initial.x=0.5,0.5",   // empty
+           base + "--set search.mass=0,1",            // unknown variable
+           base + "--set channels=none",              // nothing to search
+           base + "--axis roll",                      // no axis
+           base + "--set bound=-1",                   // inverted class bound
+           base + "--method ipopt",                   // method does not fit
+           std::string("falsify --out out --system closed-loop --objective m1 --class "
+                       "sinusoids"),  // objective does not fit
+           std::string("falsify --out out --system error-system --objective spec --class "
+                       "sinusoids"),  // spec needs closed-loop
+           std::string("falsify --out out --system error-system --objective v1dot --class "
+                       "sinusoids --set channels=force.x"),  // a closed-loop key elsewhere
+       }) {
+    EXPECT_EQ(run(args), 2) << args << "\n" << read("stderr.txt");
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << args;
+  }
+}
+
+TEST_F(FalsifyCliTest, SimulateRejectsADisturbanceFileForAnotherSamplePeriod) {
+  // paper-experiment runs at T = 2 ms; a file written on the 1 ms grid does not fit it.
+  ASSERT_EQ(run(kClosed), 1) << read("stderr.txt");
+  EXPECT_EQ(run("simulate --scenario paper-experiment --disturbance-file out/disturbance.csv "
+                "--out sim --no-plots"),
+            2);
+  EXPECT_NE(read("stderr.txt").find("sample period"), std::string::npos) << read("stderr.txt");
+  EXPECT_FALSE(fs::exists(dir_ / "sim"));
+  EXPECT_EQ(run("simulate --disturbance-file missing.csv --out sim --no-plots"), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "sim"));
+}
+
 }  // namespace
