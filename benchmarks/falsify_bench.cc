@@ -105,6 +105,56 @@ void BM_IpoptTranscription2000Intervals(benchmark::State& state) {
 }
 BENCHMARK(BM_IpoptTranscription2000Intervals)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+/// The closed-loop problem of scripts/falsify-table.sh: paper-sim for 20 s, force x
+/// piecewise-constant |F| <= 0.25 N on 8 pieces, spec rms_position_error_after_10s_m <= 0.045.
+qc::FalsifyProblem closed_loop_problem() {
+  qc::FalsifyProblem p;
+  p.system = qc::FalsifySystem::kClosedLoop;
+  p.objective = qc::FalsifyObjective::kSpec;
+  p.closed.scenario.duration_s = 20.0;
+  p.closed.spec = qc::parse_threshold_spec("rms_position_error_after_10s_m<=0.045");
+  p.disturbance.bound = 0.25;
+  p.disturbance.pieces = 8;
+  p.validate();
+  return p;
+}
+
+double metric_of(const qc::Evaluation& ev) {
+  for (const auto& [k, v] : ev.extras)
+    if (k == "metric_value") return v;
+  return std::nan("");
+}
+
+/// Counters: evaluations per second, evaluations to the first violation of the spec and to 99 %
+/// of the metric under the constant force F = -D (the error system's worst case,
+/// proofs/worst_case.md B; -1: not within the budget of 100), best metric over that value.
+void BM_ClosedLoopSpec(benchmark::State& state) {
+  const qc::FalsifyProblem p = closed_loop_problem();
+  const qc::FalsifyMethod m = qc::all_falsify_methods()[std::size_t(state.range(0))];
+  const double corner =
+      metric_of(qc::evaluate(p, std::vector<double>(std::size_t(p.disturbance.pieces), -0.25)));
+  // -robustness at 99 % of the corner's metric: bound - 0.99 * corner, negated.
+  const double target = 0.99 * corner - p.closed.spec.bound;
+  qc::SearchOptions o;
+  o.budget = 100;
+  o.threads = 1;
+  qc::MethodResult r;
+  for (auto _ : state) r = qc::run_method(p, m, o);
+  long to99 = -1, to_falsify = -1;
+  for (const auto& h : r.history) {
+    if (to_falsify < 0 && h.best_value > 0.0) to_falsify = h.evaluations;
+    if (to99 < 0 && h.best_value >= target) to99 = h.evaluations;
+  }
+  state.counters["evaluations_per_s"] =
+      r.wall_time_s > 0.0 ? double(r.evaluations) / r.wall_time_s : 0.0;
+  state.counters["evaluations_to_99pct"] = double(to99);
+  state.counters["evaluations_to_falsify"] = double(to_falsify);
+  state.counters["best_metric_over_corner"] = metric_of(r.best) / corner;
+  state.SetLabel(qc::to_string(m));
+}
+// ipopt (index 5) does not apply to the closed loop.
+BENCHMARK(BM_ClosedLoopSpec)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 }  // namespace
 
 BENCHMARK_MAIN();
