@@ -85,5 +85,34 @@ TEST(FalsifyProblemSpecTest, ProblemFileHasStrictKeysAndCommandLineOverridesIt) 
   std::filesystem::remove_all(dir);
 }
 
+TEST(FalsifyProblemSpecTest, ClosedLoopTextSettingsFromTheCommandLineAndTheProblemFile) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("qc_falsify_closed_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "closed.toml";
+  std::ofstream(file) << "system = \"closed-loop\"\nobjective = \"spec\"\n"
+                         "class = \"piecewise-constant\"\n[set]\nhorizon_s = 2.0\n"
+                         "channels = \"torque.yaw,force.z\"\nspec = \"max_tilt_deg<=30\"\n"
+                         "[set.search]\n\"initial.z\" = \"-1,1\"\n";
+  const FalsifySpec f = load_falsify_problem_file(file.string());
+  std::filesystem::remove_all(dir);
+  FalsifySpec over;
+  over.settings = {{"search.initial.z", "-2,2"}, {"search.gust.start_s", "0,1"}};
+  const FalsifyProblem p = build_falsify_problem(merge_falsify_specs(f, over));
+  EXPECT_EQ(p.system, FalsifySystem::kClosedLoop);
+  EXPECT_EQ(p.closed.channels, (std::vector<int>{5, 2}));
+  EXPECT_EQ(p.closed.spec.metric, "max_tilt_deg");
+  EXPECT_EQ(p.closed.spec.bound, 30.0);
+  EXPECT_EQ(p.closed.scenario.duration_s, 2.0);
+  EXPECT_EQ(p.disturbance.horizon_s, 2.0);
+  ASSERT_EQ(p.closed.variables.size(), 2u);  // the later initial.z replaced the file's
+  EXPECT_EQ(p.closed.variables[0].lo, -2.0);
+  EXPECT_EQ(p.closed.variables[1].name, "gust.start_s");
+  EXPECT_EQ(p.lower().size(), 2u * 10u + 2u);  // two channels of 10 pieces, two variables
+  FalsifySpec other = basic();
+  other.settings = {{"channels", "force.x"}};
+  EXPECT_NE(message_of(other).find("closed-loop only"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace qc
