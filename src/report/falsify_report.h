@@ -25,7 +25,7 @@ struct FalsifyReportInput {
   std::string method_word;  ///< the --method word ("all" or one method)
   std::string replay;       ///< the command line that reproduces the run (closed-loop: the
                             ///< quadcert simulate run of the best disturbance)
-  std::string rerun;        ///< closed-loop: the falsify command line itself ("" otherwise)
+  std::string rerun = "";   ///< closed-loop: the falsify command line itself ("" otherwise)
 };
 
 /// One method's entry (the keys of the issue: method, budget, evaluations, best_value, ...).
