@@ -115,7 +115,9 @@ void register_falsify(CLI::App& app, int& exit_code) {
                   "zeta-peak (inner-loop); spec (closed-loop)");
   sub->add_option("--class", args->spec.disturbance_class,
                   "piecewise-constant | piecewise-linear | sinusoids");
-  sub->add_option("--set", args->sets, "KEY=VALUE: a class bound or set-up value (repeatable)");
+  sub->add_option("--set", args->sets,
+                  "KEY=VALUE: a class bound or set-up value (repeatable); closed-loop also "
+                  "channels=force.x,torque.roll, 'spec=METRIC<=BOUND', search.NAME=LO,HI");
   sub->add_option("--method", args->spec.method,
                   "random | isres | crs2 | direct-l | mlsl | ipopt | all (default all)");
   sub->add_option("--budget", args->budget, "simulations per method (default 500)");
