@@ -2,20 +2,28 @@
 /// @file
 /// Boxes decided per second by the gain-region branch and bound, per condition (counter
 /// "boxes/s"), on one thread and on two; and the 256 × 256 slice of the ESO gain plane (the
-/// eso-gains preset at resolution 256, and 512) with its undecided fraction (counter
+/// eso-gains preset: a 1/256 map grid with boundary boxes split to 1/1024; and, for comparison,
+/// splitting stopped at the pixel, 1/256 and 1/512) with its undecided fraction (counter
 /// "undecided_%").
 
 #include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
 
 #include "certify/gain_region.h"
 #include "scenario/gain_region_toml.h"
 
 namespace {
 
+/// `min_width` empty: the preset's own smallest width; otherwise the smallest split width
+/// (a TOML number, written exactly).
 void run_preset(benchmark::State& state, const std::string& preset, const std::string& condition,
-                int resolution) {
-  qc::GainRegionOptions o = qc::gain_region_preset(
-      preset, {"conditions=[\"" + condition + "\"]", "resolution=" + std::to_string(resolution)});
+                int resolution, const std::string& min_width = "") {
+  std::vector<std::string> sets = {"conditions=[\"" + condition + "\"]",
+                                   "resolution=" + std::to_string(resolution)};
+  if (!min_width.empty()) sets.push_back("min_relative_width=" + min_width);
+  qc::GainRegionOptions o = qc::gain_region_preset(preset, sets);
   o.threads = int(state.range(0));
   long boxes = 0;
   double undecided = 0.0;
@@ -29,11 +37,16 @@ void run_preset(benchmark::State& state, const std::string& preset, const std::s
   state.counters["undecided_%"] = 100.0 * undecided;
 }
 
+/// The 256 × 256 slice as the preset decides it (boundary split to 1/1024).
 void BM_EsoLinearDiscrete256(benchmark::State& s) {
   run_preset(s, "eso-gains", "eso-linear-discrete", 256);
 }
-void BM_EsoLinearDiscrete512(benchmark::State& s) {
-  run_preset(s, "eso-gains", "eso-linear-discrete", 512);
+/// Splitting stopped at the pixel (1/256, 1/512): the undecided band is one cell wide.
+void BM_EsoLinearDiscrete256PixelOnly(benchmark::State& s) {
+  run_preset(s, "eso-gains", "eso-linear-discrete", 256, "0.00390625");
+}
+void BM_EsoLinearDiscrete512PixelOnly(benchmark::State& s) {
+  run_preset(s, "eso-gains", "eso-linear-discrete", 512, "0.001953125");
 }
 void BM_EsoDeltaT256(benchmark::State& s) {
   run_preset(s, "eso-delta-T", "eso-linear-discrete", 256);
@@ -42,7 +55,16 @@ void BM_EsoCondition256(benchmark::State& s) { run_preset(s, "eso-gains", "eso-c
 void BM_Theorem223(benchmark::State& s) { run_preset(s, "alpha1-m1", "theorem2-23", 256); }
 
 BENCHMARK(BM_EsoLinearDiscrete256)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EsoLinearDiscrete512)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EsoLinearDiscrete256PixelOnly)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_EsoLinearDiscrete512PixelOnly)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_EsoDeltaT256)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EsoCondition256)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Theorem223)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -26,6 +26,7 @@ run eso-delta-T --preset eso-delta-T
 run eso-roa-1ms --preset eso-roa
 run eso-roa-2ms --preset eso-roa --set values.scenario.sample_period_s=0.002 --set resolution=64
 run alpha1-m1 --preset alpha1-m1
+run position-gains --preset position-gains
 for axis in roll pitch yaw; do
   run eso-delta1-2ms-$axis --config $out/configs/eso-delta1-2ms-$axis.toml
 done

@@ -72,6 +72,10 @@ class Condition {
   virtual BoxDecision decide(const std::vector<Interval>& values) const;
   /// The same decision from MPFI enclosures (--recheck); default: from the margins.
   virtual BoxDecision decide(const std::vector<MpfiInterval>& values) const;
+  /// Checks the values the condition will read over the whole box (inputs() order) before any
+  /// work, and throws InvalidInput naming the key, the value and the allowed range when one is
+  /// outside what the condition is defined for. Default: accepts everything.
+  virtual void check_values(const std::vector<Interval>& values) const { (void)values; }
   /// Condition-specific numbers derived from the leaves (e.g. the largest certified sublevel
   /// set of eso-discrete-roa), written to the reports. `leaf_values` are the values over each
   /// leaf (inputs() order) and `touches_boundary` whether the leaf touches the outer box.

@@ -9,6 +9,7 @@
 #include <optional>
 #include <type_traits>
 
+#include "certify/position_saturation.h"
 #include "control/eso.h"
 #include "core/error.h"
 #include "core/mpfi_interval.h"
@@ -407,7 +408,8 @@ class EsoDiscreteRoaCondition : public TemplatedCondition<EsoDiscreteRoaConditio
 }  // namespace
 
 std::vector<std::string> condition_names() {
-  return {"eso-linear-discrete", "eso-discrete-roa", "eso-condition", "theorem2-23"};
+  return {"eso-linear-discrete", "eso-discrete-roa", "eso-condition", "theorem2-23",
+          "position-saturation"};
 }
 
 std::unique_ptr<Condition> make_condition(const std::string& name, const ConditionSettings& s) {
@@ -433,6 +435,7 @@ std::unique_ptr<Condition> make_condition(const std::string& name, const Conditi
     check_attitude_axes(s);
     return std::make_unique<EsoConditionCondition>(s.attitude_axes);
   }
+  if (name == "position-saturation") return make_position_saturation_condition();
   std::string known;
   for (const auto& n : condition_names()) known += (known.empty() ? "" : ", ") + n;
   throw InvalidInput("condition \"" + name + "\": unknown (known: " + known + ")");
@@ -442,6 +445,7 @@ std::map<std::string, double> condition_defaults(const std::string& name) {
   if (name == "eso-discrete-roa") {
     return {{"eso_discrete_roa.e1_rad_s", 0.0}, {"eso_discrete_roa.e2_rad_s2", 0.0}};
   }
+  if (name == "position-saturation") return position_saturation_defaults();
   if (name == "theorem2-23") {
     // Not the paper's values (it gives neither): an illustrative M1 and ζ0, to be overridden.
     return {{"theorem2_23.m1", kTheorem223DefaultM1},

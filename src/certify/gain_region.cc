@@ -5,15 +5,12 @@
 
 namespace qc {
 
-RegionOptions region_options_for(const Condition& condition, const GainRegionOptions& o) {
+namespace {
+
+/// The RegionOptions of `o` without the units of a condition's inputs.
+RegionOptions region_options_base(const GainRegionOptions& o) {
   RegionOptions r;
   r.parameters = o.parameters;
-  const auto inputs = condition.inputs();
-  for (auto& p : r.parameters) {
-    for (const auto& in : inputs) {
-      if (in.key == p.key) p.unit = in.unit;
-    }
-  }
   r.fixed = o.values;
   for (const auto& p : o.parameters) {
     const auto ref = o.reference.find(p.key);
@@ -29,8 +26,26 @@ RegionOptions region_options_for(const Condition& condition, const GainRegionOpt
   }
   if (r.reference_point.size() != r.parameters.size()) r.reference_point.clear();
   r.max_depth = o.max_depth;
-  r.min_relative_width = o.resolution >= 1 ? 1.0 / double(o.resolution) : 0.0;
+  r.min_relative_width = o.min_relative_width > 0.0
+                             ? o.min_relative_width
+                             : (o.resolution >= 1 ? 1.0 / double(o.resolution) : 0.0);
   r.threads = o.threads;
+  return r;
+}
+
+/// The condition judged by simulation (certify/performance.h), not by make_condition.
+constexpr const char* kPerformance = "performance";
+
+}  // namespace
+
+RegionOptions region_options_for(const Condition& condition, const GainRegionOptions& o) {
+  RegionOptions r = region_options_base(o);
+  const auto inputs = condition.inputs();
+  for (auto& p : r.parameters) {
+    for (const auto& in : inputs) {
+      if (in.key == p.key) p.unit = in.unit;
+    }
+  }
   return r;
 }
 
@@ -38,12 +53,23 @@ void GainRegionOptions::validate() const {
   if (conditions.empty()) throw InvalidInput("conditions: none given (known: eso-condition, ...)");
   require(max_depth >= 1, "max_depth", max_depth, ">= 1");
   require(resolution >= 1, "resolution", resolution, ">= 1");
+  require(min_relative_width >= 0.0 && min_relative_width <= 1.0, "min_relative_width",
+          min_relative_width, "in (0, 1] (0 or absent: 1 / resolution)");
   require(threads >= 0, "threads", threads, ">= 0 (0: all cores)");
   for (const auto& name : conditions) {
+    if (name == kPerformance) {
+      const RegionOptions r = region_options_base(*this);
+      r.validate();
+      performance.validate(r.parameters.size());
+      continue;
+    }
     const auto c = make_condition(name, settings);
     const RegionOptions r = region_options_for(*c, *this);
     r.validate();
     (void)condition_values(*c, r, std::vector<double>(r.parameters.size(), 0.0));  // binds
+    std::vector<Interval> box;
+    for (const auto& p : r.parameters) box.emplace_back(p.lo, p.hi);
+    c->check_values(condition_values(*c, r, box));
   }
 }
 
@@ -52,6 +78,14 @@ GainRegionResult run_gain_region(const GainRegionOptions& options) {
   GainRegionResult out;
   out.options = options;
   for (const auto& name : options.conditions) {
+    if (name == kPerformance) {
+      const RegionOptions r = region_options_base(options);
+      if (out.regions.empty()) out.options.parameters = r.parameters;
+      out.regions.push_back(sample_performance(options.performance, r));
+      out.claims.push_back(performance_claim(options.performance));
+      if (options.recheck) out.rechecks.push_back(RecheckResult{});  // nothing certified
+      continue;
+    }
     const auto c = make_condition(name, options.settings);
     const RegionOptions r = region_options_for(*c, options);
     if (out.regions.empty()) out.options.parameters = r.parameters;  // with units

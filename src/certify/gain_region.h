@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "certify/conditions.h"
+#include "certify/performance.h"
 #include "certify/region.h"
 
 namespace qc {
@@ -28,8 +29,16 @@ struct GainRegionOptions {
   /// value in `values`, i.e. the scenario's: Tables 1 and 2).
   std::map<std::string, double> reference;
   ConditionSettings settings;
-  int max_depth = 24;    ///< >= 1
-  int resolution = 256;  ///< smallest relative width 1/resolution, >= 1
+  /// Settings of the `performance` condition (judged by simulation, never certified).
+  PerformanceSettings performance;
+  int max_depth = 24;  ///< >= 1
+  /// The map's pixel grid: a relative width of 1/resolution, >= 1. Also the smallest relative
+  /// width of a split box unless min_relative_width is given.
+  int resolution = 256;
+  /// Smallest relative width to which an undecided box is split, in (0, 1]; 0: 1/resolution.
+  /// Below the pixel width only undecided boxes (along the region's boundary) are split, so
+  /// this sets how thin the undecided band is without changing the map's grid.
+  double min_relative_width = 0.0;
   int threads = 0;       ///< 0: all cores
   bool recheck = false;  ///< re-evaluate every certified box with MPFI (recheck_certified)
   /// Throws InvalidInput (naming the key) on anything run_gain_region would reject: unknown

@@ -62,6 +62,20 @@ int run_gain_region_command(const GainRegionArgs& a) {
     recheck_failed = recheck_failed || !rc.disagreements.empty();
   }
   for (const auto& r : result.regions) {
+    if (r.condition == "performance") {
+      const long samples = long(r.summary.at("samples"));
+      const long violations = long(r.summary.at("violations"));
+      std::cout << "performance: " << (violations == 0 ? "holds-on-samples" : "falsified") << " ("
+                << violations << " of " << samples << " simulated samples violate the bound, "
+                << format_significant(r.seconds, 3) << " s; never certified)";
+      if (r.reference) {
+        std::cout << "; paper's point: " << to_string(r.reference->verdict);
+        paper_point_falsified =
+            paper_point_falsified || r.reference->verdict == Verdict::kFalsified;
+      }
+      std::cout << "\n";
+      continue;
+    }
     std::cout << r.condition << ": certified " << format_significant(100 * r.certified_fraction, 4)
               << " %, falsified " << format_significant(100 * r.falsified_fraction, 4)
               << " %, undecided " << format_significant(100 * r.undecided_fraction, 4) << " % ("

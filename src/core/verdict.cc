@@ -9,7 +9,7 @@
 namespace qc {
 
 namespace {
-constexpr std::array<std::pair<Verdict, const char*>, 8> kWords{{
+constexpr std::array<std::pair<Verdict, const char*>, 9> kWords{{
     {Verdict::kHolds, "holds"},
     {Verdict::kViolated, "violated"},
     {Verdict::kHoldsApproximately, "holds-approximately"},
@@ -18,6 +18,7 @@ constexpr std::array<std::pair<Verdict, const char*>, 8> kWords{{
     {Verdict::kCertified, "certified"},
     {Verdict::kFalsified, "falsified"},
     {Verdict::kUndecided, "undecided"},
+    {Verdict::kHoldsOnSamples, "holds-on-samples"},
 }};
 }  // namespace
 
@@ -38,7 +39,8 @@ Verdict parse_verdict(const std::string& word) {
 }
 
 bool verdict_shows_claim(Verdict v) {
-  return v == Verdict::kHolds || v == Verdict::kHoldsApproximately || v == Verdict::kCertified;
+  return v == Verdict::kHolds || v == Verdict::kHoldsApproximately || v == Verdict::kCertified ||
+         v == Verdict::kHoldsOnSamples;
 }
 
 bool verdict_refutes_claim(Verdict v) {

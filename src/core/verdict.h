@@ -18,6 +18,9 @@
 ///  - certified:  proved for every point of the box (the certificate holds the enclosures);
 ///  - falsified:  a concrete point violates it (re-checked in higher precision);
 ///  - undecided:  neither, at the configured depth.
+/// Sampled verdict over a box (gain-region's `performance`, judged by simulation at grid points):
+///  - holds-on-samples: every sampled point satisfies it (the number of samples is reported);
+///    never a proof for the box (a violation between samples is not excluded).
 /// Search verdicts (falsify): counterexample / none-found-within-budget are reported as
 /// falsified / undecided with the search's own words in `reason` (a search never proves).
 
@@ -35,15 +38,17 @@ enum class Verdict {
   kCertified,
   kFalsified,
   kUndecided,
+  kHoldsOnSamples,
 };
 
 /// "holds", "violated", "holds-approximately", "vacuous", "not-judged", "certified",
-/// "falsified", "undecided".
+/// "falsified", "undecided", "holds-on-samples".
 const char* to_string(Verdict v);
 /// Inverse of to_string; throws InvalidInput naming the allowed words.
 Verdict parse_verdict(const std::string& word);
 
-/// Whether a verdict counts as "shown to hold" (holds, holds-approximately, certified):
+/// Whether a verdict counts as "shown to hold" (holds, holds-approximately, certified,
+/// holds-on-samples: on what was looked at, like holds):
 /// vacuous, not-judged and undecided show nothing, violated and falsified show the opposite.
 bool verdict_shows_claim(Verdict v);
 /// Whether a verdict refutes the claim (violated, falsified).

@@ -190,6 +190,7 @@ std::string gain_region_config_hash(const GainRegionOptions& o) {
   c["position_axis"] = o.settings.position_axis;
   c["max_depth"] = o.max_depth;
   c["resolution"] = o.resolution;
+  if (o.min_relative_width > 0.0) c["min_relative_width"] = o.min_relative_width;
   const std::string text = c.dump();
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
   for (const char ch : text) {
@@ -216,6 +217,8 @@ Json gain_region_json(const GainRegionResult& result, const GainRegionReportCont
   j["parameters"] = params;
   j["max_depth"] = o.max_depth;
   j["resolution"] = o.resolution;
+  j["min_relative_width"] =
+      o.min_relative_width > 0.0 ? o.min_relative_width : 1.0 / double(o.resolution);
   j["attitude_axes"] = o.settings.attitude_axes;
   j["position_axis"] = o.settings.position_axis;
   Json findings = Json::array();

@@ -5,6 +5,7 @@
 
 #include "control/attitude.h"
 #include "scenario/scenario_toml.h"
+#include "sim/run_metrics.h"
 
 namespace qc {
 
@@ -60,15 +61,7 @@ Json summary_json(const Scenario& scenario, const SimulationResult& result,
       result.stopped_at_sample >= 0 ? Json(result.stopped_at_sample) : Json(nullptr);
   j["stopped_at_s"] =
       result.stopped_at_sample >= 0 ? json_number(result.diverged_at_s) : Json(nullptr);
-  j["position_error_at_3s_m"] = json_number(m.position_error_at_3s_m);
-  j["max_position_error_after_3s_m"] = json_number(m.max_position_error_after_3s_m);
-  j["max_xy_axis_error_after_3s_m"] = json_number(m.max_xy_axis_error_after_3s_m);
-  j["rms_position_error_after_10s_m"] = json_number(m.rms_position_error_after_10s_m);
-  j["rms_accel_error_m_s2"] = json_number(m.rms_accel_error_m_s2);
-  j["max_tilt_deg"] = json_number(m.max_tilt_deg);
-  j["max_target_tilt_deg"] = json_number(m.max_target_tilt_deg);
-  j["min_vertical_accel_command_m_s2"] = json_number(m.min_vertical_accel_command_m_s2);
-  j["rotor_saturation_fraction"] = json_number(m.rotor_saturation_fraction);
+  for (const auto& [name, value] : run_metrics(result)) j[name] = json_number(value);
   Json axes;
   for (int i = 0; i < 3; ++i) {
     Json a;

@@ -3,12 +3,15 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string_view>
 
 #include "scenario/scenario_toml.h"
+#include "sim/closed_loop.h"
+#include "sim/run_metrics.h"
 
 namespace qc {
 
@@ -33,6 +36,8 @@ conditions = ["eso-linear-discrete", "eso-condition"]
 attitude_axes = ["roll"]
 max_depth = 24
 resolution = 256
+# boundary boxes split to 1/1024 of the range, below the 1/256 pixel (undecided < 1 %)
+min_relative_width = 0.0009765625
 [parameters]
 "attitude.roll.beta1" = [1.0, 4000.0]
 "attitude.roll.beta2" = [0.0, 4.0e5]
@@ -59,6 +64,19 @@ resolution = 65536
 "eso_discrete_roa.e1_rad_s" = [-2.0, 2.0]
 "eso_discrete_roa.e2_rad_s2" = [-2000.0, 2000.0]
 )"},
+    {"position-gains",
+     R"(# m, n of the z law (the notes' 5, 0.5) at Table 1's x, y gains: thrust tau3 + g > 0 and the
+# largest commanded tilt below a limit (60 deg: illustrative, the paper states only 90 deg)
+scenario = "paper-sim"
+conditions = ["position-saturation"]
+max_depth = 24
+resolution = 256
+[parameters]
+"position.z.m" = [0.0, 8.0]
+"position.z.n" = [0.0, 2.0]
+[values]
+"position_saturation.max_tilt_deg" = 60.0
+)"},
     {"alpha1-m1", R"(# alpha1 of the roll NLSEF against M1 of condition (23) at a given zeta0
 scenario = "paper-sim"
 conditions = ["theorem2-23"]
@@ -82,9 +100,10 @@ std::string location(const std::string& source, const toml::node& node) {
   return path + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
 }
 
-const std::set<std::string> kTopKeys = {
-    "scenario",  "scenario_set", "conditions", "attitude_axes", "position_axis",
-    "max_depth", "resolution",   "parameters", "values",        "reference"};
+const std::set<std::string> kTopKeys = {"scenario",      "scenario_set",       "conditions",
+                                        "attitude_axes", "position_axis",      "max_depth",
+                                        "resolution",    "parameters",         "values",
+                                        "reference",     "min_relative_width", "performance"};
 
 class ConfigReader {
  public:
@@ -131,6 +150,13 @@ class ConfigReader {
       o.settings.position_axis = string(*n, "position_axis");
     if (const auto* n = file.get("max_depth")) o.max_depth = positive_int(*n, "max_depth");
     if (const auto* n = file.get("resolution")) o.resolution = positive_int(*n, "resolution");
+    if (const auto* n = file.get("min_relative_width")) {
+      o.min_relative_width = number(*n, "min_relative_width");
+      if (!(o.min_relative_width > 0.0 && o.min_relative_width <= 1.0)) {
+        fail(*n, "min_relative_width",
+             "value " + std::to_string(o.min_relative_width) + " must be in (0, 1]");
+      }
+    }
     const auto known_value = [&](const std::string& key) { return o.values.count(key) > 0; };
     if (const auto* n = file.get("parameters")) {
       const auto* t = table(*n, "parameters");
@@ -153,6 +179,7 @@ class ConfigReader {
     if (o.parameters.empty()) {
       throw GainRegionConfigError(source_ + ": parameters: no ranges given");
     }
+    read_performance(file, scenario, o);
     if (const auto* n = file.get("values")) {
       for (const auto& [k, node] : *table(*n, "values")) {
         const std::string key(k.str());
@@ -176,6 +203,79 @@ class ConfigReader {
   }
 
  private:
+  /// The [performance] table (certify/performance.h) and the simulation it runs.
+  void read_performance(const toml::table& file, const Scenario& scenario,
+                        GainRegionOptions& o) const {
+    const bool used =
+        std::find(o.conditions.begin(), o.conditions.end(), "performance") != o.conditions.end();
+    const toml::node* n = file.get("performance");
+    if (n == nullptr && !used) return;
+    if (n != nullptr && !used) {
+      fail(*n, "performance", "given, but \"performance\" is not in conditions");
+    }
+    if (n == nullptr) {
+      throw GainRegionConfigError(source_ +
+                                  ": performance: the condition needs a [performance] table "
+                                  "with metric and bound");
+    }
+    const auto* t = table(*n, "performance");
+    const std::set<std::string> keys = {"metric", "bound", "direction", "samples_per_axis",
+                                        "max_simulations"};
+    for (const auto& [k, node] : *t) {
+      if (keys.count(std::string(k.str())) == 0) {
+        fail(node, "performance." + std::string(k.str()),
+             "unknown key (known: metric, bound, direction, samples_per_axis, max_simulations)");
+      }
+    }
+    PerformanceSettings& p = o.performance;
+    if (const auto* m = t->get("metric")) {
+      p.metric = string(*m, "performance.metric");
+      std::string known;
+      bool found = false;
+      for (const auto& [name, value] : run_metrics(SimulationResult{})) {
+        (void)value;
+        found = found || name == p.metric;
+        known += (known.empty() ? "" : ", ") + name;
+      }
+      if (!found) {
+        fail(*m, "performance.metric",
+             "\"" + p.metric + "\" is not a metric of simulate (known: " + known + ")");
+      }
+    }
+    if (const auto* b = t->get("bound")) p.bound = number(*b, "performance.bound");
+    if (const auto* d = t->get("direction")) {
+      const std::string dir = string(*d, "performance.direction");
+      if (dir != "at-most" && dir != "at-least") {
+        fail(*d, "performance.direction", "\"" + dir + "\" must be at-most or at-least");
+      }
+      p.at_most = dir == "at-most";
+    }
+    if (const auto* v = t->get("samples_per_axis")) {
+      p.samples_per_axis = positive_int(*v, "performance.samples_per_axis");
+    }
+    if (const auto* v = t->get("max_simulations")) {
+      p.max_simulations = positive_int(*v, "performance.max_simulations");
+    }
+    const auto numbers = scenario_numbers(scenario);
+    for (const auto& q : o.parameters) {
+      if (numbers.count(q.key) == 0) {
+        throw GainRegionConfigError(source_ + ": parameters." + q.key +
+                                    ": the performance condition does not apply to it (it "
+                                    "simulates: give scenario keys)");
+      }
+    }
+    p.simulate = [scenario](const std::map<std::string, double>& values) {
+      Scenario s = scenario;
+      for (const auto& [key, value] : values) set_scenario_number(s, key, value);
+      SimulationOptions so;
+      so.keep_log = false;
+      const SimulationResult r = simulate(s, so);
+      std::map<std::string, double> out;
+      for (const auto& [name, value] : run_metrics(r)) out[name] = value;
+      out["diverged"] = r.diverged ? 1.0 : 0.0;
+      return out;
+    };
+  }
   [[noreturn]] void fail(const toml::node& node, const std::string& key,
                          const std::string& problem) const {
     throw GainRegionConfigError(location(source_, node) + ": " + key + ": " + problem);
@@ -252,14 +352,15 @@ void apply_override(toml::table& file, const std::string& text) {
   const auto dot = key.find('.');
   const std::string head = key.substr(0, dot);
   if (dot != std::string::npos &&
-      (head == "parameters" || head == "values" || head == "reference")) {
+      (head == "parameters" || head == "values" || head == "reference" || head == "performance")) {
     if (!file.contains(head)) file.insert(head, toml::table{});
     auto* t = file.get_as<toml::table>(head);
     if (t == nullptr) throw GainRegionConfigError(where + ": " + head + " is not a table");
     t->insert_or_assign(key.substr(dot + 1), std::move(*v));
     return;
   }
-  if (kTopKeys.count(key) == 0 || key == "parameters" || key == "values" || key == "reference") {
+  if (kTopKeys.count(key) == 0 || key == "parameters" || key == "values" || key == "reference" ||
+      key == "performance") {
     throw GainRegionConfigError(where + ": " + key +
                                 ": unknown key (a top-level key, or parameters.KEY, values.KEY, "
                                 "reference.KEY)");

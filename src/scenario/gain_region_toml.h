@@ -10,7 +10,9 @@
 ///   attitude_axes = ["roll"]          # axes the attitude conditions check
 ///   position_axis = "x"               # axis of v1-decrease
 ///   max_depth = 24                    # splits along a path, >= 1
-///   resolution = 256                  # smallest relative width 1/resolution, >= 1
+///   resolution = 256                  # map grid 1/resolution, >= 1
+///   min_relative_width = 0.0009765625 # smallest split width, in (0, 1] (default 1/resolution):
+///                                     # undecided boxes split below the pixel (boundary only)
 ///   [parameters]                      # the box: key = [min, max], min < max
 ///   "attitude.roll.beta1" = [100.0, 4000.0]
 ///   [values]                          # fixed values of inputs (condition keys or scenario keys)

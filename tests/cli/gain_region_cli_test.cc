@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -50,12 +51,66 @@ TEST_F(GainRegionCliTest, BadInputExitsWithTwoAndWritesNothing) {
       "gain-region --preset eso-gains --set 'parameters.position.x.k=[1,2]' --out r",
       "gain-region --out r",
       "gain-region --preset eso-gains --config x.toml --out r",
+      "gain-region --preset eso-gains --set min_relative_width=0 --out r",
+      "gain-region --preset eso-gains --set min_relative_width=2 --out r",
+      "gain-region --preset position-gains --set values.position_saturation.max_tilt_deg=95 "
+      "--out r",
+      "gain-region --preset position-gains --set "
+      "'parameters.position_saturation.max_tilt_deg=[0,60]' --out r",
+      "gain-region --preset position-gains --set "
+      "values.position_saturation.reference_accel_xy_m_s2=-1 --out r",
+      "gain-region --preset position-gains --set 'parameters.position.z.m=[-1,8]' --out r",
+      "gain-region --preset position-gains --set 'parameters.attitude.roll.beta1=[1,2]' --out r",
+      "gain-region --preset position-gains --set 'conditions=[\"performance\"]' --out r",
+      "gain-region --preset position-gains --set performance.metric=max_tilt_deg --out r",
   };
   for (const char* args : bad) {
     EXPECT_EQ(run(args), 2) << args << ": " << read("stderr.txt");
     EXPECT_FALSE(fs::exists(dir_ / "r")) << args;
     EXPECT_FALSE(read("stderr.txt").empty()) << args;
   }
+}
+
+TEST_F(GainRegionCliTest, ThePapersGainsAreFullyActuatedButTiltBeyondSixtyDegrees) {
+  // inf(τ3 + g) = 9.81 - 5.5π/2 > 0; largest tilt atan(√2(5.5π/2 + 0.2)/(9.81 - 5.5π/2)) > 60°.
+  EXPECT_EQ(run("gain-region --preset position-gains --set max_depth=10 --no-maps --out r"), 1);
+  const auto j = nlohmann::json::parse(read("r/region.json"));
+  const auto& ref = j["conditions"][0]["reference"];
+  EXPECT_EQ(ref["verdict"], "falsified");
+  EXPECT_NEAR(ref["margins"][0].get<double>(), 9.81 - 5.5 * M_PI / 2.0, 1e-9);
+  EXPECT_LT(ref["margins"][1].get<double>(), 0.0);
+}
+
+/// A performance config: max_tilt_deg of a short paper-sim run against a bound, on a 2 × 1 grid
+/// of the x gain m (both runs fly the first 0.3 s of the circle: tilts of a few degrees).
+void write_performance_config(const fs::path& path, double bound) {
+  std::ofstream(path) << "scenario = \"paper-sim\"\n"
+                         "scenario_set = [\"scenario.duration_s=0.3\"]\n"
+                         "conditions = [\"performance\"]\n"
+                         "[parameters]\n\"position.x.m\" = [4.0, 6.0]\n"
+                         "[performance]\nmetric = \"max_tilt_deg\"\nbound = "
+                      << bound << "\nsamples_per_axis = 2\nmax_simulations = 4\n";
+}
+
+TEST_F(GainRegionCliTest, PerformanceHoldsOnSamplesOrIsFalsifiedNeverCertified) {
+  write_performance_config(dir_ / "ok.toml", 89.0);
+  EXPECT_EQ(run("gain-region --config ok.toml --no-maps --out r"), 0) << read("stderr.txt");
+  auto j = nlohmann::json::parse(read("r/region.json"));
+  EXPECT_EQ(j["conditions"][0]["summary"]["samples"], 2.0);
+  EXPECT_EQ(j["conditions"][0]["fractions"]["certified"], 0.0);
+  EXPECT_EQ(j["conditions"][0]["reference"]["verdict"], "holds-on-samples");
+  EXPECT_NE(read("stdout.txt").find("holds-on-samples"), std::string::npos);
+  // A bound below any tilt (the run starts level and must tilt to follow the circle).
+  write_performance_config(dir_ / "bad.toml", 0.0);
+  EXPECT_EQ(run("gain-region --config bad.toml --no-maps --out r2"), 1);
+  j = nlohmann::json::parse(read("r2/region.json"));
+  EXPECT_EQ(j["conditions"][0]["reference"]["verdict"], "falsified");
+  EXPECT_EQ(j["conditions"][0]["summary"]["violations"], 2.0);
+  EXPECT_FALSE(j["conditions"][0]["counterexamples"].empty());
+  // More samples than allowed: exit 2, nothing written.
+  EXPECT_EQ(run("gain-region --config ok.toml --set performance.samples_per_axis=5 --out r3"), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "r3"));
+  EXPECT_NE(read("stderr.txt").find("performance.max_simulations"), std::string::npos);
 }
 
 }  // namespace
