@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/format.h"
 #include "scenario/scenario_toml.h"
 #include "sim/closed_loop.h"
 #include "sim/run_metrics.h"
@@ -154,7 +155,7 @@ class ConfigReader {
       o.min_relative_width = number(*n, "min_relative_width");
       if (!(o.min_relative_width > 0.0 && o.min_relative_width <= 1.0)) {
         fail(*n, "min_relative_width",
-             "value " + std::to_string(o.min_relative_width) + " must be in (0, 1]");
+             "value " + format_number(o.min_relative_width) + " must be in (0, 1]");
       }
     }
     const auto known_value = [&](const std::string& key) { return o.values.count(key) > 0; };
