@@ -18,9 +18,16 @@
 ///   [values]                          # fixed values of inputs (condition keys or scenario keys)
 ///   "theorem2_23.m1" = 5.0
 ///   [reference]                       # the point marked as the paper's (default: the scenario's)
+///   [performance]                     # only with conditions = [..., "performance", ...]
+///   metric = "max_xy_axis_error_after_3s_m"   # a summary.json metric (sim/run_metrics.h)
+///   bound = 0.02                      # in the metric's unit
+///   direction = "at-most"             # or "at-least"
+///   samples_per_axis = 5              # grid cells per box dimension (one simulation each)
+///   max_simulations = 1000            # refuse samples_per_axis^dims above this (exit 2)
 ///
 /// `--set KEY=VALUE` overrides one key: a top-level key (`max_depth=12`), or an entry of a table
-/// (`parameters.attitude.roll.beta1=[0,5000]`, `values.theorem2_23.m1=3`). Every error names the
+/// (`parameters.attitude.roll.beta1=[0,5000]`, `values.theorem2_23.m1=3`,
+/// `performance.bound=0.05`). Every error names the
 /// file:line:column (or the --set) and the key.
 
 #include <string>
