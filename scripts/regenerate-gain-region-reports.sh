@@ -30,3 +30,4 @@ run position-gains --preset position-gains
 for axis in roll pitch yaw; do
   run eso-delta1-2ms-$axis --config $out/configs/eso-delta1-2ms-$axis.toml
 done
+run performance-x-kl --config $out/configs/performance-x-kl.toml
