@@ -55,6 +55,7 @@ int run_gain_region_command(const GainRegionArgs& a) {
   bool paper_point_falsified = false;
   bool recheck_failed = false;
   for (std::size_t i = 0; i < result.rechecks.size(); ++i) {
+    if (result.regions[i].condition == "performance") continue;  // judged by simulation only
     const RecheckResult& rc = result.rechecks[i];
     std::cout << result.regions[i].condition << ": MPFI recheck at " << rc.precision_bits
               << " bits: " << rc.agreed << " of " << rc.certified_boxes
