@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "sim/run_metrics.h"
 
 namespace qc {
 
@@ -136,7 +137,9 @@ double ThresholdSpec::robustness(double value) const {
 
 std::vector<std::string> spec_metric_names() {
   std::vector<std::string> out;
-  for (const auto& [name, value] : named_metrics(SimulationMetrics{})) out.push_back(name);
+  const SimulationResult none;
+  for (const auto& [name, value] : run_metrics(none)) out.push_back(name);
+  for (const auto& [name, value] : axis_run_metrics(none)) out.push_back(name);
   return out;
 }
 
@@ -282,7 +285,9 @@ ClosedLoopRun run_closed_loop(const ClosedLoopFalsifySetup& s, const Disturbance
 }
 
 double spec_metric(const ThresholdSpec& spec, const SimulationResult& result) {
-  for (const auto& [name, value] : named_metrics(result.metrics))
+  for (const auto& [name, value] : run_metrics(result))
+    if (name == spec.metric) return value;
+  for (const auto& [name, value] : axis_run_metrics(result))
     if (name == spec.metric) return value;
   return std::numeric_limits<double>::quiet_NaN();
 }

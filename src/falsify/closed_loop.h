@@ -18,8 +18,9 @@
 /// ("gust.amplitude.x", "gust.start_s", "gust.duration_s", "turbulence.intensity.x",
 /// "turbulence.correlation_time_s").
 ///
-/// Specification "METRIC<=BOUND" or "METRIC>=BOUND", METRIC a name of
-/// qc::named_metrics (the keys of summary.json, "axes.roll.max_abs_f" for the per-axis ones).
+/// Specification "METRIC<=BOUND" or "METRIC>=BOUND", METRIC a name of qc::run_metrics or
+/// qc::axis_run_metrics (sim/run_metrics.h: the keys of summary.json, "axes.roll.max_abs_f" for
+/// the per-axis ones).
 /// Robustness ρ = BOUND - value (<=) or value - BOUND (>=): ρ < 0 means the run violates the
 /// spec. The search maximises -ρ, so the objective's value is -ρ and a value > 0 is a
 /// counterexample. A run that diverges (sim/closed_loop.h Divergence) violates every spec: its
@@ -59,7 +60,7 @@ struct ThresholdSpec {
 /// Parses "METRIC<=BOUND" / "METRIC>=BOUND". Throws InvalidInput naming an unknown metric
 /// (listing the allowed ones), a missing relation or a bound that is not a finite number.
 ThresholdSpec parse_threshold_spec(const std::string& text);
-/// The metric names a spec accepts (qc::named_metrics order).
+/// The metric names a spec accepts (run_metrics then axis_run_metrics order).
 std::vector<std::string> spec_metric_names();
 
 /// A scenario parameter searched over [lo, hi].

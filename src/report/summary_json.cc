@@ -5,6 +5,7 @@
 
 #include "control/attitude.h"
 #include "scenario/scenario_toml.h"
+#include "sim/run_metrics.h"
 
 namespace qc {
 
@@ -60,18 +61,14 @@ Json summary_json(const Scenario& scenario, const SimulationResult& result,
       result.stopped_at_sample >= 0 ? Json(result.stopped_at_sample) : Json(nullptr);
   j["stopped_at_s"] =
       result.stopped_at_sample >= 0 ? json_number(result.diverged_at_s) : Json(nullptr);
-  // The metrics by their summary names (sim/closed_loop.h named_metrics; the falsify spec
-  // objective reads the same list).
+  for (const auto& [name, value] : run_metrics(result)) j[name] = json_number(value);
+  // Per axis, from the one list of names (sim/run_metrics.h; "axes.<axis>.<key>").
   Json axes;
   const std::string axes_prefix = "axes.";
-  for (const auto& [name, value] : named_metrics(m)) {
-    if (name.rfind(axes_prefix, 0) == 0) {
-      const auto dot = name.find('.', axes_prefix.size());
-      axes[name.substr(axes_prefix.size(), dot - axes_prefix.size())][name.substr(dot + 1)] =
-          json_number(value);
-    } else {
-      j[name] = json_number(value);
-    }
+  for (const auto& [name, value] : axis_run_metrics(result)) {
+    const auto dot = name.find('.', axes_prefix.size());
+    axes[name.substr(axes_prefix.size(), dot - axes_prefix.size())][name.substr(dot + 1)] =
+        json_number(value);
   }
   j["axes"] = axes;
   j["wall_time_s"] = result.wall_time_s;

@@ -10,15 +10,24 @@
 ///   attitude_axes = ["roll"]          # axes the attitude conditions check
 ///   position_axis = "x"               # axis of v1-decrease
 ///   max_depth = 24                    # splits along a path, >= 1
-///   resolution = 256                  # smallest relative width 1/resolution, >= 1
+///   resolution = 256                  # map grid 1/resolution, >= 1
+///   min_relative_width = 0.0009765625 # smallest split width, in (0, 1] (default 1/resolution):
+///                                     # undecided boxes split below the pixel (boundary only)
 ///   [parameters]                      # the box: key = [min, max], min < max
 ///   "attitude.roll.beta1" = [100.0, 4000.0]
 ///   [values]                          # fixed values of inputs (condition keys or scenario keys)
 ///   "theorem2_23.m1" = 5.0
 ///   [reference]                       # the point marked as the paper's (default: the scenario's)
+///   [performance]                     # only with conditions = [..., "performance", ...]
+///   metric = "max_xy_axis_error_after_3s_m"   # a summary.json metric (sim/run_metrics.h)
+///   bound = 0.02                      # in the metric's unit
+///   direction = "at-most"             # or "at-least"
+///   samples_per_axis = 5              # grid cells per box dimension (one simulation each)
+///   max_simulations = 1000            # refuse samples_per_axis^dims above this (exit 2)
 ///
 /// `--set KEY=VALUE` overrides one key: a top-level key (`max_depth=12`), or an entry of a table
-/// (`parameters.attitude.roll.beta1=[0,5000]`, `values.theorem2_23.m1=3`). Every error names the
+/// (`parameters.attitude.roll.beta1=[0,5000]`, `values.theorem2_23.m1=3`,
+/// `performance.bound=0.05`). Every error names the
 /// file:line:column (or the --set) and the key.
 
 #include <string>

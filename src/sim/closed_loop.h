@@ -16,7 +16,6 @@
 #include <functional>
 #include <limits>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "control/attitude.h"
@@ -166,11 +165,6 @@ struct SimulationMetrics {
 
 /// Tilt of the body z axis from the vertical, acos(cosφ cosθ) [rad].
 double tilt_rad(double roll, double pitch);
-
-/// The metrics by the names summary.json gives them (report/summary_json.h writes them from
-/// this list): the top-level ones ("max_tilt_deg", ...) in summary order, then per axis
-/// "axes.<roll|pitch|yaw>.<rms_angle_error_rad|rms_eso_error_after_1s|max_abs_f|rms_torque_Nm>".
-std::vector<std::pair<std::string, double>> named_metrics(const SimulationMetrics& m);
 
 /// What stopped a run: the first bound (scenario [bounds]) exceeded, or the first non-finite
 /// value, in the order plant state, observer, commanded torque. Causes (the `cause` word):

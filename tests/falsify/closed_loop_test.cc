@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "falsify/problem.h"
 #include "model/plant.h"
+#include "sim/run_metrics.h"
 
 namespace qc {
 namespace {
@@ -32,7 +33,9 @@ void expect_same_runs(const SimulationResult& a, const SimulationResult& b) {
     for (std::size_t i = 0; i < a.log[k].state.size(); ++i)
       ASSERT_EQ(a.log[k].state[i], b.log[k].state[i]) << "sample " << k << " state " << i;
   }
-  const auto ma = named_metrics(a.metrics), mb = named_metrics(b.metrics);
+  auto ma = run_metrics(a), mb = run_metrics(b);
+  for (const auto& x : axis_run_metrics(a)) ma.push_back(x);
+  for (const auto& x : axis_run_metrics(b)) mb.push_back(x);
   for (std::size_t i = 0; i < ma.size(); ++i) {
     if (std::isnan(ma[i].second)) {
       EXPECT_TRUE(std::isnan(mb[i].second)) << ma[i].first;
