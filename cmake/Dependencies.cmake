@@ -78,6 +78,21 @@ if(NOT TARGET qc::mpfi)
   target_link_libraries(qc::mpfi INTERFACE ${MPFI_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})
 endif()
 
+# MPI is optional (gain-region across processes, certify/mpi_exchange.h): compiled in only when
+# found. Only MPI's C API is used, so the deprecated C++ bindings are skipped.
+set(QC_HAVE_MPI FALSE)
+if(QUADCERT_WITH_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(QC_HAVE_MPI TRUE)
+    message(STATUS "quadcert: MPI found (${MPIEXEC_EXECUTABLE}): gain-region runs under mpirun")
+  else()
+    message(STATUS "quadcert: MPI not found (apt-get install libopenmpi-dev openmpi-bin): "
+                   "gain-region runs in one process only")
+  endif()
+endif()
+
 if(QUADCERT_BUILD_TESTS)
   find_package(GTest QUIET)
   qc_require_package(GTest_FOUND "libgtest-dev libgmock-dev" "GoogleTest")

@@ -4,12 +4,15 @@
 # fonts-dejavu-core: a font for gnuplot's pngcairo terminal (a minimal image may have none).
 # chromium: the headless browser the gain-region report test opens index.html in (optional: the
 # test is skipped without it).
+# libopenmpi-dev, openmpi-bin: MPI for `mpirun -n K quadcert gain-region` and its test (optional
+# in CMake: a build without them runs gain-region in one process).
 # liblapack-dev, libblas-dev: Ipopt's pkg-config file links -llapack -lblas, but
 # coinor-libipopt-dev does not depend on their development packages.
 set -eu
 PACKAGES="build-essential cmake ninja-build pkg-config libeigen3-dev libboost-dev \
 libnlopt-cxx-dev coinor-libipopt-dev liblapack-dev libblas-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
-libtomlplusplus-dev nlohmann-json3-dev libginac-dev libmpfi-dev gnuplot-nox fonts-dejavu-core chromium"
+libtomlplusplus-dev nlohmann-json3-dev libginac-dev libmpfi-dev gnuplot-nox fonts-dejavu-core chromium \
+libopenmpi-dev openmpi-bin"
 missing=""
 for p in $PACKAGES; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -2,6 +2,10 @@
 # One test program per test file: tests/<folder>/<name>_test.cc tests src/<folder>/<name>.
 include(GoogleTest)
 file(GLOB_RECURSE QC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+# Tests of MPI runs (`mpirun -n 2 quadcert ...`) exist only in builds with MPI.
+if(NOT QC_HAVE_MPI)
+  list(FILTER QC_TEST_SOURCES EXCLUDE REGEX "_mpi_cli_test\\.cc$")
+endif()
 foreach(test_source IN LISTS QC_TEST_SOURCES)
   get_filename_component(test_name ${test_source} NAME_WE)
   get_filename_component(test_dir ${test_source} DIRECTORY)
@@ -12,6 +16,9 @@ foreach(test_source IN LISTS QC_TEST_SOURCES)
   target_compile_definitions(${target} PRIVATE
     QUADCERT_BINARY="$<TARGET_FILE:quadcert>"
     QUADCERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(QC_HAVE_MPI)
+    target_compile_definitions(${target} PRIVATE QUADCERT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
   if(QUADCERT_SANITIZE)
     # Sanitised builds run the long sweeps (interval_soundness_test) on fewer points.
     target_compile_definitions(${target} PRIVATE QUADCERT_SANITIZED=1)

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "certify/gain_region.h"
 
+#include <cstdint>
+
 #include "core/error.h"
 
 namespace qc {
@@ -47,19 +49,75 @@ void GainRegionOptions::validate() const {
   }
 }
 
-GainRegionResult run_gain_region(const GainRegionOptions& options) {
+GainRegionResult run_gain_region(const GainRegionOptions& options,
+                                 const GainRegionRunControl& control) {
   options.validate();
+  if (control.resume != nullptr && control.resume->conditions.size() > options.conditions.size()) {
+    throw InvalidInput("gain-region: the resume state holds more conditions than configured");
+  }
   GainRegionResult out;
   out.options = options;
-  for (const auto& name : options.conditions) {
-    const auto c = make_condition(name, options.settings);
+  std::vector<RegionState> finished;  // states of the conditions decided so far
+  for (std::size_t i = 0; i < options.conditions.size(); ++i) {
+    const auto c = make_condition(options.conditions[i], options.settings);
     const RegionOptions r = region_options_for(*c, options);
     if (out.regions.empty()) out.options.parameters = r.parameters;  // with units
-    out.regions.push_back(certify_region(*c, r));
+    RegionRunControl rc;
+    rc.exchange = control.exchange;
+    if (control.resume != nullptr && i < control.resume->conditions.size()) {
+      rc.resume = &control.resume->conditions[i];
+    }
+    if (control.after_chunk) {
+      rc.after_chunk = [&, i](const RegionState& current, bool stopping) {
+        std::vector<const RegionState*> states;
+        for (const auto& f : finished) states.push_back(&f);
+        states.push_back(&current);
+        control.after_chunk(i, states, stopping);
+      };
+    }
+    out.regions.push_back(certify_region(*c, r, rc));
     out.claims.push_back(c->claim());
-    if (options.recheck) out.rechecks.push_back(recheck_certified(*c, r, out.regions.back()));
+    if (control.after_chunk) finished.push_back(finished_state(out.regions.back()));
+  }
+  if (options.recheck && control.recheck_here) {
+    for (std::size_t i = 0; i < options.conditions.size(); ++i) {
+      const auto c = make_condition(options.conditions[i], options.settings);
+      out.rechecks.push_back(
+          recheck_certified(*c, region_options_for(*c, options), out.regions[i]));
+    }
   }
   return out;
+}
+
+namespace {
+/// First bytes of an encoded run state (format version 1).
+constexpr std::uint64_t kStateMagic = 0x3176'7267'6371ull;  // "qcgrv1" in little-endian ASCII
+}  // namespace
+
+std::string encode_gain_region_state(const std::vector<const RegionState*>& states) {
+  ByteWriter out;
+  out.put(kStateMagic);
+  out.put<std::uint64_t>(states.size());
+  for (const RegionState* s : states) encode_region_state(*s, out);
+  return out.take();
+}
+
+GainRegionState decode_gain_region_state(const std::string& bytes, const std::string& what,
+                                         const GainRegionOptions& options) {
+  ByteReader in(bytes, what);
+  if (in.get<std::uint64_t>() != kStateMagic) in.fail();
+  const std::size_t n = in.get_count(1);
+  if (n > options.conditions.size()) in.fail();
+  GainRegionState state;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = make_condition(options.conditions[i], options.settings);
+    state.conditions.push_back(decode_region_state(in, region_options_for(*c, options)));
+  }
+  if (!in.at_end()) in.fail();
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (!state.conditions[i].finished()) in.fail();  // only the last may be unfinished
+  }
+  return state;
 }
 
 }  // namespace qc

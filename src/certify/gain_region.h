@@ -6,6 +6,8 @@
 /// file or a preset (scenario/gain_region_toml.h); reports are written by
 /// report/gain_region_report.h.
 
+#include <cstddef>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -46,8 +48,41 @@ struct GainRegionResult {
   std::vector<RecheckResult> rechecks;  ///< per condition when options.recheck, else empty
 };
 
-/// Decides every condition over the box. Throws InvalidInput on bad options (before any work).
-GainRegionResult run_gain_region(const GainRegionOptions& options);
+/// The resumable state of a run: one RegionState per condition started, in options order
+/// (all but the last finished).
+struct GainRegionState {
+  std::vector<RegionState> conditions;
+};
+
+/// How run_gain_region runs (none of it changes the result).
+struct GainRegionRunControl {
+  /// Continue from this state (a checkpoint of the same options).
+  const GainRegionState* resume = nullptr;
+  /// Processes sharing the work (MPI); nullptr: this process alone.
+  const BoxExchange* exchange = nullptr;
+  /// Called after every chunk of boxes (certify/region.h) with the index of the condition
+  /// being decided and the state of every condition started (the finished ones and this
+  /// one); `stopping`: a signal was received, qc::Interrupted follows.
+  std::function<void(std::size_t condition, const std::vector<const RegionState*>& states,
+                     bool stopping)>
+      after_chunk{};
+  /// Run the MPFI recheck (options.recheck) in this process (false on MPI ranks other than 0,
+  /// which write nothing).
+  bool recheck_here = true;
+};
+
+/// Decides every condition over the box. Throws InvalidInput on bad options (before any work)
+/// or a resume state that does not fit them, qc::Interrupted after a signal (at a chunk
+/// boundary, after control.after_chunk saw the state).
+GainRegionResult run_gain_region(const GainRegionOptions& options,
+                                 const GainRegionRunControl& control = {});
+
+/// Exact binary encoding of a run's state (core/bytes.h). decode throws InvalidInput when the
+/// bytes are damaged or do not fit `options` (more conditions than configured, other
+/// dimensions).
+std::string encode_gain_region_state(const std::vector<const RegionState*>& states);
+GainRegionState decode_gain_region_state(const std::string& bytes, const std::string& what,
+                                         const GainRegionOptions& options);
 
 /// The RegionOptions of one condition under `options` (units, fixed values, reference point).
 RegionOptions region_options_for(const Condition& condition, const GainRegionOptions& options);

@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "certify/region.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdint>
 #include <limits>
 #include <set>
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/interrupt.h"
 #include "core/parallel.h"
 
 namespace qc {
@@ -102,11 +106,6 @@ bool fails_at(const Condition& c, const Binding& b, const std::vector<double>& p
   return c.decide(values_of(b, p)).verdict == Verdict::kFalsified;
 }
 
-struct Node {
-  std::vector<Interval> box;
-  int depth = 0;
-};
-
 }  // namespace
 
 std::vector<double> condition_values(const Condition& c, const RegionOptions& o,
@@ -119,7 +118,274 @@ std::vector<Interval> condition_values(const Condition& c, const RegionOptions& 
   return values_of(bind(c, o), box);
 }
 
-RegionResult certify_region(const Condition& c, const RegionOptions& o) {
+namespace {
+
+double relative_volume(const std::vector<Interval>& box, const RegionOptions& o) {
+  double v = 1.0;
+  for (std::size_t j = 0; j < box.size(); ++j) {
+    v *= box[j].width() / (o.parameters[j].hi - o.parameters[j].lo);
+  }
+  return v;
+}
+
+/// Decides one box into `leaf` (the work of one slot).
+void decide_box(const Condition& c, const Binding& binding, const RegionOptions& o,
+                const RegionBox& n, RegionLeaf& leaf) {
+  leaf.box = n.box;
+  leaf.depth = n.depth;
+  leaf.decision = c.decide(values_of(binding, n.box));
+  leaf.relative_volume = relative_volume(n.box, o);
+  if (leaf.decision.verdict == Verdict::kFalsified) {
+    leaf.witness = midpoint(n.box);
+    if (!fails_at(c, binding, *leaf.witness)) {
+      throw NumericalFailure("certify_region: " + c.name() +
+                             " falsified a box but not its midpoint (inconsistent)");
+    }
+  }
+}
+
+void encode_decision(const BoxDecision& d, ByteWriter& out) {
+  out.put<std::uint8_t>(std::uint8_t(d.verdict));
+  out.put<std::uint64_t>(d.margins.size());
+  for (const auto& m : d.margins) {
+    out.put(m.lo());
+    out.put(m.hi());
+  }
+  out.put(d.worst_margin_lo);
+}
+
+BoxDecision decode_decision(ByteReader& in) {
+  BoxDecision d;
+  const auto v = in.get<std::uint8_t>();
+  if (v != std::uint8_t(Verdict::kCertified) && v != std::uint8_t(Verdict::kFalsified) &&
+      v != std::uint8_t(Verdict::kUndecided)) {
+    in.fail();
+  }
+  d.verdict = Verdict(v);
+  const std::size_t n = in.get_count(2 * sizeof(double));
+  d.margins.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double lo = in.get<double>();
+    const double hi = in.get<double>();
+    if (!(lo <= hi)) in.fail();
+    d.margins.emplace_back(lo, hi);
+  }
+  d.worst_margin_lo = in.get<double>();
+  return d;
+}
+
+void encode_box(const std::vector<Interval>& box, int depth, ByteWriter& out) {
+  for (const auto& x : box) {
+    out.put(x.lo());
+    out.put(x.hi());
+  }
+  out.put<std::int32_t>(depth);
+}
+
+RegionBox decode_box(ByteReader& in, std::size_t dims) {
+  RegionBox b;
+  b.box.reserve(dims);
+  for (std::size_t j = 0; j < dims; ++j) {
+    const double lo = in.get<double>();
+    const double hi = in.get<double>();
+    if (!(lo <= hi)) in.fail();
+    b.box.emplace_back(lo, hi);
+  }
+  b.depth = in.get<std::int32_t>();
+  if (b.depth < 0) in.fail();
+  return b;
+}
+
+/// What each process sends after deciding its slice of a chunk.
+enum class SliceStatus : std::uint8_t { kOk = 0, kFailed = 1 };
+
+/// Decides boxes [first, first + count) of the current level into `decided` (indexed from
+/// `first`), sharing the work with the other processes of `exchange` when there are any.
+/// Returns whether any process has received a signal.
+bool decide_chunk(const Condition& c, const Binding& binding, const RegionOptions& o,
+                  const RegionState& s, std::size_t first, std::size_t count,
+                  std::vector<RegionLeaf>& decided, const BoxExchange* exchange) {
+  ParallelOptions po;
+  po.threads = o.threads;
+  decided.assign(count, RegionLeaf{});
+  const int size = exchange != nullptr ? exchange->size() : 1;
+  if (size <= 1) {
+    parallel_for(
+        long(count),
+        [&](long i) { decide_box(c, binding, o, s.level[first + std::size_t(i)], decided[i]); },
+        po);
+    return interrupt_requested();
+  }
+  const auto slice_begin = [&](int r) { return count * std::size_t(r) / std::size_t(size); };
+  const int rank = exchange->rank();
+  const std::size_t lo = slice_begin(rank), hi = slice_begin(rank + 1);
+  ByteWriter mine;
+  try {
+    parallel_for(
+        long(hi - lo),
+        [&](long i) {
+          const std::size_t k = lo + std::size_t(i);
+          decide_box(c, binding, o, s.level[first + k], decided[k]);
+        },
+        po);
+    mine.put<std::uint8_t>(std::uint8_t(SliceStatus::kOk));
+    mine.put<std::uint8_t>(interrupt_requested() ? 1 : 0);
+    for (std::size_t k = lo; k < hi; ++k) encode_decision(decided[k].decision, mine);
+  } catch (const std::exception& e) {
+    ByteWriter failed;
+    failed.put<std::uint8_t>(std::uint8_t(SliceStatus::kFailed));
+    failed.put<std::uint8_t>(interrupt_requested() ? 1 : 0);
+    failed.put_string(e.what());
+    mine = std::move(failed);
+  }
+  const std::vector<std::string> all = exchange->all_gather(mine.bytes());
+  bool stop = false;
+  for (int r = 0; r < size; ++r) {
+    ByteReader in(all[std::size_t(r)], "the decisions of MPI rank " + std::to_string(r));
+    const auto status = SliceStatus(in.get<std::uint8_t>());
+    stop = stop || in.get<std::uint8_t>() != 0;
+    if (status != SliceStatus::kOk) {
+      throw NumericalFailure("MPI rank " + std::to_string(r) + ": " + in.get_string());
+    }
+    if (r == rank) continue;
+    for (std::size_t k = slice_begin(r); k < slice_begin(r + 1); ++k) {
+      RegionLeaf& leaf = decided[k];
+      const RegionBox& n = s.level[first + k];
+      leaf.box = n.box;
+      leaf.depth = n.depth;
+      leaf.decision = decode_decision(in);
+      leaf.relative_volume = relative_volume(n.box, o);
+      if (leaf.decision.verdict == Verdict::kFalsified) leaf.witness = midpoint(n.box);
+    }
+  }
+  return stop;
+}
+
+/// Files the decided boxes of a chunk: leaves in order, undecided splittable boxes as two
+/// children each, in order (the rule of the file comment).
+void file_decided(std::vector<RegionLeaf>& decided, const RegionOptions& o, RegionState& s) {
+  const std::size_t dims = o.parameters.size();
+  for (RegionLeaf& leaf : decided) {
+    if (leaf.decision.verdict == Verdict::kUndecided) {
+      // The dimension of largest relative width; the lowest index on ties.
+      std::size_t split = 0;
+      double widest = -1.0;
+      for (std::size_t j = 0; j < dims; ++j) {
+        const double rel = leaf.box[j].width() / (o.parameters[j].hi - o.parameters[j].lo);
+        if (rel > widest) {
+          widest = rel;
+          split = j;
+        }
+      }
+      const double cut = leaf.box[split].mid();
+      const bool splittable = leaf.depth < o.max_depth && widest > o.min_relative_width &&
+                              cut > leaf.box[split].lo() && cut < leaf.box[split].hi();
+      if (splittable) {
+        RegionBox a{leaf.box, leaf.depth + 1}, b{leaf.box, leaf.depth + 1};
+        a.box[split] = Interval(leaf.box[split].lo(), cut);
+        b.box[split] = Interval(cut, leaf.box[split].hi());
+        s.next.push_back(std::move(a));
+        s.next.push_back(std::move(b));
+        continue;
+      }
+    }
+    switch (leaf.decision.verdict) {
+      case Verdict::kCertified:
+        s.certified_volume += leaf.relative_volume;
+        break;
+      case Verdict::kFalsified:
+        s.falsified_volume += leaf.relative_volume;
+        break;
+      default:
+        s.undecided_volume += leaf.relative_volume;
+        break;
+    }
+    s.leaves.push_back(std::move(leaf));
+  }
+}
+
+}  // namespace
+
+RegionState finished_state(const RegionResult& result) {
+  RegionState s;
+  s.leaves = result.leaves;
+  for (auto& leaf : s.leaves) {
+    if (leaf.decision.verdict == Verdict::kUndecided) leaf.witness.reset();  // summaries
+  }
+  s.boxes_evaluated = result.boxes_evaluated;
+  s.seconds = result.seconds;
+  s.certified_volume = result.certified_fraction;
+  s.falsified_volume = result.falsified_fraction;
+  s.undecided_volume = result.undecided_fraction;
+  return s;
+}
+
+void encode_region_state(const RegionState& s, ByteWriter& out) {
+  std::size_t dims = 0;  // every box of a state has the same dimension
+  if (!s.leaves.empty()) {
+    dims = s.leaves[0].box.size();
+  } else if (!s.level.empty()) {
+    dims = s.level[0].box.size();
+  } else if (!s.next.empty()) {
+    dims = s.next[0].box.size();
+  }
+  out.put<std::uint64_t>(dims);
+  out.put<std::int64_t>(s.boxes_evaluated);
+  out.put(s.seconds);
+  out.put<std::uint64_t>(s.leaves.size());
+  for (const auto& leaf : s.leaves) {
+    encode_box(leaf.box, leaf.depth, out);
+    encode_decision(leaf.decision, out);
+  }
+  out.put<std::uint64_t>(s.level.size() - std::min(s.level_done, s.level.size()));
+  for (std::size_t i = s.level_done; i < s.level.size(); ++i) {
+    encode_box(s.level[i].box, s.level[i].depth, out);
+  }
+  out.put<std::uint64_t>(s.next.size());
+  for (const auto& n : s.next) encode_box(n.box, n.depth, out);
+}
+
+RegionState decode_region_state(ByteReader& in, const RegionOptions& o) {
+  const std::size_t dims = o.parameters.size();
+  const auto stored_dims = in.get<std::uint64_t>();
+  RegionState s;
+  s.boxes_evaluated = in.get<std::int64_t>();
+  s.seconds = in.get<double>();
+  const std::size_t box_bytes = dims * 2 * sizeof(double) + sizeof(std::int32_t);
+  const std::size_t leaves = in.get_count(box_bytes);
+  if (stored_dims != dims && stored_dims != 0) in.fail();
+  s.leaves.reserve(leaves);
+  for (std::size_t i = 0; i < leaves; ++i) {
+    const RegionBox b = decode_box(in, dims);
+    RegionLeaf leaf;
+    leaf.box = b.box;
+    leaf.depth = b.depth;
+    leaf.decision = decode_decision(in);
+    leaf.relative_volume = relative_volume(leaf.box, o);
+    switch (leaf.decision.verdict) {
+      case Verdict::kCertified:
+        s.certified_volume += leaf.relative_volume;
+        break;
+      case Verdict::kFalsified:
+        leaf.witness = midpoint(leaf.box);
+        s.falsified_volume += leaf.relative_volume;
+        break;
+      default:
+        s.undecided_volume += leaf.relative_volume;
+        break;
+    }
+    s.leaves.push_back(std::move(leaf));
+  }
+  const std::size_t level = in.get_count(box_bytes);
+  for (std::size_t i = 0; i < level; ++i) s.level.push_back(decode_box(in, dims));
+  const std::size_t next = in.get_count(box_bytes);
+  for (std::size_t i = 0; i < next; ++i) s.next.push_back(decode_box(in, dims));
+  if (s.boxes_evaluated < 0) in.fail();
+  return s;
+}
+
+RegionResult certify_region(const Condition& c, const RegionOptions& o,
+                            const RegionRunControl& control) {
   o.validate();
   const Binding binding = bind(c, o);
   const auto start = std::chrono::steady_clock::now();
@@ -129,64 +395,44 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o) {
   r.margin_specs = c.margin_specs();
   const std::size_t dims = o.parameters.size();
 
-  std::vector<Node> level(1);
-  for (const auto& p : o.parameters) level[0].box.emplace_back(p.lo, p.hi);
+  RegionState s;
+  if (control.resume != nullptr) {
+    s = *control.resume;
+  } else {
+    s.level.resize(1);
+    for (const auto& p : o.parameters) s.level[0].box.emplace_back(p.lo, p.hi);
+  }
+  const double seconds_before = s.seconds;
+  const auto elapsed = [&] {
+    return seconds_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::vector<RegionLeaf> decided;
+  while (!s.finished()) {
+    if (s.level_done >= s.level.size()) {
+      s.level = std::move(s.next);
+      s.next.clear();
+      s.level_done = 0;
+    }
+    const std::size_t count = std::min(kRegionChunkBoxes, s.level.size() - s.level_done);
+    const bool stop =
+        decide_chunk(c, binding, o, s, s.level_done, count, decided, control.exchange);
+    file_decided(decided, o, s);
+    s.level_done += count;
+    s.boxes_evaluated += long(count);
+    if (s.level_done >= s.level.size() && !s.next.empty()) {
+      s.level = std::move(s.next);  // keep the state small: the finished level is not needed
+      s.next.clear();
+      s.level_done = 0;
+    }
+    s.seconds = elapsed();
+    if (control.after_chunk) control.after_chunk(s, stop);
+    if (stop) throw Interrupted(interrupt_signal() != 0 ? interrupt_signal() : SIGINT);
+  }
+  r.leaves = std::move(s.leaves);
+  r.boxes_evaluated = s.boxes_evaluated;
   ParallelOptions po;
   po.threads = o.threads;
-  while (!level.empty()) {
-    std::vector<RegionLeaf> decided(level.size());
-    parallel_for(
-        long(level.size()),
-        [&](long i) {
-          const Node& n = level[std::size_t(i)];
-          RegionLeaf& leaf = decided[std::size_t(i)];
-          leaf.box = n.box;
-          leaf.depth = n.depth;
-          leaf.decision = c.decide(values_of(binding, n.box));
-          leaf.relative_volume = 1.0;
-          for (std::size_t j = 0; j < dims; ++j) {
-            leaf.relative_volume *= n.box[j].width() / (o.parameters[j].hi - o.parameters[j].lo);
-          }
-          if (leaf.decision.verdict == Verdict::kFalsified) {
-            leaf.witness = midpoint(n.box);
-            if (!fails_at(c, binding, *leaf.witness)) {
-              throw NumericalFailure("certify_region: " + c.name() +
-                                     " falsified a box but not its midpoint (inconsistent)");
-            }
-          }
-        },
-        po);
-    r.boxes_evaluated += long(level.size());
-    std::vector<Node> next;
-    for (std::size_t i = 0; i < level.size(); ++i) {
-      RegionLeaf& leaf = decided[i];
-      if (leaf.decision.verdict == Verdict::kUndecided) {
-        // The dimension of largest relative width; the lowest index on ties.
-        std::size_t split = 0;
-        double widest = -1.0;
-        for (std::size_t j = 0; j < dims; ++j) {
-          const double rel = leaf.box[j].width() / (o.parameters[j].hi - o.parameters[j].lo);
-          if (rel > widest) {
-            widest = rel;
-            split = j;
-          }
-        }
-        const double cut = leaf.box[split].mid();
-        const bool splittable = leaf.depth < o.max_depth && widest > o.min_relative_width &&
-                                cut > leaf.box[split].lo() && cut < leaf.box[split].hi();
-        if (splittable) {
-          Node a{leaf.box, leaf.depth + 1}, b{leaf.box, leaf.depth + 1};
-          a.box[split] = Interval(leaf.box[split].lo(), cut);
-          b.box[split] = Interval(cut, leaf.box[split].hi());
-          next.push_back(std::move(a));
-          next.push_back(std::move(b));
-          continue;
-        }
-      }
-      r.leaves.push_back(std::move(leaf));
-    }
-    level = std::move(next);
-  }
 
   // Counterexamples inside undecided leaves (midpoint checks), in parallel, slot by slot.
   std::vector<char> has_witness(r.leaves.size(), 0);
@@ -247,7 +493,7 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o) {
     }
     r.summary = c.summarize(leaf_values, verdicts, touches);
   }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.seconds = elapsed();
   return r;
 }
 

@@ -12,16 +12,26 @@
 /// each into its own slot, and the children are queued in slot order, so that the leaves, their
 /// order and every number reported do not depend on the thread count.
 ///
+/// Each level is decided in chunks of at most kRegionChunkBoxes boxes; after every chunk the
+/// state (RegionState) is complete and consistent, so a run can be checkpointed there and
+/// resumed from it (RegionRunControl::resume) with the same leaves, in the same order, as a run
+/// that never stopped. Across processes (MPI, RegionRunControl::exchange) each process decides
+/// a contiguous slice of every chunk and the decisions are gathered in rank order, so every
+/// process holds the same state and the result does not depend on the number of processes.
+///
 /// Volumes are relative: a leaf's volume is the product of its relative widths, so the
 /// certified, falsified and undecided fractions add up to 1 (the leaves tile the box; adjacent
 /// leaves share only faces, of volume zero).
 
+#include <cstddef>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "certify/condition.h"
+#include "core/bytes.h"
 
 namespace qc {
 
@@ -88,10 +98,73 @@ struct RegionResult {
   std::map<std::string, double> summary;  ///< Condition::summarize() of the leaves
 };
 
+/// Boxes decided between two consecutive chances to checkpoint, poll interrupts and show
+/// progress: about 10 ms of eso-linear-discrete on one core, and small enough that the slowest
+/// condition still reaches a chunk boundary every few seconds on two cores.
+inline constexpr std::size_t kRegionChunkBoxes = 2048;
+
+/// A box waiting to be decided.
+struct RegionBox {
+  std::vector<Interval> box;  ///< one interval per parameter
+  int depth = 0;              ///< splits from the initial box
+};
+
+/// The state of certify_region between two chunks (see the file comment): enough to resume.
+struct RegionState {
+  std::vector<RegionLeaf> leaves;  ///< decided leaves so far, in their final order
+  std::vector<RegionBox> level;    ///< the current level; boxes before level_done are decided
+  std::size_t level_done = 0;      ///< boxes of `level` decided so far
+  std::vector<RegionBox> next;     ///< children of the current level's split boxes, in order
+  long boxes_evaluated = 0;        ///< boxes decided so far (leaves and split ones)
+  double seconds = 0.0;            ///< wall time spent so far, earlier runs included [s]
+  /// Relative volume of the certified, falsified and undecided leaves so far.
+  double certified_volume = 0.0, falsified_volume = 0.0, undecided_volume = 0.0;
+  /// True when no box is left to decide.
+  bool finished() const { return level_done >= level.size() && next.empty(); }
+  /// Boxes known to be waiting (the rest of this level and the next level so far).
+  std::size_t pending_boxes() const { return level.size() - level_done + next.size(); }
+};
+
+/// The exchange of the decisions of a chunk between the processes of one run (MPI). Every
+/// process of the run must call all_gather the same number of times (a collective).
+class BoxExchange {
+ public:
+  virtual ~BoxExchange() = default;
+  virtual int rank() const = 0;  ///< this process, 0 .. size() - 1
+  virtual int size() const = 0;  ///< processes in the run, >= 1
+  /// Every process passes its bytes; returns every process's bytes in rank order.
+  virtual std::vector<std::string> all_gather(const std::string& mine) const = 0;
+};
+
+/// How certify_region runs (none of it changes the result).
+struct RegionRunControl {
+  /// Start from this state (a checkpoint of the same condition and options) instead of the
+  /// initial box; finished states only compute the summaries.
+  const RegionState* resume = nullptr;
+  /// Processes sharing the work; nullptr: this process alone.
+  const BoxExchange* exchange = nullptr;
+  /// Called after every chunk with the consistent state; `stopping` is true when a signal was
+  /// received (on any process): certify_region then throws qc::Interrupted right after.
+  std::function<void(const RegionState&, bool stopping)> after_chunk{};
+};
+
 /// Runs the branch and bound of the file comment. Throws InvalidInput when the options are
 /// bad, when a box parameter is not one of the condition's inputs (the condition does not apply
-/// to it), or when an input has neither a box range nor a fixed value.
-RegionResult certify_region(const Condition& condition, const RegionOptions& options);
+/// to it), or when an input has neither a box range nor a fixed value; qc::Interrupted at a
+/// chunk boundary after SIGINT or SIGTERM (after calling after_chunk with stopping = true);
+/// NumericalFailure when a decision is inconsistent (on any process).
+RegionResult certify_region(const Condition& condition, const RegionOptions& options,
+                            const RegionRunControl& control = {});
+
+/// The state of a finished result (its leaves before the summaries), e.g. for a checkpoint
+/// that holds a finished condition.
+RegionState finished_state(const RegionResult& result);
+
+/// Exact binary encoding of a state (core/bytes.h); decode_region_state recomputes what
+/// follows from the boxes (volumes, falsified witnesses) for `options`. decode throws
+/// InvalidInput naming `what` when the bytes are damaged or do not fit the options.
+void encode_region_state(const RegionState& state, ByteWriter& out);
+RegionState decode_region_state(ByteReader& in, const RegionOptions& options);
 
 /// Result of recheck_certified.
 struct RecheckResult {
