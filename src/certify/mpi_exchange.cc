@@ -7,6 +7,10 @@
 #include "core/error.h"
 
 #ifdef QUADCERT_WITH_MPI
+// MPI is called through its profiling names (PMPI_*, the same functions by the MPI standard):
+// the sequential MUMPS that Ipopt links (libmumps_common_seq) defines stub MPI_Init,
+// MPI_Comm_rank and MPI_Finalize in C, which would otherwise be bound instead of OpenMPI's
+// (every rank then reports rank 0).
 #include <mpi.h>
 #endif
 
@@ -43,10 +47,10 @@ std::unique_ptr<MpiExchange> MpiExchange::start_if_launched() {
   if (!launched_by_mpi()) return nullptr;
 #ifdef QUADCERT_WITH_MPI
   int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  PMPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   std::unique_ptr<MpiExchange> m(new MpiExchange());
-  MPI_Comm_rank(MPI_COMM_WORLD, &m->rank_);
-  MPI_Comm_size(MPI_COMM_WORLD, &m->size_);
+  PMPI_Comm_rank(MPI_COMM_WORLD, &m->rank_);
+  PMPI_Comm_size(MPI_COMM_WORLD, &m->size_);
   m->local_size_ = env_int("OMPI_COMM_WORLD_LOCAL_SIZE", 1);
   return m;
 #else
@@ -61,8 +65,8 @@ std::unique_ptr<MpiExchange> MpiExchange::start_if_launched() {
 MpiExchange::~MpiExchange() {
 #ifdef QUADCERT_WITH_MPI
   int finalized = 0;
-  MPI_Finalized(&finalized);
-  if (finalized == 0) MPI_Finalize();
+  PMPI_Finalized(&finalized);
+  if (finalized == 0) PMPI_Finalize();
 #endif
 }
 
@@ -74,7 +78,8 @@ std::vector<std::string> MpiExchange::all_gather(const std::string& mine) const 
   }
   const int count = int(mine.size());
   std::vector<int> counts(std::size_t(size_), 0);
-  if (MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD) != MPI_SUCCESS) {
+  if (PMPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD) !=
+      MPI_SUCCESS) {
     throw NumericalFailure("MPI_Allgather failed");
   }
   std::vector<int> displacements(std::size_t(size_), 0);
@@ -87,8 +92,8 @@ std::vector<std::string> MpiExchange::all_gather(const std::string& mine) const 
     total += counts[r];
   }
   std::string all(std::size_t(total), '\0');
-  if (MPI_Allgatherv(mine.data(), count, MPI_CHAR, all.data(), counts.data(), displacements.data(),
-                     MPI_CHAR, MPI_COMM_WORLD) != MPI_SUCCESS) {
+  if (PMPI_Allgatherv(mine.data(), count, MPI_CHAR, all.data(), counts.data(), displacements.data(),
+                      MPI_CHAR, MPI_COMM_WORLD) != MPI_SUCCESS) {
     throw NumericalFailure("MPI_Allgatherv failed");
   }
   std::vector<std::string> out;
@@ -103,7 +108,7 @@ std::vector<std::string> MpiExchange::all_gather(const std::string& mine) const 
 
 void MpiExchange::abort(int exit_status) const {
 #ifdef QUADCERT_WITH_MPI
-  MPI_Abort(MPI_COMM_WORLD, exit_status);
+  PMPI_Abort(MPI_COMM_WORLD, exit_status);
 #endif
   std::_Exit(exit_status);
 }
