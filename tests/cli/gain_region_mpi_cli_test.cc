@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+// `mpirun -n 2 quadcert gain-region ...` gives the region.json of one process (built only with
+// MPI: tests/CMakeLists.txt). The environment lets OpenMPI run as root (CI runs the suite as root
+// in a fresh Debian root), oversubscribe the cores and skip the single-copy mechanism that
+// containers forbid.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../support/cli_run.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using GainRegionMpiCliTest = qc::test::CliTest;
+
+/// OpenMPI settings for a test run (see the file comment).
+const std::string kMpiEnvironment =
+    "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+    "OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1 "
+    "OMPI_MCA_btl=self,vader ";
+
+nlohmann::json comparable(const std::string& text) {
+  auto j = nlohmann::json::parse(text);
+  j.erase("command");
+  for (auto& c : j["conditions"]) c.erase("seconds");
+  return j;
+}
+
+TEST_F(GainRegionMpiCliTest, TwoRanksGiveTheRegionOfOneProcess) {
+  const std::string args =
+      "gain-region --preset eso-gains --set resolution=256 --set max_depth=20 --no-maps "
+      "--threads 1 --recheck";
+  ASSERT_EQ(run(args + " --out one"), 1) << read("stderr.txt");
+  const std::string cmd = "cd '" + dir_.string() + "' && " + kMpiEnvironment + "'" +
+                          QUADCERT_MPIEXEC + "' -n 2 --oversubscribe '" + QUADCERT_BINARY + "' " +
+                          args + " --out two > mpi.out 2> mpi.err";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << read("mpi.err");
+  EXPECT_EQ(WEXITSTATUS(status), 1) << read("mpi.err");  // the paper's point is falsified
+  EXPECT_NE(read("mpi.out").find("Decided on 2 MPI processes"), std::string::npos)
+      << read("mpi.out") << read("mpi.err");
+  ASSERT_TRUE(fs::exists(dir_ / "two/region.json")) << read("mpi.err");
+  EXPECT_EQ(comparable(read("two/region.json")), comparable(read("one/region.json")));
+}
+
+}  // namespace
