@@ -81,12 +81,12 @@ class RegionProgress {
     const int depth = s.level.empty() ? 0 : s.level.front().depth;
     std::fprintf(stderr,
                  "\rgain-region: %s (%zu/%zu) depth %d: %ld boxes, certified %s %%, falsified "
-                 "%s %%, undecided %s %%, pending %s %%; %s boxes/s; level done in %s s   ",
+                 "%s %%, undecided %s %%, pending %s %%; %ld boxes/s; this depth done in %s s   ",
                  condition.c_str(), index + 1, conditions_, depth, s.boxes_evaluated,
                  format_significant(100 * s.certified_volume, 3).c_str(),
                  format_significant(100 * s.falsified_volume, 3).c_str(),
                  format_significant(100 * s.undecided_volume, 3).c_str(),
-                 format_significant(100 * pending, 3).c_str(), format_significant(rate, 3).c_str(),
+                 format_significant(100 * pending, 3).c_str(), std::lround(rate),
                  format_significant(level_left, 2).c_str());
     std::fflush(stderr);
     shown_ = true;

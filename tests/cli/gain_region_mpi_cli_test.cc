@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // `mpirun -n 2 quadcert gain-region ...` gives the region.json of one process (built only with
 // MPI: tests/CMakeLists.txt). The environment lets OpenMPI run as root (CI runs the suite as root
-// in a fresh Debian root), oversubscribe the cores and skip the single-copy mechanism that
-// containers forbid.
+// in a fresh Debian root), launch on this machine only without ssh (plm=isolated: a minimal
+// root has no ssh, which the default launcher looks for even for local ranks), oversubscribe
+// the cores, and skip the single-copy mechanism that containers forbid.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -21,7 +22,7 @@ using GainRegionMpiCliTest = qc::test::CliTest;
 const std::string kMpiEnvironment =
     "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
     "OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1 "
-    "OMPI_MCA_btl=self,vader ";
+    "OMPI_MCA_btl=self,vader OMPI_MCA_plm=isolated ";
 
 nlohmann::json comparable(const std::string& text) {
   auto j = nlohmann::json::parse(text);
