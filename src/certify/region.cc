@@ -414,7 +414,8 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o,
       s.next.clear();
       s.level_done = 0;
     }
-    const std::size_t count = std::min(kRegionChunkBoxes, s.level.size() - s.level_done);
+    const std::size_t count =
+        std::min(std::max<std::size_t>(1, control.chunk_boxes), s.level.size() - s.level_done);
     const bool stop =
         decide_chunk(c, binding, o, s, s.level_done, count, decided, control.exchange);
     file_decided(decided, o, s);

@@ -146,6 +146,9 @@ struct RegionRunControl {
   /// Called after every chunk with the consistent state; `stopping` is true when a signal was
   /// received (on any process): certify_region then throws qc::Interrupted right after.
   std::function<void(const RegionState&, bool stopping)> after_chunk{};
+  /// Boxes per chunk (>= 1; the same on every process). Smaller chunks only mean more calls
+  /// of after_chunk (tests use them to stop inside small levels).
+  std::size_t chunk_boxes = kRegionChunkBoxes;
 };
 
 /// Runs the branch and bound of the file comment. Throws InvalidInput when the options are

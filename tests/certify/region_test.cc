@@ -114,14 +114,16 @@ TEST(RegionTest, RejectsBadRangesDepthsAndParametersTheConditionDoesNotRead) {
   EXPECT_THROW(certify_region(*c, missing), InvalidInput);
 }
 
-/// The plane at a resolution fine enough that deep levels hold more than one chunk of boxes.
+/// The plane at a resolution where deep levels hold more than one chunk of kTestChunkBoxes.
 RegionOptions fine_eso_condition_plane() {
   RegionOptions o = eso_condition_plane();
-  o.max_depth = 24;
-  o.min_relative_width = 1.0 / 4096.0;
+  o.max_depth = 20;
+  o.min_relative_width = 1.0 / 256.0;
   o.threads = 2;
   return o;
 }
+/// Chunks small enough to end inside the levels of fine_eso_condition_plane().
+constexpr std::size_t kTestChunkBoxes = 64;
 
 /// Leaves equal in every number a report writes (boxes, depth, verdict, margins, witness).
 void expect_same_leaves(const RegionResult& a, const RegionResult& b) {
@@ -155,6 +157,7 @@ TEST(RegionTest, ResumingFromTheStateAfterAnyChunkGivesTheLeavesOfAnUninterrupte
   std::vector<std::string> states;  // encoded after every chunk
   bool mid_level = false;           // some chunk ended inside a level
   RegionRunControl record;
+  record.chunk_boxes = kTestChunkBoxes;
   record.after_chunk = [&](const RegionState& s, bool stopping) {
     EXPECT_FALSE(stopping);
     ByteWriter w;
@@ -171,6 +174,7 @@ TEST(RegionTest, ResumingFromTheStateAfterAnyChunkGivesTheLeavesOfAnUninterrupte
     EXPECT_TRUE(in.at_end());
     RegionRunControl resume;
     resume.resume = &s;
+    resume.chunk_boxes = kTestChunkBoxes;
     long chunks_after = 0;
     resume.after_chunk = [&](const RegionState&, bool) { ++chunks_after; };
     const RegionResult resumed = certify_region(*c, o, resume);
@@ -257,6 +261,7 @@ TEST(RegionTest, SeveralProcessesGiveTheLeavesOfOne) {
         const ThreadExchange exchange(shared, r);
         RegionRunControl control;
         control.exchange = &exchange;
+        control.chunk_boxes = kTestChunkBoxes;
         results[std::size_t(r)] = certify_region(*c, o, control);
       });
     }

@@ -33,15 +33,15 @@ constexpr double kWaitS = 120.0;
 
 class GainRegionCheckpointCliTest : public qc::test::CliTest {
  protected:
-  /// The run under test: the ESO gain plane at resolution 512 (about 12,000 boxes in some 30
-  /// chunks), checkpointing after every chunk.
+  /// The run under test: the ESO gain plane at resolution 256 (about 6,200 boxes in some 30
+  /// chunks: each level is at least one), checkpointing after every chunk.
   const std::vector<std::string> args_{"gain-region",
                                        "--preset",
                                        "eso-gains",
                                        "--set",
-                                       "resolution=512",
+                                       "resolution=256",
                                        "--set",
-                                       "max_depth=24",
+                                       "max_depth=20",
                                        "--no-maps",
                                        "--checkpoint-interval-s",
                                        "0",

@@ -24,6 +24,15 @@ const std::string kMpiEnvironment =
     "OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1 "
     "OMPI_MCA_btl=self,vader OMPI_MCA_plm=isolated ";
 
+/// Sanitised builds: full stacks for LeakSanitizer in the ranks, so that OpenMPI's own
+/// allocations match scripts/lsan-suppressions.txt (see there).
+#ifdef QUADCERT_SANITIZED
+const std::string kSanitizerEnvironment =
+    "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=0\" ";
+#else
+const std::string kSanitizerEnvironment;
+#endif
+
 nlohmann::json comparable(const std::string& text) {
   auto j = nlohmann::json::parse(text);
   j.erase("command");
@@ -36,9 +45,10 @@ TEST_F(GainRegionMpiCliTest, TwoRanksGiveTheRegionOfOneProcess) {
       "gain-region --preset eso-gains --set resolution=256 --set max_depth=20 --no-maps "
       "--threads 1 --recheck";
   ASSERT_EQ(run(args + " --out one"), 1) << read("stderr.txt");
-  const std::string cmd = "cd '" + dir_.string() + "' && " + kMpiEnvironment + "'" +
-                          QUADCERT_MPIEXEC + "' -n 2 --oversubscribe '" + QUADCERT_BINARY + "' " +
-                          args + " --out two > mpi.out 2> mpi.err";
+  const std::string cmd = "cd '" + dir_.string() + "' && " + kMpiEnvironment +
+                          kSanitizerEnvironment + "'" + QUADCERT_MPIEXEC +
+                          "' -n 2 --oversubscribe '" + QUADCERT_BINARY + "' " + args +
+                          " --out two > mpi.out 2> mpi.err";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << read("mpi.err");
   EXPECT_EQ(WEXITSTATUS(status), 1) << read("mpi.err");  // the paper's point is falsified
