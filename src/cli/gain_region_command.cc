@@ -46,6 +46,10 @@ struct GainRegionArgs {
   bool restart = false;
 };
 
+/// Largest share of the run spent writing checkpoints (a checkpoint holds every leaf, so it
+/// grows with the run; past this share the interval stretches).
+constexpr double kCheckpointOverheadShare = 0.1;
+
 /// Shortest time between two progress lines on a terminal [s] (about what the eye follows).
 constexpr double kProgressPeriodS = 0.2;
 
@@ -160,13 +164,22 @@ int run_gain_region_command(const GainRegionArgs& a) {
   const bool show = writer && show_progress();
   auto last_checkpoint = std::chrono::steady_clock::now();
   long checkpointed_boxes = boxes_before;
+  double last_write_s = 0.0;  // how long the last checkpoint took to write
   if (writer) {
     control.after_chunk = [&](std::size_t index, const std::vector<const RegionState*>& states,
                               bool stopping) {
       if (show) progress.show(index, options.conditions[index], states);
-      if (!stopping && seconds_since(last_checkpoint) < a.checkpoint_interval_s) return;
+      // At most one checkpoint per interval, and (interval > 0) at most
+      // kCheckpointOverheadShare of the time spent writing checkpoints.
+      const double wait_s =
+          a.checkpoint_interval_s > 0.0
+              ? std::max(a.checkpoint_interval_s, last_write_s / kCheckpointOverheadShare)
+              : 0.0;
+      if (!stopping && seconds_since(last_checkpoint) < wait_s) return;
       try {
+        const auto write_start = std::chrono::steady_clock::now();
         write_gain_region_checkpoint(a.out, hash, states);
+        last_write_s = seconds_since(write_start);
       } catch (const std::exception& e) {
         if (mpi != nullptr && mpi->size() > 1) {  // the other ranks wait at the next exchange
           std::cerr << "quadcert: failed: " << e.what() << "\n";

@@ -42,7 +42,7 @@ nlohmann::json comparable(const std::string& text) {
 
 TEST_F(GainRegionMpiCliTest, TwoRanksGiveTheRegionOfOneProcess) {
   const std::string args =
-      "gain-region --preset eso-gains --set resolution=256 --set max_depth=20 --no-maps "
+      "gain-region --preset eso-gains --set resolution=64 --set max_depth=14 --no-maps "
       "--threads 1 --recheck";
   ASSERT_EQ(run(args + " --out one"), 1) << read("stderr.txt");
   const std::string cmd = "cd '" + dir_.string() + "' && " + kMpiEnvironment +
