@@ -7,15 +7,12 @@
 
 namespace qc {
 
-RegionOptions region_options_for(const Condition& condition, const GainRegionOptions& o) {
+namespace {
+
+/// The RegionOptions of `o` without the units of a condition's inputs.
+RegionOptions region_options_base(const GainRegionOptions& o) {
   RegionOptions r;
   r.parameters = o.parameters;
-  const auto inputs = condition.inputs();
-  for (auto& p : r.parameters) {
-    for (const auto& in : inputs) {
-      if (in.key == p.key) p.unit = in.unit;
-    }
-  }
   r.fixed = o.values;
   for (const auto& p : o.parameters) {
     const auto ref = o.reference.find(p.key);
@@ -31,8 +28,26 @@ RegionOptions region_options_for(const Condition& condition, const GainRegionOpt
   }
   if (r.reference_point.size() != r.parameters.size()) r.reference_point.clear();
   r.max_depth = o.max_depth;
-  r.min_relative_width = o.resolution >= 1 ? 1.0 / double(o.resolution) : 0.0;
+  r.min_relative_width = o.min_relative_width > 0.0
+                             ? o.min_relative_width
+                             : (o.resolution >= 1 ? 1.0 / double(o.resolution) : 0.0);
   r.threads = o.threads;
+  return r;
+}
+
+/// The condition judged by simulation (certify/performance.h), not by make_condition.
+constexpr const char* kPerformance = "performance";
+
+}  // namespace
+
+RegionOptions region_options_for(const Condition& condition, const GainRegionOptions& o) {
+  RegionOptions r = region_options_base(o);
+  const auto inputs = condition.inputs();
+  for (auto& p : r.parameters) {
+    for (const auto& in : inputs) {
+      if (in.key == p.key) p.unit = in.unit;
+    }
+  }
   return r;
 }
 
@@ -40,12 +55,23 @@ void GainRegionOptions::validate() const {
   if (conditions.empty()) throw InvalidInput("conditions: none given (known: eso-condition, ...)");
   require(max_depth >= 1, "max_depth", max_depth, ">= 1");
   require(resolution >= 1, "resolution", resolution, ">= 1");
+  require(min_relative_width >= 0.0 && min_relative_width <= 1.0, "min_relative_width",
+          min_relative_width, "in (0, 1] (0 or absent: 1 / resolution)");
   require(threads >= 0, "threads", threads, ">= 0 (0: all cores)");
   for (const auto& name : conditions) {
+    if (name == kPerformance) {
+      const RegionOptions r = region_options_base(*this);
+      r.validate();
+      performance.validate(r.parameters.size());
+      continue;
+    }
     const auto c = make_condition(name, settings);
     const RegionOptions r = region_options_for(*c, *this);
     r.validate();
     (void)condition_values(*c, r, std::vector<double>(r.parameters.size(), 0.0));  // binds
+    std::vector<Interval> box;
+    for (const auto& p : r.parameters) box.emplace_back(p.lo, p.hi);
+    c->check_values(condition_values(*c, r, box));
   }
 }
 
@@ -59,7 +85,18 @@ GainRegionResult run_gain_region(const GainRegionOptions& options,
   out.options = options;
   std::vector<RegionState> finished;  // states of the conditions decided so far
   for (std::size_t i = 0; i < options.conditions.size(); ++i) {
-    const auto c = make_condition(options.conditions[i], options.settings);
+    const std::string& name = options.conditions[i];
+    if (name == kPerformance) {
+      // Sampled by simulation, not by the branch and bound: it has no chunks and is sampled
+      // again on a resume; its place in the checkpoint is an empty finished state.
+      const RegionOptions r = region_options_base(options);
+      if (out.regions.empty()) out.options.parameters = r.parameters;
+      out.regions.push_back(sample_performance(options.performance, r));
+      out.claims.push_back(performance_claim(options.performance));
+      if (control.after_chunk) finished.emplace_back();
+      continue;
+    }
+    const auto c = make_condition(name, options.settings);
     const RegionOptions r = region_options_for(*c, options);
     if (out.regions.empty()) out.options.parameters = r.parameters;  // with units
     RegionRunControl rc;
@@ -81,6 +118,10 @@ GainRegionResult run_gain_region(const GainRegionOptions& options,
   }
   if (options.recheck && control.recheck_here) {
     for (std::size_t i = 0; i < options.conditions.size(); ++i) {
+      if (options.conditions[i] == kPerformance) {
+        out.rechecks.push_back(RecheckResult{});  // nothing certified
+        continue;
+      }
       const auto c = make_condition(options.conditions[i], options.settings);
       out.rechecks.push_back(
           recheck_certified(*c, region_options_for(*c, options), out.regions[i]));
@@ -110,6 +151,10 @@ GainRegionState decode_gain_region_state(const std::string& bytes, const std::st
   if (n > options.conditions.size()) in.fail();
   GainRegionState state;
   for (std::size_t i = 0; i < n; ++i) {
+    if (options.conditions[i] == kPerformance) {
+      state.conditions.push_back(decode_region_state(in, region_options_base(options)));
+      continue;
+    }
     const auto c = make_condition(options.conditions[i], options.settings);
     state.conditions.push_back(decode_region_state(in, region_options_for(*c, options)));
   }
