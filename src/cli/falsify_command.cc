@@ -67,11 +67,7 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
       if (method_applies(m, problem)) methods.push_back(m);
   } else {
     const FalsifyMethod m = parse_falsify_method(spec.method);
-    if (!method_applies(m, problem)) {
-      throw InvalidInput("method = " + spec.method +
-                         ": applies to system error-system, objective peak-position-error, class "
-                         "piecewise-constant only");
-    }
+    if (!method_applies(m, problem)) throw InvalidInput(method_unsupported_reason(m, problem));
     methods.push_back(m);
   }
   const FalsifyResult result = run_falsify(problem, methods, options);

@@ -124,6 +124,12 @@ class AdrcAxisControllerOf {
     outer_.reset();
     eso_.reset();
   }
+  /// Back to the initial state with the ESO at (z1, z2) (a shooting node of the Ipopt
+  /// transcription starts the observer there).
+  void reset(const S& z1, const S& z2) {
+    outer_.reset();
+    eso_.reset(z1, z2);
+  }
   /// One sample: (24) gives v, then the inner loop.
   AxisCommandOf<S> step(const AxisMeasurementOf<S>& m) {
     const S v = outer_.step(m.target_rad, m.angle_rad, m.rate_rad_s);  // (24)

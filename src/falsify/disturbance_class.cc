@@ -183,14 +183,12 @@ Disturbance::Disturbance(const DisturbanceClass& c, std::vector<double> p)
   const double h = piece_s_;
   for (int i = 0; i < n; ++i) {
     const std::size_t k = std::size_t(i);
-    if (c_.kind == DisturbanceClassKind::kPiecewiseConstant) {
-      i1_[k + 1] = i1_[k] + p_[k] * h;
-      i2_[k + 1] = i2_[k] + i1_[k] * h + 0.5 * p_[k] * h * h;
-    } else {
-      const double v = nodes_[k], s = (nodes_[k + 1] - nodes_[k]) / h;
-      i1_[k + 1] = i1_[k] + v * h + 0.5 * s * h * h;
-      i2_[k + 1] = i2_[k] + i1_[k] * h + 0.5 * v * h * h + s * h * h * h / 6.0;
-    }
+    const bool constant = c_.kind == DisturbanceClassKind::kPiecewiseConstant;
+    const double v = constant ? p_[k] : nodes_[k];
+    const double s = constant ? 0.0 : (nodes_[k + 1] - nodes_[k]) / h;
+    const auto in = linear_piece_integrals(v, s, h);
+    i1_[k + 1] = i1_[k] + in[0];
+    i2_[k + 1] = i2_[k] + i1_[k] * h + in[1];
   }
 }
 
@@ -222,9 +220,10 @@ double Disturbance::integral(double t) const {
   const int i = piece_of(t);
   const std::size_t k = std::size_t(i);
   const double tau = t - double(i) * piece_s_;
-  if (c_.kind == DisturbanceClassKind::kPiecewiseConstant) return i1_[k] + p_[k] * tau;
+  if (c_.kind == DisturbanceClassKind::kPiecewiseConstant)
+    return i1_[k] + linear_piece_integrals(p_[k], 0.0, tau)[0];
   const double s = (nodes_[k + 1] - nodes_[k]) / piece_s_;
-  return i1_[k] + nodes_[k] * tau + 0.5 * s * tau * tau;
+  return i1_[k] + linear_piece_integrals(nodes_[k], s, tau)[0];
 }
 
 double Disturbance::integral2(double t) const {
@@ -233,9 +232,9 @@ double Disturbance::integral2(double t) const {
   const std::size_t k = std::size_t(i);
   const double tau = t - double(i) * piece_s_;
   if (c_.kind == DisturbanceClassKind::kPiecewiseConstant)
-    return i2_[k] + i1_[k] * tau + 0.5 * p_[k] * tau * tau;
+    return i2_[k] + i1_[k] * tau + linear_piece_integrals(p_[k], 0.0, tau)[1];
   const double s = (nodes_[k + 1] - nodes_[k]) / piece_s_;
-  return i2_[k] + i1_[k] * tau + 0.5 * nodes_[k] * tau * tau + s * tau * tau * tau / 6.0;
+  return i2_[k] + i1_[k] * tau + linear_piece_integrals(nodes_[k], s, tau)[1];
 }
 
 }  // namespace qc

@@ -15,6 +15,7 @@
 /// The class also gives ∫_0^t d and ∫_0^t ∫_0^s d exactly (the inner loop's f = f0 + ∫ω and
 /// the plant's ∫f over a held interval, so that (14) is integrated exactly).
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,16 @@ struct DisturbanceClass {
   /// The largest |d(t)| any member can have (D, or K·A for sinusoids).
   double amplitude_bound() const;
 };
+
+/// The first two integrals of a linear piece d(s) = v + slope·s from its start:
+/// (∫_0^τ d, ∫_0^τ ∫_0^s d) = (v τ + slope τ²/2, v τ²/2 + slope τ³/6), exact, on scalar `S`
+/// (double for qc::Disturbance, an AD scalar for the Ipopt transcription; a constant piece has
+/// slope 0).
+template <class S>
+std::array<S, 2> linear_piece_integrals(const S& v, const S& slope, double tau) {
+  return {S(v * tau + 0.5 * slope * tau * tau),
+          S(0.5 * v * tau * tau + slope * (tau * tau * tau / 6.0))};
+}
 
 /// A member of a class: d(t) and its first two integrals from 0, all exact.
 class Disturbance {

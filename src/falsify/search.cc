@@ -198,16 +198,17 @@ MethodResult run_ipopt_method(const FalsifyProblem& pr, const SearchOptions& o) 
   r.method = FalsifyMethod::kIpopt;
   TranscriptionOptions to;
   to.max_iterations = o.ipopt_max_iterations;
-  const TranscriptionResult t = transcribe_peak_position_error(pr, to);
+  const TranscriptionResult t = transcribe_worst_case(pr, to);
   r.optimizer_status = t.status;
   r.error = t.error;
   r.iterations = t.iterations;
-  if (t.controls.empty()) return r;
+  if (t.parameters.empty()) return r;
   // The transcribed solution re-simulated with the project's integrator: THAT is the value.
   Recorder rec{&pr, &r, 1, -std::numeric_limits<double>::infinity(), {}};
-  rec.evaluate_and_offer(t.controls);
+  rec.evaluate_and_offer(t.parameters);
   r.best.extras.push_back({"transcribed_value", t.transcribed_value});
   r.best.extras.push_back({"ipopt_function_evaluations", double(t.function_evaluations)});
+  r.best.extras.push_back({"ipopt_sign", t.sign});
   return r;
 }
 
@@ -244,11 +245,12 @@ FalsifyMethod parse_falsify_method(const std::string& w) {
                      ": unknown method (allowed: random, isres, crs2, direct-l, mlsl, ipopt, all)");
 }
 
+std::string method_unsupported_reason(FalsifyMethod m, const FalsifyProblem& pr) {
+  return m == FalsifyMethod::kIpopt ? ipopt_unsupported_reason(pr) : std::string();
+}
+
 bool method_applies(FalsifyMethod m, const FalsifyProblem& pr) {
-  if (m != FalsifyMethod::kIpopt) return true;
-  return pr.system == FalsifySystem::kErrorSystem &&
-         pr.objective == FalsifyObjective::kPeakPositionError &&
-         pr.disturbance.kind == DisturbanceClassKind::kPiecewiseConstant;
+  return method_unsupported_reason(m, pr).empty();
 }
 
 void SearchOptions::validate() const {

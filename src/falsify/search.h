@@ -10,9 +10,10 @@
 ///  - isres, crs2, direct-l, mlsl: NLopt's GN_ISRES, GN_CRS2_LM, GN_DIRECT_L and GN_MLSL_LDS
 ///               (with LN_BOBYQA as its local method) on (1 - polish_fraction) of the budget,
 ///               then an LN_BOBYQA polish from the best point on the rest;
-///  - ipopt:     direct transcription (falsify/transcription.h) of error-system /
-///               peak-position-error with piecewise-constant d; its solution is re-simulated
-///               by evaluate() and that value is the one reported.
+///  - ipopt:     direct transcription (falsify/transcription.h, multiple shooting over the
+///               pieces) of error-system / peak-position-error and inner-loop /
+///               peak-eso-error, m1, zeta-peak, with piecewise-constant or piecewise-linear d;
+///               its solution is re-simulated by evaluate() and that value is the one reported.
 /// A search never proves: the verdict is counterexample (qc::Verdict::kFalsified) when the
 /// best value exceeds the claim's threshold, else none-found-within-budget (kUndecided).
 
@@ -31,9 +32,11 @@ const char* to_string(FalsifyMethod m);                    ///< "random", "isres
 FalsifyMethod parse_falsify_method(const std::string& w);  ///< throws InvalidInput
 /// Every method, in the order `--method all` runs them.
 std::vector<FalsifyMethod> all_falsify_methods();
-/// Whether `m` can run on `problem` (ipopt: error-system, peak-position-error,
-/// piecewise-constant only).
+/// Whether `m` can run on `problem` (ipopt: when ipopt_unsupported_reason() of
+/// falsify/transcription.h is empty).
 bool method_applies(FalsifyMethod m, const FalsifyProblem& problem);
+/// Why `m` cannot run on `problem`, naming the combination ("" when it can).
+std::string method_unsupported_reason(FalsifyMethod m, const FalsifyProblem& problem);
 
 struct SearchOptions {
   long budget = 500;             ///< simulations per method (> 0)

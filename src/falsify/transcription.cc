@@ -7,10 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
 
+#include "control/error_systems.h"
 #include "core/autodiff.h"
 #include "core/error.h"
+#include "core/scalar.h"
 #include "falsify/error_system.h"
+#include "lyapunov/inner_loop_lyapunov.h"
 
 namespace qc {
 
@@ -73,55 +77,142 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
   return "Unknown_Status";
 }
 
-/// The transcription as an Ipopt TNLP: multiple shooting with one shooting interval per piece
-/// of the control. Variables: the states x_0..x_N at the piece boundaries (2 each), then
-/// d_0..d_{N-1}; constraints: x_{j+1} - Φ_j(x_j, d_j) = 0, Φ_j the piece's `steps_per_piece`
-/// RK4 steps.
-class ErrorSystemTnlp : public Ipopt::TNLP {
+/// AD scalar of a piece map: at most 4 states and 2 controls (fixed size, no allocation).
+constexpr int kAdSize = 6;
+using PieceAd = AutoDiffN<kAdSize>;
+
+constexpr double kTwoPi = 2.0 * kPi;
+
+bool is_piecewise_linear(const FalsifyProblem& pr) {
+  return pr.disturbance.kind == DisturbanceClassKind::kPiecewiseLinear;
+}
+
+/// The integration grid: sample period (RK4 step or T), samples and samples per piece.
+struct Grid {
+  double dt = 0.0;
+  long steps = 0;
+  long per_piece = 0;
+  double piece_s = 0.0;
+};
+
+Grid grid_of(const FalsifyProblem& pr) {
+  Grid g;
+  const bool error = pr.system == FalsifySystem::kErrorSystem;
+  g.dt = error ? pr.error.step_s : pr.inner.sample_period_s;
+  const double horizon = error ? pr.error.horizon_s : pr.inner.horizon_s;
+  g.steps = std::lround(horizon / g.dt);
+  g.per_piece = g.steps / pr.disturbance.pieces;
+  g.piece_s = horizon / double(pr.disturbance.pieces);
+  return g;
+}
+
+/// Runs `count` samples of piece `piece` from x (the piece's first sample onwards) with the
+/// piece's disturbance d(τ) = c0 + (c1 - c0)·τ/Δ, τ from the piece's start (c1 = c0 for a
+/// constant piece). The one templated equation of each system, on scalar S.
+template <class S>
+std::array<S, 4> advance_piece(const FalsifyProblem& pr, const Grid& g, long piece, long count,
+                               std::array<S, 4> x, const S& c0, const S& c1) {
+  const S slope = S((c1 - c0) / g.piece_s);
+  const double t_piece = double(piece) * g.piece_s;
+  const long k0 = piece * g.per_piece;
+  if (pr.system == FalsifySystem::kErrorSystem) {
+    std::array<S, 2> e{x[0], x[1]};
+    for (long s = 0; s < count; ++s) {
+      const double t = double(k0 + s) * g.dt;
+      e = error_system_rk4_step<S>(pr.error.gains, e, t, g.dt, [&](double ts) {
+        return S(c0 + slope * (ts - t_piece));  // (7)-(9) with this piece's d
+      });
+    }
+    return {e[0], e[1], x[2], x[3]};
+  }
+  const InnerLoopSetup& in = pr.inner;
+  const double T = g.dt;
+  const double wv = kTwoPi * in.v_frequency_hz;
+  AdrcAxisControllerOf<S> ctl(in.params.template cast<S>(), S(T), false);
+  ctl.reset(x[1], x[2]);
+  S x1 = x[0], f = x[3];
+  for (long s = 0; s < count; ++s) {
+    const double t = double(k0 + s) * T;
+    const double v = in.v_amplitude * std::sin(wv * t);
+    const AxisCommandOf<S> c = ctl.step_rate(S(v), x1);  // (20) from z[k], then (16)-(17)
+    // f' = ω linear on the period: ω(t) = c0 + slope·(t - t_piece); exact integrals.
+    const S w_start = S(c0 + slope * (t - t_piece));
+    const std::array<S, 2> integrals = linear_piece_integrals<S>(w_start, slope, T);
+    x1 = inner_loop_plant_zoh_step(x1, S(f * T + integrals[1]), S(in.b_true), c.torque_Nm, T);
+    f = S(f + integrals[0]);
+  }
+  return {x1, ctl.eso().z1(), ctl.eso().z2(), f};
+}
+
+/// The objective's quantity at sample k of state x (see the file comment).
+template <class S>
+S end_quantity(const FalsifyProblem& pr, const Grid& g, long k, const std::array<S, 4>& x) {
+  if (pr.system == FalsifySystem::kErrorSystem) return x[0];
+  const InnerLoopSetup& in = pr.inner;
+  const double t = double(k) * g.dt;
+  const double wv = kTwoPi * in.v_frequency_hz;
+  const S e1 = S(x[1] - x[0]);  // z1 - x1
+  switch (pr.objective) {
+    case FalsifyObjective::kPeakEsoError:
+      return in.eso_error_component == 1 ? e1 : S(x[2] - x[3]);  // e2 = z2 - f
+    case FalsifyObjective::kM1:
+      return S(inner_loop_drive(in.params.eso, S(in.v_amplitude * wv * std::cos(wv * t)), e1));
+    default:  // zeta-peak: ζ = v - z1
+      return S(in.v_amplitude * std::sin(wv * t) - x[1]);
+  }
+}
+
+/// Samples of the last piece the objective runs before its quantity: the error system's
+/// last sample is the horizon; the inner loop's analysis skips the last row (no central
+/// difference), so its last counted sample is one before.
+long end_steps(const FalsifyProblem& pr, const Grid& g) {
+  return pr.system == FalsifySystem::kErrorSystem ? g.per_piece : g.per_piece - 1;
+}
+
+/// Φ_j (count samples) in double.
+std::array<double, 4> piece_value(const FalsifyProblem& pr, const Grid& g, long j, long count,
+                                  const std::array<double, 4>& x, double c0, double c1) {
+  return advance_piece<double>(pr, g, j, count, x, c0, c1);
+}
+
+/// AD seeds of a piece: the ns states then the nc controls.
+struct AdPiece {
+  std::array<PieceAd, 4> x;
+  PieceAd c0, c1;
+};
+AdPiece seed_piece(int ns, int nc, const std::array<double, 4>& x, double c0, double c1) {
+  AdPiece a;
+  for (int i = 0; i < 4; ++i)
+    a.x[std::size_t(i)] = i < ns ? make_variable_n<kAdSize>(x[std::size_t(i)], i) : PieceAd(0.0);
+  a.c0 = make_variable_n<kAdSize>(c0, ns);
+  a.c1 = nc == 2 ? make_variable_n<kAdSize>(c1, ns + 1) : a.c0;
+  return a;
+}
+
+/// The transcription as an Ipopt TNLP: multiple shooting with one shooting interval per piece.
+/// Variables: the states x_0..x_N at the piece boundaries (ns each), then the controls (N per
+/// piece values, or N + 1 nodes); constraints: x_{j+1} - Φ_j(x_j, controls_j) = 0, then for
+/// piecewise-linear -R·Δ <= d_{j+1} - d_j <= R·Δ.
+class ShootingTnlp : public Ipopt::TNLP {
  public:
-  ErrorSystemTnlp(const FalsifyProblem& pr, TranscriptionResult* out)
-      : g_(pr.error.gains),
-        h_(pr.error.step_s),
-        k_(std::lround(pr.error.horizon_s / pr.error.step_s)),
-        n_pieces_(pr.disturbance.pieces),
-        bound_(pr.disturbance.bound),
-        x0_{pr.error.e1_0, pr.error.e2_0},
+  ShootingTnlp(const FalsifyProblem& pr, double sign, TranscriptionResult* out)
+      : pr_(pr),
+        g_(grid_of(pr)),
+        n_(pr.disturbance.pieces),
+        ns_(transcription_state_count(pr)),
+        nc_(transcription_piece_control_count(pr)),
+        sign_(sign),
         out_(out) {
-    steps_per_piece_ = k_ / n_pieces_;
-  }
-
-  /// Φ_j over piece j from x with control d, and its Jacobian by forward AD.
-  StepJacobian piece_map(long j, const std::array<double, 2>& x, double d) const {
-    const std::array<StepAd, 2> xa0{StepAd(x[0], 3, 0), StepAd(x[1], 3, 1)};
-    const StepAd da(d, 3, 2);
-    std::array<StepAd, 2> xa = xa0;
-    for (long s = 0; s < steps_per_piece_; ++s) {
-      const double t = double(j * steps_per_piece_ + s) * h_;
-      xa = error_system_rk4_step<StepAd>(g_, xa, t, h_, [&da](double) { return da; });
-    }
-    StepJacobian r;
-    for (std::size_t i = 0; i < 2; ++i) {
-      r.next[i] = xa[i].value();
-      for (std::size_t q = 0; q < 3; ++q) r.jacobian[i][q] = xa[i].derivatives()[Eigen::Index(q)];
-    }
-    return r;
-  }
-
-  /// Φ_j in double (the constraint values).
-  std::array<double, 2> piece_value(long j, std::array<double, 2> x, double d) const {
-    for (long s = 0; s < steps_per_piece_; ++s) {
-      const double t = double(j * steps_per_piece_ + s) * h_;
-      x = error_system_rk4_step<double>(g_, x, t, h_, [d](double) { return d; });
-    }
-    return x;
+    const auto x0 = transcription_initial_state(pr);
+    for (int i = 0; i < ns_; ++i) x0_[std::size_t(i)] = x0[std::size_t(i)];
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
-    n = Index(2 * (n_pieces_ + 1) + n_pieces_);
-    m = Index(2 * n_pieces_);
-    nnz_jac_g = Index(8 * n_pieces_);  // per piece: I on x_{j+1} (2), -∂Φ/∂x_j (4), -∂Φ/∂d (2)
-    nnz_h_lag = 0;                     // limited-memory Hessian
+    n = Index(ns_ * (n_ + 1) + controls());
+    m = Index(ns_ * n_ + rate_rows());
+    nnz_jac_g = Index(n_ * ns_ * (1 + ns_ + nc_) + 2 * rate_rows());
+    nnz_h_lag = 0;  // limited-memory Hessian
     index_style = C_STYLE;
     return true;
   }
@@ -132,130 +223,185 @@ class ErrorSystemTnlp : public Ipopt::TNLP {
       x_l[i] = -kNoBound;
       x_u[i] = kNoBound;
     }
-    x_l[0] = x_u[0] = x0_[0];  // the initial state is fixed
-    x_l[1] = x_u[1] = x0_[1];
-    for (long j = 0; j < n_pieces_; ++j) {
-      x_l[control_index(j)] = -bound_;
-      x_u[control_index(j)] = bound_;
+    for (int i = 0; i < ns_; ++i) x_l[i] = x_u[i] = x0_[std::size_t(i)];  // fixed start
+    for (long q = 0; q < controls(); ++q) {
+      x_l[control_index(q)] = -pr_.disturbance.bound;
+      x_u[control_index(q)] = pr_.disturbance.bound;
     }
     for (Index i = 0; i < m; ++i) g_l[i] = g_u[i] = 0.0;
+    const double step = pr_.disturbance.rate_bound * g_.piece_s;  // |d'| <= R on a piece
+    for (long j = 0; j < rate_rows(); ++j) {
+      g_l[ns_ * n_ + j] = -step;
+      g_u[ns_ * n_ + j] = step;
+    }
     return true;
   }
 
   bool get_starting_point(Index, bool init_x, Number* x, bool, Number*, Number*, Index, bool,
                           Number*) override {
     if (!init_x) return false;
-    // Controls at kStartShare·D, states simulated from them (a feasible start).
-    std::array<double, 2> s = x0_;
-    for (long j = 0; j < n_pieces_; ++j) x[control_index(j)] = kStartShare * bound_;
-    for (long j = 0; j <= n_pieces_; ++j) {
-      x[2 * j] = s[0];
-      x[2 * j + 1] = s[1];
-      if (j == n_pieces_) break;
-      s = piece_value(j, s, kStartShare * bound_);
+    // Controls at sign·kStartShare·D (slope 0 for the nodes: feasible), states simulated.
+    const double c = sign_ * kStartShare * pr_.disturbance.bound;
+    for (long q = 0; q < controls(); ++q) x[control_index(q)] = c;
+    std::array<double, 4> s = x0_;
+    for (long j = 0; j <= n_; ++j) {
+      for (int i = 0; i < ns_; ++i) x[state_index(j, i)] = s[std::size_t(i)];
+      if (j == n_) break;
+      s = piece_value(pr_, g_, j, g_.per_piece, s, c, c);
     }
     return true;
   }
 
   bool eval_f(Index, const Number* x, bool, Number& obj) override {
-    obj = -x[2 * n_pieces_];  // maximise x̃1(horizon)
-    return true;
+    return guarded([&] {
+      const long j = n_ - 1;
+      const auto end = piece_value(pr_, g_, j, end_steps(pr_, g_), node(x, j), c0(x, j), c1(x, j));
+      obj = -sign_ * end_quantity<double>(pr_, g_, j * g_.per_piece + end_steps(pr_, g_), end);
+    });
   }
 
-  bool eval_grad_f(Index n, const Number*, bool, Number* grad) override {
-    std::fill(grad, grad + n, 0.0);
-    grad[2 * n_pieces_] = -1.0;
-    return true;
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    return guarded([&] {
+      std::fill(grad, grad + n, 0.0);
+      const long j = n_ - 1;
+      const AdPiece a = seed_piece(ns_, nc_, node(x, j), c0(x, j), c1(x, j));
+      const auto end = advance_piece<PieceAd>(pr_, g_, j, end_steps(pr_, g_), a.x, a.c0, a.c1);
+      const PieceAd q = end_quantity<PieceAd>(pr_, g_, j * g_.per_piece + end_steps(pr_, g_), end);
+      for (int i = 0; i < ns_; ++i) grad[state_index(j, i)] = -sign_ * q.derivatives()[i];
+      for (int r = 0; r < nc_; ++r)
+        grad[control_index(piece_control(j, r))] += -sign_ * q.derivatives()[ns_ + r];
+    });
   }
 
   bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
-    ++out_->function_evaluations;
-    for (long j = 0; j < n_pieces_; ++j) {
-      const auto next = piece_value(j, {x[2 * j], x[2 * j + 1]}, x[control_index(j)]);
-      g[2 * j] = x[2 * (j + 1)] - next[0];
-      g[2 * j + 1] = x[2 * (j + 1) + 1] - next[1];
-    }
-    return true;
+    return guarded([&] {
+      ++out_->function_evaluations;
+      for (long j = 0; j < n_; ++j) {
+        const auto next = piece_value(pr_, g_, j, g_.per_piece, node(x, j), c0(x, j), c1(x, j));
+        for (int i = 0; i < ns_; ++i)
+          g[ns_ * j + i] = x[state_index(j + 1, i)] - next[std::size_t(i)];
+      }
+      for (long j = 0; j < rate_rows(); ++j)
+        g[ns_ * n_ + j] = x[control_index(j + 1)] - x[control_index(j)];
+    });
   }
 
   bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* rows, Index* cols,
                   Number* values) override {
     if (values == nullptr) {
       Index e = 0;
-      for (long j = 0; j < n_pieces_; ++j) {
-        const Index cj = control_index(j);
-        for (Index r = 0; r < 2; ++r) {
-          const Index row = Index(2 * j) + r;
-          rows[e] = row, cols[e++] = Index(2 * (j + 1)) + r;
-          rows[e] = row, cols[e++] = Index(2 * j);
-          rows[e] = row, cols[e++] = Index(2 * j + 1);
-          rows[e] = row, cols[e++] = cj;
+      for (long j = 0; j < n_; ++j) {
+        for (int r = 0; r < ns_; ++r) {
+          const Index row = Index(ns_ * j + r);
+          rows[e] = row, cols[e++] = state_index(j + 1, r);
+          for (int i = 0; i < ns_; ++i) rows[e] = row, cols[e++] = state_index(j, i);
+          for (int q = 0; q < nc_; ++q)
+            rows[e] = row, cols[e++] = control_index(piece_control(j, q));
         }
+      }
+      for (long j = 0; j < rate_rows(); ++j) {
+        const Index row = Index(ns_ * n_ + j);
+        rows[e] = row, cols[e++] = control_index(j + 1);
+        rows[e] = row, cols[e++] = control_index(j);
       }
       return true;
     }
-    Index e = 0;
-    for (long j = 0; j < n_pieces_; ++j) {
-      const StepJacobian sj = piece_map(j, {x[2 * j], x[2 * j + 1]}, x[control_index(j)]);
-      for (int r = 0; r < 2; ++r) {
-        values[e++] = 1.0;
-        values[e++] = -sj.jacobian[std::size_t(r)][0];
-        values[e++] = -sj.jacobian[std::size_t(r)][1];
-        values[e++] = -sj.jacobian[std::size_t(r)][2];
+    return guarded([&] {
+      Index e = 0;
+      for (long j = 0; j < n_; ++j) {
+        const AdPiece a = seed_piece(ns_, nc_, node(x, j), c0(x, j), c1(x, j));
+        const auto next = advance_piece<PieceAd>(pr_, g_, j, g_.per_piece, a.x, a.c0, a.c1);
+        for (int r = 0; r < ns_; ++r) {
+          const auto& d = next[std::size_t(r)].derivatives();
+          values[e++] = 1.0;
+          for (int i = 0; i < ns_ + nc_; ++i) values[e++] = -d[i];
+        }
       }
-    }
-    return true;
+      for (long j = 0; j < rate_rows(); ++j) {
+        values[e++] = 1.0;
+        values[e++] = -1.0;
+      }
+    });
   }
 
   void finalize_solution(Ipopt::SolverReturn, Index, const Number* x, const Number*, const Number*,
                          Index, const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
-    out_->controls.resize(std::size_t(n_pieces_));
-    for (long j = 0; j < n_pieces_; ++j)
-      out_->controls[std::size_t(j)] = std::clamp(x[control_index(j)], -bound_, bound_);
+    const double bound = pr_.disturbance.bound;
+    out_->controls.resize(std::size_t(controls()));
+    for (long q = 0; q < controls(); ++q)
+      out_->controls[std::size_t(q)] = std::clamp(x[control_index(q)], -bound, bound);
     out_->transcribed_value = -obj;
   }
 
+  std::string callback_error;  ///< the first exception a callback threw
+
+  /// D·max_j |∂objective/∂control_j| at the starting point: how much the objective can move
+  /// over the controls' range, the scale Ipopt's objective is divided by.
+  double start_objective_range() {
+    Index n = 0, m = 0, nj = 0, nh = 0;
+    IndexStyleEnum style = C_STYLE;
+    get_nlp_info(n, m, nj, nh, style);
+    std::vector<Number> x(static_cast<std::size_t>(n)), grad(static_cast<std::size_t>(n));
+    get_starting_point(n, true, x.data(), false, nullptr, nullptr, m, false, nullptr);
+    if (!eval_grad_f(n, x.data(), true, grad.data())) return 0.0;
+    double g = 0.0;
+    for (long q = 0; q < controls(); ++q)
+      g = std::fmax(g, std::abs(grad[std::size_t(control_index(q))]));
+    return g * pr_.disturbance.bound;
+  }
+
  private:
-  Index control_index(long j) const { return Index(2 * (n_pieces_ + 1) + j); }
-  PositionAxisGains g_;
-  double h_;
-  long k_;
-  long n_pieces_;
-  long steps_per_piece_ = 1;
-  double bound_;
-  std::array<double, 2> x0_;
+  long controls() const { return nc_ == 2 ? n_ + 1 : n_; }
+  long rate_rows() const { return nc_ == 2 ? n_ : 0; }
+  Index state_index(long j, int i) const { return Index(ns_ * j + i); }
+  Index control_index(long q) const { return Index(ns_ * (n_ + 1) + q); }
+  long piece_control(long j, int r) const { return j + r; }
+  std::array<double, 4> node(const Number* x, long j) const {
+    std::array<double, 4> s{0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < ns_; ++i) s[std::size_t(i)] = x[state_index(j, i)];
+    return s;
+  }
+  double c0(const Number* x, long j) const { return x[control_index(j)]; }
+  double c1(const Number* x, long j) const { return x[control_index(nc_ == 2 ? j + 1 : j)]; }
+  /// Runs a callback body; an exception becomes `false` (Ipopt then stops or backtracks) and
+  /// is kept for the report.
+  template <class F>
+  bool guarded(F&& body) {
+    try {
+      body();
+      return true;
+    } catch (const std::exception& e) {
+      if (callback_error.empty()) callback_error = e.what();
+      return false;
+    }
+  }
+
+  const FalsifyProblem& pr_;
+  Grid g_;
+  long n_;
+  int ns_, nc_;
+  double sign_;
+  std::array<double, 4> x0_{0.0, 0.0, 0.0, 0.0};
   TranscriptionResult* out_;
 };
 
-}  // namespace
-
-StepJacobian error_system_step_jacobian(const PositionAxisGains& g, const std::array<double, 2>& x,
-                                        double d, double t_s, double h_s) {
-  const std::array<StepAd, 2> xa{StepAd(x[0], 3, 0), StepAd(x[1], 3, 1)};
-  const StepAd da(d, 3, 2);
-  const auto next = error_system_rk4_step<StepAd>(g, xa, t_s, h_s, [&da](double) { return da; });
-  StepJacobian r;
-  for (std::size_t i = 0; i < 2; ++i) {
-    r.next[i] = next[i].value();
-    for (std::size_t j = 0; j < 3; ++j) r.jacobian[i][j] = next[i].derivatives()[Eigen::Index(j)];
-  }
-  return r;
+/// The class's parameter vector of transcription controls (piecewise-linear: the first node
+/// and the slopes, which the class's clamp leaves unchanged since every node is in [-D, D]).
+std::vector<double> class_parameters(const FalsifyProblem& pr, const std::vector<double>& u) {
+  if (!is_piecewise_linear(pr)) return u;
+  const double piece_s = grid_of(pr).piece_s, r = pr.disturbance.rate_bound;
+  std::vector<double> p(u.size());
+  p[0] = u[0];
+  for (std::size_t i = 1; i < u.size(); ++i) p[i] = std::clamp((u[i] - u[i - 1]) / piece_s, -r, r);
+  return p;
 }
 
-TranscriptionResult transcribe_peak_position_error(const FalsifyProblem& pr,
-                                                   const TranscriptionOptions& o) {
-  if (pr.system != FalsifySystem::kErrorSystem ||
-      pr.objective != FalsifyObjective::kPeakPositionError ||
-      pr.disturbance.kind != DisturbanceClassKind::kPiecewiseConstant) {
-    throw InvalidInput(
-        "method = ipopt: applies to system error-system, objective peak-position-error, class "
-        "piecewise-constant only");
-  }
-  const long k = std::lround(pr.error.horizon_s / pr.error.step_s);
-  require(k % pr.disturbance.pieces == 0, "pieces", pr.disturbance.pieces,
-          "a divisor of the number of RK4 steps " + std::to_string(k) + " (for ipopt)");
+/// One Ipopt solve with the given sign.
+TranscriptionResult solve_one_sign(const FalsifyProblem& pr, const TranscriptionOptions& o,
+                                   double sign) {
   TranscriptionResult out;
+  out.sign = sign;
   try {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->Options()->SetIntegerValue("print_level", o.print_level);
@@ -272,16 +418,134 @@ TranscriptionResult transcribe_peak_position_error(const FalsifyProblem& pr,
       out.error = "Ipopt initialisation failed";
       return out;
     }
-    Ipopt::SmartPtr<Ipopt::TNLP> nlp = new ErrorSystemTnlp(pr, &out);
+    auto* tnlp = new ShootingTnlp(pr, sign, &out);
+    Ipopt::SmartPtr<Ipopt::TNLP> nlp = tnlp;
+    // The objective's own scale varies by orders (x̃1 in m, e1 ~ W/β2' ~ 1e-3 rad/s): divided
+    // by its range over the controls at the start, a full move of the controls changes it by
+    // O(1), which is what the constant limited-memory curvature assumes.
+    const double range = tnlp->start_objective_range();
+    if (range > 0.0 && std::isfinite(range))
+      app->Options()->SetNumericValue("obj_scaling_factor", 1.0 / range);
     st = app->OptimizeTNLP(nlp);
     out.status = status_name(st);
     out.solved = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
+    out.error = tnlp->callback_error;
     if (Ipopt::IsValid(app->Statistics())) out.iterations = app->Statistics()->IterationCount();
   } catch (const std::exception& e) {
     out.error = e.what();
     if (out.status.empty()) out.status = "exception";
   }
+  if (!out.controls.empty()) out.parameters = class_parameters(pr, out.controls);
   return out;
+}
+
+}  // namespace
+
+StepJacobian error_system_step_jacobian(const PositionAxisGains& g, const std::array<double, 2>& x,
+                                        double d, double t_s, double h_s) {
+  const std::array<StepAd, 2> xa{StepAd(x[0], 3, 0), StepAd(x[1], 3, 1)};
+  const StepAd da(d, 3, 2);
+  const auto next = error_system_rk4_step<StepAd>(g, xa, t_s, h_s, [&da](double) { return da; });
+  StepJacobian r;
+  for (std::size_t i = 0; i < 2; ++i) {
+    r.next[i] = next[i].value();
+    for (std::size_t j = 0; j < 3; ++j) r.jacobian[i][j] = next[i].derivatives()[Eigen::Index(j)];
+  }
+  return r;
+}
+
+std::string ipopt_unsupported_reason(const FalsifyProblem& pr) {
+  const std::string combination = std::string("system ") + to_string(pr.system) + ", objective " +
+                                  to_string(pr.objective) + ", class " +
+                                  to_string(pr.disturbance.kind);
+  const std::string allowed =
+      " (ipopt transcribes error-system with peak-position-error and inner-loop with "
+      "peak-eso-error, m1 or zeta-peak, on the classes piecewise-constant and piecewise-linear)";
+  const bool error = pr.system == FalsifySystem::kErrorSystem;
+  const bool objective_ok = error ? pr.objective == FalsifyObjective::kPeakPositionError
+                                  : (pr.objective == FalsifyObjective::kPeakEsoError ||
+                                     pr.objective == FalsifyObjective::kM1 ||
+                                     pr.objective == FalsifyObjective::kZetaPeak);
+  if (!objective_ok || pr.disturbance.kind == DisturbanceClassKind::kSinusoids)
+    return "method = ipopt: does not apply to " + combination + allowed;
+  const Grid g = grid_of(pr);
+  if (g.steps % pr.disturbance.pieces != 0 || g.per_piece < 2) {
+    return "method = ipopt: pieces = " + std::to_string(pr.disturbance.pieces) +
+           " must divide the " + std::to_string(g.steps) +
+           (error ? " RK4 steps" : " controller samples") +
+           " of the horizon into pieces of at least 2 (" + combination + ")";
+  }
+  return "";
+}
+
+int transcription_state_count(const FalsifyProblem& pr) {
+  return pr.system == FalsifySystem::kErrorSystem ? 2 : 4;
+}
+
+int transcription_piece_control_count(const FalsifyProblem& pr) {
+  return is_piecewise_linear(pr) ? 2 : 1;
+}
+
+std::vector<double> transcription_initial_state(const FalsifyProblem& pr) {
+  if (pr.system == FalsifySystem::kErrorSystem) return {pr.error.e1_0, pr.error.e2_0};
+  return {0.0, 0.0, 0.0, pr.inner.f0};  // the inner loop starts at rest, ESO at z = 0
+}
+
+namespace {
+std::array<double, 4> as_state(const FalsifyProblem& pr, const std::vector<double>& state,
+                               const std::vector<double>& controls) {
+  require(int(state.size()) == transcription_state_count(pr), "state size", state.size(),
+          std::to_string(transcription_state_count(pr)));
+  require(int(controls.size()) == transcription_piece_control_count(pr), "controls size",
+          controls.size(), std::to_string(transcription_piece_control_count(pr)));
+  std::array<double, 4> s{0.0, 0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < state.size(); ++i) s[i] = state[i];
+  return s;
+}
+}  // namespace
+
+std::vector<double> transcription_piece_value(const FalsifyProblem& pr, long piece,
+                                              const std::vector<double>& state,
+                                              const std::vector<double>& controls) {
+  const std::array<double, 4> s = as_state(pr, state, controls);
+  const Grid g = grid_of(pr);
+  const auto next = piece_value(pr, g, piece, g.per_piece, s, controls.front(), controls.back());
+  return std::vector<double>(next.begin(), next.begin() + long(state.size()));
+}
+
+PieceJacobian transcription_piece_jacobian(const FalsifyProblem& pr, long piece,
+                                           const std::vector<double>& state,
+                                           const std::vector<double>& controls) {
+  const std::array<double, 4> s = as_state(pr, state, controls);
+  const Grid g = grid_of(pr);
+  const int ns = int(state.size()), nc = int(controls.size());
+  const AdPiece a = seed_piece(ns, nc, s, controls.front(), controls.back());
+  const auto next = advance_piece<PieceAd>(pr, g, piece, g.per_piece, a.x, a.c0, a.c1);
+  PieceJacobian r;
+  for (int i = 0; i < ns; ++i) {
+    r.next.push_back(next[std::size_t(i)].value());
+    std::vector<double> row;
+    for (int q = 0; q < ns + nc; ++q) row.push_back(next[std::size_t(i)].derivatives()[q]);
+    r.jacobian.push_back(row);
+  }
+  return r;
+}
+
+TranscriptionResult transcribe_worst_case(const FalsifyProblem& pr, const TranscriptionOptions& o) {
+  const std::string why = ipopt_unsupported_reason(pr);
+  if (!why.empty()) throw InvalidInput(why);
+  TranscriptionResult plus = solve_one_sign(pr, o, 1.0);
+  TranscriptionResult minus = solve_one_sign(pr, o, -1.0);
+  const auto resimulated = [&pr](const TranscriptionResult& t) {
+    return t.parameters.empty() ? -std::numeric_limits<double>::infinity()
+                                : evaluate(pr, t.parameters).value;
+  };
+  TranscriptionResult best = resimulated(minus) > resimulated(plus) ? minus : plus;
+  best.status = "+: " + plus.status + "; -: " + minus.status;
+  best.iterations = plus.iterations + minus.iterations;
+  best.function_evaluations = plus.function_evaluations + minus.function_evaluations;
+  if (best.error.empty()) best.error = plus.error.empty() ? minus.error : plus.error;
+  return best;
 }
 
 }  // namespace qc

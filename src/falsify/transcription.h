@@ -1,15 +1,26 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// @file
-/// Direct transcription (multiple shooting on the RK4 grid) of the error-system worst case
-/// for Ipopt: the disturbance is the control, piecewise constant on the class's N pieces, with
-/// its bound |d_j| <= D as variable bounds; the states x_k = (x̃1, x̃2) at every RK4 node are
-/// variables tied by the defects x_{k+1} - Φ(x_k, d_j(k)) = 0, Φ the RK4 step of
-/// falsify/error_system.h (the same step evaluate() takes). The objective maximises x̃1 at
-/// the horizon (by the odd symmetry of (7)-(9) from rest the sign is immaterial; the peak of
-/// the monotone worst case is at the horizon, proofs/worst_case.md). First derivatives are
-/// exact: the Jacobian of Φ by forward AD (Eigen's AutoDiffScalar with a fixed 3-vector over
-/// (x̃1, x̃2, d)) through the one templated equation; the Hessian is limited-memory.
+/// Direct transcription (multiple shooting over the class's pieces) of a worst-case problem
+/// for Ipopt. The disturbance is the control: per piece one value d_j (piecewise-constant) or
+/// the node values d_0..d_N of a continuous piecewise-linear d (piecewise-linear), with the
+/// class's bounds as constraints (|d_j| <= D as variable bounds, |d_{j+1} - d_j| <= R·Δ as
+/// linear constraints). The states at the piece boundaries are variables tied by the defects
+/// x_{j+1} - Φ_j(x_j, controls of piece j) = 0, where Φ_j runs the piece with the project's
+/// own templated equations on an AD scalar:
+///  - error-system: the RK4 step of falsify/error_system.h over (7)-(9) with d additive
+///    (state x̃1, x̃2);
+///  - inner-loop: the real qc::AdrcAxisControllerOf (ESO (16)-(17) forward Euler, NLSEF (20))
+///    at T on the plant (14) with f' = d, (14) stepped exactly by
+///    qc::inner_loop_plant_zoh_step with the exact piece integrals of
+///    qc::linear_piece_integrals (state x1, z1, z2, f).
+/// The objective is ±(the objective's quantity at the last sample the objective counts): x̃1
+/// at the horizon (peak-position-error), e1 or e2 (peak-eso-error), v' + β1·e1 (m1) or ζ
+/// (zeta-peak) at the last analysed sample; both signs are solved and the better one kept.
+/// The peak of a max-over-time objective is thereby placed at the end, which the free
+/// controls allow. First derivatives are exact (forward AD, qc::AutoDiffN, through the one
+/// templated equation); the Hessian is limited-memory. The transcribed solution is only a
+/// candidate: falsify/search.cc re-simulates it with evaluate() and reports that value.
 
 #include <array>
 #include <string>
@@ -28,6 +39,31 @@ struct StepJacobian {
 StepJacobian error_system_step_jacobian(const PositionAxisGains& g, const std::array<double, 2>& x,
                                         double d, double t_s, double h_s);
 
+/// Why Ipopt cannot transcribe `problem` ("" when it can): the system/objective/class
+/// combination, or pieces that do not lie on the integration grid. Names the combination.
+std::string ipopt_unsupported_reason(const FalsifyProblem& problem);
+
+/// Number of states of the transcription of `problem` (2 error-system, 4 inner-loop) and of
+/// controls per piece (1 piecewise-constant, 2 piecewise-linear: the piece's two nodes).
+int transcription_state_count(const FalsifyProblem& problem);
+int transcription_piece_control_count(const FalsifyProblem& problem);
+/// The state at the start (x̃1(0), x̃2(0)) or (x1 = 0, z1 = 0, z2 = 0, f0).
+std::vector<double> transcription_initial_state(const FalsifyProblem& problem);
+
+/// Φ_j: piece `piece` run from `state` with `controls` (length
+/// transcription_piece_control_count), in double.
+std::vector<double> transcription_piece_value(const FalsifyProblem& problem, long piece,
+                                              const std::vector<double>& state,
+                                              const std::vector<double>& controls);
+/// Φ_j and its Jacobian by forward AD: jacobian[i][q], q over the states then the controls.
+struct PieceJacobian {
+  std::vector<double> next;
+  std::vector<std::vector<double>> jacobian;
+};
+PieceJacobian transcription_piece_jacobian(const FalsifyProblem& problem, long piece,
+                                           const std::vector<double>& state,
+                                           const std::vector<double>& controls);
+
 struct TranscriptionOptions {
   int max_iterations = 200;
   double tolerance = 1e-9;  ///< Ipopt's tol
@@ -41,19 +77,22 @@ struct TranscriptionOptions {
 };
 
 struct TranscriptionResult {
-  std::string status;   ///< Ipopt's ApplicationReturnStatus by name ("Solve_Succeeded", ...)
-  bool solved = false;  ///< Solve_Succeeded or Solved_To_Acceptable_Level
+  std::string status;   ///< Ipopt's ApplicationReturnStatus by name, per sign ("+: ...; -: ...")
+  bool solved = false;  ///< Solve_Succeeded or Solved_To_Acceptable_Level for the kept sign
   std::string error;    ///< an exception caught from Ipopt or the callbacks
-  long iterations = 0;
+  long iterations = 0;  ///< summed over both signs
   long function_evaluations = 0;   ///< evaluations of the defects (each one simulation)
-  std::vector<double> controls;    ///< d_j of the final iterate, clamped to [-D, D]
-  double transcribed_value = 0.0;  ///< x̃1 at the horizon in the transcription
+  double sign = 1.0;               ///< the sign kept (+1: maximise the quantity, -1: minimise)
+  std::vector<double> controls;    ///< the controls of the kept sign, clamped to [-D, D]
+  std::vector<double> parameters;  ///< the class's parameter vector of those controls
+  double transcribed_value = 0.0;  ///< sign·quantity at the end in the transcription
 };
 
-/// Solves the transcription of `problem` (error-system, peak-position-error,
-/// piecewise-constant; the horizon a whole number of steps per piece). Throws InvalidInput if
-/// the problem is not of that form; an Ipopt failure is reported in the result.
-TranscriptionResult transcribe_peak_position_error(const FalsifyProblem& problem,
-                                                   const TranscriptionOptions& options = {});
+/// Solves the transcription of `problem` for both signs and keeps the one whose parameters
+/// re-simulate (evaluate()) to the larger objective. Throws InvalidInput if
+/// ipopt_unsupported_reason(problem) is not empty; an Ipopt failure is reported in the result
+/// (empty parameters when neither sign produced an iterate).
+TranscriptionResult transcribe_worst_case(const FalsifyProblem& problem,
+                                          const TranscriptionOptions& options = {});
 
 }  // namespace qc

@@ -49,6 +49,7 @@ TEST(FalsifySearchTest, EveryMethodButRandomComesWithinOnePercentOfAnalyticPeakA
   o.seed = 7;
   for (FalsifyMethod m : all_falsify_methods()) {
     if (m == FalsifyMethod::kRandom) continue;
+    ASSERT_TRUE(method_applies(m, p)) << to_string(m);
     const MethodResult r = run_method(p, m, o);
     SCOPED_TRACE(to_string(m));
     ASSERT_TRUE(r.produced_value) << r.optimizer_status << " " << r.error;
@@ -94,12 +95,22 @@ TEST(FalsifySearchTest, BadBudgetIsInvalidInput) {
   EXPECT_THROW(run_method(p, FalsifyMethod::kRandom, o), InvalidInput);
 }
 
-TEST(FalsifySearchTest, IpoptDoesNotApplyToInnerLoop) {
+TEST(FalsifySearchTest, IpoptAppliesToInnerLoopEsoErrorButNotToV3dotOrSinusoids) {
   FalsifyProblem p;
   p.system = FalsifySystem::kInnerLoop;
   p.objective = FalsifyObjective::kM1;
+  p.validate();
+  EXPECT_TRUE(method_applies(FalsifyMethod::kIpopt, p));
+  p.objective = FalsifyObjective::kV3dot;
   EXPECT_FALSE(method_applies(FalsifyMethod::kIpopt, p));
+  EXPECT_NE(method_unsupported_reason(FalsifyMethod::kIpopt, p).find("inner-loop"),
+            std::string::npos);
   EXPECT_TRUE(method_applies(FalsifyMethod::kIsres, p));
+  p.objective = FalsifyObjective::kM1;
+  p.disturbance.kind = DisturbanceClassKind::kSinusoids;
+  EXPECT_FALSE(method_applies(FalsifyMethod::kIpopt, p));
+  EXPECT_NE(method_unsupported_reason(FalsifyMethod::kIpopt, p).find("class sinusoids"),
+            std::string::npos);
 }
 
 }  // namespace
@@ -108,26 +119,39 @@ TEST(FalsifySearchTest, IpoptDoesNotApplyToInnerLoop) {
 namespace qc {
 namespace {
 
-TEST(FalsifySearchTest, EveryMethodButRandomFindsTheAnalyticWorstEsoErrorOfTheInnerLoop) {
-  // proofs/worst_case.md part A: sup |e1| = W/β2' under |ω| <= W (constant ω = ±W is worst).
-  FalsifyProblem p;
-  p.system = FalsifySystem::kInnerLoop;
-  p.objective = FalsifyObjective::kPeakEsoError;
-  p.disturbance.bound = 1000.0;
-  p.disturbance.pieces = 4;
-  p.inner.horizon_s = 0.3;
-  p.inner.settle_s = 0.1;
-  p.validate();
-  const EsoGains& g = p.inner.params.eso;
-  const double sup = p.disturbance.bound / (g.beta2 * std::pow(g.delta1, g.alpha - 1.0));
-  SearchOptions o;
-  o.budget = 150;
-  for (FalsifyMethod m : all_falsify_methods()) {
-    if (m == FalsifyMethod::kRandom || !method_applies(m, p)) continue;
-    const MethodResult r = run_method(p, m, o);
-    SCOPED_TRACE(to_string(m));
-    EXPECT_GE(r.best_value, 0.99 * sup);
-    EXPECT_LE(r.best_value, sup * (1.0 + 1e-9));
+TEST(FalsifySearchTest, EveryMethodButRandomFindsTheAnalyticWorstEsoErrorsOfTheInnerLoop) {
+  // proofs/worst_case.md part A: under |ω| <= W the worst errors of the discrete ESO (forward
+  // Euler at T, plant exact) are the fixed points under constant ω = ±W: |e1| = W/β2' and
+  // |e2| = W(β1/β2' - T/2), β2' = β2·δ1^(α-1) (fal's linear region: W/β2' < δ1).
+  for (int component : {1, 2}) {
+    FalsifyProblem p;
+    p.system = FalsifySystem::kInnerLoop;
+    p.objective = FalsifyObjective::kPeakEsoError;
+    p.inner.eso_error_component = component;
+    p.disturbance.bound = 1000.0;
+    p.disturbance.pieces = 4;
+    p.inner.horizon_s = 0.3;
+    p.inner.settle_s = 0.1;
+    p.validate();
+    const EsoGains& g = p.inner.params.eso;
+    const double b2 = g.beta2 * std::pow(g.delta1, g.alpha - 1.0);
+    const double w = p.disturbance.bound;
+    const double sup = component == 1 ? w / b2 : w * (g.beta1 / b2 - 0.5 * p.inner.sample_period_s);
+    ASSERT_LT(w / b2, g.delta1);  // the linear-region assumption holds
+    SearchOptions o;
+    o.budget = 150;
+    int ran = 0;
+    for (FalsifyMethod m : all_falsify_methods()) {
+      if (m == FalsifyMethod::kRandom) continue;
+      ASSERT_TRUE(method_applies(m, p)) << to_string(m);  // ipopt too
+      const MethodResult r = run_method(p, m, o);
+      ++ran;
+      SCOPED_TRACE(std::string(to_string(m)) + " e" + std::to_string(component));
+      ASSERT_TRUE(r.produced_value) << r.optimizer_status << " " << r.error;
+      EXPECT_GE(r.best_value, 0.99 * sup) << r.optimizer_status;
+      EXPECT_LE(r.best_value, sup * (1.0 + 1e-9));
+    }
+    EXPECT_EQ(ran, 5);
   }
 }
 

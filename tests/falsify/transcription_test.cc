@@ -47,9 +47,9 @@ TEST(TranscriptionTest, IpoptSolutionResimulatesToTheTranscribedValueNearTheAnal
   p.error.step_s = 0.02;
   p.error.horizon_s = 40.0;
   p.validate();
-  const TranscriptionResult r = transcribe_peak_position_error(p);
+  const TranscriptionResult r = transcribe_worst_case(p);
   ASSERT_TRUE(r.solved) << r.status << " " << r.error;
-  const Evaluation ev = evaluate(p, r.controls);
+  const Evaluation ev = evaluate(p, r.parameters);
   // The defects are satisfied to Ipopt's tolerance: the re-simulation agrees closely.
   EXPECT_NEAR(ev.value, r.transcribed_value, 1e-6);
   const double sup = std::tan(p.disturbance.bound / p.error.gains.m) / p.error.gains.k;
@@ -61,11 +61,105 @@ TEST(TranscriptionTest, RejectsProblemsItDoesNotTranscribe) {
   FalsifyProblem p;
   p.disturbance.kind = DisturbanceClassKind::kSinusoids;
   p.validate();
-  EXPECT_THROW(transcribe_peak_position_error(p), InvalidInput);
+  EXPECT_THROW(transcribe_worst_case(p), InvalidInput);
   FalsifyProblem q;
   q.disturbance.pieces = 7;  // 2000 steps are not a multiple of 7
   q.validate();
-  EXPECT_THROW(transcribe_peak_position_error(q), InvalidInput);
+  EXPECT_THROW(transcribe_worst_case(q), InvalidInput);
+  FalsifyProblem v;  // v3dot's max over samples outside a moving ζ0* has no transcription
+  v.system = FalsifySystem::kInnerLoop;
+  v.objective = FalsifyObjective::kV3dot;
+  v.validate();
+  EXPECT_NE(ipopt_unsupported_reason(v).find("objective v3dot"), std::string::npos);
+  EXPECT_THROW(transcribe_worst_case(v), InvalidInput);
+}
+
+/// The inner-loop problem of proofs/worst_case.md part A (roll, T = 1 ms, |ω| <= W).
+FalsifyProblem inner_problem(DisturbanceClassKind kind, int component) {
+  FalsifyProblem p;
+  p.system = FalsifySystem::kInnerLoop;
+  p.objective = FalsifyObjective::kPeakEsoError;
+  p.inner.eso_error_component = component;
+  p.disturbance.kind = kind;
+  p.disturbance.bound = 1000.0;
+  p.disturbance.rate_bound = 1e5;
+  p.disturbance.pieces = 4;
+  p.inner.horizon_s = 0.3;
+  p.inner.settle_s = 0.1;
+  p.inner.v_amplitude = 0.5;  // a moving reference, so that every term of (20) is exercised
+  p.inner.v_frequency_hz = 2.0;
+  p.validate();
+  return p;
+}
+
+/// Checks the AD Jacobian of a piece map against central differences of the double map.
+void expect_jacobian_matches_differences(const FalsifyProblem& p, long piece,
+                                         const std::vector<double>& x, const std::vector<double>& c,
+                                         const std::vector<double>& steps) {
+  const PieceJacobian pj = transcription_piece_jacobian(p, piece, x, c);
+  const std::vector<double> base = transcription_piece_value(p, piece, x, c);
+  ASSERT_EQ(pj.next.size(), base.size());
+  for (std::size_t i = 0; i < base.size(); ++i) EXPECT_NEAR(pj.next[i], base[i], 1e-12);
+  const std::size_t ns = x.size();
+  for (std::size_t q = 0; q < ns + c.size(); ++q) {
+    std::vector<double> xp = x, xm = x, cp = c, cm = c;
+    const double eps = steps[q];
+    if (q < ns) {
+      xp[q] += eps, xm[q] -= eps;
+    } else {
+      cp[q - ns] += eps, cm[q - ns] -= eps;
+    }
+    const auto fp = transcription_piece_value(p, piece, xp, cp);
+    const auto fm = transcription_piece_value(p, piece, xm, cm);
+    for (std::size_t i = 0; i < ns; ++i) {
+      const double fd = (fp[i] - fm[i]) / (2.0 * eps);
+      // Central differences: O(eps²) truncation + rounding; relative to the entry's size.
+      EXPECT_NEAR(pj.jacobian[i][q], fd, 1e-6 * std::fmax(1.0, std::abs(fd))) << i << "," << q;
+    }
+  }
+}
+
+TEST(TranscriptionTest, InnerLoopPieceJacobianByAdMatchesCentralDifferences) {
+  // State (x1, z1, z2, f) away from fal's kinks (|e1| = 0.05 > δ1, |ζ| > δ2), controls ω.
+  const std::vector<double> x{0.3, 0.35, 20.0, 15.0};
+  const std::vector<double> steps{1e-7, 1e-7, 1e-5, 1e-5, 1e-3, 1e-3};
+  expect_jacobian_matches_differences(inner_problem(DisturbanceClassKind::kPiecewiseConstant, 1), 1,
+                                      x, {700.0}, steps);
+  expect_jacobian_matches_differences(inner_problem(DisturbanceClassKind::kPiecewiseLinear, 1), 2,
+                                      x, {-400.0, 800.0}, steps);
+}
+
+TEST(TranscriptionTest, ErrorSystemPieceJacobianWithLinearPiecesMatchesCentralDifferences) {
+  FalsifyProblem p;
+  p.disturbance.kind = DisturbanceClassKind::kPiecewiseLinear;
+  p.disturbance.bound = 2.0;
+  p.disturbance.pieces = 4;
+  p.validate();
+  expect_jacobian_matches_differences(p, 1, {0.05, -0.02}, {1.5, -0.5}, {1e-6, 1e-6, 1e-6, 1e-6});
+}
+
+TEST(TranscriptionTest, InnerLoopIpoptResimulatesNearTheAnalyticWorstEsoErrors) {
+  // proofs/worst_case.md part A: under |ω| <= W the discrete ESO's worst errors are the fixed
+  // points of constant ω = ±W: |e1| = W/β2', |e2| = W(β1/β2' - T/2), β2' = β2·δ1^(α-1).
+  for (int component : {1, 2}) {
+    for (auto kind :
+         {DisturbanceClassKind::kPiecewiseConstant, DisturbanceClassKind::kPiecewiseLinear}) {
+      FalsifyProblem p = inner_problem(kind, component);
+      p.inner.v_amplitude = 0.0;  // the analytic case: v = 0
+      const EsoGains& g = p.inner.params.eso;
+      const double b2 = g.beta2 * std::pow(g.delta1, g.alpha - 1.0);
+      const double w = p.disturbance.bound;
+      const double sup =
+          component == 1 ? w / b2 : w * (g.beta1 / b2 - 0.5 * p.inner.sample_period_s);
+      const TranscriptionResult r = transcribe_worst_case(p);
+      SCOPED_TRACE(std::string(to_string(kind)) + " e" + std::to_string(component));
+      ASSERT_FALSE(r.parameters.empty()) << r.status << " " << r.error;
+      EXPECT_TRUE(r.solved) << r.status;
+      const double v = evaluate(p, r.parameters).value;
+      EXPECT_GE(v, 0.99 * sup);
+      EXPECT_LE(v, sup * (1.0 + 1e-9));
+    }
+  }
 }
 
 }  // namespace
