@@ -15,6 +15,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/format.h"
+#include "falsify/worst_case_omega.h"
 #include "lyapunov/lyapunov_check.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
@@ -47,6 +48,9 @@ struct LyapunovCli {
   double accel_perturbation = 0.0;
   double ideal_attitude_tolerance = kDefaultIdealAttitudeTolerance;
   int threads = 0;
+  bool worst_case = false;
+  std::string worst_case_method = "direct-l";
+  long worst_case_budget = 200;
 };
 
 /// Bounds on the sizes that multiply work and memory (bad input above them, exit status 2).
@@ -97,6 +101,10 @@ LyapunovCheckOptions to_options(const LyapunovCli& c) {
   o.accel_perturbation = c.accel_perturbation;
   o.ideal_attitude_tolerance = c.ideal_attitude_tolerance;
   o.threads = c.threads;
+  o.worst_case.enabled = c.worst_case;
+  o.worst_case.method = c.worst_case_method;
+  o.worst_case.budget = c.worst_case_budget;
+  if (c.worst_case) parse_falsify_method(c.worst_case_method);  // bad input before any work
   for (const auto& b : c.boxes) o.boxes.set_from_spec(b);
   o.validate();
   return o;
@@ -155,16 +163,38 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   sub->add_option("--threads", cli->threads, "worker threads (0: all cores)")
       ->capture_default_str();
+  sub->add_flag("--worst-case", cli->worst_case,
+                "add, per attitude axis, the omega of the ideal inner loop's own class that a "
+                "search finds worst for M1 and for |zeta|/zeta0* (falsify, inner-loop, "
+                "sinusoids) to the Theorem 2 entries");
+  sub->add_option("--worst-case-method", cli->worst_case_method,
+                  "falsify method of --worst-case (random | isres | crs2 | direct-l | mlsl)")
+      ->capture_default_str();
+  sub->add_option("--worst-case-budget", cli->worst_case_budget,
+                  "simulations per axis and objective of --worst-case")
+      ->capture_default_str();
   sub->add_flag("--no-plots", cli->no_plots, "write no PNG plots");
   sub->callback([cli, sub, &exit_code] {
     cli->horizon_given = sub->count("--horizon") > 0;
     cli->replay_given = sub->count("--replay") > 0;
     // Validate everything before anything is written.
-    const LyapunovCheckOptions options = to_options(*cli);
+    LyapunovCheckOptions options = to_options(*cli);
     const Scenario scenario = load_scenario(cli->scenario, cli->sets);
     check_total_work(options, scenario);
     const fs::path dir(cli->out);
     check_output_folder(dir, "--out");
+    if (options.worst_case.enabled) {
+      // Deterministic (seeded): a replay repeats the searches and finds the same trajectories.
+      const auto found = find_worst_case_omegas(scenario, options);
+      for (std::size_t i = 0; i < found.size(); ++i) {
+        const auto& r = found[i];
+        std::cout << "worst case " << axis_name(int(i / 2)) << " "
+                  << (i % 2 == 0 ? "m1" : "zeta-peak") << ": "
+                  << (r.produced_value ? format_significant(r.best_value, 6) : "no value")
+                  << " after " << r.evaluations << " simulations (" << to_string(r.method) << "; "
+                  << r.optimizer_status << (r.error.empty() ? "" : "; " + r.error) << ")\n";
+      }
+    }
     if (cli->replay_given) {
       const std::string csv = replay_trajectory_csv(scenario, options, cli->replay);
       const OutputFolder folder(dir, OutputFolder::Mode::kAdd);  // beside the check it replays

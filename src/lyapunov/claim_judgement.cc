@@ -233,7 +233,7 @@ void thm1_claims(std::vector<ClaimEntry>& out, const ErrorSystemStats& st,
 
 void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::string& system,
                  const std::string& axis, const AdrcAxisParams& p, const LyapunovCheckOptions& o,
-                 double settle_s) {
+                 double settle_s, const WorstCaseSummary* worst_case) {
   const double zeta0_star = condition23_zeta0(p.nlsef, r.m1);
   const double alpha1_min = condition23_alpha1_min(p.nlsef, r.m1, o.zeta0);
   const auto& names = inner_state_names();
@@ -258,6 +258,15 @@ void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::
     c.values["alpha1_min_sampled_note"] =
         "smallest alpha1 for which the closed-form V3' < 0 at every sampled point with |zeta| > "
         "zeta0 (on these fixed trajectories; <= the (23) value since |v'+beta1 e1| <= M1)";
+    if (worst_case != nullptr) {
+      c.values["M1_largest_sampled_rad_s2"] = worst_case->m1_sampled;
+      c.values["M1_largest_found_by_search_rad_s2"] = worst_case->search->m1;
+      c.values["M1_note"] =
+          "M1_rad_s2 is the larger of the two: the sampled trajectories and those of the "
+          "worst-case search (--worst-case) are judged together";
+      c.values["alpha1_min_condition_23_search"] =
+          condition23_alpha1_min(p.nlsef, worst_case->search->m1, o.zeta0);
+    }
     if (r.m1_at.has()) c.counterexample = make_cx(r.m1_at, names);
     if (r.samples == 0) {
       set_judgement(c, vacuous(no_sample));
@@ -280,6 +289,10 @@ void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::
     const double vmax = r.v3dot.has() ? r.v3dot.key : kNaN;
     c.values["max_V3dot_differenced_outside"] = vmax;
     c.values["max_V3dot_closed_form_outside"] = r.v3dot_closed.has() ? r.v3dot_closed.key : kNaN;
+    if (worst_case != nullptr) {
+      c.values["samples_outside_zeta0_star_from_search"] = worst_case->search->outside;
+      c.values["samples_outside_zeta0_star_sampled"] = r.outside - worst_case->search->outside;
+    }
     if (r.v3dot.has()) c.counterexample = make_cx(r.v3dot, names);
     if (r.v3dot.has() && r.v3dot.key >= 0.0) {
       set_judgement(c, judge_below(vmax, 0.0, "0 (V3' negative outside zeta0*)"));

@@ -69,10 +69,19 @@ void thm1_claims(std::vector<ClaimEntry>& out, const ErrorSystemStats& st,
                  const PositionAxisGains& g, double h, const LyapunovCheckOptions& o,
                  bool closed_loop);
 
-/// thm2.condition-23, thm2.V3dot-negative-outside-zeta0, eso.errors.
+/// What the worst-case search added to an axis (lyapunov-check --worst-case): M1 of the
+/// sampled trajectories alone, and the reduction of the searched ones alone.
+struct WorstCaseSummary {
+  double m1_sampled = 0.0;
+  const InnerReduce* search = nullptr;
+};
+
+/// thm2.condition-23, thm2.V3dot-negative-outside-zeta0, eso.errors. `r` reduces every
+/// trajectory judged (sampled and, with `worst_case`, searched); `worst_case` (optional) adds
+/// M1 "largest sampled" and "largest found by search" and the searched samples outside ζ0*.
 void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::string& system,
                  const std::string& axis, const AdrcAxisParams& p, const LyapunovCheckOptions& o,
-                 double settle_s);
+                 double settle_s, const WorstCaseSummary* worst_case = nullptr);
 
 /// thm2.bounded-omega. With an a-priori bound (the ideal inner loop) it is judged against it
 /// (r.omega_bound_ratio <= 1); without one (the full closed loop) it is not judged.

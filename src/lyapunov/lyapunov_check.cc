@@ -102,7 +102,8 @@ LyapunovCheckResult run_lyapunov_check(const Scenario& scenario, const LyapunovC
 
   LyapunovCheckResult res;
   res.threads = threads;
-  res.trajectories = (ideal ? 6 * n : 0) + (closed ? o.closed_loop_samples : 0);
+  res.trajectories =
+      (ideal ? 6 * n + long(o.worst_case_runs.size()) : 0) + (closed ? o.closed_loop_samples : 0);
   const double h = o.error_step_s > 0.0 ? o.error_step_s : scenario.sample_period_s;
 
   if (ideal) {
@@ -126,8 +127,24 @@ LyapunovCheckResult run_lyapunov_check(const Scenario& scenario, const LyapunovC
                           run.trajectory);
         bmis = std::fmax(bmis, std::abs(run.b_true / run.params.eso.b0 - 1.0));
       }
+      // The worst-case search's trajectories of this axis join the sampled ones; M1 of each
+      // kind is reported beside the other.
+      const double m1_sampled = r.m1;
+      InnerReduce search;
+      for (const WorstCaseOmegaRun& w : o.worst_case_runs) {
+        if (w.run.axis != a) continue;
+        const InnerLoopStats s = run_inner_loop(w.run);
+        const double bound = w.run.disturbance.bound() +
+                             omega_difference_allowance(w.run.disturbance, w.run.sample_period_s);
+        for (InnerReduce* into : {&r, &search}) {
+          into->add(s);
+          into->add_omega_bound(s.omega_max, bound, w.run.trajectory);
+        }
+        bmis = std::fmax(bmis, std::abs(w.run.b_true / w.run.params.eso.b0 - 1.0));
+      }
+      const WorstCaseSummary wcs{m1_sampled, &search};
       thm2_claims(res.claims, r, "ideal-inner-loop", axis_name(a), scenario.adrc[a], o,
-                  o.inner_settle_s);
+                  o.inner_settle_s, search.trajectories > 0 ? &wcs : nullptr);
       res.claims.push_back(bounded_omega_claim(r, "ideal-inner-loop", axis_name(a), true));
       res.claims.push_back(exact_b0_ideal_claim(axis_name(a), n, bmis));
     }
@@ -182,9 +199,12 @@ std::string replay_trajectory_csv(const Scenario& scenario, const LyapunovCheckO
       os << r.t_s << ',' << r.e1 << ',' << r.e2 << ',' << r.v << ',' << r.dot_along << ','
          << r.closed << ',' << r.differenced << '\n';
     }
-  } else if (ref.kind == TrajectoryRef::kInnerLoop) {
+  } else if (ref.kind == TrajectoryRef::kInnerLoop || ref.kind == TrajectoryRef::kWorstCase) {
     std::vector<InnerSeriesRow> rows;
-    run_inner_loop(inner_loop_run(scenario, o, ref.axis, ref.j), &rows);
+    run_inner_loop(ref.kind == TrajectoryRef::kInnerLoop
+                       ? inner_loop_run(scenario, o, ref.axis, ref.j)
+                       : o.worst_case_runs[std::size_t(ref.j)].run,
+                   &rows);
     os << "t_s,v_rad_s,v_dot_rad_s2,x1_rad_s,z1,z2,f_rad_s2,zeta_rad_s,e1,e2,V3,V3dot_closed_form,"
           "V3dot_differenced\n";
     for (const auto& r : rows) {

@@ -112,6 +112,7 @@ void LyapunovCheckOptions::validate() const {
   require_positive("--origin-radius", origin_radius);
   require_positive("--closed-loop-radius", closed_loop_radius);
   require_positive("--zeta0", zeta0);
+  require(worst_case.budget > 0, "--worst-case-budget", worst_case.budget, "an integer > 0");
   require_positive("--ideal-attitude-tolerance", ideal_attitude_tolerance);
   require_non_negative("inner_settle_s", inner_settle_s);
   require_non_negative("closed_settle_s", closed_settle_s);
@@ -187,6 +188,10 @@ std::string lyapunov_replay_command(const LyapunovInvocation& inv, const Lyapuno
     cmd += " --accel-perturbation " + format_number(o.accel_perturbation);
   if (o.ideal_attitude_tolerance != d.ideal_attitude_tolerance)
     cmd += " --ideal-attitude-tolerance " + format_number(o.ideal_attitude_tolerance);
+  if (o.worst_case.enabled) {
+    cmd += " --worst-case --worst-case-method " + shell_quote(o.worst_case.method) +
+           " --worst-case-budget " + std::to_string(o.worst_case.budget);
+  }
   cmd += " --out " + shell_quote(inv.out) + " --replay " + std::to_string(index);
   return cmd;
 }

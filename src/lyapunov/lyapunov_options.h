@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lyapunov/sampling.h"
+#include "lyapunov/subsystems.h"
 
 namespace qc {
 
@@ -64,6 +65,27 @@ inline constexpr double kDefaultIdealAttitudeTolerance = 1.0;
 /// a flight controller would call small ("arbitrarily small ζ0" in the theorem).
 inline constexpr double kDefaultZeta0 = 0.05;
 
+/// --worst-case: for each attitude axis a search (falsify/worst_case_omega.h, which the CLI
+/// runs: lyapunov does not depend on falsify) finds the ω of the ideal inner loop's own class
+/// (omega_components sinusoids, |A_j| <= the amplitude box's upper end, F_j in the frequency
+/// box) that maximises M1 and the one that maximises |ζ|/ζ0*; those trajectories join the
+/// sampled ones in the Theorem 2 entries, which also report M1 found by search beside M1
+/// sampled.
+struct WorstCaseOmegaSpec {
+  bool enabled = false;
+  std::string method = "direct-l";  ///< a `quadcert falsify` method name
+  long budget = 200;                ///< simulations per axis and objective (> 0)
+};
+
+/// One trajectory found by the worst-case search, with what the search reported.
+struct WorstCaseOmegaRun {
+  std::string objective;         ///< "m1" or "zeta-peak"
+  double search_value = 0.0;     ///< the search's best value of that objective
+  std::string optimizer_status;  ///< the method's status words
+  long evaluations = 0;          ///< simulations the search ran
+  InnerLoopRun run{};            ///< the trajectory (axis, ω, v, index)
+};
+
 struct LyapunovCheckOptions {
   long samples = 256;            ///< ideal trajectories per axis and subsystem
   long closed_loop_samples = 4;  ///< full closed-loop runs
@@ -88,6 +110,10 @@ struct LyapunovCheckOptions {
   std::function<void(long, long)> progress{};
   long heat_map_stride = 200;  ///< every n-th sample of the x error system kept for the map
   LyapunovBoxes boxes{};
+  WorstCaseOmegaSpec worst_case{};
+  /// The trajectories of the worst-case search (filled by falsify/worst_case_omega.h when
+  /// worst_case.enabled), in axis order; their trajectory indices follow the closed loop's.
+  std::vector<WorstCaseOmegaRun> worst_case_runs{};
   /// Throws InvalidInput naming the option and value.
   void validate() const;
   /// One horizon for every kind of trajectory (--horizon) [s]. Settle-time policy: M1 and the

@@ -13,7 +13,7 @@ constexpr std::uint64_t kStreamError = 1, kStreamInner = 4, kStreamClosed = 7;
 }  // namespace
 
 long total_trajectories(const LyapunovCheckOptions& o) {
-  return 6 * o.samples + o.closed_loop_samples;
+  return 6 * o.samples + o.closed_loop_samples + long(o.worst_case_runs.size());
 }
 
 TrajectoryRef locate_trajectory(const LyapunovCheckOptions& o, long index) {
@@ -23,7 +23,9 @@ TrajectoryRef locate_trajectory(const LyapunovCheckOptions& o, long index) {
   if (index < 3 * n) return {TrajectoryRef::kErrorSystem, int(index / n), index % n};
   if (index < 6 * n)
     return {TrajectoryRef::kInnerLoop, int((index - 3 * n) / n), (index - 3 * n) % n};
-  return {TrajectoryRef::kClosedLoop, 0, index - 6 * n};
+  if (index < 6 * n + o.closed_loop_samples) return {TrajectoryRef::kClosedLoop, 0, index - 6 * n};
+  const long w = index - 6 * n - o.closed_loop_samples;
+  return {TrajectoryRef::kWorstCase, o.worst_case_runs[std::size_t(w)].run.axis, w};
 }
 
 ErrorSystemRun error_system_run(const Scenario& s, const LyapunovCheckOptions& o, int axis,

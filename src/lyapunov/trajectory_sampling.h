@@ -9,6 +9,7 @@
 ///   [3N, 6N)       inner loop, axis roll, pitch, yaw
 ///   [6N, 6N + C)   full closed loop (C = closed_loop_samples; index 6N is the scenario's own
 ///                  initial state and disturbance seed, the others are perturbed)
+///   [6N + C, ...)  the inner-loop trajectories of the worst-case search (options.worst_case_runs)
 /// Each set-up is a pure function of (scenario, options, index).
 
 #include "lyapunov/lyapunov_options.h"
@@ -19,9 +20,9 @@ namespace qc {
 
 /// Where a global trajectory index points.
 struct TrajectoryRef {
-  enum Kind { kErrorSystem, kInnerLoop, kClosedLoop } kind;
+  enum Kind { kErrorSystem, kInnerLoop, kClosedLoop, kWorstCase } kind;
   int axis;  ///< 0..2 (unused for the closed loop)
-  long j;    ///< index within its kind and axis
+  long j;    ///< index within its kind and axis (kWorstCase: into options.worst_case_runs)
 };
 /// Throws InvalidInput if the index is out of range for the options.
 TrajectoryRef locate_trajectory(const LyapunovCheckOptions& options, long index);

@@ -41,7 +41,7 @@ struct PlotColumns {
 PlotColumns plot_columns(const TrajectoryRef& ref, const ClaimEntry& c) {
   if (ref.kind == TrajectoryRef::kErrorSystem)
     return {4, 5, 7, "V1", "V1' (along)", "V1' (differenced)", 6};
-  if (ref.kind == TrajectoryRef::kInnerLoop)
+  if (ref.kind == TrajectoryRef::kInnerLoop || ref.kind == TrajectoryRef::kWorstCase)
     return {11, 12, 13, "V3", "V3' (closed form)", "V3' (differenced)"};
   const char* pos[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
@@ -175,6 +175,31 @@ Json lyapunov_json(const Scenario& scenario, const LyapunovCheckOptions& options
   o["closed_settle_s"] = options.closed_settle_s;
   o["sets"] = invocation.sets;
   o["boxes"] = options.boxes.non_default_specs();
+  Json wc;
+  wc["enabled"] = options.worst_case.enabled;
+  if (options.worst_case.enabled) {
+    wc["method"] = options.worst_case.method;
+    wc["budget_per_search"] = options.worst_case.budget;
+    Json runs = Json::array();
+    for (std::size_t i = 0; i < options.worst_case_runs.size(); ++i) {
+      const WorstCaseOmegaRun& w = options.worst_case_runs[i];
+      Json r;
+      r["axis"] = axis_name(w.run.axis);
+      r["objective"] = w.objective;
+      r["trajectory"] = w.run.trajectory;
+      r["search_value"] = w.search_value;
+      r["optimizer_status"] = w.optimizer_status;
+      r["evaluations"] = w.evaluations;
+      r["omega_amplitude_rad_s3"] = w.run.disturbance.amplitude;
+      r["omega_frequency_hz"] = w.run.disturbance.frequency_hz;
+      r["omega_phase_rad"] = w.run.disturbance.phase_rad;
+      r["v_amplitude_rad_s"] = w.run.v_amplitude;
+      r["v_frequency_hz"] = w.run.v_frequency_hz;
+      runs.push_back(r);
+    }
+    wc["runs"] = runs;
+  }
+  o["worst_case"] = wc;
   j["options"] = o;
   j["trajectories"] = result.trajectories;
   j["threads"] = result.threads;
