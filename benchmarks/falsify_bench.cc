@@ -77,14 +77,13 @@ void BM_PositionWorstCase(benchmark::State& state) {
   run(state, position_problem(), qc::all_falsify_methods()[std::size_t(state.range(0))]);
   state.SetLabel(qc::to_string(qc::all_falsify_methods()[std::size_t(state.range(0))]));
 }
-BENCHMARK(BM_PositionWorstCase)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PositionWorstCase)->DenseRange(0, 6)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_EsoWorstCase(benchmark::State& state) {
   run(state, eso_problem(), qc::all_falsify_methods()[std::size_t(state.range(0))]);
   state.SetLabel(qc::to_string(qc::all_falsify_methods()[std::size_t(state.range(0))]));
 }
-// ipopt (index 5) does not apply to the inner loop.
-BENCHMARK(BM_EsoWorstCase)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_EsoWorstCase)->DenseRange(0, 6)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_IpoptTranscription2000Intervals(benchmark::State& state) {
   qc::FalsifyProblem p;
@@ -95,12 +94,12 @@ void BM_IpoptTranscription2000Intervals(benchmark::State& state) {
   p.validate();
   qc::TranscriptionResult r;
   for (auto _ : state) {
-    r = qc::transcribe_peak_position_error(p);
+    r = qc::transcribe_worst_case(p);
     benchmark::DoNotOptimize(r);
   }
   state.counters["iterations"] = double(r.iterations);
   state.counters["solved"] = r.solved ? 1.0 : 0.0;
-  state.counters["resimulated_over_supremum"] = qc::evaluate(p, r.controls).value / supremum(p);
+  state.counters["resimulated_over_supremum"] = qc::evaluate(p, r.parameters).value / supremum(p);
   state.SetLabel(r.status);
 }
 BENCHMARK(BM_IpoptTranscription2000Intervals)->Unit(benchmark::kMillisecond)->Iterations(3);

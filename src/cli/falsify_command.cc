@@ -104,8 +104,9 @@ void register_falsify(CLI::App& app, int& exit_code) {
   sub->add_option("--class", args->spec.disturbance_class,
                   "piecewise-constant | piecewise-linear | sinusoids");
   sub->add_option("--set", args->sets, "KEY=VALUE: a class bound or set-up value (repeatable)");
-  sub->add_option("--method", args->spec.method,
-                  "random | isres | crs2 | direct-l | mlsl | ipopt | all (default all)");
+  sub->add_option(
+      "--method", args->spec.method,
+      "random | isres | crs2 | direct-l | mlsl | multistart | ipopt | all (default all)");
   sub->add_option("--budget", args->budget, "simulations per method (default 500)");
   sub->add_option("--seed", args->seed, "RNG seed (default 1)");
   sub->add_option("--scenario", args->spec.scenario, "scenario name or file for gains and T");

@@ -17,6 +17,8 @@ namespace qc {
 
 namespace {
 
+/// A non-finite evaluation in a multistart trace (never a value).
+constexpr double kNotAValue = std::numeric_limits<double>::quiet_NaN();
 /// Share of the best value a method must reach to count as "there" in evaluations_to_99.
 constexpr double kNinetyNinePercent = 0.99;
 
@@ -30,10 +32,15 @@ struct Recorder {
   MethodResult* result;
   long limit;
   double best = -std::numeric_limits<double>::infinity();
-  std::string evaluation_error;  ///< an exception an evaluation threw inside NLopt
+  std::string evaluation_error;          ///< an exception an evaluation threw inside NLopt
+  std::vector<double>* trace = nullptr;  ///< optional: every evaluation's value, in order
 
   void offer(const std::vector<double>& p, const Evaluation& ev) {
     ++result->evaluations;
+    if (!ev.finite) {  // an overflow or NaN in the simulation: counted, never a value
+      ++result->nonfinite_evaluations;
+      return;
+    }
     result->produced_value = true;
     if (ev.value > best) {
       best = ev.value;
@@ -43,9 +50,12 @@ struct Recorder {
       result->history.push_back({result->evaluations, ev.value});
     }
   }
+  const SearchObjective* objective = nullptr;  ///< replaces evaluate() when set
   double evaluate_and_offer(const std::vector<double>& p) {
-    const Evaluation ev = evaluate(*problem, p);
+    const Evaluation ev =
+        objective != nullptr && *objective ? (*objective)(*problem, p) : evaluate(*problem, p);
     offer(p, ev);
+    if (trace != nullptr) trace->push_back(ev.finite ? ev.value : kNotAValue);
     return ev.value;
   }
 };
@@ -164,7 +174,12 @@ MethodResult run_random(const FalsifyProblem& pr, const SearchOptions& o) {
   ParallelOptions po;
   po.threads = o.threads;
   parallel_for(
-      o.budget, [&](long i) { evals[std::size_t(i)] = evaluate(pr, samples[std::size_t(i)]); }, po);
+      o.budget,
+      [&](long i) {
+        const auto& x = samples[std::size_t(i)];
+        evals[std::size_t(i)] = o.objective ? o.objective(pr, x) : evaluate(pr, x);
+      },
+      po);
   Recorder rec{&pr, &r, o.budget, -std::numeric_limits<double>::infinity(), {}};
   for (std::size_t i = 0; i < samples.size(); ++i) rec.offer(samples[i], evals[i]);
   r.optimizer_status = "budget exhausted";
@@ -177,6 +192,7 @@ MethodResult run_nlopt_method(const FalsifyProblem& pr, FalsifyMethod m, const S
   const auto lo = pr.disturbance.lower(), hi = pr.disturbance.upper();
   nlopt::srand(o.seed);  // NLopt's stochastic methods draw from its own (global) seeded RNG
   Recorder rec{&pr, &r, 0, -std::numeric_limits<double>::infinity(), {}};
+  rec.objective = &o.objective;
   const long polish = std::lround(double(o.budget) * o.polish_fraction);
   const long global = o.budget - polish;
   std::vector<double> x0(lo.size());
@@ -193,6 +209,69 @@ MethodResult run_nlopt_method(const FalsifyProblem& pr, FalsifyMethod m, const S
   return r;
 }
 
+/// `multistart`: independent LN_BOBYQA local searches from seeded uniform starts (the first
+/// at the box's centre), run in parallel on the one pool. LN_BOBYQA draws no random numbers,
+/// so the searches are independent of each other and of the thread count; they are merged
+/// in start order as if run one after another (the history counts evaluations that way).
+MethodResult run_multistart(const FalsifyProblem& pr, const SearchOptions& o) {
+  MethodResult r;
+  r.method = FalsifyMethod::kMultistart;
+  const auto lo = pr.disturbance.lower(), hi = pr.disturbance.upper();
+  const long starts = std::clamp<long>(o.multistart_starts, 1, o.budget);
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<std::vector<double>> x0(std::size_t(starts), std::vector<double>(lo.size()));
+  for (std::size_t i = 0; i < lo.size(); ++i) x0[0][i] = 0.5 * (lo[i] + hi[i]);
+  for (std::size_t k = 1; k < x0.size(); ++k) {
+    for (std::size_t i = 0; i < lo.size(); ++i) x0[k][i] = lo[i] + (hi[i] - lo[i]) * u01(rng);
+  }
+  struct Local {
+    MethodResult part;
+    std::vector<double> trace;  ///< every evaluation's value, in order
+    std::string status, error;
+  };
+  std::vector<Local> local(static_cast<std::size_t>(starts));
+  ParallelOptions po;
+  po.threads = o.threads;
+  parallel_for(
+      starts,
+      [&](long k) {
+        Local& l = local[std::size_t(k)];
+        // The budget split evenly, the remainder to the first starts.
+        const long evals = o.budget / starts + (k < o.budget % starts ? 1 : 0);
+        Recorder rec{&pr, &l.part, 0, -std::numeric_limits<double>::infinity(), {}};
+        rec.trace = &l.trace;
+        rec.objective = &o.objective;
+        l.status = run_nlopt(nlopt::LN_BOBYQA, rec, x0[std::size_t(k)], evals, lo, hi, &l.error);
+      },
+      po);
+  double best = -std::numeric_limits<double>::infinity();
+  std::string statuses;
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    const Local& l = local[k];
+    for (double v : l.trace) {
+      ++r.evaluations;
+      if (!std::isnan(v) && v > best) {  // as Recorder::offer: finite evaluations only
+        best = v;
+        r.history.push_back({r.evaluations, v});
+      }
+    }
+    r.nonfinite_evaluations += l.part.nonfinite_evaluations;
+    if (l.part.produced_value && (!r.produced_value || l.part.best_value > r.best_value)) {
+      r.produced_value = true;
+      r.best_value = l.part.best_value;
+      r.best_parameters = l.part.best_parameters;
+      r.best = l.part.best;
+    }
+    if (!l.error.empty() && r.error.empty())
+      r.error = "start " + std::to_string(k) + ": " + l.error;
+    if (statuses.find(l.status) == std::string::npos)
+      statuses += (statuses.empty() ? "" : ", ") + l.status;
+  }
+  r.optimizer_status = std::to_string(starts) + " LN_BOBYQA starts: " + statuses;
+  return r;
+}
+
 MethodResult run_ipopt_method(const FalsifyProblem& pr, const SearchOptions& o) {
   MethodResult r;
   r.method = FalsifyMethod::kIpopt;
@@ -202,10 +281,17 @@ MethodResult run_ipopt_method(const FalsifyProblem& pr, const SearchOptions& o) 
   r.optimizer_status = t.status;
   r.error = t.error;
   r.iterations = t.iterations;
+  if (!t.solved && r.error.empty()) {
+    r.error = "Ipopt did not solve the transcription: " + t.status +
+              (t.status.find("Invalid_Number_Detected") != std::string::npos
+                   ? " (a NaN or infinity in the model functions)"
+                   : "");
+  }
   if (t.parameters.empty()) return r;
   // The transcribed solution re-simulated with the project's integrator: THAT is the value.
   Recorder rec{&pr, &r, 1, -std::numeric_limits<double>::infinity(), {}};
   rec.evaluate_and_offer(t.parameters);
+  if (!r.produced_value) return r;  // the re-simulation was not finite: no value
   r.best.extras.push_back({"transcribed_value", t.transcribed_value});
   r.best.extras.push_back({"ipopt_function_evaluations", double(t.function_evaluations)});
   r.best.extras.push_back({"ipopt_sign", t.sign});
@@ -226,6 +312,8 @@ const char* to_string(FalsifyMethod m) {
       return "direct-l";
     case FalsifyMethod::kMlsl:
       return "mlsl";
+    case FalsifyMethod::kMultistart:
+      return "multistart";
     case FalsifyMethod::kIpopt:
       return "ipopt";
   }
@@ -234,7 +322,8 @@ const char* to_string(FalsifyMethod m) {
 
 std::vector<FalsifyMethod> all_falsify_methods() {
   return {FalsifyMethod::kRandom,  FalsifyMethod::kIsres, FalsifyMethod::kCrs2,
-          FalsifyMethod::kDirectL, FalsifyMethod::kMlsl,  FalsifyMethod::kIpopt};
+          FalsifyMethod::kDirectL, FalsifyMethod::kMlsl,  FalsifyMethod::kMultistart,
+          FalsifyMethod::kIpopt};
 }
 
 FalsifyMethod parse_falsify_method(const std::string& w) {
@@ -242,7 +331,8 @@ FalsifyMethod parse_falsify_method(const std::string& w) {
     if (w == to_string(m)) return m;
   }
   throw InvalidInput("method = " + w +
-                     ": unknown method (allowed: random, isres, crs2, direct-l, mlsl, ipopt, all)");
+                     ": unknown method (allowed: random, isres, crs2, direct-l, mlsl, multistart, "
+                     "ipopt, all)");
 }
 
 std::string method_unsupported_reason(FalsifyMethod m, const FalsifyProblem& pr) {
@@ -258,6 +348,7 @@ void SearchOptions::validate() const {
   require(polish_fraction >= 0.0 && polish_fraction < 1.0, "polish_fraction", polish_fraction,
           "in [0, 1)");
   require(threads >= 0, "threads", threads, ">= 0");
+  require(multistart_starts > 0, "multistart_starts", multistart_starts, "> 0");
   require(ipopt_max_iterations > 0, "ipopt_max_iterations", ipopt_max_iterations, "> 0");
 }
 
@@ -273,6 +364,9 @@ MethodResult run_method(const FalsifyProblem& problem, FalsifyMethod method,
         break;
       case FalsifyMethod::kIpopt:
         r = run_ipopt_method(problem, options);
+        break;
+      case FalsifyMethod::kMultistart:
+        r = run_multistart(problem, options);
         break;
       default:
         r = run_nlopt_method(problem, method, options);

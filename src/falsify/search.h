@@ -10,6 +10,13 @@
 ///  - isres, crs2, direct-l, mlsl: NLopt's GN_ISRES, GN_CRS2_LM, GN_DIRECT_L and GN_MLSL_LDS
 ///               (with LN_BOBYQA as its local method) on (1 - polish_fraction) of the budget,
 ///               then an LN_BOBYQA polish from the best point on the rest;
+///  - multistart: `multistart_starts` LN_BOBYQA local searches from seeded uniform starts
+///               (the first at the box's centre), the budget split evenly, run in parallel;
+///               merged in start order, so the result does not depend on the thread count.
+///               NLopt's global methods run one after another: GN_ISRES, GN_CRS2_LM and
+///               GN_MLSL_LDS draw from NLopt's one global RNG (nlopt::srand), and NLopt calls
+///               the objective serially, so neither they nor MLSL's local searches run in
+///               parallel;
 ///  - ipopt:     direct transcription (falsify/transcription.h, multiple shooting over the
 ///               pieces) of error-system / peak-position-error and inner-loop /
 ///               peak-eso-error, m1, zeta-peak, with piecewise-constant or piecewise-linear d;
@@ -18,6 +25,7 @@
 /// best value exceeds the claim's threshold, else none-found-within-budget (kUndecided).
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,7 +34,7 @@
 
 namespace qc {
 
-enum class FalsifyMethod { kRandom, kIsres, kCrs2, kDirectL, kMlsl, kIpopt };
+enum class FalsifyMethod { kRandom, kIsres, kCrs2, kDirectL, kMlsl, kMultistart, kIpopt };
 
 const char* to_string(FalsifyMethod m);                    ///< "random", "isres", ...
 FalsifyMethod parse_falsify_method(const std::string& w);  ///< throws InvalidInput
@@ -38,12 +46,23 @@ bool method_applies(FalsifyMethod m, const FalsifyProblem& problem);
 /// Why `m` cannot run on `problem`, naming the combination ("" when it can).
 std::string method_unsupported_reason(FalsifyMethod m, const FalsifyProblem& problem);
 
+/// An objective in place of evaluate(): (problem, p) -> evaluation. For objectives the
+/// library does not name (and for tests that need one that fails on part of the box).
+using SearchObjective =
+    std::function<Evaluation(const FalsifyProblem&, const std::vector<double>&)>;
+
 struct SearchOptions {
   long budget = 500;             ///< simulations per method (> 0)
   std::uint64_t seed = 1;        ///< RNG seed (random, NLopt's stochastic methods)
   double polish_fraction = 0.2;  ///< share of an NLopt method's budget for the LN_BOBYQA polish
-  int threads = 0;               ///< random's evaluation threads (0: all cores)
+  int threads = 0;  ///< threads of random's evaluations and multistart's searches (0: all cores)
+  /// multistart: independent LN_BOBYQA searches, the budget split evenly between them.
+  long multistart_starts = 8;
   int ipopt_max_iterations = 200;
+  /// Replaces evaluate() for random, the NLopt methods and multistart when set (must be
+  /// deterministic and safe to call from several threads). Ipopt always transcribes and
+  /// re-simulates the problem's own equations.
+  SearchObjective objective{};
   void validate() const;  ///< throws InvalidInput naming the key
 };
 
@@ -56,8 +75,9 @@ struct HistoryPoint {
 /// What one method found.
 struct MethodResult {
   FalsifyMethod method = FalsifyMethod::kRandom;
-  bool produced_value = false;  ///< false: the method failed before any evaluation
-  long evaluations = 0;         ///< simulations run (ipopt: the re-simulation only)
+  bool produced_value = false;     ///< false: no evaluation gave a finite value
+  long evaluations = 0;            ///< simulations run (ipopt: the re-simulation only)
+  long nonfinite_evaluations = 0;  ///< of those, simulations that overflowed (never a value)
   double best_value = 0.0;
   std::vector<double> best_parameters;
   Evaluation best{};  ///< the re-simulated evaluation at best_parameters

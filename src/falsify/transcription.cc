@@ -469,11 +469,14 @@ std::string ipopt_unsupported_reason(const FalsifyProblem& pr) {
   if (!objective_ok || pr.disturbance.kind == DisturbanceClassKind::kSinusoids)
     return "method = ipopt: does not apply to " + combination + allowed;
   const Grid g = grid_of(pr);
-  if (g.steps % pr.disturbance.pieces != 0 || g.per_piece < 2) {
+  // The inner loop's objective sample is one before a piece's end: pieces of >= 2 samples.
+  const long min_per_piece = error ? 1 : 2;
+  if (g.steps % pr.disturbance.pieces != 0 || g.per_piece < min_per_piece) {
     return "method = ipopt: pieces = " + std::to_string(pr.disturbance.pieces) +
            " must divide the " + std::to_string(g.steps) +
            (error ? " RK4 steps" : " controller samples") +
-           " of the horizon into pieces of at least 2 (" + combination + ")";
+           " of the horizon into pieces of at least " + std::to_string(min_per_piece) + " (" +
+           combination + ")";
   }
   return "";
 }
@@ -535,6 +538,16 @@ TranscriptionResult transcribe_worst_case(const FalsifyProblem& pr, const Transc
   const std::string why = ipopt_unsupported_reason(pr);
   if (!why.empty()) throw InvalidInput(why);
   TranscriptionResult plus = solve_one_sign(pr, o, 1.0);
+  // Odd symmetry: from rest with no reference (error system from x̃ = 0; inner loop with v = 0
+  // and f0 = 0), d -> -d maps every trajectory to its mirror, so the minimising sign is the
+  // maximising one mirrored and need not be solved.
+  const bool odd = pr.system == FalsifySystem::kErrorSystem
+                       ? pr.error.e1_0 == 0.0 && pr.error.e2_0 == 0.0
+                       : pr.inner.v_amplitude == 0.0 && pr.inner.f0 == 0.0;
+  if (odd) {
+    plus.status = "+: " + plus.status + "; -: mirror of + (odd symmetry)";
+    return plus;
+  }
   TranscriptionResult minus = solve_one_sign(pr, o, -1.0);
   const auto resimulated = [&pr](const TranscriptionResult& t) {
     return t.parameters.empty() ? -std::numeric_limits<double>::infinity()

@@ -88,8 +88,8 @@ struct TranscriptionResult {
   double transcribed_value = 0.0;  ///< sign·quantity at the end in the transcription
 };
 
-/// Solves the transcription of `problem` for both signs and keeps the one whose parameters
-/// re-simulate (evaluate()) to the larger objective. Throws InvalidInput if
+/// Solves the transcription of `problem` for both signs (one if odd in d) and keeps the one whose
+/// parameters re-simulate (evaluate()) to the larger objective. Throws InvalidInput if
 /// ipopt_unsupported_reason(problem) is not empty; an Ipopt failure is reported in the result
 /// (empty parameters when neither sign produced an iterate).
 TranscriptionResult transcribe_worst_case(const FalsifyProblem& problem,

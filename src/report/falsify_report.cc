@@ -66,6 +66,7 @@ nlohmann::json method_json(const FalsifyProblem& problem, const MethodResult& r,
   j["method"] = to_string(r.method);
   j["budget"] = budget;
   j["evaluations"] = r.evaluations;
+  j["nonfinite_evaluations"] = r.nonfinite_evaluations;
   j["produced_value"] = r.produced_value;
   j["best_value"] = r.produced_value ? nlohmann::json(r.best_value) : nlohmann::json(nullptr);
   nlohmann::json params = nlohmann::json::object();

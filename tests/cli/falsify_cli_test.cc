@@ -32,7 +32,7 @@ TEST_F(FalsifyCliTest, MethodAllWritesTheJsonWithEveryKeyAndOneEntryPerMethod) {
   }
   EXPECT_EQ(j["verdict"]["word"], "none-found-within-budget");
   EXPECT_EQ(j["class"]["bound"], 2.0);
-  EXPECT_EQ(j["methods"].size(), 6u);  // random, isres, crs2, direct-l, mlsl, ipopt
+  EXPECT_EQ(j["methods"].size(), 7u);  // random, isres, crs2, direct-l, mlsl, multistart, ipopt
   for (const auto& m : j["methods"]) EXPECT_LE(m["evaluations"].get<long>(), 30);
   // d ≡ D is in the class: the best is at least the constant-D response, and the supremum
   // tan(D/m)/k = 0.1838 is an upper bound.
@@ -60,11 +60,27 @@ TEST_F(FalsifyCliTest, BadInputExitsTwoAndWritesNothing) {
         base + "--system error-system --objective v1dot --class sinusoids "
                "--set frequency_lo_hz=3 --set frequency_hi_hz=1",
         base + "--system inner-loop --objective m1 --class sinusoids --method ipopt",
+        base + "--system inner-loop --objective v3dot --class piecewise-constant --method ipopt",
         std::string("falsify --out out --budget 0 --system error-system --objective v1dot "
                     "--class sinusoids")}) {
     EXPECT_EQ(run(args), 2) << args << "\n" << read("stderr.txt");
     EXPECT_FALSE(fs::exists(dir_ / "out")) << args;
   }
+}
+
+TEST_F(FalsifyCliTest, NoMethodWithAValueExitsThreeAndReportsTheOptimiserStatus) {
+  // f0 = 1e308 makes the inner loop overflow (tests/falsify/search_test.cc): Ipopt stops on
+  // the invalid numbers and its re-simulation is not finite, so no method has a value.
+  const std::string args =
+      "falsify --system inner-loop --axis roll --objective m1 --class piecewise-constant "
+      "--set bound=300 --set pieces=10 --set horizon_s=2 --set f0=1e308 --method ipopt "
+      "--no-plots --out out";
+  ASSERT_EQ(run(args), 3) << read("stderr.txt");
+  const auto j = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_NE(j["optimizer_status"].get<std::string>().find("Invalid_Number_Detected"),
+            std::string::npos);
+  EXPECT_TRUE(j["error"].is_string());
+  EXPECT_TRUE(j["best_value"].is_null());
 }
 
 }  // namespace

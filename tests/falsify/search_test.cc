@@ -73,6 +73,80 @@ TEST(FalsifySearchTest, RandomIsReproducibleAndIndependentOfThreadCount) {
   EXPECT_EQ(a.evaluations, 40);
 }
 
+TEST(FalsifySearchTest, RandomAndMultistartGiveTheSameResultOnOneAndThreeThreads) {
+  const FalsifyProblem p = position_problem(4);
+  SearchOptions o;
+  o.budget = 60;
+  o.seed = 11;
+  o.multistart_starts = 5;
+  for (FalsifyMethod m : {FalsifyMethod::kRandom, FalsifyMethod::kMultistart}) {
+    SCOPED_TRACE(to_string(m));
+    o.threads = 1;
+    const MethodResult a = run_method(p, m, o);
+    o.threads = 3;
+    const MethodResult b = run_method(p, m, o);
+    ASSERT_TRUE(a.produced_value);
+    EXPECT_EQ(a.best_value, b.best_value);
+    EXPECT_EQ(a.best_parameters, b.best_parameters);
+    EXPECT_EQ(a.evaluations, b.evaluations);
+    ASSERT_EQ(a.history.size(), b.history.size());
+    for (std::size_t i = 0; i < a.history.size(); ++i) {
+      EXPECT_EQ(a.history[i].evaluations, b.history[i].evaluations);
+      EXPECT_EQ(a.history[i].best_value, b.history[i].best_value);
+    }
+    EXPECT_LE(a.evaluations, o.budget);
+  }
+}
+
+TEST(FalsifySearchTest, IpoptOnAnOverflowingProblemReportsItsStatusAndProducesNoValue) {
+  // f(0) = 1e308 (the documented key f0): the plant's rate grows by about f0·T = 1e305 a
+  // sample and overflows after about 1800 of the 2000 samples, so the model functions Ipopt
+  // evaluates contain infinities and NaNs.
+  FalsifyProblem p;
+  p.system = FalsifySystem::kInnerLoop;
+  p.objective = FalsifyObjective::kM1;
+  p.disturbance.bound = 300.0;
+  p.disturbance.pieces = 10;
+  p.inner.horizon_s = 2.0;
+  p.inner.settle_s = 0.1;
+  p.inner.f0 = 1e308;
+  p.validate();
+  SearchOptions o;
+  o.budget = 10;
+  const MethodResult r = run_method(p, FalsifyMethod::kIpopt, o);
+  EXPECT_FALSE(r.produced_value);
+  EXPECT_NE(r.optimizer_status.find("Invalid_Number_Detected"), std::string::npos)
+      << r.optimizer_status;
+  EXPECT_NE(r.error.find("NaN or infinity"), std::string::npos) << r.error;
+  const FalsifyResult all = run_falsify(p, {FalsifyMethod::kIpopt, FalsifyMethod::kDirectL}, o);
+  EXPECT_EQ(all.best_method, -1);  // no method produced a value: the CLI exits 3
+  EXPECT_FALSE(all.methods[1].produced_value);
+  EXPECT_EQ(all.methods[1].nonfinite_evaluations, all.methods[1].evaluations);
+}
+
+TEST(FalsifySearchTest, AnObjectiveThatThrowsIsCaughtAndReportedAndOtherMethodsStillCount) {
+  // An objective that fails on part of the box (d[0] > D/2) through the library's
+  // SearchOptions::objective: random evaluates such points in its batch, direct-l starts at
+  // the centre (a value) and stops when it first samples one.
+  const FalsifyProblem p = position_problem(4);
+  SearchOptions o;
+  o.budget = 60;
+  const double half = 0.5 * p.disturbance.bound;
+  o.objective = [half](const FalsifyProblem& pr, const std::vector<double>& x) {
+    if (x[0] > half) throw NumericalFailure("test objective: d[0] > D/2");
+    return evaluate(pr, x);
+  };
+  const FalsifyResult r = run_falsify(p, {FalsifyMethod::kRandom, FalsifyMethod::kDirectL}, o);
+  ASSERT_EQ(r.methods.size(), 2u);
+  EXPECT_FALSE(r.methods[0].produced_value);
+  EXPECT_NE(r.methods[0].error.find("d[0] > D/2"), std::string::npos) << r.methods[0].error;
+  EXPECT_TRUE(r.methods[1].produced_value);
+  EXPECT_NE(r.methods[1].error.find("d[0] > D/2"), std::string::npos) << r.methods[1].error;
+  EXPECT_NE(r.methods[1].optimizer_status.find("an evaluation threw"), std::string::npos)
+      << r.methods[1].optimizer_status;
+  EXPECT_EQ(r.best_method, 1);
+}
+
 TEST(FalsifySearchTest, CounterexampleVerdictOnlyAboveThreshold) {
   FalsifyProblem p = position_problem(2);
   const double sup = analytic_peak(p);
@@ -151,7 +225,7 @@ TEST(FalsifySearchTest, EveryMethodButRandomFindsTheAnalyticWorstEsoErrorsOfTheI
       EXPECT_GE(r.best_value, 0.99 * sup) << r.optimizer_status;
       EXPECT_LE(r.best_value, sup * (1.0 + 1e-9));
     }
-    EXPECT_EQ(ran, 5);
+    EXPECT_EQ(ran, 6);
   }
 }
 
