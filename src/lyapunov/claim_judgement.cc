@@ -299,9 +299,12 @@ void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::
     } else if (!r.finite) {
       set_judgement(c, not_judged(kNonFiniteEvaluation));
     } else if (r.outside == 0) {
-      set_judgement(c, vacuous("no sample had |zeta| > zeta0* after the settle time (zeta0* = " +
-                               format_significant(zeta0_star, 4) +
-                               " rad/s is larger than every sampled |zeta|)"));
+      set_judgement(
+          c,
+          vacuous("no sample had |zeta| > zeta0* after the settle time (zeta0* = " +
+                  format_significant(zeta0_star, 4) + " rad/s is larger than every sampled |zeta|" +
+                  (worst_case != nullptr ? ", also on the trajectories of the worst-case search)"
+                                         : ")")));
     } else {
       set_judgement(c, judge_below(vmax, 0.0, "0 (V3' negative outside zeta0*)"));
     }
