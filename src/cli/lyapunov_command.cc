@@ -167,9 +167,9 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
                 "add, per attitude axis, the omega of the ideal inner loop's own class that a "
                 "search finds worst for M1 and for |zeta|/zeta0* (falsify, inner-loop, "
                 "sinusoids) to the Theorem 2 entries");
-  sub->add_option(
-         "--worst-case-method", cli->worst_case_method,
-         "falsify method of --worst-case (random | isres | crs2 | direct-l | mlsl | multistart)")
+  sub->add_option("--worst-case-method", cli->worst_case_method,
+                  "falsify method of --worst-case (random | isres | crs2 | direct-l | mlsl | "
+                  "multistart | ipopt)")
       ->capture_default_str();
   sub->add_option("--worst-case-budget", cli->worst_case_budget,
                   "simulations per axis and objective of --worst-case")

@@ -15,6 +15,7 @@
 #include "core/scalar.h"
 #include "falsify/error_system.h"
 #include "lyapunov/inner_loop_lyapunov.h"
+#include "lyapunov/sinusoid.h"
 
 namespace qc {
 
@@ -162,11 +163,32 @@ S end_quantity(const FalsifyProblem& pr, const Grid& g, long k, const std::array
   }
 }
 
-/// Samples of the last piece the objective runs before its quantity: the error system's
-/// last sample is the horizon; the inner loop's analysis skips the last row (no central
-/// difference), so its last counted sample is one before.
-long end_steps(const FalsifyProblem& pr, const Grid& g) {
-  return pr.system == FalsifySystem::kErrorSystem ? g.per_piece : g.per_piece - 1;
+/// The sample whose quantity is the transcription's objective: the error system's last
+/// sample (the horizon); for the inner loop the last counted one (its analysis skips the last
+/// row, which has no central difference), except for m1 with a moving reference, where it is
+/// the last counted sample at which |v'| is largest (M1 = max |v' + β1·e1| peaks there).
+long objective_sample(const FalsifyProblem& pr, const Grid& g) {
+  if (pr.system == FalsifySystem::kErrorSystem) return g.steps;
+  const long last = g.steps - 1;
+  const InnerLoopSetup& in = pr.inner;
+  if (pr.objective != FalsifyObjective::kM1 || in.v_amplitude == 0.0) return last;
+  const double wv = kTwoPi * in.v_frequency_hz;
+  long best = last;
+  double best_v = -1.0;
+  for (long k = last; k >= 1; --k) {
+    const double t = double(k) * g.dt;
+    if (t + 0.5 * g.dt < in.settle_s) break;
+    const double v_dot = std::abs(in.v_amplitude * wv * std::cos(wv * t));
+    if (v_dot > best_v) best_v = v_dot, best = k;
+  }
+  return best;
+}
+
+/// The piece whose start node the objective sample is reached from, and the samples after it.
+std::pair<long, long> objective_piece(const FalsifyProblem& pr, const Grid& g) {
+  const long k = objective_sample(pr, g);
+  const long j = std::min(k / g.per_piece, long(pr.disturbance.pieces) - 1);
+  return {j, k - j * g.per_piece};
 }
 
 /// Φ_j (count samples) in double.
@@ -254,19 +276,19 @@ class ShootingTnlp : public Ipopt::TNLP {
 
   bool eval_f(Index, const Number* x, bool, Number& obj) override {
     return guarded([&] {
-      const long j = n_ - 1;
-      const auto end = piece_value(pr_, g_, j, end_steps(pr_, g_), node(x, j), c0(x, j), c1(x, j));
-      obj = -sign_ * end_quantity<double>(pr_, g_, j * g_.per_piece + end_steps(pr_, g_), end);
+      const auto [j, steps] = objective_piece(pr_, g_);
+      const auto end = piece_value(pr_, g_, j, steps, node(x, j), c0(x, j), c1(x, j));
+      obj = -sign_ * end_quantity<double>(pr_, g_, j * g_.per_piece + steps, end);
     });
   }
 
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
     return guarded([&] {
       std::fill(grad, grad + n, 0.0);
-      const long j = n_ - 1;
+      const auto [j, steps] = objective_piece(pr_, g_);
       const AdPiece a = seed_piece(ns_, nc_, node(x, j), c0(x, j), c1(x, j));
-      const auto end = advance_piece<PieceAd>(pr_, g_, j, end_steps(pr_, g_), a.x, a.c0, a.c1);
-      const PieceAd q = end_quantity<PieceAd>(pr_, g_, j * g_.per_piece + end_steps(pr_, g_), end);
+      const auto end = advance_piece<PieceAd>(pr_, g_, j, steps, a.x, a.c0, a.c1);
+      const PieceAd q = end_quantity<PieceAd>(pr_, g_, j * g_.per_piece + steps, end);
       for (int i = 0; i < ns_; ++i) grad[state_index(j, i)] = -sign_ * q.derivatives()[i];
       for (int r = 0; r < nc_; ++r)
         grad[control_index(piece_control(j, r))] += -sign_ * q.derivatives()[ns_ + r];
@@ -386,6 +408,138 @@ class ShootingTnlp : public Ipopt::TNLP {
   TranscriptionResult* out_;
 };
 
+// ---- sinusoids: single shooting ----------------------------------------------------------
+
+/// Most sinusoids Ipopt transcribes: the gradient is a fixed-size AD vector of 3 per sinusoid
+/// (constants then carry zero derivatives; Eigen's dynamic AD would drop them when a
+/// zero-length constant meets an expression in a release build).
+constexpr int kMaxIpoptSinusoids = 4;
+using SineAd = AutoDiffN<3 * kMaxIpoptSinusoids>;
+
+/// The objective's quantity at its objective sample when d is the sinusoid sum of `p`
+/// (A_j, F_j, φ_j), simulated over the whole horizon on scalar S (single shooting).
+template <class S>
+S sinusoid_end_quantity(const FalsifyProblem& pr, const Grid& g, const std::vector<S>& p) {
+  const auto omega = [&p](double t) {
+    S w = S(0.0);
+    for (std::size_t j = 0; j + 2 < p.size(); j += 3)
+      w = S(w + sinusoid_value(p[j], p[j + 1], p[j + 2], t));
+    return w;
+  };
+  if (pr.system == FalsifySystem::kErrorSystem) {
+    std::array<S, 2> e{S(pr.error.e1_0), S(pr.error.e2_0)};
+    for (long k = 0; k < g.steps; ++k)
+      e = error_system_rk4_step<S>(pr.error.gains, e, double(k) * g.dt, g.dt, omega);
+    return e[0];
+  }
+  const InnerLoopSetup& in = pr.inner;
+  const double T = g.dt;
+  const double wv = kTwoPi * in.v_frequency_hz;
+  const auto f_of = [&](double t) {  // f = f0 + ∫ω and ∫f, closed forms
+    S f = S(in.f0), fi = S(in.f0 * t);
+    for (std::size_t j = 0; j + 2 < p.size(); j += 3) {
+      f = S(f + sinusoid_integral(p[j], p[j + 1], p[j + 2], t));
+      fi = S(fi + sinusoid_integral2(p[j], p[j + 1], p[j + 2], t));
+    }
+    return std::array<S, 2>{f, fi};
+  };
+  AdrcAxisControllerOf<S> ctl(in.params.template cast<S>(), S(T), false);
+  ctl.reset();
+  S x1 = S(0.0);
+  std::array<S, 2> now = f_of(0.0);
+  const long last = objective_sample(pr, g);
+  for (long k = 0; k < last; ++k) {
+    const double t = double(k) * T;
+    const AxisCommandOf<S> c = ctl.step_rate(S(in.v_amplitude * std::sin(wv * t)), x1);
+    const std::array<S, 2> next = f_of(t + T);
+    x1 = inner_loop_plant_zoh_step(x1, S(next[1] - now[1]), S(in.b_true), c.torque_Nm, T);
+    now = next;
+  }
+  return end_quantity<S>(pr, g, last, {x1, ctl.eso().z1(), ctl.eso().z2(), now[0]});
+}
+
+/// Single shooting for the sinusoids class: the class's parameters (A_j, F_j, φ_j) are the
+/// variables, with the class's box as bounds; no constraints; the gradient by forward AD
+/// (qc::AutoDiff, 3K derivatives) through the whole simulation.
+class SinusoidTnlp : public Ipopt::TNLP {
+ public:
+  SinusoidTnlp(const FalsifyProblem& pr, double sign, TranscriptionResult* out)
+      : pr_(pr),
+        g_(grid_of(pr)),
+        lo_(pr.disturbance.lower()),
+        hi_(pr.disturbance.upper()),
+        sign_(sign),
+        out_(out) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = Index(lo_.size());
+    m = 0;
+    nnz_jac_g = 0;
+    nnz_h_lag = 0;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index, Number*, Number*) override {
+    for (Index i = 0; i < n; ++i) x_l[i] = lo_[std::size_t(i)], x_u[i] = hi_[std::size_t(i)];
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool,
+                          Number*) override {
+    if (!init_x) return false;
+    // Frequencies and phases at their centres; amplitudes at sign·kStartShare·A.
+    for (Index i = 0; i < n; ++i) {
+      x[i] = 0.5 * (lo_[std::size_t(i)] + hi_[std::size_t(i)]);
+      if (i % 3 == 0) x[i] = sign_ * kStartShare * hi_[std::size_t(i)];
+    }
+    return true;
+  }
+  bool eval_f(Index n, const Number* x, bool, Number& obj) override {
+    ++out_->function_evaluations;
+    obj = -sign_ * sinusoid_end_quantity<double>(pr_, g_, std::vector<double>(x, x + n));
+    return std::isfinite(obj);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    std::vector<SineAd> p;
+    for (Index i = 0; i < n; ++i)
+      p.push_back(make_variable_n<3 * kMaxIpoptSinusoids>(x[i], int(i)));
+    const SineAd q = sinusoid_end_quantity<SineAd>(pr_, g_, p);
+    for (Index i = 0; i < n; ++i) grad[i] = -sign_ * q.derivatives()[i];
+    return std::isfinite(q.value());
+  }
+  bool eval_g(Index, const Number*, bool, Index, Number*) override { return true; }
+  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override {
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    out_->controls.resize(std::size_t(n));
+    for (Index i = 0; i < n; ++i)
+      out_->controls[std::size_t(i)] = std::clamp(x[i], lo_[std::size_t(i)], hi_[std::size_t(i)]);
+    out_->transcribed_value = -obj;
+  }
+  /// max_i |∂objective/∂p_i|·(hi_i - lo_i)/2 at the start (see ShootingTnlp).
+  double start_objective_range() {
+    Index n = Index(lo_.size());
+    std::vector<Number> x(lo_.size()), grad(lo_.size());
+    get_starting_point(n, true, x.data(), false, nullptr, nullptr, 0, false, nullptr);
+    eval_grad_f(n, x.data(), true, grad.data());
+    double r = 0.0;
+    for (std::size_t i = 0; i < lo_.size(); ++i)
+      r = std::fmax(r, std::abs(grad[i]) * 0.5 * (hi_[i] - lo_[i]));
+    return r;
+  }
+  std::string callback_error;
+
+ private:
+  const FalsifyProblem& pr_;
+  Grid g_;
+  std::vector<double> lo_, hi_;
+  double sign_;
+  TranscriptionResult* out_;
+};
+
 /// The class's parameter vector of transcription controls (piecewise-linear: the first node
 /// and the slopes, which the class's clamp leaves unchanged since every node is in [-D, D]).
 std::vector<double> class_parameters(const FalsifyProblem& pr, const std::vector<double>& u) {
@@ -418,18 +572,26 @@ TranscriptionResult solve_one_sign(const FalsifyProblem& pr, const Transcription
       out.error = "Ipopt initialisation failed";
       return out;
     }
-    auto* tnlp = new ShootingTnlp(pr, sign, &out);
-    Ipopt::SmartPtr<Ipopt::TNLP> nlp = tnlp;
+    const bool sines = pr.disturbance.kind == DisturbanceClassKind::kSinusoids;
+    ShootingTnlp* shooting = sines ? nullptr : new ShootingTnlp(pr, sign, &out);
+    SinusoidTnlp* single = sines ? new SinusoidTnlp(pr, sign, &out) : nullptr;
+    Ipopt::SmartPtr<Ipopt::TNLP> nlp;
+    if (sines) {
+      nlp = single;
+    } else {
+      nlp = shooting;
+    }
     // The objective's own scale varies by orders (x̃1 in m, e1 ~ W/β2' ~ 1e-3 rad/s): divided
     // by its range over the controls at the start, a full move of the controls changes it by
     // O(1), which is what the constant limited-memory curvature assumes.
-    const double range = tnlp->start_objective_range();
+    const double range =
+        sines ? single->start_objective_range() : shooting->start_objective_range();
     if (range > 0.0 && std::isfinite(range))
       app->Options()->SetNumericValue("obj_scaling_factor", 1.0 / range);
     st = app->OptimizeTNLP(nlp);
     out.status = status_name(st);
     out.solved = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
-    out.error = tnlp->callback_error;
+    out.error = sines ? single->callback_error : shooting->callback_error;
     if (Ipopt::IsValid(app->Statistics())) out.iterations = app->Statistics()->IterationCount();
   } catch (const std::exception& e) {
     out.error = e.what();
@@ -460,14 +622,25 @@ std::string ipopt_unsupported_reason(const FalsifyProblem& pr) {
                                   to_string(pr.disturbance.kind);
   const std::string allowed =
       " (ipopt transcribes error-system with peak-position-error and inner-loop with "
-      "peak-eso-error, m1 or zeta-peak, on the classes piecewise-constant and piecewise-linear)";
+      "peak-eso-error, m1 or zeta-peak, on the classes piecewise-constant, piecewise-linear "
+      "and sinusoids)";
   const bool error = pr.system == FalsifySystem::kErrorSystem;
   const bool objective_ok = error ? pr.objective == FalsifyObjective::kPeakPositionError
                                   : (pr.objective == FalsifyObjective::kPeakEsoError ||
                                      pr.objective == FalsifyObjective::kM1 ||
                                      pr.objective == FalsifyObjective::kZetaPeak);
-  if (!objective_ok || pr.disturbance.kind == DisturbanceClassKind::kSinusoids)
-    return "method = ipopt: does not apply to " + combination + allowed;
+  if (!objective_ok) return "method = ipopt: does not apply to " + combination + allowed;
+  if (pr.disturbance.kind == DisturbanceClassKind::kSinusoids) {
+    if (pr.disturbance.sinusoids > kMaxIpoptSinusoids) {
+      return "method = ipopt: sinusoids = " + std::to_string(pr.disturbance.sinusoids) +
+             " is more than the " + std::to_string(kMaxIpoptSinusoids) +
+             " sinusoids ipopt transcribes (" + combination + ")";
+    }
+    const Grid g = grid_of(pr);
+    if (!error && g.steps < 2)
+      return "method = ipopt: the horizon needs at least 2 samples (" + combination + ")";
+    return "";  // single shooting over the whole horizon
+  }
   const Grid g = grid_of(pr);
   // The inner loop's objective sample is one before a piece's end: pieces of >= 2 samples.
   const long min_per_piece = error ? 1 : 2;
@@ -532,6 +705,23 @@ PieceJacobian transcription_piece_jacobian(const FalsifyProblem& pr, long piece,
     r.jacobian.push_back(row);
   }
   return r;
+}
+
+double transcription_sinusoid_end_quantity(const FalsifyProblem& pr, const std::vector<double>& p) {
+  return sinusoid_end_quantity<double>(pr, grid_of(pr), p);
+}
+
+std::vector<double> transcription_sinusoid_gradient(const FalsifyProblem& pr,
+                                                    const std::vector<double>& p) {
+  require(int(p.size()) <= 3 * kMaxIpoptSinusoids, "parameters", p.size(),
+          "at most " + std::to_string(3 * kMaxIpoptSinusoids) + " (ipopt's sinusoids)");
+  std::vector<SineAd> a;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    a.push_back(make_variable_n<3 * kMaxIpoptSinusoids>(p[i], int(i)));
+  const SineAd q = sinusoid_end_quantity<SineAd>(pr, grid_of(pr), a);
+  std::vector<double> g(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) g[i] = q.derivatives()[Eigen::Index(i)];
+  return g;
 }
 
 TranscriptionResult transcribe_worst_case(const FalsifyProblem& pr, const TranscriptionOptions& o) {

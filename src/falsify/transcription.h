@@ -1,22 +1,24 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// @file
-/// Direct transcription (multiple shooting over the class's pieces) of a worst-case problem
-/// for Ipopt. The disturbance is the control: per piece one value d_j (piecewise-constant) or
-/// the node values d_0..d_N of a continuous piecewise-linear d (piecewise-linear), with the
-/// class's bounds as constraints (|d_j| <= D as variable bounds, |d_{j+1} - d_j| <= R·Δ as
-/// linear constraints). The states at the piece boundaries are variables tied by the defects
-/// x_{j+1} - Φ_j(x_j, controls of piece j) = 0, where Φ_j runs the piece with the project's
-/// own templated equations on an AD scalar:
+/// Direct transcription (multiple shooting over the class's pieces; single shooting for the
+/// sinusoids class, whose parameters A_j, F_j, φ_j are the variables with the class's box as
+/// bounds) of a worst-case problem for Ipopt. The disturbance is the control: per piece one value
+/// d_j (piecewise-constant) or the node values d_0..d_N of a continuous piecewise-linear d
+/// (piecewise-linear), with the class's bounds as constraints (|d_j| <= D as variable bounds,
+/// |d_{j+1} - d_j| <= R·Δ as linear constraints). The states at the piece boundaries are variables
+/// tied by the defects x_{j+1} - Φ_j(x_j, controls of piece j) = 0, where Φ_j runs the piece with
+/// the project's own templated equations on an AD scalar:
 ///  - error-system: the RK4 step of falsify/error_system.h over (7)-(9) with d additive
 ///    (state x̃1, x̃2);
 ///  - inner-loop: the real qc::AdrcAxisControllerOf (ESO (16)-(17) forward Euler, NLSEF (20))
 ///    at T on the plant (14) with f' = d, (14) stepped exactly by
 ///    qc::inner_loop_plant_zoh_step with the exact piece integrals of
 ///    qc::linear_piece_integrals (state x1, z1, z2, f).
-/// The objective is ±(the objective's quantity at the last sample the objective counts): x̃1
-/// at the horizon (peak-position-error), e1 or e2 (peak-eso-error), v' + β1·e1 (m1) or ζ
-/// (zeta-peak) at the last analysed sample; both signs are solved and the better one kept.
+/// The objective is ±(the objective's quantity at one sample): x̃1 at the horizon
+/// (peak-position-error), e1 or e2 (peak-eso-error), v' + β1·e1 (m1) or ζ (zeta-peak) at the
+/// last analysed sample (m1 with a moving reference: the last analysed sample where |v'| is
+/// largest); both signs are solved and the better one kept.
 /// The peak of a max-over-time objective is thereby placed at the end, which the free
 /// controls allow. First derivatives are exact (forward AD, qc::AutoDiffN, through the one
 /// templated equation); the Hessian is limited-memory. The transcribed solution is only a
@@ -63,6 +65,13 @@ struct PieceJacobian {
 PieceJacobian transcription_piece_jacobian(const FalsifyProblem& problem, long piece,
                                            const std::vector<double>& state,
                                            const std::vector<double>& controls);
+
+/// Sinusoids class (single shooting): the objective's end quantity at class parameters `p`
+/// (A_j, F_j, φ_j) simulated over the whole horizon, and its gradient by forward AD.
+double transcription_sinusoid_end_quantity(const FalsifyProblem& problem,
+                                           const std::vector<double>& p);
+std::vector<double> transcription_sinusoid_gradient(const FalsifyProblem& problem,
+                                                    const std::vector<double>& p);
 
 struct TranscriptionOptions {
   int max_iterations = 200;

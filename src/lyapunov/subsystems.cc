@@ -6,6 +6,7 @@
 
 #include "control/error_systems.h"
 #include "lyapunov/inner_loop_lyapunov.h"
+#include "lyapunov/sinusoid.h"
 
 namespace qc {
 
@@ -26,29 +27,22 @@ void ErrorSystemStats::merge(const ErrorSystemStats& o) {
 
 double OmegaSignal::omega(double t) const {
   double w = 0.0;
-  for (std::size_t j = 0; j < amplitude.size(); ++j) {
-    w += amplitude[j] * std::sin(kTwoPi * frequency_hz[j] * t + phase_rad[j]);
-  }
+  for (std::size_t j = 0; j < amplitude.size(); ++j)
+    w += sinusoid_value(amplitude[j], frequency_hz[j], phase_rad[j], t);
   return w;
 }
 
 double OmegaSignal::f(double t) const {
   double v = f0;
-  for (std::size_t j = 0; j < amplitude.size(); ++j) {
-    const double wj = kTwoPi * frequency_hz[j];
-    v += amplitude[j] / wj * (std::cos(phase_rad[j]) - std::cos(wj * t + phase_rad[j]));
-  }
+  for (std::size_t j = 0; j < amplitude.size(); ++j)
+    v += sinusoid_integral(amplitude[j], frequency_hz[j], phase_rad[j], t);
   return v;
 }
 
 double OmegaSignal::f_integral(double t) const {
   double v = f0 * t;
-  for (std::size_t j = 0; j < amplitude.size(); ++j) {
-    const double wj = kTwoPi * frequency_hz[j];
-    v += amplitude[j] / wj *
-         (std::cos(phase_rad[j]) * t -
-          (std::sin(wj * t + phase_rad[j]) - std::sin(phase_rad[j])) / wj);
-  }
+  for (std::size_t j = 0; j < amplitude.size(); ++j)
+    v += sinusoid_integral2(amplitude[j], frequency_hz[j], phase_rad[j], t);
   return v;
 }
 

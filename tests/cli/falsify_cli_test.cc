@@ -59,7 +59,7 @@ TEST_F(FalsifyCliTest, BadInputExitsTwoAndWritesNothing) {
         base + "--system error-system --objective v1dot --class sinusoids --set bound=0",
         base + "--system error-system --objective v1dot --class sinusoids "
                "--set frequency_lo_hz=3 --set frequency_hi_hz=1",
-        base + "--system inner-loop --objective m1 --class sinusoids --method ipopt",
+        base + "--system inner-loop --objective v3dot --class sinusoids --method ipopt",
         base + "--system inner-loop --objective v3dot --class piecewise-constant --method ipopt",
         std::string("falsify --out out --budget 0 --system error-system --objective v1dot "
                     "--class sinusoids")}) {

@@ -169,7 +169,7 @@ TEST(FalsifySearchTest, BadBudgetIsInvalidInput) {
   EXPECT_THROW(run_method(p, FalsifyMethod::kRandom, o), InvalidInput);
 }
 
-TEST(FalsifySearchTest, IpoptAppliesToInnerLoopEsoErrorButNotToV3dotOrSinusoids) {
+TEST(FalsifySearchTest, IpoptAppliesToInnerLoopM1AndSinusoidsButNotToV3dotOrV1dot) {
   FalsifyProblem p;
   p.system = FalsifySystem::kInnerLoop;
   p.objective = FalsifyObjective::kM1;
@@ -181,9 +181,11 @@ TEST(FalsifySearchTest, IpoptAppliesToInnerLoopEsoErrorButNotToV3dotOrSinusoids)
             std::string::npos);
   EXPECT_TRUE(method_applies(FalsifyMethod::kIsres, p));
   p.objective = FalsifyObjective::kM1;
-  p.disturbance.kind = DisturbanceClassKind::kSinusoids;
-  EXPECT_FALSE(method_applies(FalsifyMethod::kIpopt, p));
-  EXPECT_NE(method_unsupported_reason(FalsifyMethod::kIpopt, p).find("class sinusoids"),
+  p.disturbance.kind = DisturbanceClassKind::kSinusoids;  // single shooting
+  EXPECT_TRUE(method_applies(FalsifyMethod::kIpopt, p));
+  p.system = FalsifySystem::kErrorSystem;
+  p.objective = FalsifyObjective::kV1dot;
+  EXPECT_NE(method_unsupported_reason(FalsifyMethod::kIpopt, p).find("objective v1dot"),
             std::string::npos);
 }
 

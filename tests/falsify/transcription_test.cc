@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/scalar.h"
 #include "falsify/error_system.h"
 
 namespace qc {
@@ -59,7 +60,7 @@ TEST(TranscriptionTest, IpoptSolutionResimulatesToTheTranscribedValueNearTheAnal
 
 TEST(TranscriptionTest, RejectsProblemsItDoesNotTranscribe) {
   FalsifyProblem p;
-  p.disturbance.kind = DisturbanceClassKind::kSinusoids;
+  p.objective = FalsifyObjective::kV1dot;  // V1' at samples in a moving domain: no transcription
   p.validate();
   EXPECT_THROW(transcribe_worst_case(p), InvalidInput);
   FalsifyProblem q;
@@ -72,6 +73,13 @@ TEST(TranscriptionTest, RejectsProblemsItDoesNotTranscribe) {
   v.validate();
   EXPECT_NE(ipopt_unsupported_reason(v).find("objective v3dot"), std::string::npos);
   EXPECT_THROW(transcribe_worst_case(v), InvalidInput);
+  FalsifyProblem k;  // five sinusoids: more than the fixed-size gradient holds
+  k.system = FalsifySystem::kInnerLoop;
+  k.objective = FalsifyObjective::kM1;
+  k.disturbance.kind = DisturbanceClassKind::kSinusoids;
+  k.disturbance.sinusoids = 5;
+  k.validate();
+  EXPECT_NE(ipopt_unsupported_reason(k).find("sinusoids = 5"), std::string::npos);
 }
 
 /// The inner-loop problem of proofs/worst_case.md part A (roll, T = 1 ms, |ω| <= W).
@@ -160,6 +168,59 @@ TEST(TranscriptionTest, InnerLoopIpoptResimulatesNearTheAnalyticWorstEsoErrors) 
       EXPECT_LE(v, sup * (1.0 + 1e-9));
     }
   }
+}
+
+/// The inner loop's M1 under lyapunov-check's sinusoid class, reference 1 rad/s at 2 Hz.
+FalsifyProblem sinusoid_problem() {
+  FalsifyProblem p;
+  p.system = FalsifySystem::kInnerLoop;
+  p.objective = FalsifyObjective::kM1;
+  p.disturbance.kind = DisturbanceClassKind::kSinusoids;
+  p.disturbance.sinusoids = 2;
+  p.disturbance.bound = 100.0;
+  p.disturbance.frequency_lo_hz = 0.1;
+  p.disturbance.frequency_hi_hz = 5.0;
+  p.inner.horizon_s = 0.6;
+  p.inner.settle_s = 0.2;
+  p.inner.v_amplitude = 1.0;
+  p.inner.v_frequency_hz = 2.0;
+  p.validate();
+  return p;
+}
+
+TEST(TranscriptionTest, SinusoidSingleShootingGradientByAdMatchesCentralDifferences) {
+  const FalsifyProblem p = sinusoid_problem();
+  const std::vector<double> x{60.0, 3.0, 1.0, -40.0, 1.5, 4.0};
+  const std::vector<double> g = transcription_sinusoid_gradient(p, x);
+  const std::vector<double> steps{1e-3, 1e-5, 1e-5, 1e-3, 1e-5, 1e-5};
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::vector<double> xp = x, xm = x;
+    xp[i] += steps[i];
+    xm[i] -= steps[i];
+    const double fd =
+        (transcription_sinusoid_end_quantity(p, xp) - transcription_sinusoid_end_quantity(p, xm)) /
+        (2.0 * steps[i]);
+    EXPECT_NEAR(g[i], fd, 1e-5 * std::fmax(1.0, std::abs(fd))) << i;
+  }
+  // The end quantity is the drive v' + β1·e1 at the last counted sample of the simulation
+  // evaluate() runs: at most M1.
+  EXPECT_LE(std::abs(transcription_sinusoid_end_quantity(p, x)), evaluate(p, x).value + 1e-12);
+}
+
+TEST(TranscriptionTest, SinusoidIpoptStaysBelowTheM1BoundOfItsClass) {
+  // proofs/worst_case.md part A: M1 <= max|v'| + β1·W/β2' with W = Σ|A_j| = K·A.
+  const FalsifyProblem p = sinusoid_problem();
+  const TranscriptionResult r = transcribe_worst_case(p);
+  ASSERT_FALSE(r.parameters.empty()) << r.status << " " << r.error;
+  const EsoGains& g = p.inner.params.eso;
+  const double b2 = g.beta2 * std::pow(g.delta1, g.alpha - 1.0);
+  const double w = p.disturbance.sinusoids * p.disturbance.bound;
+  const double bound = 2.0 * kPi * p.inner.v_frequency_hz * p.inner.v_amplitude + g.beta1 * w / b2;
+  const double v = evaluate(p, r.parameters).value;
+  EXPECT_LE(v, bound * (1.0 + 1e-9));
+  // No disturbance gives M1 = max|v'| = 4π·(1 - O(T²)); the worst one adds most of β1·W/β2'.
+  EXPECT_GE(v, 2.0 * kPi * p.inner.v_frequency_hz * p.inner.v_amplitude + 0.5 * g.beta1 * w / b2)
+      << r.status;
 }
 
 }  // namespace

@@ -83,11 +83,9 @@ TEST(WorstCaseOmegaTest, SearchedTrajectoriesJoinTheTheorem2EntriesBesideTheSamp
   EXPECT_EQ(csv.rfind("t_s,v_rad_s", 0), 0u);
 }
 
-TEST(WorstCaseOmegaTest, UnknownOrInapplicableMethodIsInvalidInput) {
+TEST(WorstCaseOmegaTest, UnknownMethodIsInvalidInput) {
   LyapunovCheckOptions o = small_options();
   o.worst_case.method = "simplex";
-  EXPECT_THROW(find_worst_case_omegas(Scenario{}, o), InvalidInput);
-  o.worst_case.method = "ipopt";  // the sinusoids class has no transcription
   EXPECT_THROW(find_worst_case_omegas(Scenario{}, o), InvalidInput);
 }
 
