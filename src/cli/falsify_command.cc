@@ -67,11 +67,7 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
       if (method_applies(m, problem)) methods.push_back(m);
   } else {
     const FalsifyMethod m = parse_falsify_method(spec.method);
-    if (!method_applies(m, problem)) {
-      throw InvalidInput("method = " + spec.method +
-                         ": applies to system error-system, objective peak-position-error, class "
-                         "piecewise-constant only");
-    }
+    if (!method_applies(m, problem)) throw InvalidInput(method_unsupported_reason(m, problem));
     methods.push_back(m);
   }
   const FalsifyResult result = run_falsify(problem, methods, options);
@@ -118,8 +114,9 @@ void register_falsify(CLI::App& app, int& exit_code) {
   sub->add_option("--set", args->sets,
                   "KEY=VALUE: a class bound or set-up value (repeatable); closed-loop also "
                   "channels=force.x,torque.roll, 'spec=METRIC<=BOUND', search.NAME=LO,HI");
-  sub->add_option("--method", args->spec.method,
-                  "random | isres | crs2 | direct-l | mlsl | ipopt | all (default all)");
+  sub->add_option(
+      "--method", args->spec.method,
+      "random | isres | crs2 | direct-l | mlsl | multistart | ipopt | all (default all)");
   sub->add_option("--budget", args->budget, "simulations per method (default 500)");
   sub->add_option("--seed", args->seed, "RNG seed (default 1)");
   sub->add_option("--scenario", args->spec.scenario,

@@ -49,6 +49,7 @@ TEST(FalsifySearchTest, EveryMethodButRandomComesWithinOnePercentOfAnalyticPeakA
   o.seed = 7;
   for (FalsifyMethod m : all_falsify_methods()) {
     if (m == FalsifyMethod::kRandom) continue;
+    ASSERT_TRUE(method_applies(m, p)) << to_string(m);
     const MethodResult r = run_method(p, m, o);
     SCOPED_TRACE(to_string(m));
     ASSERT_TRUE(r.produced_value) << r.optimizer_status << " " << r.error;
@@ -70,6 +71,80 @@ TEST(FalsifySearchTest, RandomIsReproducibleAndIndependentOfThreadCount) {
   EXPECT_EQ(a.best_value, b.best_value);
   EXPECT_EQ(a.best_parameters, b.best_parameters);
   EXPECT_EQ(a.evaluations, 40);
+}
+
+TEST(FalsifySearchTest, RandomAndMultistartGiveTheSameResultOnOneAndThreeThreads) {
+  const FalsifyProblem p = position_problem(4);
+  SearchOptions o;
+  o.budget = 60;
+  o.seed = 11;
+  o.multistart_starts = 5;
+  for (FalsifyMethod m : {FalsifyMethod::kRandom, FalsifyMethod::kMultistart}) {
+    SCOPED_TRACE(to_string(m));
+    o.threads = 1;
+    const MethodResult a = run_method(p, m, o);
+    o.threads = 3;
+    const MethodResult b = run_method(p, m, o);
+    ASSERT_TRUE(a.produced_value);
+    EXPECT_EQ(a.best_value, b.best_value);
+    EXPECT_EQ(a.best_parameters, b.best_parameters);
+    EXPECT_EQ(a.evaluations, b.evaluations);
+    ASSERT_EQ(a.history.size(), b.history.size());
+    for (std::size_t i = 0; i < a.history.size(); ++i) {
+      EXPECT_EQ(a.history[i].evaluations, b.history[i].evaluations);
+      EXPECT_EQ(a.history[i].best_value, b.history[i].best_value);
+    }
+    EXPECT_LE(a.evaluations, o.budget);
+  }
+}
+
+TEST(FalsifySearchTest, IpoptOnAnOverflowingProblemReportsItsStatusAndProducesNoValue) {
+  // f(0) = 1e308 (the documented key f0): the plant's rate grows by about f0·T = 1e305 a
+  // sample and overflows after about 1800 of the 2000 samples, so the model functions Ipopt
+  // evaluates contain infinities and NaNs.
+  FalsifyProblem p;
+  p.system = FalsifySystem::kInnerLoop;
+  p.objective = FalsifyObjective::kM1;
+  p.disturbance.bound = 300.0;
+  p.disturbance.pieces = 10;
+  p.inner.horizon_s = 2.0;
+  p.inner.settle_s = 0.1;
+  p.inner.f0 = 1e308;
+  p.validate();
+  SearchOptions o;
+  o.budget = 10;
+  const MethodResult r = run_method(p, FalsifyMethod::kIpopt, o);
+  EXPECT_FALSE(r.produced_value);
+  EXPECT_NE(r.optimizer_status.find("Invalid_Number_Detected"), std::string::npos)
+      << r.optimizer_status;
+  EXPECT_NE(r.error.find("NaN or infinity"), std::string::npos) << r.error;
+  const FalsifyResult all = run_falsify(p, {FalsifyMethod::kIpopt, FalsifyMethod::kDirectL}, o);
+  EXPECT_EQ(all.best_method, -1);  // no method produced a value: the CLI exits 3
+  EXPECT_FALSE(all.methods[1].produced_value);
+  EXPECT_EQ(all.methods[1].nonfinite_evaluations, all.methods[1].evaluations);
+}
+
+TEST(FalsifySearchTest, AnObjectiveThatThrowsIsCaughtAndReportedAndOtherMethodsStillCount) {
+  // An objective that fails on part of the box (d[0] > D/2) through the library's
+  // SearchOptions::objective: random evaluates such points in its batch, direct-l starts at
+  // the centre (a value) and stops when it first samples one.
+  const FalsifyProblem p = position_problem(4);
+  SearchOptions o;
+  o.budget = 60;
+  const double half = 0.5 * p.disturbance.bound;
+  o.objective = [half](const FalsifyProblem& pr, const std::vector<double>& x) {
+    if (x[0] > half) throw NumericalFailure("test objective: d[0] > D/2");
+    return evaluate(pr, x);
+  };
+  const FalsifyResult r = run_falsify(p, {FalsifyMethod::kRandom, FalsifyMethod::kDirectL}, o);
+  ASSERT_EQ(r.methods.size(), 2u);
+  EXPECT_FALSE(r.methods[0].produced_value);
+  EXPECT_NE(r.methods[0].error.find("d[0] > D/2"), std::string::npos) << r.methods[0].error;
+  EXPECT_TRUE(r.methods[1].produced_value);
+  EXPECT_NE(r.methods[1].error.find("d[0] > D/2"), std::string::npos) << r.methods[1].error;
+  EXPECT_NE(r.methods[1].optimizer_status.find("an evaluation threw"), std::string::npos)
+      << r.methods[1].optimizer_status;
+  EXPECT_EQ(r.best_method, 1);
 }
 
 TEST(FalsifySearchTest, CounterexampleVerdictOnlyAboveThreshold) {
@@ -94,12 +169,24 @@ TEST(FalsifySearchTest, BadBudgetIsInvalidInput) {
   EXPECT_THROW(run_method(p, FalsifyMethod::kRandom, o), InvalidInput);
 }
 
-TEST(FalsifySearchTest, IpoptDoesNotApplyToInnerLoop) {
+TEST(FalsifySearchTest, IpoptAppliesToInnerLoopM1AndSinusoidsButNotToV3dotOrV1dot) {
   FalsifyProblem p;
   p.system = FalsifySystem::kInnerLoop;
   p.objective = FalsifyObjective::kM1;
+  p.validate();
+  EXPECT_TRUE(method_applies(FalsifyMethod::kIpopt, p));
+  p.objective = FalsifyObjective::kV3dot;
   EXPECT_FALSE(method_applies(FalsifyMethod::kIpopt, p));
+  EXPECT_NE(method_unsupported_reason(FalsifyMethod::kIpopt, p).find("inner-loop"),
+            std::string::npos);
   EXPECT_TRUE(method_applies(FalsifyMethod::kIsres, p));
+  p.objective = FalsifyObjective::kM1;
+  p.disturbance.kind = DisturbanceClassKind::kSinusoids;  // single shooting
+  EXPECT_TRUE(method_applies(FalsifyMethod::kIpopt, p));
+  p.system = FalsifySystem::kErrorSystem;
+  p.objective = FalsifyObjective::kV1dot;
+  EXPECT_NE(method_unsupported_reason(FalsifyMethod::kIpopt, p).find("objective v1dot"),
+            std::string::npos);
 }
 
 }  // namespace
@@ -108,26 +195,39 @@ TEST(FalsifySearchTest, IpoptDoesNotApplyToInnerLoop) {
 namespace qc {
 namespace {
 
-TEST(FalsifySearchTest, EveryMethodButRandomFindsTheAnalyticWorstEsoErrorOfTheInnerLoop) {
-  // proofs/worst_case.md part A: sup |e1| = W/β2' under |ω| <= W (constant ω = ±W is worst).
-  FalsifyProblem p;
-  p.system = FalsifySystem::kInnerLoop;
-  p.objective = FalsifyObjective::kPeakEsoError;
-  p.disturbance.bound = 1000.0;
-  p.disturbance.pieces = 4;
-  p.inner.horizon_s = 0.3;
-  p.inner.settle_s = 0.1;
-  p.validate();
-  const EsoGains& g = p.inner.params.eso;
-  const double sup = p.disturbance.bound / (g.beta2 * std::pow(g.delta1, g.alpha - 1.0));
-  SearchOptions o;
-  o.budget = 150;
-  for (FalsifyMethod m : all_falsify_methods()) {
-    if (m == FalsifyMethod::kRandom || !method_applies(m, p)) continue;
-    const MethodResult r = run_method(p, m, o);
-    SCOPED_TRACE(to_string(m));
-    EXPECT_GE(r.best_value, 0.99 * sup);
-    EXPECT_LE(r.best_value, sup * (1.0 + 1e-9));
+TEST(FalsifySearchTest, EveryMethodButRandomFindsTheAnalyticWorstEsoErrorsOfTheInnerLoop) {
+  // proofs/worst_case.md part A: under |ω| <= W the worst errors of the discrete ESO (forward
+  // Euler at T, plant exact) are the fixed points under constant ω = ±W: |e1| = W/β2' and
+  // |e2| = W(β1/β2' - T/2), β2' = β2·δ1^(α-1) (fal's linear region: W/β2' < δ1).
+  for (int component : {1, 2}) {
+    FalsifyProblem p;
+    p.system = FalsifySystem::kInnerLoop;
+    p.objective = FalsifyObjective::kPeakEsoError;
+    p.inner.eso_error_component = component;
+    p.disturbance.bound = 1000.0;
+    p.disturbance.pieces = 4;
+    p.inner.horizon_s = 0.3;
+    p.inner.settle_s = 0.1;
+    p.validate();
+    const EsoGains& g = p.inner.params.eso;
+    const double b2 = g.beta2 * std::pow(g.delta1, g.alpha - 1.0);
+    const double w = p.disturbance.bound;
+    const double sup = component == 1 ? w / b2 : w * (g.beta1 / b2 - 0.5 * p.inner.sample_period_s);
+    ASSERT_LT(w / b2, g.delta1);  // the linear-region assumption holds
+    SearchOptions o;
+    o.budget = 150;
+    int ran = 0;
+    for (FalsifyMethod m : all_falsify_methods()) {
+      if (m == FalsifyMethod::kRandom) continue;
+      ASSERT_TRUE(method_applies(m, p)) << to_string(m);  // ipopt too
+      const MethodResult r = run_method(p, m, o);
+      ++ran;
+      SCOPED_TRACE(std::string(to_string(m)) + " e" + std::to_string(component));
+      ASSERT_TRUE(r.produced_value) << r.optimizer_status << " " << r.error;
+      EXPECT_GE(r.best_value, 0.99 * sup) << r.optimizer_status;
+      EXPECT_LE(r.best_value, sup * (1.0 + 1e-9));
+    }
+    EXPECT_EQ(ran, 6);
   }
 }
 
