@@ -245,12 +245,12 @@ std::vector<std::string> closed_loop_parameter_names(const ClosedLoopFalsifySetu
   return out;
 }
 
-ClosedLoopRun run_closed_loop(const ClosedLoopFalsifySetup& s, const DisturbanceClass& c,
-                              const std::vector<double>& p, bool keep_log) {
+ClosedLoopFalsifyRun run_closed_loop(const ClosedLoopFalsifySetup& s, const DisturbanceClass& c,
+                                     const std::vector<double>& p, bool keep_log) {
   const std::size_t block = std::size_t(c.dimension());
   const std::size_t n = s.channels.size() * block + s.variables.size();
   require(p.size() == n, "parameter vector length", double(p.size()), std::to_string(n));
-  ClosedLoopRun run;
+  ClosedLoopFalsifyRun run;
   run.scenario = s.scenario;
   for (std::size_t j = 0; j < s.variables.size(); ++j) {
     const SearchVariable& v = s.variables[j];

@@ -90,14 +90,14 @@ struct ClosedLoopFalsifySetup {
 
 /// The run a parameter vector makes: the effective scenario (variables applied), the added
 /// series, and the simulation. `p` = one class block per channel, then one entry per variable.
-struct ClosedLoopRun {
+struct ClosedLoopFalsifyRun {
   ClosedLoopSetup scenario;
   DisturbanceSeries series;
   SimulationResult result;
 };
 /// Simulates the set-up at `p`. Throws InvalidInput if `p` is outside the box.
-ClosedLoopRun run_closed_loop(const ClosedLoopFalsifySetup& s, const DisturbanceClass& c,
-                              const std::vector<double>& p, bool keep_log);
+ClosedLoopFalsifyRun run_closed_loop(const ClosedLoopFalsifySetup& s, const DisturbanceClass& c,
+                                     const std::vector<double>& p, bool keep_log);
 
 /// The spec's metric from a run (NaN if not defined).
 double spec_metric(const ThresholdSpec& spec, const SimulationResult& result);

@@ -234,7 +234,7 @@ namespace {
 // ---- closed loop -------------------------------------------------------------------------------
 
 Evaluation evaluate_closed_loop(const FalsifyProblem& pr, const std::vector<double>& p) {
-  const ClosedLoopRun run = run_closed_loop(pr.closed, pr.disturbance, p, false);
+  const ClosedLoopFalsifyRun run = run_closed_loop(pr.closed, pr.disturbance, p, false);
   const double metric = spec_metric(pr.closed.spec, run.result);
   const double rho = pr.closed.spec.robustness(metric);
   Evaluation ev;
@@ -400,7 +400,7 @@ std::array<const char*, 2> response_columns(const FalsifyProblem& problem) {
 std::vector<ResponseRow> response(const FalsifyProblem& problem, const std::vector<double>& p) {
   std::vector<ResponseRow> out;
   if (problem.system == FalsifySystem::kClosedLoop) {
-    const ClosedLoopRun run = run_closed_loop(problem.closed, problem.disturbance, p, true);
+    const ClosedLoopFalsifyRun run = run_closed_loop(problem.closed, problem.disturbance, p, true);
     const double T = run.scenario.sample_period_s;
     for (const SampleRecord& r : run.result.log) {
       double e2 = 0.0;

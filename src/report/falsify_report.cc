@@ -229,7 +229,8 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
   }
   if (p.system == FalsifySystem::kClosedLoop) {
     // The exact added series and the effective scenario of the best run: the replay inputs.
-    const ClosedLoopRun run = run_closed_loop(p.closed, p.disturbance, best.best_parameters, false);
+    const ClosedLoopFalsifyRun run =
+        run_closed_loop(p.closed, p.disturbance, best.best_parameters, false);
     Scenario sc;
     static_cast<ClosedLoopSetup&>(sc) = run.scenario;
     sc.name = p.closed.scenario_name;

@@ -52,7 +52,7 @@ TEST(ClosedLoopFalsifyTest, ZeroDisturbanceReproducesThePlainSimulateBitForBit) 
   DisturbanceClass c;
   c.pieces = 3;
   c.horizon_s = s.scenario.duration_s;
-  const ClosedLoopRun run = run_closed_loop(s, c, std::vector<double>(6, 0.0), true);
+  const ClosedLoopFalsifyRun run = run_closed_loop(s, c, std::vector<double>(6, 0.0), true);
   const SimulationResult plain = simulate(s.scenario);
   expect_same_runs(run.result, plain);
 }
@@ -87,7 +87,7 @@ TEST(ClosedLoopFalsifyTest, ConstantForceShiftsTheHoverToThePositionLawEquilibri
   c.pieces = 1;
   c.horizon_s = s.scenario.duration_s;
   const double force_N = 0.25;
-  const ClosedLoopRun run = run_closed_loop(s, c, {force_N}, true);
+  const ClosedLoopFalsifyRun run = run_closed_loop(s, c, {force_N}, true);
   ASSERT_FALSE(run.result.diverged);
   const auto& g = s.scenario.position.axis[0];
   const double expected = std::tan(force_N / s.scenario.vehicle.mass_kg / g.m) / g.k;
@@ -137,7 +137,7 @@ TEST(ClosedLoopFalsifyTest, InitialOffsetVariableMovesTheStartBySoMuch) {
   s.variables = {parse_search_variable("initial.x", "-0.5,0.5", "k"),
                  parse_search_variable("gust.amplitude.y", "0,1", "k")};
   DisturbanceClass c;
-  const ClosedLoopRun run = run_closed_loop(s, c, {0.25, 0.75}, true);
+  const ClosedLoopFalsifyRun run = run_closed_loop(s, c, {0.25, 0.75}, true);
   EXPECT_EQ(run.scenario.initial.position_m[0], 0.25);
   EXPECT_EQ(run.scenario.disturbance.force.gust_amplitude_N[1], 0.75);
   EXPECT_EQ(run.result.log.front().state[kX], 0.25);
