@@ -19,3 +19,14 @@ foreach(test_source IN LISTS QC_TEST_SOURCES)
   add_dependencies(${target} quadcert)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# Layers point down (cmake/CheckLayers.cmake); the second test shows the check can fail: the
+# fixture folder tests/layering/upward has core/ including sim/.
+add_test(NAME layers.src_includes_point_down
+         COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${CMAKE_SOURCE_DIR}/src
+                 -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake)
+add_test(NAME layers.check_rejects_an_upward_include
+         COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layering/upward
+                 -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake)
+set_tests_properties(layers.check_rejects_an_upward_include PROPERTIES
+                     PASS_REGULAR_EXPRESSION "core \\(layer 0\\) includes sim \\(layer 3\\)")

@@ -17,7 +17,6 @@
 #include "core/format.h"
 #include "core/interrupt.h"
 #include "core/parallel.h"
-#include "scenario/scenario.h"
 #include "sim/closed_loop.h"
 
 namespace qc {
@@ -64,7 +63,7 @@ struct Recording {
   SimulationResult result;
 };
 
-Recording record_closed_loop(Scenario scenario, double duration_s, int axis) {
+Recording record_closed_loop(ClosedLoopSetup scenario, double duration_s, int axis) {
   scenario.duration_s = duration_s;
   Recording rec;
   SimulationOptions so;
@@ -218,7 +217,7 @@ std::vector<EstimatorVariant> make_variants(const EstimatorBenchOptions& o) {
 }
 
 /// The wrapper fed the simulator's (y, u) must reproduce its z2 bit for bit.
-ReplayCheck replay_check(const Scenario& sim, const Recording& rec, int axis) {
+ReplayCheck replay_check(const ClosedLoopSetup& sim, const Recording& rec, int axis) {
   EstimatorOptions eo;
   eo.kind = EstimatorKind::kNonlinearEuler;
   eo.nonlinear = sim.adrc[axis].eso;
@@ -240,7 +239,7 @@ ReplayCheck replay_check(const Scenario& sim, const Recording& rec, int axis) {
 }
 
 /// The paper's gains in the closed loop of `sc` for at most `duration_s`.
-ClosedLoopCheck closed_loop_check(const std::string& name, Scenario sc, double duration_s,
+ClosedLoopCheck closed_loop_check(const std::string& name, ClosedLoopSetup sc, double duration_s,
                                   int axis) {
   sc.duration_s = std::min(sc.duration_s, duration_s);
   const Recording r = record_closed_loop(sc, sc.duration_s, axis);
@@ -540,17 +539,17 @@ EstimatorBenchResult run_estimator_bench(const EstimatorBenchOptions& options) {
   res.variants = make_variants(o);
 
   // Closed-loop recording (the recorded signal and the replay check) and closed-loop checks.
-  const Scenario sim = paper_sim_scenario();
+  const ClosedLoopSetup sim = paper_sim_setup();
   const Recording rec = record_closed_loop(
       sim, std::max(o.recorded_duration_s, o.closed_loop_duration_s), o.recorded_axis);
   res.replay = replay_check(sim, rec, o.recorded_axis);
   res.closed_loop.push_back(
       closed_loop_check("paper-sim", sim, o.closed_loop_duration_s, o.recorded_axis));
-  Scenario sim2 = sim;
-  sim2.sample_period_s = paper_experiment_scenario().sample_period_s;  // §5.1 flight at §5.2's T
+  ClosedLoopSetup sim2 = sim;
+  sim2.sample_period_s = paper_experiment_setup().sample_period_s;  // §5.1 flight at §5.2's T
   res.closed_loop.push_back(
       closed_loop_check("paper-sim at T = 2 ms", sim2, o.closed_loop_duration_s, o.recorded_axis));
-  res.closed_loop.push_back(closed_loop_check("paper-experiment", paper_experiment_scenario(),
+  res.closed_loop.push_back(closed_loop_check("paper-experiment", paper_experiment_setup(),
                                               o.closed_loop_duration_s, o.recorded_axis));
   res.signals = make_signals(o, rec, sim.sample_period_s);
 

@@ -82,7 +82,7 @@ struct EstimatorBenchOptions {
   std::vector<double> sine_frequencies_hz{2.0, 10.0, 50.0};
   double chirp_start_hz = 0.5;
   double chirp_end_hz = 50.0;
-  bool recorded = true;              ///< the f of a closed-loop run of qc::paper_sim_scenario()
+  bool recorded = true;              ///< the f of a closed-loop run of qc::paper_sim_setup()
   int recorded_axis = 0;             ///< 0 roll, 1 pitch, 2 yaw
   double recorded_duration_s = 4.0;  ///< [s]
   std::vector<double> noise_std{0.0, 0.002, 0.02};  ///< measurement noise σ [rad/s]

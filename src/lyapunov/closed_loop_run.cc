@@ -10,9 +10,9 @@
 
 namespace qc {
 
-ClosedLoopRun run_closed_loop(const Scenario& base, const LyapunovCheckOptions& o, long j,
+ClosedLoopRun run_closed_loop(const ClosedLoopSetup& base, const LyapunovCheckOptions& o, long j,
                               ClosedLoopSeries* keep) {
-  const Scenario sc = closed_loop_scenario(base, o, j);
+  const ClosedLoopSetup sc = closed_loop_setup(base, o, j);
   ClosedLoopSeries local;
   ClosedLoopSeries& ser = keep != nullptr ? *keep : local;
   const std::size_t n_expected = std::size_t(std::lround(sc.duration_s / sc.sample_period_s)) + 1;

@@ -13,7 +13,7 @@
 
 #include "lyapunov/lyapunov_options.h"
 #include "lyapunov/subsystems.h"
-#include "scenario/scenario.h"
+#include "sim/closed_loop.h"
 
 namespace qc {
 
@@ -43,9 +43,9 @@ struct ClosedLoopSeries {
   std::array<std::vector<double>, 3> v1_diff;
 };
 
-/// Runs closed-loop trajectory `j` (closed_loop_scenario of trajectory_sampling.h) and judges
+/// Runs closed-loop trajectory `j` (closed_loop_setup of trajectory_sampling.h) and judges
 /// nothing: returns what the claims need. `keep` (optional) receives the time series.
-ClosedLoopRun run_closed_loop(const Scenario& base, const LyapunovCheckOptions& o, long j,
+ClosedLoopRun run_closed_loop(const ClosedLoopSetup& base, const LyapunovCheckOptions& o, long j,
                               ClosedLoopSeries* keep = nullptr);
 
 }  // namespace qc

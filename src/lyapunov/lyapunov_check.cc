@@ -35,7 +35,8 @@ void attach_replay_commands(LyapunovCheckResult& result, const LyapunovInvocatio
   }
 }
 
-LyapunovCheckResult run_lyapunov_check(const Scenario& scenario, const LyapunovCheckOptions& o) {
+LyapunovCheckResult run_lyapunov_check(const ClosedLoopSetup& scenario,
+                                       const LyapunovCheckOptions& o) {
   o.validate();
   scenario.validate();
   const auto start = std::chrono::steady_clock::now();
@@ -167,7 +168,7 @@ LyapunovCheckResult run_lyapunov_check(const Scenario& scenario, const LyapunovC
 // ---------------------------------------------------------------------------------------------
 // Replay
 
-std::string replay_trajectory_csv(const Scenario& scenario, const LyapunovCheckOptions& o,
+std::string replay_trajectory_csv(const ClosedLoopSetup& scenario, const LyapunovCheckOptions& o,
                                   long index) {
   o.validate();
   const TrajectoryRef ref = locate_trajectory(o, index);

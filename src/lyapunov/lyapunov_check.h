@@ -25,7 +25,7 @@
 #include "lyapunov/claim_judgement.h"
 #include "lyapunov/lyapunov_options.h"
 #include "lyapunov/trajectory_sampling.h"
-#include "scenario/scenario.h"
+#include "sim/closed_loop.h"
 
 namespace qc {
 
@@ -41,7 +41,7 @@ struct LyapunovCheckResult {
 
 /// Runs the check. Throws InvalidInput for bad options, qc::Interrupted (core/interrupt.h) when
 /// a signal arrives (no further job is started).
-LyapunovCheckResult run_lyapunov_check(const Scenario& scenario,
+LyapunovCheckResult run_lyapunov_check(const ClosedLoopSetup& scenario,
                                        const LyapunovCheckOptions& options);
 
 /// Sets the replay command (lyapunov_replay_command) of every counterexample that names a
@@ -50,7 +50,7 @@ void attach_replay_commands(LyapunovCheckResult& result, const LyapunovInvocatio
                             const LyapunovCheckOptions& options);
 
 /// Reruns one trajectory and returns its time series as CSV text (header + one row a sample).
-std::string replay_trajectory_csv(const Scenario& scenario, const LyapunovCheckOptions& options,
-                                  long index);
+std::string replay_trajectory_csv(const ClosedLoopSetup& scenario,
+                                  const LyapunovCheckOptions& options, long index);
 
 }  // namespace qc

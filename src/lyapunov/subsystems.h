@@ -21,7 +21,7 @@
 #include "control/error_systems.h"
 #include "core/simd_scalar.h"
 #include "lyapunov/position_lyapunov.h"
-#include "scenario/scenario.h"
+#include "sim/closed_loop.h"
 
 namespace qc {
 

@@ -26,7 +26,7 @@ TrajectoryRef locate_trajectory(const LyapunovCheckOptions& o, long index) {
   return {TrajectoryRef::kClosedLoop, 0, index - 6 * n};
 }
 
-ErrorSystemRun error_system_run(const Scenario& s, const LyapunovCheckOptions& o, int axis,
+ErrorSystemRun error_system_run(const ClosedLoopSetup& s, const LyapunovCheckOptions& o, int axis,
                                 long j) {
   const auto u =
       unit_sample(o.sampler, o.seed, kStreamError + std::uint64_t(axis), std::uint64_t(j), 2);
@@ -42,7 +42,8 @@ ErrorSystemRun error_system_run(const Scenario& s, const LyapunovCheckOptions& o
   return r;
 }
 
-InnerLoopRun inner_loop_run(const Scenario& s, const LyapunovCheckOptions& o, int axis, long j) {
+InnerLoopRun inner_loop_run(const ClosedLoopSetup& s, const LyapunovCheckOptions& o, int axis,
+                            long j) {
   // Coordinates: x1, f0, v amplitude, v frequency, v phase, b scale, then per ω component
   // amplitude, frequency, phase.
   const int dim = 6 + 3 * o.omega_components;
@@ -71,8 +72,8 @@ InnerLoopRun inner_loop_run(const Scenario& s, const LyapunovCheckOptions& o, in
   return r;
 }
 
-Scenario closed_loop_scenario(const Scenario& s, const LyapunovCheckOptions& o, long j) {
-  Scenario c = s;
+ClosedLoopSetup closed_loop_setup(const ClosedLoopSetup& s, const LyapunovCheckOptions& o, long j) {
+  ClosedLoopSetup c = s;
   c.duration_s = o.closed_horizon_s;
   if (j == 0) return c;  // the scenario's own initial state and disturbance seed
   const auto u = unit_sample(o.sampler, o.seed, kStreamClosed, std::uint64_t(j - 1), 12);

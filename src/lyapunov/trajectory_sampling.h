@@ -13,7 +13,7 @@
 
 #include "lyapunov/lyapunov_options.h"
 #include "lyapunov/subsystems.h"
-#include "scenario/scenario.h"
+#include "sim/closed_loop.h"
 
 namespace qc {
 
@@ -28,8 +28,10 @@ TrajectoryRef locate_trajectory(const LyapunovCheckOptions& options, long index)
 long total_trajectories(const LyapunovCheckOptions& options);
 
 /// The sampled set-ups of one trajectory (exposed for replay and tests).
-ErrorSystemRun error_system_run(const Scenario& s, const LyapunovCheckOptions& o, int axis, long j);
-InnerLoopRun inner_loop_run(const Scenario& s, const LyapunovCheckOptions& o, int axis, long j);
-Scenario closed_loop_scenario(const Scenario& s, const LyapunovCheckOptions& o, long j);
+ErrorSystemRun error_system_run(const ClosedLoopSetup& s, const LyapunovCheckOptions& o, int axis,
+                                long j);
+InnerLoopRun inner_loop_run(const ClosedLoopSetup& s, const LyapunovCheckOptions& o, int axis,
+                            long j);
+ClosedLoopSetup closed_loop_setup(const ClosedLoopSetup& s, const LyapunovCheckOptions& o, long j);
 
 }  // namespace qc

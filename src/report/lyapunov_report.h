@@ -18,6 +18,7 @@
 
 #include "lyapunov/lyapunov_check.h"
 #include "report/verdict_json.h"
+#include "scenario/scenario.h"
 
 namespace qc {
 

@@ -290,6 +290,24 @@ Divergence check_divergence(const DivergenceBounds& b, const SampleRecord& r, bo
   return d;
 }
 
+ClosedLoopSetup paper_sim_setup() { return ClosedLoopSetup{}; }
+
+ClosedLoopSetup paper_experiment_setup() {
+  ClosedLoopSetup s;
+  s.duration_s = 70.0;
+  s.sample_period_s = 0.002;
+  s.reference.x_center_m = 5.0;
+  s.reference.x_amplitude_m = 3.0;
+  s.reference.y_center_m = 5.0;
+  s.reference.y_amplitude_m = 3.0;
+  s.reference.z_m = 2.0;
+  s.reference.angular_rate_rad_s = 0.1;
+  s.reference.yaw_mode = YawMode::kConstant;
+  s.reference.yaw_rad = 0.0;
+  s.initial.position_m = {5.0, 8.0, 2.0};
+  return s;
+}
+
 VehicleParams true_vehicle(const ClosedLoopSetup& scenario) {
   VehicleParams v = scenario.vehicle;
   v.mass_kg *= scenario.disturbance.mismatch.mass_scale;

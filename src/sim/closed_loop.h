@@ -103,6 +103,13 @@ struct ClosedLoopSetup {
   bool operator==(const ClosedLoopSetup&) const = default;
 };
 
+/// The paper's §5.1 simulation set-up (the defaults: ClosedLoopSetup{}).
+ClosedLoopSetup paper_sim_setup();
+/// The paper's §5.2 experiment set-up with the notes' defaults: T = 2 ms, 70 s, a circle of
+/// radius 3 m about (5, 5) at 2 m, constant yaw 0, starting at (5, 8, 2) m. The scenario
+/// presets (scenario/scenario.h) add their names to these two.
+ClosedLoopSetup paper_experiment_setup();
+
 /// Everything known at one sample.
 struct SampleRecord {
   double t_s = 0.0;

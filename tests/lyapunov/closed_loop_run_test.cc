@@ -11,7 +11,7 @@ namespace {
 // Hover at the reference is an exact equilibrium of plant and controller (ClosedLoopTest): the
 // realised acceleration equals τ = 0, every V1 is 0 and nothing diverges.
 TEST(ClosedLoopRunTest, HoverHasNoAccelerationDeviationAndZeroV1) {
-  Scenario s;
+  ClosedLoopSetup s;
   s.reference.x_amplitude_m = 0.0;
   s.reference.y_amplitude_m = 0.0;
   s.reference.yaw_mode = YawMode::kConstant;
@@ -33,7 +33,7 @@ TEST(ClosedLoopRunTest, HoverHasNoAccelerationDeviationAndZeroV1) {
 // From rest on the circle the x error starts at -1 m/s (F1): V1 is positive there and V1 along
 // the realised acceleration is what the series hold.
 TEST(ClosedLoopRunTest, SeriesHoldV1OfTheLoggedErrors) {
-  Scenario s;
+  ClosedLoopSetup s;
   LyapunovCheckOptions o;
   o.closed_horizon_s = 0.5;
   ClosedLoopSeries ser;

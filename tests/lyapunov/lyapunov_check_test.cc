@@ -35,7 +35,7 @@ const ClaimEntry& find(const LyapunovCheckResult& r, const std::string& id,
 TEST(LyapunovCheckTest, Theorem1HoldsOnIdealErrorSystem) {
   LyapunovCheckOptions o = small_options();
   o.selection = TrajectorySelection::kIdeal;
-  const auto r = run_lyapunov_check(Scenario{}, o);
+  const auto r = run_lyapunov_check(ClosedLoopSetup{}, o);
   for (const char* axis : {"x", "y", "z"}) {
     EXPECT_EQ(find(r, "thm1.V1-positive-definite", "ideal-error-system", axis).verdict,
               Verdict::kHolds);
@@ -51,7 +51,7 @@ TEST(LyapunovCheckTest, PerturbedErrorSystemIsReportedViolatedWithTrueCounterexa
   o.selection = TrajectorySelection::kIdeal;
   o.accel_perturbation = 2.0;
   o.error_horizon_s = 10.0;
-  const Scenario s{};
+  const ClosedLoopSetup s{};
   const auto r = run_lyapunov_check(s, o);
   const auto& c = find(r, "thm1.V1dot-negative", "ideal-error-system", "x");
   ASSERT_EQ(c.verdict, Verdict::kViolated);
@@ -82,7 +82,7 @@ TEST(LyapunovCheckTest, PerturbedErrorSystemIsReportedViolatedWithTrueCounterexa
 TEST(LyapunovCheckTest, TinyAlpha1ViolatesCondition23) {
   LyapunovCheckOptions o = small_options();
   o.selection = TrajectorySelection::kIdeal;
-  Scenario s{};
+  ClosedLoopSetup s{};
   s.adrc[kRoll].nlsef.alpha1 = 0.5;
   const auto r = run_lyapunov_check(s, o);
   const auto& c = find(r, "thm2.condition-23", "ideal-inner-loop", "roll");
@@ -97,7 +97,7 @@ TEST(LyapunovCheckTest, LargeOmegaViolatesCondition23) {
   o.selection = TrajectorySelection::kIdeal;
   o.boxes.inner_omega_amplitude = {1e5, 1e5};
   o.boxes.inner_v_amplitude = {0.0, 0.0};
-  const auto r = run_lyapunov_check(Scenario{}, o);
+  const auto r = run_lyapunov_check(ClosedLoopSetup{}, o);
   EXPECT_EQ(find(r, "thm2.condition-23", "ideal-inner-loop", "roll").verdict, Verdict::kViolated);
 }
 
@@ -105,7 +105,7 @@ TEST(LyapunovCheckTest, EsoConditionIsJudgedOnTheGains) {
   // Table 2 roll: β2 = 2.9e4 against (3/4)·1400² = 1.47e6: violated (a finding).
   LyapunovCheckOptions o = small_options();
   o.selection = TrajectorySelection::kIdeal;
-  Scenario s{};
+  ClosedLoopSetup s{};
   s.adrc[kPitch].eso.beta2 = 0.75 * 1.4e3 * 1.4e3 * 1.01;
   const auto r = run_lyapunov_check(s, o);
   EXPECT_EQ(find(r, "eso.condition", "gains", "roll").verdict, Verdict::kViolated);
@@ -132,9 +132,9 @@ std::string claims_text(const LyapunovCheckResult& r) {
 TEST(LyapunovCheckTest, ResultsDoNotDependOnThreadCount) {
   LyapunovCheckOptions o = small_options();
   o.threads = 1;
-  const auto a = run_lyapunov_check(Scenario{}, o);
+  const auto a = run_lyapunov_check(ClosedLoopSetup{}, o);
   o.threads = 3;
-  const auto b = run_lyapunov_check(Scenario{}, o);
+  const auto b = run_lyapunov_check(ClosedLoopSetup{}, o);
   EXPECT_EQ(claims_text(a), claims_text(b));
   EXPECT_EQ(a.heat_points, b.heat_points);
 }
@@ -142,13 +142,13 @@ TEST(LyapunovCheckTest, ResultsDoNotDependOnThreadCount) {
 TEST(LyapunovCheckTest, BadOptionsAreRejected) {
   LyapunovCheckOptions o = small_options();
   o.samples = 0;
-  EXPECT_THROW(run_lyapunov_check(Scenario{}, o), InvalidInput);
+  EXPECT_THROW(run_lyapunov_check(ClosedLoopSetup{}, o), InvalidInput);
   o = small_options();
   o.boxes.error_e1 = {1.0, -1.0};
-  EXPECT_THROW(run_lyapunov_check(Scenario{}, o), InvalidInput);
+  EXPECT_THROW(run_lyapunov_check(ClosedLoopSetup{}, o), InvalidInput);
   o = small_options();
   o.error_horizon_s = std::nan("");
-  EXPECT_THROW(run_lyapunov_check(Scenario{}, o), InvalidInput);
+  EXPECT_THROW(run_lyapunov_check(ClosedLoopSetup{}, o), InvalidInput);
   EXPECT_THROW(o.boxes.set("no.such.box", 0, 1), InvalidInput);
   EXPECT_THROW(locate_trajectory(small_options(), 6 * 6 + 2), InvalidInput);
 }

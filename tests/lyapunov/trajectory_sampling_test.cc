@@ -31,7 +31,7 @@ TEST(TrajectorySamplingTest, IndicesAreLaidOutByKindAxisAndSample) {
 }
 
 TEST(TrajectorySamplingTest, SetUpsArePureFunctionsOfTheIndexInsideTheirBoxes) {
-  const Scenario s{};
+  const ClosedLoopSetup s{};
   LyapunovCheckOptions o = six_and_two();
   o.boxes.error_e1 = {-0.5, 0.5};
   const ErrorSystemRun a = error_system_run(s, o, 1, 3);
@@ -52,13 +52,13 @@ TEST(TrajectorySamplingTest, SetUpsArePureFunctionsOfTheIndexInsideTheirBoxes) {
 }
 
 TEST(TrajectorySamplingTest, TheFirstClosedLoopRunIsTheScenarioItself) {
-  const Scenario s{};
+  const ClosedLoopSetup s{};
   const LyapunovCheckOptions o = six_and_two();
-  const Scenario c0 = closed_loop_scenario(s, o, 0);
+  const ClosedLoopSetup c0 = closed_loop_setup(s, o, 0);
   EXPECT_EQ(c0.initial, s.initial);
   EXPECT_EQ(c0.disturbance.seed, s.disturbance.seed);
   EXPECT_EQ(c0.duration_s, o.closed_horizon_s);
-  const Scenario c1 = closed_loop_scenario(s, o, 1);
+  const ClosedLoopSetup c1 = closed_loop_setup(s, o, 1);
   EXPECT_FALSE(c1.initial == s.initial);
   EXPECT_LE(std::abs(c1.initial.position_m[0] - s.initial.position_m[0]),
             o.boxes.closed_position.hi);

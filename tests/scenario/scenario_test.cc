@@ -25,17 +25,12 @@ TEST(ScenarioTest, BuiltInScenariosAreValid) {
 
 TEST(ScenarioTest, PaperSimIsTheDefaultScenario) { EXPECT_EQ(paper_sim_scenario(), Scenario{}); }
 
-TEST(ScenarioTest, PaperExperimentHasTheSection52Values) {
-  // Paper §5.2: x^d = 5 + 3 sin(0.1 t), y^d = 5 + 3 cos(0.1 t), ψ^d = 0, T = 0.002 s;
-  // notes §3: z^d = 2 m, start at rest at (5, 8, 2) = (x^d(0), y^d(0), z^d), 70 s.
+TEST(ScenarioTest, PaperExperimentIsTheSection52SetUpWithItsName) {
+  // The values of §5.2 are tested on sim's paper_experiment_setup (tests/sim/closed_loop_test.cc).
   const Scenario s = paper_experiment_scenario();
-  EXPECT_EQ(s.sample_period_s, 0.002);
-  EXPECT_EQ(s.duration_s, 70.0);
-  EXPECT_EQ(s.reference.x_center_m + s.reference.x_amplitude_m * 0.0, 5.0);  // x^d(0)
-  EXPECT_EQ(s.reference.y_center_m + s.reference.y_amplitude_m * 1.0, 8.0);  // y^d(0)
-  EXPECT_EQ(s.initial.position_m, (std::array<double, 3>{5.0, 8.0, s.reference.z_m}));
-  EXPECT_EQ(s.reference.yaw_mode, YawMode::kConstant);
-  EXPECT_EQ(s.reference.yaw_rad, 0.0);
+  EXPECT_EQ(static_cast<const ClosedLoopSetup&>(s), paper_experiment_setup());
+  EXPECT_EQ(s.name, "paper-experiment");
+  EXPECT_EQ(static_cast<const ClosedLoopSetup&>(paper_sim_scenario()), paper_sim_setup());
 }
 
 /// One class of bad value: how to make it, and the key the message must name.

@@ -25,6 +25,22 @@ double error_norm(const SampleRecord& r) {
 // Hover at the reference with ψ^d = 0, no disturbance: τ = 0, u1 = g, φ^d = θ^d = 0, the ESO
 // sees e1 = 0 and stays at zero, every rotor turns at sqrt(mg/(4 k_f)). Hover is an exact
 // equilibrium of plant plus controller: after 10 s nothing has moved beyond rounding.
+TEST(ClosedLoopTest, PaperExperimentSetUpHasTheSection52Values) {
+  // Paper §5.2: x^d = 5 + 3 sin(0.1 t), y^d = 5 + 3 cos(0.1 t), ψ^d = 0, T = 0.002 s;
+  // notes §3: z^d = 2 m, start at rest at (5, 8, 2) = (x^d(0), y^d(0), z^d), 70 s.
+  const ClosedLoopSetup s = paper_experiment_setup();
+  EXPECT_EQ(s.sample_period_s, 0.002);
+  EXPECT_EQ(s.duration_s, 70.0);
+  EXPECT_EQ(s.reference.x_center_m + s.reference.x_amplitude_m * 0.0, 5.0);  // x^d(0)
+  EXPECT_EQ(s.reference.y_center_m + s.reference.y_amplitude_m * 1.0, 8.0);  // y^d(0)
+  EXPECT_EQ(s.reference.angular_rate_rad_s, 0.1);
+  EXPECT_EQ(s.initial.position_m, (std::array<double, 3>{5.0, 8.0, s.reference.z_m}));
+  EXPECT_EQ(s.reference.z_m, 2.0);
+  EXPECT_EQ(s.reference.yaw_mode, YawMode::kConstant);
+  EXPECT_EQ(s.reference.yaw_rad, 0.0);
+  EXPECT_EQ(paper_sim_setup(), ClosedLoopSetup{});
+}
+
 TEST(ClosedLoopTest, HoverIsAnExactEquilibrium) {
   ClosedLoopSetup s;
   s.duration_s = 10.0;
