@@ -128,10 +128,8 @@ TEST(EquationsTypedTest, PlantOneToSix) {
         using S = std::decay_t<decltype(x[0])>;
         PlantState<S> s{};
         for (int i = 0; i < kStateSize; ++i) s[i] = x[i];
-        // Constants as x·0 + c: an AutoDiff constant then carries a zero derivative vector of
-        // the full size (Eigen's AutoDiffScalar crashes in Release on mixing an empty
-        // derivative vector with a sized one inside plant_rhs' expressions).
-        const auto constant = [&x](double c) { return S(x[0] * 0.0 + c); };
+        // Plain constants (an AutoDiff constant has an empty derivative vector, i.e. zeros).
+        const auto constant = [](double c) { return S(c); };
         PlantInput<S> in;
         in.wrench.thrust_N = x[kStateSize];
         in.wrench.torque_Nm = {constant(0.01), constant(-0.02), constant(0.005)};

@@ -108,5 +108,48 @@ TEST(PlantTest, AutoDiffJacobianMatchesFiniteDifferences) {
   }
 }
 
+// A partially seeded state: the angles φ, θ and the rates are variables (5 of them), the
+// positions, velocities and ψ are constants with empty derivative vectors, and every input is
+// a plain constant (empty too). Constants mix with variables in every operation of (1)-(6):
+// the derivatives match central finite differences, and are exactly 0 for an output that
+// depends on no variable.
+TEST(PlantTest, PartiallySeededStateWithConstantInputsMatchesFiniteDifferences) {
+  const VehicleParams p{};
+  const auto s0 = generic_state();
+  const auto in0 = generic_input();
+  const std::array<int, 5> seeded{kPhi, kTheta, kPhiDot, kThetaDot, kPsiDot};
+  PlantState<AutoDiff> s;
+  for (int i = 0; i < kStateSize; ++i) s[i] = AutoDiff(s0[i]);
+  for (int k = 0; k < 5; ++k) s[seeded[k]] = make_variable(s0[seeded[k]], 5, k);
+  PlantInput<AutoDiff> in;
+  in.wrench.thrust_N = in0.wrench.thrust_N;
+  for (int i = 0; i < 3; ++i) {
+    in.wrench.torque_Nm[i] = in0.wrench.torque_Nm[i];
+    in.force_N[i] = in0.force_N[i];
+    in.torque_Nm[i] = in0.torque_Nm[i];
+  }
+  in.gyro_speed_rad_s = in0.gyro_speed_rad_s;
+  PlantState<AutoDiff> ds;
+  plant_rhs(p, s, in, ds);
+  const double h = 1e-6;
+  for (int k = 0; k < 5; ++k) {
+    auto sp = s0, sm = s0;
+    sp[seeded[k]] += h;
+    sm[seeded[k]] -= h;
+    PlantState<double> dp{}, dm{};
+    plant_rhs(p, sp, in0, dp);
+    plant_rhs(p, sm, in0, dm);
+    for (int i = 0; i < kStateSize; ++i) {
+      const double fd = (dp[i] - dm[i]) / (2 * h);
+      EXPECT_NEAR(ds[i].derivative(k), fd, 1e-6 * (1.0 + std::abs(fd))) << i << "," << k;
+    }
+  }
+  // x' = v_x, y' = v_y, z' = v_z depend on constants only; ψ' = ψ̇ is the 5th variable.
+  EXPECT_TRUE(ds[kX].is_constant());
+  EXPECT_TRUE(ds[kZ].is_constant());
+  EXPECT_EQ(ds[kPsi].derivative(4), 1.0);
+  EXPECT_EQ(ds[kPsi].derivative(0), 0.0);
+}
+
 }  // namespace
 }  // namespace qc
