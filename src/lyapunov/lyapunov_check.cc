@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/interrupt.h"
 #include "core/parallel.h"
 #include "lyapunov/closed_loop_run.h"
@@ -168,20 +169,26 @@ LyapunovCheckResult run_lyapunov_check(const ClosedLoopSetup& scenario,
 // ---------------------------------------------------------------------------------------------
 // Replay
 
+/// Significant digits of the replay CSV: two more than trajectory.csv's 10, because a reader
+/// differences neighbouring samples of V (one step apart) to check the V' columns.
+constexpr int kReplayCsvSignificantDigits = 12;
+
 std::string replay_trajectory_csv(const ClosedLoopSetup& scenario, const LyapunovCheckOptions& o,
                                   long index) {
   o.validate();
   const TrajectoryRef ref = locate_trajectory(o, index);
   std::ostringstream os;
-  os.precision(12);
+  // Every number through the one formatter (core/format.h), as "%.12g" (what this file wrote
+  // with a stream's precision(12) before), NaN as "nan".
+  const auto n = [](double v) { return format_significant(v, kReplayCsvSignificantDigits, "nan"); };
   if (ref.kind == TrajectoryRef::kErrorSystem) {
     const ErrorSystemRun run = error_system_run(scenario, o, ref.axis, ref.j);
     std::vector<ErrorSeriesRow> rows;
     run_error_system(run, V1Candidate{run.gains}, &rows);
     os << "t_s,x_tilde1_m,x_tilde2_m_s,V1,V1dot_along,V1dot_closed_form,V1dot_differenced\n";
     for (const auto& r : rows) {
-      os << r.t_s << ',' << r.e1 << ',' << r.e2 << ',' << r.v << ',' << r.dot_along << ','
-         << r.closed << ',' << r.differenced << '\n';
+      os << n(r.t_s) << ',' << n(r.e1) << ',' << n(r.e2) << ',' << n(r.v) << ','
+         << n(r.dot_along) << ',' << n(r.closed) << ',' << n(r.differenced) << '\n';
     }
   } else if (ref.kind == TrajectoryRef::kInnerLoop) {
     std::vector<InnerSeriesRow> rows;
@@ -189,9 +196,10 @@ std::string replay_trajectory_csv(const ClosedLoopSetup& scenario, const Lyapuno
     os << "t_s,v_rad_s,v_dot_rad_s2,x1_rad_s,z1,z2,f_rad_s2,zeta_rad_s,e1,e2,V3,V3dot_closed_form,"
           "V3dot_differenced\n";
     for (const auto& r : rows) {
-      os << r.t_s << ',' << r.v << ',' << r.v_dot << ',' << r.x1 << ',' << r.z1 << ',' << r.z2
-         << ',' << r.f << ',' << r.zeta << ',' << r.e1 << ',' << r.e2 << ',' << r.v3 << ','
-         << r.v3_dot_closed << ',' << r.v3_dot_differenced << '\n';
+      os << n(r.t_s) << ',' << n(r.v) << ',' << n(r.v_dot) << ',' << n(r.x1) << ',' << n(r.z1)
+         << ',' << n(r.z2) << ',' << n(r.f) << ',' << n(r.zeta) << ',' << n(r.e1) << ','
+         << n(r.e2) << ',' << n(r.v3) << ',' << n(r.v3_dot_closed) << ','
+         << n(r.v3_dot_differenced) << '\n';
     }
   } else {
     ClosedLoopSeries ser;
@@ -209,15 +217,16 @@ std::string replay_trajectory_csv(const ClosedLoopSetup& scenario, const Lyapuno
     }
     os << '\n';
     for (std::size_t k = 0; k < ser.pos[0].size(); ++k) {
-      os << ser.pos[0][k].t;
+      os << n(ser.pos[0][k].t);
       for (int a = 0; a < 3; ++a) {
-        os << ',' << ser.pos[a][k].e1 << ',' << ser.pos[a][k].e2 << ',' << ser.v1[a][k][0] << ','
-           << ser.v1[a][k][1] << ',' << ser.v1[a][k][2] << ',' << ser.v1_diff[a][k];
+        os << ',' << n(ser.pos[a][k].e1) << ',' << n(ser.pos[a][k].e2) << ','
+           << n(ser.v1[a][k][0]) << ',' << n(ser.v1[a][k][1]) << ',' << n(ser.v1[a][k][2]) << ','
+           << n(ser.v1_diff[a][k]);
       }
       for (int a = 0; a < 3; ++a) {
         const auto& r = ser.att[a][k];
-        os << ',' << r.zeta << ',' << r.e1 << ',' << r.e2 << ',' << r.v3 << ',' << r.v3_dot_closed
-           << ',' << r.v3_dot_differenced;
+        os << ',' << n(r.zeta) << ',' << n(r.e1) << ',' << n(r.e2) << ',' << n(r.v3) << ','
+           << n(r.v3_dot_closed) << ',' << n(r.v3_dot_differenced);
       }
       os << '\n';
     }

@@ -95,7 +95,6 @@ PlotResult render_map(const RegionResult& r, const fs::path& png, const fs::path
   const fs::path data = dir / ("." + png.stem().string() + ".dat");
   {
     std::ofstream out(data);
-    out.precision(17);
     for (const auto& leaf : r.leaves) {
       if (!in_slice(leaf, ref)) continue;
       const char* colour = leaf.decision.verdict == Verdict::kCertified
@@ -104,12 +103,12 @@ PlotResult render_map(const RegionResult& r, const fs::path& png, const fs::path
                                                                                : kUndecidedColour);
       const double ylo = two_d ? leaf.box[1].lo() : 0.0;
       const double yhi = two_d ? leaf.box[1].hi() : 1.0;
-      out << leaf.box[0].lo() << ' ' << leaf.box[0].hi() << ' ' << ylo << ' ' << yhi << ' '
+      out << format_number(leaf.box[0].lo()) << ' ' << format_number(leaf.box[0].hi()) << ' '
+          << format_number(ylo) << ' ' << format_number(yhi) << ' '
           << std::stoul(colour + 1, nullptr, 16) << '\n';
     }
   }
   std::ostringstream gp;
-  gp.precision(17);
   gp << "set terminal pngcairo noenhanced size 900,700 font 'DejaVu Sans,11'\nset output "
         "@OUTPUT@\n";
   gp << "set title " << gp_string(r.condition) << "\n";
@@ -119,9 +118,11 @@ PlotResult render_map(const RegionResult& r, const fs::path& png, const fs::path
   } else {
     gp << "unset ytics\n";
   }
-  gp << "set xrange [" << r.parameters[0].lo << ":" << r.parameters[0].hi << "]\n";
+  gp << "set xrange [" << format_number(r.parameters[0].lo) << ":"
+     << format_number(r.parameters[0].hi) << "]\n";
   if (two_d) {
-    gp << "set yrange [" << r.parameters[1].lo << ":" << r.parameters[1].hi << "]\n";
+    gp << "set yrange [" << format_number(r.parameters[1].lo) << ":"
+       << format_number(r.parameters[1].hi) << "]\n";
   } else {
     gp << "set yrange [0:1]\n";
   }
@@ -137,9 +138,9 @@ PlotResult render_map(const RegionResult& r, const fs::path& png, const fs::path
      << "' title 'falsified'";
   if (r.reference) {
     const double y = two_d ? ref[1] : 0.5;
-    gp << ", \\\n  '+' using (" << ref[0] << "):(" << y
+    gp << ", \\\n  '+' using (" << format_number(ref[0]) << "):(" << format_number(y)
        << ") every ::0::0 with points pt 7 ps 2.2 lc rgb '#ffffff' notitle, \\\n";
-    gp << "  '+' using (" << ref[0] << "):(" << y
+    gp << "  '+' using (" << format_number(ref[0]) << "):(" << format_number(y)
        << ") every ::0::0 with points pt 7 ps 1.4 lc rgb '#000000' title \"paper's point\"";
   }
   gp << "\n";

@@ -9,6 +9,7 @@
 #include "core/format.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
+#include "report/trajectory_csv.h"
 
 namespace qc {
 
@@ -105,12 +106,12 @@ std::vector<std::string> write_lyapunov_plots(const Scenario& sc, const Lyapunov
   }
   if (!res.heat_points.empty()) {
     std::ostringstream data;
-    data.precision(10);
     for (const auto& p : res.heat_points) {
       // Colour: sign(V1')·log10(1 + |V1'|) keeps the orders of magnitude visible.
       const double c =
           (p[2] > 0 ? 1.0 : (p[2] < 0 ? -1.0 : 0.0)) * std::log10(1.0 + std::abs(p[2]));
-      data << p[0] << ',' << p[1] << ',' << p[2] << ',' << c << '\n';
+      data << csv_number(p[0]) << ',' << csv_number(p[1]) << ',' << csv_number(p[2]) << ','
+           << csv_number(c) << '\n';
     }
     const fs::path dat = dir / "series" / "error-system-x-V1dot-samples.csv";
     write_file_atomic(dat, data.str());
