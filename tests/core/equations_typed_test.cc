@@ -10,6 +10,7 @@
 #include "../support/typed_equation.h"
 #include "control/eso.h"
 #include "control/nlsef.h"
+#include "control/outer_loop.h"
 #include "control/position_law.h"
 #include "control/target_angles.h"
 #include "lyapunov/inner_loop_lyapunov.h"
@@ -54,6 +55,18 @@ TEST(EquationsTypedTest, PositionLawNineTen) {
       {0.2, -0.4}, 0.01);
 }
 
+// The project's z law (notes §3) is (9)/(10) with the z gains: the same function, other gains.
+TEST(EquationsTypedTest, ZLawIsThePositionLawWithTheZGains) {
+  const PositionAxisGains z = PositionGains{}.axis[2];
+  check_equation(
+      "z law",
+      [&z](const auto& x) {
+        using S = std::decay_t<decltype(x[0])>;
+        return std::vector<S>{position_virtual_control(z, x[0], x[1], 0.0)};
+      },
+      {-0.6, 0.25}, 0.01);
+}
+
 TEST(EquationsTypedTest, TargetAnglesElevenTwelveBothForms) {
   for (TargetAngleForm form : {TargetAngleForm::kPrinted, TargetAngleForm::kExact}) {
     check_equation(
@@ -78,6 +91,31 @@ TEST(EquationsTypedTest, EsoSixteenSeventeenOnBothFalBranches) {
         },
         {z1, 2.0, 0.0, 0.1}, 1e-4);
   }
+}
+
+TEST(EquationsTypedTest, EsoErrorSystemEighteenNineteenAndItsEulerMapOnBothFalBranches) {
+  for (double e1 : {0.4, -0.004}) {  // |e1| > δ1 and |e1| < δ1
+    check_equation(
+        "(18)-(19)",
+        [](const auto& x) {
+          using S = std::decay_t<decltype(x[0])>;
+          const auto d = eso_error_rhs(kEso, x[0], x[1], x[2]);
+          const auto e = eso_error_euler_step(kEso, 1e-3, x[0], x[1], x[2]);
+          return std::vector<S>{d[0], d[1], e[0], e[1]};
+        },
+        {e1, -1.5, 3.0}, 1e-4);
+  }
+}
+
+TEST(EquationsTypedTest, OuterLoopPdTwentyFour) {
+  const OuterLoopGains g{};
+  check_equation(
+      "(24)",
+      [&g](const auto& x) {
+        using S = std::decay_t<decltype(x[0])>;
+        return std::vector<S>{outer_loop_pd(g, x[0], x[1], x[2], 1e-3)};
+      },
+      {0.05, 2e-4, -0.3}, 1e-3);
 }
 
 TEST(EquationsTypedTest, FalAndNlsefTwenty) {
