@@ -2,15 +2,12 @@
 #include "estimators/bench.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <mutex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "control/attitude.h"
 #include "core/error.h"
