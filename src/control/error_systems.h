@@ -25,8 +25,9 @@ namespace qc {
 /// out-of-line call in the one-trajectory RK4 loop of lyapunov/subsystems.h (three calls per
 /// step), which cost that path 7 % more instructions than the hand-written (9) it replaced.
 template <class G, class S, class D = double>
-inline MixedScalar<G, S, D> position_error_accel_perturbed(const PositionAxisGainsOf<G>& g, const S& e1,
-                                                    const S& e2, const D& d = 0.0) {
+inline MixedScalar<G, S, D> position_error_accel_perturbed(const PositionAxisGainsOf<G>& g,
+                                                           const S& e1, const S& e2,
+                                                           const D& d = 0.0) {
   using R = MixedScalar<G, S, D>;
   return R(position_virtual_control(g, e1, e2, 0.0) + d);
 }

@@ -187,8 +187,8 @@ std::string replay_trajectory_csv(const ClosedLoopSetup& scenario, const Lyapuno
     run_error_system(run, V1Candidate{run.gains}, &rows);
     os << "t_s,x_tilde1_m,x_tilde2_m_s,V1,V1dot_along,V1dot_closed_form,V1dot_differenced\n";
     for (const auto& r : rows) {
-      os << n(r.t_s) << ',' << n(r.e1) << ',' << n(r.e2) << ',' << n(r.v) << ','
-         << n(r.dot_along) << ',' << n(r.closed) << ',' << n(r.differenced) << '\n';
+      os << n(r.t_s) << ',' << n(r.e1) << ',' << n(r.e2) << ',' << n(r.v) << ',' << n(r.dot_along)
+         << ',' << n(r.closed) << ',' << n(r.differenced) << '\n';
     }
   } else if (ref.kind == TrajectoryRef::kInnerLoop) {
     std::vector<InnerSeriesRow> rows;
@@ -197,9 +197,8 @@ std::string replay_trajectory_csv(const ClosedLoopSetup& scenario, const Lyapuno
           "V3dot_differenced\n";
     for (const auto& r : rows) {
       os << n(r.t_s) << ',' << n(r.v) << ',' << n(r.v_dot) << ',' << n(r.x1) << ',' << n(r.z1)
-         << ',' << n(r.z2) << ',' << n(r.f) << ',' << n(r.zeta) << ',' << n(r.e1) << ','
-         << n(r.e2) << ',' << n(r.v3) << ',' << n(r.v3_dot_closed) << ','
-         << n(r.v3_dot_differenced) << '\n';
+         << ',' << n(r.z2) << ',' << n(r.f) << ',' << n(r.zeta) << ',' << n(r.e1) << ',' << n(r.e2)
+         << ',' << n(r.v3) << ',' << n(r.v3_dot_closed) << ',' << n(r.v3_dot_differenced) << '\n';
     }
   } else {
     ClosedLoopSeries ser;
@@ -219,9 +218,8 @@ std::string replay_trajectory_csv(const ClosedLoopSetup& scenario, const Lyapuno
     for (std::size_t k = 0; k < ser.pos[0].size(); ++k) {
       os << n(ser.pos[0][k].t);
       for (int a = 0; a < 3; ++a) {
-        os << ',' << n(ser.pos[a][k].e1) << ',' << n(ser.pos[a][k].e2) << ','
-           << n(ser.v1[a][k][0]) << ',' << n(ser.v1[a][k][1]) << ',' << n(ser.v1[a][k][2]) << ','
-           << n(ser.v1_diff[a][k]);
+        os << ',' << n(ser.pos[a][k].e1) << ',' << n(ser.pos[a][k].e2) << ',' << n(ser.v1[a][k][0])
+           << ',' << n(ser.v1[a][k][1]) << ',' << n(ser.v1[a][k][2]) << ',' << n(ser.v1_diff[a][k]);
       }
       for (int a = 0; a < 3; ++a) {
         const auto& r = ser.att[a][k];
