@@ -20,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/interval.h"
@@ -72,6 +73,12 @@ class Condition {
   virtual BoxDecision decide(const std::vector<Interval>& values) const;
   /// The same decision from MPFI enclosures (--recheck); default: from the margins.
   virtual BoxDecision decide(const std::vector<MpfiInterval>& values) const;
+  /// Checks the ranges of the inputs before any work (a fixed value is [v, v]; every input is
+  /// a key of `ranges`). Throws InvalidInput naming the key, the value and the allowed range.
+  /// Default: nothing to check.
+  virtual void check_ranges(const std::map<std::string, std::pair<double, double>>& ranges) const {
+    (void)ranges;
+  }
   /// Condition-specific numbers derived from the leaves (e.g. the largest certified sublevel
   /// set of eso-discrete-roa), written to the reports. `leaf_values` are the values over each
   /// leaf (inputs() order) and `touches_boundary` whether the leaf touches the outer box.

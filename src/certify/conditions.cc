@@ -9,6 +9,7 @@
 #include <optional>
 #include <type_traits>
 
+#include "certify/v1_decrease.h"
 #include "control/eso.h"
 #include "core/error.h"
 #include "core/mpfi_interval.h"
@@ -22,6 +23,10 @@ namespace {
 /// ζ0 = 0.1 rad/s, for which (23) asks α1 >= 10/sqrt(0.1) ≈ 31.6 (σ1 = 0.5, δ2 = 0.01).
 constexpr double kTheorem223DefaultM1 = 10.0;
 constexpr double kTheorem223DefaultZeta0 = 0.1;
+/// Illustrative defaults of v1-decrease (the paper gives no disturbance bound).
+constexpr double kV1DecreaseDefaultInnerRadius = 1.0;
+constexpr double kV1DecreaseDefaultOuterRadius = 20.0;
+constexpr double kV1DecreaseDefaultDisturbance = 0.25;
 
 const std::vector<std::string> kAttitudeAxes = {"roll", "pitch", "yaw"};
 
@@ -407,7 +412,8 @@ class EsoDiscreteRoaCondition : public TemplatedCondition<EsoDiscreteRoaConditio
 }  // namespace
 
 std::vector<std::string> condition_names() {
-  return {"eso-linear-discrete", "eso-discrete-roa", "eso-condition", "theorem2-23"};
+  return {"eso-linear-discrete", "eso-discrete-roa", "eso-condition", "theorem2-23",
+          "v1-decrease"};
 }
 
 std::unique_ptr<Condition> make_condition(const std::string& name, const ConditionSettings& s) {
@@ -433,6 +439,7 @@ std::unique_ptr<Condition> make_condition(const std::string& name, const Conditi
     check_attitude_axes(s);
     return std::make_unique<EsoConditionCondition>(s.attitude_axes);
   }
+  if (name == "v1-decrease") return make_v1_decrease_condition(s.position_axis);
   std::string known;
   for (const auto& n : condition_names()) known += (known.empty() ? "" : ", ") + n;
   throw InvalidInput("condition \"" + name + "\": unknown (known: " + known + ")");
@@ -446,6 +453,13 @@ std::map<std::string, double> condition_defaults(const std::string& name) {
     // Not the paper's values (it gives neither): an illustrative M1 and ζ0, to be overridden.
     return {{"theorem2_23.m1", kTheorem223DefaultM1},
             {"theorem2_23.zeta0_rad_s", kTheorem223DefaultZeta0}};
+  }
+  if (name == "v1-decrease") {
+    // Illustrative (the paper states no disturbance bound): D = 0.25 m/s², the annulus
+    // 1 <= max(|x~1|, |x~2|) <= 20.
+    return {{kV1DecreaseInnerRadiusKey, kV1DecreaseDefaultInnerRadius},
+            {kV1DecreaseOuterRadiusKey, kV1DecreaseDefaultOuterRadius},
+            {kV1DecreaseDisturbanceKey, kV1DecreaseDefaultDisturbance}};
   }
   return {};
 }

@@ -44,6 +44,13 @@ void GainRegionOptions::validate() const {
     const RegionOptions r = region_options_for(*c, *this);
     r.validate();
     (void)condition_values(*c, r, std::vector<double>(r.parameters.size(), 0.0));  // binds
+    std::map<std::string, std::pair<double, double>> ranges;
+    for (const auto& in : c->inputs()) {
+      const auto v = r.fixed.find(in.key);
+      if (v != r.fixed.end()) ranges[in.key] = {v->second, v->second};
+    }
+    for (const auto& p : r.parameters) ranges[p.key] = {p.lo, p.hi};
+    c->check_ranges(ranges);
   }
 }
 

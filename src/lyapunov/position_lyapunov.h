@@ -12,7 +12,9 @@
 /// Along (7)-(9), a = τ - ẍ^d = -m·atan s - n·atan w, and the proof's closed form is
 ///   V1' = -l·[m·atan s + n·atan w]² - k·n·x̃2·atan w                    (checked by
 ///   proofs/theorem1_check.cc and by hand in proofs/theorem1.md).
-/// x̃1 in [m], x̃2 in [m/s], V1 in [m²/s²]·(gain units), V1' per second.
+/// x̃1 in [m], x̃2 in [m/s], V1 in [m²/s²]·(gain units), V1' per second. The gains may be a
+/// scalar of their own (qc::Interval boxes of gains for the certifier, certify/v1_decrease.h);
+/// the result has the scalar of qc::MixedScalar (control/gain_scalar.h).
 ///
 /// Forms that interval arithmetic bounds well (issue 8 §3): x̃2² is square(x̃2); Φ is even and
 /// increasing in |Δ|, and its interval overload evaluates it at the bounds of |Δ| (so V1 >= 0
@@ -59,33 +61,41 @@ I atan_antiderivative(const I& d) {
 
 /// The combination of Theorem 1's V1 from Φ(s) and Φ(w): V1 = m·Φ(s) + n·Φ(w) + ½·k·x̃2²,
 /// written once; position_v1 and position_v1_given_atans differ only in how they evaluate Φ.
-template <class S>
-S position_v1_from_phis(const PositionAxisGains& g, const S& e2, const S& phi_s, const S& phi_w) {
-  return g.m * phi_s + g.n * phi_w + 0.5 * g.k * square(e2);
+template <class G, class S>
+MixedScalar<G, S> position_v1_from_phis(const PositionAxisGainsOf<G>& g, const S& e2,
+                                        const MixedScalar<G, S>& phi_s,
+                                        const MixedScalar<G, S>& phi_w) {
+  using R = MixedScalar<G, S>;
+  return R(g.m * phi_s + g.n * phi_w + 0.5 * g.k * square(e2));
 }
 
 /// V1(x̃1, x̃2) of Theorem 1.
-template <class S>
-S position_v1(const PositionAxisGains& g, const S& e1, const S& e2) {
-  return position_v1_from_phis(g, e2, S(atan_antiderivative(sliding_argument(g, e1, e2))),
-                               S(atan_antiderivative(velocity_argument(g, e2))));
+template <class G, class S>
+MixedScalar<G, S> position_v1(const PositionAxisGainsOf<G>& g, const S& e1, const S& e2) {
+  using R = MixedScalar<G, S>;
+  return position_v1_from_phis(g, e2, R(atan_antiderivative(sliding_argument(g, e1, e2))),
+                               R(atan_antiderivative(velocity_argument(g, e2))));
 }
 
 /// V1 when atan s and atan w are already known (the checker's hot loop has them from the RK4
 /// stage): the same expression as position_v1, with Φ evaluated from the given arctangents.
-template <class S>
-S position_v1_given_atans(const PositionAxisGains& g, const S& e1, const S& e2, const S& atan_s,
-                          const S& atan_w) {
+template <class G, class S>
+MixedScalar<G, S> position_v1_given_atans(const PositionAxisGainsOf<G>& g, const S& e1,
+                                          const S& e2, const MixedScalar<G, S>& atan_s,
+                                          const MixedScalar<G, S>& atan_w) {
+  using R = MixedScalar<G, S>;
   return position_v1_from_phis(
-      g, e2, S(atan_antiderivative_given_atan(sliding_argument(g, e1, e2), atan_s)),
-      S(atan_antiderivative_given_atan(velocity_argument(g, e2), atan_w)));
+      g, e2, R(atan_antiderivative_given_atan(R(sliding_argument(g, e1, e2)), atan_s)),
+      R(atan_antiderivative_given_atan(R(velocity_argument(g, e2)), atan_w)));
 }
 
 /// ∇V1 from atan s and atan w: (m·k·atan s, m·l·atan s + n·l·atan w + k·x̃2).
-template <class S>
-std::array<S, 2> position_v1_gradient_given_atans(const PositionAxisGains& g, const S& e2,
-                                                  const S& atan_s, const S& atan_w) {
-  return {g.m * g.k * atan_s, g.m * g.l * atan_s + g.n * g.l * atan_w + g.k * e2};
+template <class G, class S>
+std::array<MixedScalar<G, S>, 2> position_v1_gradient_given_atans(
+    const PositionAxisGainsOf<G>& g, const S& e2, const MixedScalar<G, S>& atan_s,
+    const MixedScalar<G, S>& atan_w) {
+  using R = MixedScalar<G, S>;
+  return {R(g.m * g.k * atan_s), R(g.m * g.l * atan_s + g.n * g.l * atan_w + g.k * e2)};
 }
 
 /// ∇V1 = (∂V1/∂x̃1, ∂V1/∂x̃2).
@@ -113,12 +123,15 @@ S position_v1_dot_along(const PositionAxisGains& g, const S& e1, const S& e2, co
 
 /// The proof's closed form of V1' along (7)-(9), from atan s and atan w, in the even form
 /// -l·q² - k·n·|x̃2|·|atan w| (x̃2·atan(l·x̃2) >= 0 for l >= 0; see the file comment).
-template <class S>
-S position_v1_dot_closed_form_given_atan(const PositionAxisGains& g, const S& e2, const S& atan_s,
-                                         const S& atan_w) {
+template <class G, class S>
+MixedScalar<G, S> position_v1_dot_closed_form_given_atan(const PositionAxisGainsOf<G>& g,
+                                                         const S& e2,
+                                                         const MixedScalar<G, S>& atan_s,
+                                                         const MixedScalar<G, S>& atan_w) {
   using std::abs;
-  const S q = g.m * atan_s + g.n * atan_w;
-  return -g.l * square(q) - g.k * g.n * (abs(e2) * abs(atan_w));
+  using R = MixedScalar<G, S>;
+  const R q = g.m * atan_s + g.n * atan_w;
+  return R(-g.l * square(q) - g.k * g.n * (abs(e2) * abs(atan_w)));
 }
 
 /// The proof's closed form V1' = -l·[m·atan s + n·atan w]² - k·n·x̃2·atan w along (7)-(9).

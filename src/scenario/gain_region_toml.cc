@@ -69,6 +69,24 @@ resolution = 256
 "attitude.roll.alpha1" = [0.5, 60.0]
 "theorem2_23.m1" = [0.0, 20.0]
 )"},
+    {"v1-ultimate-bound",
+     R"(# k, l of the x law against the annulus radius r where V1' < 0 under |d| <= D (Table 1:
+# k = 2.3, l = 7.5); the map is the (k, l) slice at the reference r
+scenario = "paper-sim"
+conditions = ["v1-decrease"]
+position_axis = "x"
+max_depth = 24
+resolution = 32
+[parameters]
+"position.x.k" = [1.0, 4.0]
+"position.x.l" = [4.0, 12.0]
+"v1_decrease.r" = [0.0, 2.0]
+[values]
+"v1_decrease.r_outer" = 20.0
+"v1_decrease.d_bound_m_s2" = 0.25
+[reference]
+"v1_decrease.r" = 1.0
+)"},
 };
 
 // ---------------------------------------------------------------------------------------------

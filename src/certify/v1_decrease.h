@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// The condition `v1-decrease` of `quadcert gain-region`: Theorem 1's V1 decreases along the
+/// position error system (7)-(9) of one axis under every acceleration disturbance |d| <= D, for
+/// every state of the annulus r <= max(|x̃1|, |x̃2|) <= R and every gain of the box.
+///
+/// Along x̃1' = x̃2, x̃2' = τ - ẍ^d + d (control/error_systems.h), V1' = V1'_0 + d·∂V1/∂x̃2 with
+/// V1'_0 the undisturbed derivative (the proof's closed form, lyapunov/position_lyapunov.h), so
+///   sup_{|d| <= D} V1' = V1'_0 + D·|∂V1/∂x̃2|                                      (*)
+/// exactly. The claim at a point of the box (gains, r) is: (*) < 0 on the whole annulus.
+///
+/// Deciding a box (gains and r intervals, R and D fixed) is a branch and bound over the states
+/// inside it (the state dimensions are part of the search, the gains stay the box's intervals):
+///  - certify: the half-annulus {x̃1 >= 0} (V1 is even and the system odd, so (*) is even in
+///    the state) is covered by boxes on which the interval enclosure of (*) over the state box
+///    and the gain box is < 0. The annulus starts at r.lo, so the certificate holds for every r
+///    of the box. A state box that cannot be decided at the smallest state width, or a search
+///    over its box budget, leaves the box undecided.
+///  - falsify: a state x* with max(|x̃1*|, |x̃2*|) >= r.hi where the enclosure of (*) over the
+///    gain box is >= 0: then for every gain and every r of the box, the annulus holds a state
+///    where some |d| <= D makes V1' >= 0. The search bisects the half-square [0, R] x [-R, R]
+///    in a fixed way (not depending on the gains or r), so that a box falsified this way has
+///    its midpoint falsified by the same state (region.cc checks that).
+/// Enclosures: (*) is evaluated from the closed form of V1'_0 plus D·|∂V1/∂x̃2| (from
+/// position_v1_gradient_given_atans), its upper bound also in a form exact in
+/// q = m·atan s + n·atan w (v1_decrease.cc), and, when those do not decide the state box, from
+/// ∇V1 · f with f the error-system functor (PositionErrorSystem); every one encloses the same
+/// real number, so the intersection of their bounds does too.
+///
+/// What a certificate gives (summarize(), v1_ultimate_bound()): with c_r = max V1 on the
+/// r-square and c_R = min V1 on the boundary of the R-square, c_r < c_R, every error with
+/// V1 < c_R enters every {V1 <= c} with c > c_r in finite time and stays there; the ultimate
+/// bound is the sublevel set {V1 <= c_r}, whose extent in |x̃1| (the position error) is
+/// larger than r. Both numbers are reported; the annulus radius r is not itself a bound on the
+/// position error.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include "certify/condition.h"
+#include "control/position_law.h"
+
+namespace qc {
+
+/// Condition keys of v1-decrease and their defaults (R and D are fixed values; r may be a box
+/// dimension).
+inline constexpr const char* kV1DecreaseInnerRadiusKey = "v1_decrease.r";
+inline constexpr const char* kV1DecreaseOuterRadiusKey = "v1_decrease.r_outer";
+inline constexpr const char* kV1DecreaseDisturbanceKey = "v1_decrease.d_bound_m_s2";
+
+/// Limits of the inner branch and bound over states (per box decided).
+struct V1DecreaseSearch {
+  /// Smallest state box width, as a fraction of R: about 1/16 of the 1/256 cell of r the
+  /// presets resolve, so that the enclosure's overestimation (first order in the width) is
+  /// below the margin one r cell away from the boundary r*(gains).
+  double min_state_width_fraction = 1.0 / 4096.0;
+  /// State boxes evaluated per phase (certify, falsify) before giving up: undecided.
+  long max_state_boxes = 3000;
+};
+
+/// Lower and upper bounds [lo, hi] of (*) over a state box and a gain box.
+struct V1DotSupBounds {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+/// sup_{|d| <= D} V1' of (*) at a point, in double (not rigorous; tests and reports).
+double v1_dot_sup(const PositionAxisGains& g, double e1, double e2, double d_bound);
+
+/// The condition (see the file comment) for position axis "x", "y" or "z"; throws
+/// InvalidInput for another axis.
+std::unique_ptr<Condition> make_v1_decrease_condition(const std::string& axis,
+                                                      const V1DecreaseSearch& search = {});
+
+/// The ultimate bound that a certified annulus r <= max(|x̃1|, |x̃2|) <= R gives for the gains
+/// of a box (rigorous over the whole gain box; see the file comment).
+struct V1UltimateBound {
+  double r = 0.0;
+  double level_inner = 0.0;  ///< upper bound of c_r = max V1 over the r-square
+  double level_outer = 0.0;  ///< lower bound of c_R = min V1 on the R-square's boundary
+  bool valid = false;        ///< level_inner < level_outer: the argument applies
+  double max_abs_e1_m = 0.0;    ///< |x̃1| < this on {V1 <= c_r} (the position bound) [m]
+  double max_abs_e2_m_s = 0.0;  ///< |x̃2| < this on {V1 <= c_r} [m/s]
+};
+
+/// Computes V1UltimateBound for gains (intervals: every gain of the box), r and R.
+V1UltimateBound v1_ultimate_bound(const PositionAxisGainsOf<Interval>& g, double r,
+                                  double r_outer);
+
+}  // namespace qc
