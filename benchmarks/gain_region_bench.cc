@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 /// @file
 /// Boxes decided per second by the gain-region branch and bound, per condition (counter
-/// "boxes/s"), on one thread and on two; and the 256 × 256 slice of the ESO gain plane (the
+/// "boxes/s"), on one thread and on two (v1-decrease: threads and resolution); and the 256 × 256
+/// slice of the ESO gain plane (the
 /// eso-gains preset at resolution 256, and 512) with its undecided fraction (counter
 /// "undecided_%").
 
@@ -40,12 +41,22 @@ void BM_EsoDeltaT256(benchmark::State& s) {
 }
 void BM_EsoCondition256(benchmark::State& s) { run_preset(s, "eso-gains", "eso-condition", 256); }
 void BM_Theorem223(benchmark::State& s) { run_preset(s, "alpha1-m1", "theorem2-23", 256); }
+/// v1-decrease on its preset (each box is an inner branch and bound over the states).
+void BM_V1Decrease(benchmark::State& s) {
+  run_preset(s, "v1-ultimate-bound", "v1-decrease", int(s.range(1)));
+}
 
 BENCHMARK(BM_EsoLinearDiscrete256)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EsoLinearDiscrete512)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EsoDeltaT256)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EsoCondition256)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Theorem223)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_V1Decrease)
+    ->Args({1, 16})
+    ->Args({2, 32})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

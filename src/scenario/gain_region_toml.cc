@@ -75,12 +75,12 @@ resolution = 256
 scenario = "paper-sim"
 conditions = ["v1-decrease"]
 position_axis = "x"
-max_depth = 24
-resolution = 32
+max_depth = 15
+resolution = 16
 [parameters]
-"position.x.k" = [1.0, 4.0]
-"position.x.l" = [4.0, 12.0]
-"v1_decrease.r" = [0.0, 2.0]
+"position.x.k" = [1.5, 3.5]
+"position.x.l" = [5.0, 10.0]
+"v1_decrease.r" = [0.25, 2.0]
 [values]
 "v1_decrease.r_outer" = 20.0
 "v1_decrease.d_bound_m_s2" = 0.25
