@@ -29,3 +29,10 @@ run alpha1-m1 --preset alpha1-m1
 for axis in roll pitch yaw; do
   run eso-delta1-2ms-$axis --config $out/configs/eso-delta1-2ms-$axis.toml
 done
+run v1-ultimate-bound --preset v1-ultimate-bound
+for axis in x y z; do
+  run v1-table1-$axis --config $out/configs/v1-table1-$axis.toml
+done
+for d in 0.1 0.5 0.8; do
+  run v1-table1-x-D$d --config $out/configs/v1-table1-x.toml --set values.v1_decrease.d_bound_m_s2=$d
+done
