@@ -52,8 +52,8 @@ BENCHMARK(BM_EsoDeltaT256)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRe
 BENCHMARK(BM_EsoCondition256)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Theorem223)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_V1Decrease)
-    ->Args({1, 16})
-    ->Args({2, 32})
+    ->Args({1, 8})
+    ->Args({2, 16})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
