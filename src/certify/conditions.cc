@@ -412,8 +412,7 @@ class EsoDiscreteRoaCondition : public TemplatedCondition<EsoDiscreteRoaConditio
 }  // namespace
 
 std::vector<std::string> condition_names() {
-  return {"eso-linear-discrete", "eso-discrete-roa", "eso-condition", "theorem2-23",
-          "v1-decrease"};
+  return {"eso-linear-discrete", "eso-discrete-roa", "eso-condition", "theorem2-23", "v1-decrease"};
 }
 
 std::unique_ptr<Condition> make_condition(const std::string& name, const ConditionSettings& s) {

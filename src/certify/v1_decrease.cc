@@ -111,7 +111,7 @@ struct StateBox {
 /// The outcome of the inner search.
 struct InnerResult {
   Verdict verdict = Verdict::kUndecided;
-  double worst_hi = -kInf;  ///< largest upper bound of (*) over the certifying boxes
+  double worst_hi = -kInf;   ///< largest upper bound of (*) over the certifying boxes
   double witness_lo = kInf;  ///< lower bound of (*) at the falsifying state
 };
 
@@ -262,8 +262,8 @@ class V1DecreaseCondition : public Condition {
     const auto [r_lo, r_hi] = get(kV1DecreaseInnerRadiusKey);
     if (!(r_lo >= 0.0 && r_hi < ro_lo)) {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseInnerRadiusKey + " = " +
-                         range_text(r_lo, r_hi) + ": must lie in [0, " +
-                         kV1DecreaseOuterRadiusKey + ") = [0, " + format_number(ro_lo) + ")");
+                         range_text(r_lo, r_hi) + ": must lie in [0, " + kV1DecreaseOuterRadiusKey +
+                         ") = [0, " + format_number(ro_lo) + ")");
     }
   }
   std::vector<double> evaluate(const std::vector<double>& v) const override {
@@ -331,15 +331,16 @@ class V1DecreaseCondition : public Condition {
     const PositionAxisGainsOf<I> g{v[0], v[1], v[2], v[3]};
     const double r_outer = fixed_value(v[5], kV1DecreaseOuterRadiusKey);
     fixed_value(v[6], kV1DecreaseDisturbanceKey);
-    if (!(v[4].lo() >= 0.0 && v[4].hi() < r_outer) || !(v[0].lo() > 0.0 && v[1].lo() > 0.0 &&
-                                                         v[2].lo() > 0.0 && v[3].lo() > 0.0)) {
+    if (!(v[4].lo() >= 0.0 && v[4].hi() < r_outer) ||
+        !(v[0].lo() > 0.0 && v[1].lo() > 0.0 && v[2].lo() > 0.0 && v[3].lo() > 0.0)) {
       throw InvalidInput("v1-decrease: need 0 <= r < r_outer and gains > 0 on every box");
     }
     InnerResult inner = search_states(g, v[4], r_outer, v[6], search_);
     if constexpr (std::is_same_v<I, Interval>) {
       // The branch and bound checks a falsified box's midpoint (region.h): keep a box
       // falsified only if its midpoint is falsified by this same search, so the two agree.
-      const bool is_point = std::all_of(v.begin(), v.end(), [](const I& x) { return x.degenerate(); });
+      const bool is_point =
+          std::all_of(v.begin(), v.end(), [](const I& x) { return x.degenerate(); });
       if (inner.verdict == Verdict::kFalsified && !is_point) {
         std::vector<Interval> mid;
         for (const auto& x : v) mid.emplace_back(x.mid());
@@ -382,8 +383,8 @@ bool v1_above_on_segment(const PositionAxisGainsOf<Interval>& g, Interval e1, In
   const Interval& span = along_e1 ? e1 : e2;
   for (int i = 0; i < kLinePieces; ++i) {
     const double lo = span.lo() + span.width() * i / kLinePieces;
-    const double hi = i + 1 == kLinePieces ? span.hi() : span.lo() + span.width() * (i + 1) /
-                                                                         kLinePieces;
+    const double hi =
+        i + 1 == kLinePieces ? span.hi() : span.lo() + span.width() * (i + 1) / kLinePieces;
     const Interval piece(std::min(lo, hi), std::max(lo, hi));
     stack.push_back({along_e1 ? piece : e1, along_e1 ? e2 : piece, 0});
   }
@@ -407,8 +408,8 @@ double v1_min_on_segment(const PositionAxisGainsOf<Interval>& g, const Interval&
   double lo_min = kInf;
   for (int i = 0; i < kLinePieces; ++i) {
     const double a = span.lo() + span.width() * i / kLinePieces;
-    const double b = i + 1 == kLinePieces ? span.hi() : span.lo() + span.width() * (i + 1) /
-                                                                        kLinePieces;
+    const double b =
+        i + 1 == kLinePieces ? span.hi() : span.lo() + span.width() * (i + 1) / kLinePieces;
     const Interval piece(std::min(a, b), std::max(a, b));
     lo_min = std::min(lo_min, position_v1(g, along_e1 ? piece : e1, along_e1 ? e2 : piece).lo());
   }

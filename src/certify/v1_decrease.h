@@ -79,15 +79,14 @@ std::unique_ptr<Condition> make_v1_decrease_condition(const std::string& axis,
 /// of a box (rigorous over the whole gain box; see the file comment).
 struct V1UltimateBound {
   double r = 0.0;
-  double level_inner = 0.0;  ///< upper bound of c_r = max V1 over the r-square
-  double level_outer = 0.0;  ///< lower bound of c_R = min V1 on the R-square's boundary
-  bool valid = false;        ///< level_inner < level_outer: the argument applies
+  double level_inner = 0.0;     ///< upper bound of c_r = max V1 over the r-square
+  double level_outer = 0.0;     ///< lower bound of c_R = min V1 on the R-square's boundary
+  bool valid = false;           ///< level_inner < level_outer: the argument applies
   double max_abs_e1_m = 0.0;    ///< |x̃1| < this on {V1 <= c_r} (the position bound) [m]
   double max_abs_e2_m_s = 0.0;  ///< |x̃2| < this on {V1 <= c_r} [m/s]
 };
 
 /// Computes V1UltimateBound for gains (intervals: every gain of the box), r and R.
-V1UltimateBound v1_ultimate_bound(const PositionAxisGainsOf<Interval>& g, double r,
-                                  double r_outer);
+V1UltimateBound v1_ultimate_bound(const PositionAxisGainsOf<Interval>& g, double r, double r_outer);
 
 }  // namespace qc

@@ -80,8 +80,8 @@ MixedScalar<G, S> position_v1(const PositionAxisGainsOf<G>& g, const S& e1, cons
 /// V1 when atan s and atan w are already known (the checker's hot loop has them from the RK4
 /// stage): the same expression as position_v1, with Φ evaluated from the given arctangents.
 template <class G, class S>
-MixedScalar<G, S> position_v1_given_atans(const PositionAxisGainsOf<G>& g, const S& e1,
-                                          const S& e2, const MixedScalar<G, S>& atan_s,
+MixedScalar<G, S> position_v1_given_atans(const PositionAxisGainsOf<G>& g, const S& e1, const S& e2,
+                                          const MixedScalar<G, S>& atan_s,
                                           const MixedScalar<G, S>& atan_w) {
   using R = MixedScalar<G, S>;
   return position_v1_from_phis(
@@ -91,9 +91,10 @@ MixedScalar<G, S> position_v1_given_atans(const PositionAxisGainsOf<G>& g, const
 
 /// ∇V1 from atan s and atan w: (m·k·atan s, m·l·atan s + n·l·atan w + k·x̃2).
 template <class G, class S>
-std::array<MixedScalar<G, S>, 2> position_v1_gradient_given_atans(
-    const PositionAxisGainsOf<G>& g, const S& e2, const MixedScalar<G, S>& atan_s,
-    const MixedScalar<G, S>& atan_w) {
+std::array<MixedScalar<G, S>, 2> position_v1_gradient_given_atans(const PositionAxisGainsOf<G>& g,
+                                                                  const S& e2,
+                                                                  const MixedScalar<G, S>& atan_s,
+                                                                  const MixedScalar<G, S>& atan_w) {
   using R = MixedScalar<G, S>;
   return {R(g.m * g.k * atan_s), R(g.m * g.l * atan_s + g.n * g.l * atan_w + g.k * e2)};
 }

@@ -37,8 +37,7 @@ TEST(V1DecreaseTest, SupOverTheDisturbanceIsTheLargerOfTheTwoExtremeDisturbances
 TEST(V1DecreaseTest, WithoutDisturbanceTheAnnulusReachesDownToSmallRadiiForTableOne) {
   // D = 0: V1' = -l·q² - k·n·x̃2·atan(l·x̃2) < 0 away from the origin (Theorem 1, E6).
   const auto c = make_v1_decrease_condition("x");
-  EXPECT_EQ(c->decide(box(kTable1X, Interval(0.05, 0.06), 5.0, 0.0)).verdict,
-            Verdict::kCertified);
+  EXPECT_EQ(c->decide(box(kTable1X, Interval(0.05, 0.06), 5.0, 0.0)).verdict, Verdict::kCertified);
 }
 
 TEST(V1DecreaseTest, AnAnnulusHoldingTheConstantDisturbanceEquilibriumIsFalsified) {
@@ -62,7 +61,7 @@ TEST(V1DecreaseTest, NoCertifiedRadiusIsBelowTheConstantDisturbanceEquilibrium) 
   RegionOptions o;
   const double d = 0.5;
   o.parameters = {{"v1_decrease.r", "", 0.0, 0.5}};
-  o.fixed = {{"position.x.m", 5.0}, {"position.x.n", 0.5},    {"position.x.k", 2.3},
+  o.fixed = {{"position.x.m", 5.0}, {"position.x.n", 0.5},        {"position.x.k", 2.3},
              {"position.x.l", 7.5}, {"v1_decrease.r_outer", 2.0}, {"v1_decrease.d_bound_m_s2", d}};
   o.max_depth = 6;
   o.min_relative_width = 1.0 / 64.0;
@@ -131,11 +130,13 @@ TEST(V1DecreaseTest, TheUltimateBoundHoldsTheRSquareAndV1ExceedsItsLevelBeyondIt
 
 TEST(V1DecreaseTest, BadRangesNameTheKeyAndTheAllowedRange) {
   const auto c = make_v1_decrease_condition("x");
-  std::map<std::string, std::pair<double, double>> ok{
-      {"position.x.m", {5.0, 5.0}},         {"position.x.n", {0.5, 0.5}},
-      {"position.x.k", {1.0, 3.0}},         {"position.x.l", {7.5, 7.5}},
-      {"v1_decrease.r", {0.0, 1.0}},        {"v1_decrease.r_outer", {5.0, 5.0}},
-      {"v1_decrease.d_bound_m_s2", {0.25, 0.25}}};
+  std::map<std::string, std::pair<double, double>> ok{{"position.x.m", {5.0, 5.0}},
+                                                      {"position.x.n", {0.5, 0.5}},
+                                                      {"position.x.k", {1.0, 3.0}},
+                                                      {"position.x.l", {7.5, 7.5}},
+                                                      {"v1_decrease.r", {0.0, 1.0}},
+                                                      {"v1_decrease.r_outer", {5.0, 5.0}},
+                                                      {"v1_decrease.d_bound_m_s2", {0.25, 0.25}}};
   EXPECT_NO_THROW(c->check_ranges(ok));
   const auto expect_message = [&](const std::string& key, std::pair<double, double> value,
                                   const std::string& part) {

@@ -24,9 +24,9 @@ TEST_F(GainRegionCliTest, RecheckWithMpfiAgreesOnEveryPreset) {
                                    : " --set 'parameters.position.x.k=[2.2,2.4]' --set "
                                      "'parameters.position.x.l=[7,8]' --set "
                                      "'parameters.v1_decrease.r=[0.5,2]' --set max_depth=4";
-    const int code = run("gain-region --preset " + preset +
-                         " --set max_depth=12 --set resolution=32 --no-maps --recheck --out r" +
-                         narrow);
+    const int code =
+        run("gain-region --preset " + preset +
+            " --set max_depth=12 --set resolution=32 --no-maps --recheck --out r" + narrow);
     EXPECT_TRUE(code == 0 || code == 1) << preset << ": " << read("stderr.txt");
     const std::string out = read("stdout.txt");
     EXPECT_NE(out.find("certified boxes agree"), std::string::npos) << preset << out;
