@@ -9,6 +9,7 @@
 #include <optional>
 #include <type_traits>
 
+#include "certify/position_saturation.h"
 #include "certify/v1_decrease.h"
 #include "control/eso.h"
 #include "core/error.h"
@@ -412,7 +413,8 @@ class EsoDiscreteRoaCondition : public TemplatedCondition<EsoDiscreteRoaConditio
 }  // namespace
 
 std::vector<std::string> condition_names() {
-  return {"eso-linear-discrete", "eso-discrete-roa", "eso-condition", "theorem2-23", "v1-decrease"};
+  return {"eso-linear-discrete", "eso-discrete-roa",    "eso-condition",
+          "theorem2-23",         "position-saturation", "v1-decrease"};
 }
 
 std::unique_ptr<Condition> make_condition(const std::string& name, const ConditionSettings& s) {
@@ -438,6 +440,7 @@ std::unique_ptr<Condition> make_condition(const std::string& name, const Conditi
     check_attitude_axes(s);
     return std::make_unique<EsoConditionCondition>(s.attitude_axes);
   }
+  if (name == "position-saturation") return make_position_saturation_condition();
   if (name == "v1-decrease") return make_v1_decrease_condition(s.position_axis);
   std::string known;
   for (const auto& n : condition_names()) known += (known.empty() ? "" : ", ") + n;
@@ -448,6 +451,7 @@ std::map<std::string, double> condition_defaults(const std::string& name) {
   if (name == "eso-discrete-roa") {
     return {{"eso_discrete_roa.e1_rad_s", 0.0}, {"eso_discrete_roa.e2_rad_s2", 0.0}};
   }
+  if (name == "position-saturation") return position_saturation_defaults();
   if (name == "theorem2-23") {
     // Not the paper's values (it gives neither): an illustrative M1 and ζ0, to be overridden.
     return {{"theorem2_23.m1", kTheorem223DefaultM1},

@@ -231,39 +231,37 @@ class V1DecreaseCondition : public Condition {
   std::vector<MarginSpec> margin_specs() const override {
     return {{"minus_sup_v1dot", "-sup over the annulus and |d| <= D of V1'", true}};
   }
-  void check_ranges(const std::map<std::string, std::pair<double, double>>& ranges) const override {
-    const auto get = [&](const std::string& key) { return ranges.at(key); };
-    const std::string p = "position." + axis_ + ".";
-    for (const char* gain : {"m", "n", "k", "l"}) {
-      const auto [lo, hi] = get(p + gain);
-      if (!(lo > 0.0)) {
-        throw InvalidInput("v1-decrease: " + p + gain + " = " + range_text(lo, hi) +
+  void check_values(const std::vector<Interval>& v) const override {
+    const auto in = inputs();
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (!(v[i].lo() > 0.0)) {
+        throw InvalidInput("v1-decrease: " + in[i].key + " = " + range_text(v[i]) +
                            ": must be > 0 (Theorem 1's hypothesis)");
       }
     }
-    const auto [d_lo, d_hi] = get(kV1DecreaseDisturbanceKey);
-    if (d_lo != d_hi) {
+    const Interval& d = v[6];
+    if (!d.degenerate()) {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseDisturbanceKey + " = " +
-                         range_text(d_lo, d_hi) + ": must be a fixed value, not a range");
+                         range_text(d) + ": must be a fixed value, not a range");
     }
-    if (!(d_lo >= 0.0)) {
+    if (!(d.lo() >= 0.0)) {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseDisturbanceKey + " = " +
-                         format_number(d_lo) + ": must be >= 0 (the bound D on |d|)");
+                         format_number(d.lo()) + ": must be >= 0 (the bound D on |d|)");
     }
-    const auto [ro_lo, ro_hi] = get(kV1DecreaseOuterRadiusKey);
-    if (ro_lo != ro_hi) {
+    const Interval& ro = v[5];
+    if (!ro.degenerate()) {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseOuterRadiusKey + " = " +
-                         range_text(ro_lo, ro_hi) + ": must be a fixed value, not a range");
+                         range_text(ro) + ": must be a fixed value, not a range");
     }
-    if (!(ro_lo > 0.0)) {
+    if (!(ro.lo() > 0.0)) {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseOuterRadiusKey + " = " +
-                         format_number(ro_lo) + ": must be > 0");
+                         format_number(ro.lo()) + ": must be > 0");
     }
-    const auto [r_lo, r_hi] = get(kV1DecreaseInnerRadiusKey);
-    if (!(r_lo >= 0.0 && r_hi < ro_lo)) {
+    const Interval& r = v[4];
+    if (!(r.lo() >= 0.0 && r.hi() < ro.lo())) {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseInnerRadiusKey + " = " +
-                         range_text(r_lo, r_hi) + ": must lie in [0, " + kV1DecreaseOuterRadiusKey +
-                         ") = [0, " + format_number(ro_lo) + ")");
+                         range_text(r) + ": must lie in [0, " + kV1DecreaseOuterRadiusKey +
+                         ") = [0, " + format_number(ro.lo()) + ")");
     }
   }
   std::vector<double> evaluate(const std::vector<double>& v) const override {
@@ -323,8 +321,9 @@ class V1DecreaseCondition : public Condition {
   }
 
  private:
-  static std::string range_text(double lo, double hi) {
-    return lo == hi ? format_number(lo) : "[" + format_number(lo) + ", " + format_number(hi) + "]";
+  static std::string range_text(const Interval& x) {
+    return x.degenerate() ? format_number(x.lo())
+                          : "[" + format_number(x.lo()) + ", " + format_number(x.hi()) + "]";
   }
   template <IntervalScalar I>
   BoxDecision decide_impl(const std::vector<I>& v) const {

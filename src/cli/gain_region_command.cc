@@ -55,6 +55,7 @@ int run_gain_region_command(const GainRegionArgs& a) {
   bool paper_point_falsified = false;
   bool recheck_failed = false;
   for (std::size_t i = 0; i < result.rechecks.size(); ++i) {
+    if (result.regions[i].condition == "performance") continue;  // judged by simulation only
     const RecheckResult& rc = result.rechecks[i];
     std::cout << result.regions[i].condition << ": MPFI recheck at " << rc.precision_bits
               << " bits: " << rc.agreed << " of " << rc.certified_boxes
@@ -62,6 +63,20 @@ int run_gain_region_command(const GainRegionArgs& a) {
     recheck_failed = recheck_failed || !rc.disagreements.empty();
   }
   for (const auto& r : result.regions) {
+    if (r.condition == "performance") {
+      const long samples = long(r.summary.at("samples"));
+      const long violations = long(r.summary.at("violations"));
+      std::cout << "performance: " << (violations == 0 ? "holds-on-samples" : "falsified") << " ("
+                << violations << " of " << samples << " simulated samples violate the bound, "
+                << format_significant(r.seconds, 3) << " s; never certified)";
+      if (r.reference) {
+        std::cout << "; paper's point: " << to_string(r.reference->verdict);
+        paper_point_falsified =
+            paper_point_falsified || r.reference->verdict == Verdict::kFalsified;
+      }
+      std::cout << "\n";
+      continue;
+    }
     std::cout << r.condition << ": certified " << format_significant(100 * r.certified_fraction, 4)
               << " %, falsified " << format_significant(100 * r.falsified_fraction, 4)
               << " %, undecided " << format_significant(100 * r.undecided_fraction, 4) << " % ("

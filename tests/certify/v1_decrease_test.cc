@@ -130,20 +130,24 @@ TEST(V1DecreaseTest, TheUltimateBoundHoldsTheRSquareAndV1ExceedsItsLevelBeyondIt
 
 TEST(V1DecreaseTest, BadRangesNameTheKeyAndTheAllowedRange) {
   const auto c = make_v1_decrease_condition("x");
-  std::map<std::string, std::pair<double, double>> ok{{"position.x.m", {5.0, 5.0}},
-                                                      {"position.x.n", {0.5, 0.5}},
-                                                      {"position.x.k", {1.0, 3.0}},
-                                                      {"position.x.l", {7.5, 7.5}},
-                                                      {"v1_decrease.r", {0.0, 1.0}},
-                                                      {"v1_decrease.r_outer", {5.0, 5.0}},
-                                                      {"v1_decrease.d_bound_m_s2", {0.25, 0.25}}};
-  EXPECT_NO_THROW(c->check_ranges(ok));
+  // Inputs in inputs() order: m, n, k, l, r, R, D.
+  const std::vector<Interval> ok{5.0, 0.5, Interval(1.0, 3.0), 7.5, Interval(0.0, 1.0), 5.0, 0.25};
+  const std::vector<std::string> keys{"position.x.m",
+                                      "position.x.n",
+                                      "position.x.k",
+                                      "position.x.l",
+                                      "v1_decrease.r",
+                                      "v1_decrease.r_outer",
+                                      "v1_decrease.d_bound_m_s2"};
+  EXPECT_NO_THROW(c->check_values(ok));
   const auto expect_message = [&](const std::string& key, std::pair<double, double> value,
                                   const std::string& part) {
     auto bad = ok;
-    bad[key] = value;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (keys[i] == key) bad[i] = Interval(value.first, value.second);
+    }
     try {
-      c->check_ranges(bad);
+      c->check_values(bad);
       ADD_FAILURE() << key;
     } catch (const InvalidInput& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
