@@ -5,8 +5,8 @@
 
 namespace qc {
 
-FalsifyProblem worst_case_omega_problem(const Scenario& s, const LyapunovCheckOptions& o, int axis,
-                                        FalsifyObjective objective) {
+FalsifyProblem worst_case_omega_problem(const ClosedLoopSetup& s, const LyapunovCheckOptions& o,
+                                        int axis, FalsifyObjective objective) {
   require(objective == FalsifyObjective::kM1 || objective == FalsifyObjective::kZetaPeak,
           "worst-case objective", to_string(objective), "m1 or zeta-peak");
   FalsifyProblem p;
@@ -58,7 +58,8 @@ InnerLoopRun worst_case_inner_run(const FalsifyProblem& pr, const std::vector<do
   return r;
 }
 
-std::vector<MethodResult> find_worst_case_omegas(const Scenario& s, LyapunovCheckOptions& o) {
+std::vector<MethodResult> find_worst_case_omegas(const ClosedLoopSetup& s,
+                                                 LyapunovCheckOptions& o) {
   o.worst_case_runs.clear();
   std::vector<MethodResult> results;
   if (!o.worst_case.enabled) return results;

@@ -16,14 +16,15 @@
 
 #include "falsify/search.h"
 #include "lyapunov/lyapunov_options.h"
-#include "scenario/scenario.h"
+#include "sim/closed_loop.h"
 
 namespace qc {
 
 /// The falsify problem of one axis and objective (kM1 or kZetaPeak). Throws InvalidInput for
 /// bad options.
-FalsifyProblem worst_case_omega_problem(const Scenario& scenario, const LyapunovCheckOptions& o,
-                                        int axis, FalsifyObjective objective);
+FalsifyProblem worst_case_omega_problem(const ClosedLoopSetup& scenario,
+                                        const LyapunovCheckOptions& o, int axis,
+                                        FalsifyObjective objective);
 
 /// The inner-loop trajectory of member `p` of `problem`'s sinusoids class (index
 /// `trajectory`): run_inner_loop of it gives the statistics evaluate(problem, p) is made of.
@@ -36,6 +37,7 @@ InnerLoopRun worst_case_inner_run(const FalsifyProblem& problem, const std::vect
 /// run one after another; random evaluates its samples on o.threads threads. Throws
 /// InvalidInput for an unknown or inapplicable method; a search that produced no value is
 /// left out (its status is in the returned results).
-std::vector<MethodResult> find_worst_case_omegas(const Scenario& scenario, LyapunovCheckOptions& o);
+std::vector<MethodResult> find_worst_case_omegas(const ClosedLoopSetup& scenario,
+                                                 LyapunovCheckOptions& o);
 
 }  // namespace qc

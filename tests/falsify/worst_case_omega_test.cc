@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "lyapunov/lyapunov_check.h"
+#include "scenario/scenario.h"
 
 namespace qc {
 namespace {
