@@ -23,11 +23,26 @@
 #include <utility>
 #include <vector>
 
+#include "core/error.h"
 #include "core/interval.h"
 #include "core/mpfi_interval.h"
+#include "core/scalar.h"
 #include "core/verdict.h"
 
 namespace qc {
+
+/// The one value of a condition input that must be a fixed value, not a range (an exponent of
+/// fal, R and D of v1-decrease, g). On double the value itself; on an interval scalar its lower
+/// bound, after checking that the interval is a point. Throws InvalidInput
+/// "<condition>: <key> must be a fixed value, not a range".
+inline double fixed_input_value(double x, const std::string&, const std::string&) { return x; }
+template <IntervalScalar I>
+double fixed_input_value(const I& x, const std::string& condition, const std::string& key) {
+  if (!x.degenerate()) {
+    throw InvalidInput(condition + ": " + key + " must be a fixed value, not a range");
+  }
+  return x.lo();
+}
 
 /// One margin of a condition: the claim needs margin > 0 (strict) or >= 0.
 struct MarginSpec {

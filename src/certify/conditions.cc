@@ -199,20 +199,12 @@ class Theorem223Condition : public TemplatedCondition<Theorem223Condition> {
   }
   template <class S>
   std::vector<S> margins(const std::vector<S>& v) const {
-    const double sigma1 = fixed_value(v[1], "attitude." + axis_ + ".sigma1");
-    const double delta2 = fixed_value(v[2], "attitude." + axis_ + ".delta2");
+    const double sigma1 = fixed_input_value(v[1], name(), "attitude." + axis_ + ".sigma1");
+    const double delta2 = fixed_input_value(v[2], name(), "attitude." + axis_ + ".delta2");
     return {v[0] * fal(v[4], sigma1, delta2) - v[3]};
   }
 
  private:
-  static double fixed_value(double x, const std::string&) { return x; }
-  template <IntervalScalar I>
-  static double fixed_value(const I& x, const std::string& key) {
-    if (!x.degenerate()) {
-      throw InvalidInput("theorem2-23: " + key + " must be a fixed value, not a range");
-    }
-    return x.lo();
-  }
   std::string axis_;
 };
 

@@ -27,15 +27,6 @@ const char* const kAxes[] = {"x", "y", "z"};
 /// Input order: m, n of x, y, z (0-5), gravity (6), limit (7), A_xy (8), A_z (9).
 enum Input : std::size_t { kGravity = 6, kLimit = 7, kAccelXy = 8, kAccelZ = 9 };
 
-double fixed_gravity(double g) { return g; }
-template <IntervalScalar I>
-double fixed_gravity(const I& g) {
-  if (!g.degenerate()) {
-    throw InvalidInput("position-saturation: vehicle.gravity_m_s2 must be a fixed value");
-  }
-  return g.lo();
-}
-
 class PositionSaturationCondition : public TemplatedCondition<PositionSaturationCondition> {
  public:
   std::string name() const override { return "position-saturation"; }
@@ -93,7 +84,7 @@ class PositionSaturationCondition : public TemplatedCondition<PositionSaturation
     constexpr double kInf = std::numeric_limits<double>::infinity();
     const S atan_plus = atan(S(kInf));    // encloses +π/2: the upper saturation extreme
     const S atan_minus = atan(S(-kInf));  // encloses -π/2
-    const double g = fixed_gravity(v[kGravity]);
+    const double g = fixed_input_value(v[kGravity], name(), "vehicle.gravity_m_s2");
     // The largest |τ1|, |τ2| (atan = -π/2, a = +A_xy) and the smallest τ3 (atan = +π/2,
     // a = -A_z), each from the one law (9)/(10)/z.
     const auto axis = [&](std::size_t i) {

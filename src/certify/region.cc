@@ -43,6 +43,23 @@ void RegionOptions::validate() const {
 
 namespace {
 
+/// Adds a leaf's relative volume to the total of its verdict (anything not certified or
+/// falsified is undecided): the running totals of the progress line and the result's fractions.
+void add_leaf_volume(const RegionLeaf& leaf, double& certified, double& falsified,
+                     double& undecided) {
+  switch (leaf.decision.verdict) {
+    case Verdict::kCertified:
+      certified += leaf.relative_volume;
+      break;
+    case Verdict::kFalsified:
+      falsified += leaf.relative_volume;
+      break;
+    default:
+      undecided += leaf.relative_volume;
+      break;
+  }
+}
+
 /// Where each input of the condition comes from: a box dimension (index >= 0) or a fixed value.
 struct Binding {
   std::vector<int> dimension;  ///< per input: box dimension or -1
@@ -289,17 +306,7 @@ void file_decided(std::vector<RegionLeaf>& decided, const RegionOptions& o, Regi
         continue;
       }
     }
-    switch (leaf.decision.verdict) {
-      case Verdict::kCertified:
-        s.certified_volume += leaf.relative_volume;
-        break;
-      case Verdict::kFalsified:
-        s.falsified_volume += leaf.relative_volume;
-        break;
-      default:
-        s.undecided_volume += leaf.relative_volume;
-        break;
-    }
+    add_leaf_volume(leaf, s.certified_volume, s.falsified_volume, s.undecided_volume);
     s.leaves.push_back(std::move(leaf));
   }
 }
@@ -453,20 +460,10 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o,
   for (std::size_t i = 0; i < r.leaves.size(); ++i) {
     const RegionLeaf& leaf = r.leaves[i];
     r.counterexamples_in_undecided += has_witness[i];
-    switch (leaf.decision.verdict) {
-      case Verdict::kCertified:
-        r.certified_fraction += leaf.relative_volume;
-        if (leaf.decision.worst_margin_lo < best) {
-          best = leaf.decision.worst_margin_lo;
-          r.tightest_certified = i;
-        }
-        break;
-      case Verdict::kFalsified:
-        r.falsified_fraction += leaf.relative_volume;
-        break;
-      default:
-        r.undecided_fraction += leaf.relative_volume;
-        break;
+    add_leaf_volume(leaf, r.certified_fraction, r.falsified_fraction, r.undecided_fraction);
+    if (leaf.decision.verdict == Verdict::kCertified && leaf.decision.worst_margin_lo < best) {
+      best = leaf.decision.worst_margin_lo;
+      r.tightest_certified = i;
     }
   }
   if (!o.reference_point.empty()) {

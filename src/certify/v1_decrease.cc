@@ -195,15 +195,6 @@ InnerResult search_states(const PositionAxisGainsOf<I>& g, const I& r, double r_
   return out;
 }
 
-/// Reads the single fixed value of an input (R and D must not be ranges).
-template <IntervalScalar I>
-double fixed_value(const I& x, const char* key) {
-  if (!x.degenerate()) {
-    throw InvalidInput(std::string("v1-decrease: ") + key + " must be a fixed value, not a range");
-  }
-  return x.lo();
-}
-
 class V1DecreaseCondition : public Condition {
  public:
   V1DecreaseCondition(std::string axis, V1DecreaseSearch search)
@@ -328,8 +319,8 @@ class V1DecreaseCondition : public Condition {
   template <IntervalScalar I>
   BoxDecision decide_impl(const std::vector<I>& v) const {
     const PositionAxisGainsOf<I> g{v[0], v[1], v[2], v[3]};
-    const double r_outer = fixed_value(v[5], kV1DecreaseOuterRadiusKey);
-    fixed_value(v[6], kV1DecreaseDisturbanceKey);
+    const double r_outer = fixed_input_value(v[5], name(), kV1DecreaseOuterRadiusKey);
+    fixed_input_value(v[6], name(), kV1DecreaseDisturbanceKey);
     if (!(v[4].lo() >= 0.0 && v[4].hi() < r_outer) ||
         !(v[0].lo() > 0.0 && v[1].lo() > 0.0 && v[2].lo() > 0.0 && v[3].lo() > 0.0)) {
       throw InvalidInput("v1-decrease: need 0 <= r < r_outer and gains > 0 on every box");
