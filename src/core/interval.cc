@@ -35,6 +35,15 @@ double Interval::rad() const {
 Interval operator*(const Interval& a, const Interval& b) {
   using interval_detail::mul_down;
   using interval_detail::mul_up;
+  // Operands of one sign each (gains, widths, squares: the common case) have their bounds at
+  // known corners; rounding is monotone, so this is the four-corner result below bit for bit.
+  const bool a_pos = a.lo_ >= 0.0, a_neg = a.hi_ <= 0.0, b_pos = b.lo_ >= 0.0, b_neg = b.hi_ <= 0.0;
+  if ((a_pos || a_neg) && (b_pos || b_neg)) {
+    if (a_pos && b_pos) return Interval::unchecked(mul_down(a.lo_, b.lo_), mul_up(a.hi_, b.hi_));
+    if (a_pos) return Interval::unchecked(mul_down(a.hi_, b.lo_), mul_up(a.lo_, b.hi_));
+    if (b_pos) return Interval::unchecked(mul_down(a.lo_, b.hi_), mul_up(a.hi_, b.lo_));
+    return Interval::unchecked(mul_down(a.hi_, b.hi_), mul_up(a.lo_, b.lo_));
+  }
   const double lo = std::min(std::min(mul_down(a.lo_, b.lo_), mul_down(a.lo_, b.hi_)),
                              std::min(mul_down(a.hi_, b.lo_), mul_down(a.hi_, b.hi_)));
   const double hi = std::max(std::max(mul_up(a.lo_, b.lo_), mul_up(a.lo_, b.hi_)),

@@ -34,7 +34,9 @@
 /// code picks a branch from an interval silently.
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -55,8 +57,19 @@ inline constexpr double kExactnessFloor = 0x1p-960;
 namespace interval_detail {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 inline constexpr double kMax = std::numeric_limits<double>::max();
-inline double next_up(double x) { return std::nextafter(x, kInf); }
-inline double next_down(double x) { return std::nextafter(x, -kInf); }
+/// The next double towards +∞ / -∞: std::nextafter(x, ±∞) bit for bit (NaN and the infinity in
+/// the direction of travel stay; ±0 goes to ±denorm_min), inline on the bit pattern because
+/// every rounded bound of the interval arithmetic calls it.
+inline double next_up(double x) {
+  if (!(x < kInf)) return x;  // +∞ and NaN
+  if (x == 0.0) return std::numeric_limits<double>::denorm_min();
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  return std::bit_cast<double>(x > 0.0 ? bits + 1 : bits - 1);
+}
+inline double next_down(double x) {
+  if (x != x) return x;
+  return -next_up(-x);
+}
 /// x moved `n` ulps towards -∞ / +∞.
 inline double down_ulps(double x, int n) {
   for (int i = 0; i < n; ++i) x = next_down(x);
