@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 #include "core/error.h"
 
@@ -40,6 +41,11 @@ BoxDecision Condition::decide(const std::vector<MpfiInterval>& values) const {
   std::vector<Interval> margins;
   for (const auto& m : evaluate(values)) margins.push_back(m.to_interval());
   return decide_from_margins(margins, margin_specs());
+}
+
+MonotoneDecision Condition::decide_monotone(const std::vector<Interval>& values) const {
+  (void)values;
+  throw std::logic_error("condition " + name() + " has no monotone input");
 }
 
 Verdict point_verdict(const Condition& condition, const std::vector<double>& point) {

@@ -17,8 +17,11 @@
 /// calls the project's templated equations; the double and interval evaluations are the same
 /// code instantiated twice.
 
+#include <cstddef>
+#include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -65,6 +68,18 @@ struct BoxDecision {
   double worst_margin_lo = 0.0;
 };
 
+/// The decision of a box for a condition whose claim is monotone in one input
+/// (Condition::monotone_input): along that input, the part of the box at or above
+/// `certified_from` is certified and the part at or below `falsified_to` is falsified; between
+/// the two (where the claim's threshold can lie for some point of the other inputs) it is
+/// undecided. Either part may be empty (certified_from above the box, falsified_to below it).
+struct MonotoneDecision {
+  double certified_from = std::numeric_limits<double>::infinity();
+  BoxDecision certified;  ///< the certificate of the certified part
+  double falsified_to = -std::numeric_limits<double>::infinity();
+  BoxDecision falsified;  ///< the margins of the falsified part (from its witness)
+};
+
 /// A condition decided on boxes (see the file comment). Implementations are immutable after
 /// construction and safe to call from several threads at once.
 class Condition {
@@ -88,6 +103,14 @@ class Condition {
   virtual BoxDecision decide(const std::vector<Interval>& values) const;
   /// The same decision from MPFI enclosures (--recheck); default: from the margins.
   virtual BoxDecision decide(const std::vector<MpfiInterval>& values) const;
+  /// The input in which the claim is monotone, if any: wherever it holds at a value, it holds
+  /// at every larger value of that input, the other inputs fixed (v1-decrease's annulus radius
+  /// r: a larger r removes states from the annulus). The branch and bound (region.h) then asks
+  /// decide_monotone for the two thresholds instead of bisecting that input. Default: none.
+  virtual std::optional<std::size_t> monotone_input() const { return std::nullopt; }
+  /// For a condition with a monotone input: decides the box in up to three parts along it
+  /// (MonotoneDecision). Default: throws std::logic_error (no monotone input).
+  virtual MonotoneDecision decide_monotone(const std::vector<Interval>& values) const;
   /// Checks the values the condition will read over the whole box (inputs() order) before any
   /// work, and throws InvalidInput naming the key, the value and the allowed range when one is
   /// outside what the condition is defined for. Default: accepts everything.

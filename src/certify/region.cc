@@ -145,20 +145,70 @@ double relative_volume(const std::vector<Interval>& box, const RegionOptions& o)
   return v;
 }
 
-/// Decides one box into `leaf` (the work of one slot).
-void decide_box(const Condition& c, const Binding& binding, const RegionOptions& o,
-                const RegionBox& n, RegionLeaf& leaf) {
-  leaf.box = n.box;
-  leaf.depth = n.depth;
-  leaf.decision = c.decide(values_of(binding, n.box));
-  leaf.relative_volume = relative_volume(n.box, o);
-  if (leaf.decision.verdict == Verdict::kFalsified) {
-    leaf.witness = midpoint(n.box);
-    if (!fails_at(c, binding, *leaf.witness)) {
-      throw NumericalFailure("certify_region: " + c.name() +
-                             " falsified a box but not its midpoint (inconsistent)");
-    }
+/// The box dimension of the condition's monotone input, or -1 (none, or a fixed value).
+int monotone_dimension(const Condition& c, const Binding& b) {
+  const auto input = c.monotone_input();
+  if (!input || *input >= b.dimension.size()) return -1;
+  return b.dimension[*input];
+}
+
+/// The leaves one slot's box becomes: the box itself, or for a condition with a monotone input
+/// up to three parts of it along that input (falsified, undecided, certified; in that order).
+using SlotLeaves = std::vector<RegionLeaf>;
+
+/// Checks a falsified leaf's midpoint (its witness).
+void check_falsified(const Condition& c, const Binding& binding, RegionLeaf& leaf) {
+  leaf.witness = midpoint(leaf.box);
+  if (!fails_at(c, binding, *leaf.witness)) {
+    throw NumericalFailure("certify_region: " + c.name() +
+                           " falsified a box but not its midpoint (inconsistent)");
   }
+}
+
+/// Decides one box into `out` (the work of one slot).
+void decide_box(const Condition& c, const Binding& binding, const RegionOptions& o,
+                const RegionBox& n, SlotLeaves& out) {
+  out.clear();
+  const auto piece = [&](const std::vector<Interval>& box, BoxDecision d) {
+    RegionLeaf leaf;
+    leaf.box = box;
+    leaf.depth = n.depth;
+    leaf.decision = std::move(d);
+    leaf.relative_volume = relative_volume(box, o);
+    if (leaf.decision.verdict == Verdict::kFalsified) check_falsified(c, binding, leaf);
+    out.push_back(std::move(leaf));
+  };
+  const int j = monotone_dimension(c, binding);
+  if (j < 0) {
+    piece(n.box, c.decide(values_of(binding, n.box)));
+    return;
+  }
+  const MonotoneDecision md = c.decide_monotone(values_of(binding, n.box));
+  const Interval whole = n.box[std::size_t(j)];
+  const double lo = whole.lo(), hi = whole.hi();
+  const double f = md.falsified_to, cf = md.certified_from;
+  if (!(f < cf)) {
+    throw NumericalFailure("certify_region: " + c.name() + " falsified up to " + format_number(f) +
+                           " but certified from " + format_number(cf) + " (inconsistent)");
+  }
+  const auto part = [&](double a, double b) {
+    std::vector<Interval> box = n.box;
+    box[std::size_t(j)] = Interval(a, b);
+    return box;
+  };
+  // Parts of zero width are left out unless the box itself has zero width there.
+  const bool degenerate = !(lo < hi);
+  if (f >= lo && (f > lo || degenerate)) piece(part(lo, std::min(f, hi)), md.falsified);
+  const double mid_lo = f >= lo ? std::min(f, hi) : lo, mid_hi = std::min(cf, hi);
+  if (mid_lo < mid_hi || (degenerate && f < lo && cf > hi)) {
+    BoxDecision undecided;
+    undecided.margins.assign(c.margin_specs().size(),
+                             Interval(-std::numeric_limits<double>::infinity(),
+                                      std::numeric_limits<double>::infinity()));
+    undecided.worst_margin_lo = -std::numeric_limits<double>::infinity();
+    piece(part(mid_lo, std::max(mid_lo, mid_hi)), std::move(undecided));
+  }
+  if (cf <= hi && (cf < hi || degenerate)) piece(part(std::max(cf, lo), hi), md.certified);
 }
 
 void encode_decision(const BoxDecision& d, ByteWriter& out) {
@@ -221,10 +271,10 @@ enum class SliceStatus : std::uint8_t { kOk = 0, kFailed = 1 };
 /// Returns whether any process has received a signal.
 bool decide_chunk(const Condition& c, const Binding& binding, const RegionOptions& o,
                   const RegionState& s, std::size_t first, std::size_t count,
-                  std::vector<RegionLeaf>& decided, const BoxExchange* exchange) {
+                  std::vector<SlotLeaves>& decided, const BoxExchange* exchange) {
   ParallelOptions po;
   po.threads = o.threads;
-  decided.assign(count, RegionLeaf{});
+  decided.assign(count, SlotLeaves{});
   const int size = exchange != nullptr ? exchange->size() : 1;
   if (size <= 1) {
     parallel_for(
@@ -247,7 +297,13 @@ bool decide_chunk(const Condition& c, const Binding& binding, const RegionOption
         po);
     mine.put<std::uint8_t>(std::uint8_t(SliceStatus::kOk));
     mine.put<std::uint8_t>(interrupt_requested() ? 1 : 0);
-    for (std::size_t k = lo; k < hi; ++k) encode_decision(decided[k].decision, mine);
+    for (std::size_t k = lo; k < hi; ++k) {
+      mine.put<std::uint64_t>(decided[k].size());
+      for (const RegionLeaf& leaf : decided[k]) {
+        encode_box(leaf.box, leaf.depth, mine);
+        encode_decision(leaf.decision, mine);
+      }
+    }
   } catch (const std::exception& e) {
     ByteWriter failed;
     failed.put<std::uint8_t>(std::uint8_t(SliceStatus::kFailed));
@@ -265,49 +321,59 @@ bool decide_chunk(const Condition& c, const Binding& binding, const RegionOption
       throw NumericalFailure("MPI rank " + std::to_string(r) + ": " + in.get_string());
     }
     if (r == rank) continue;
+    const std::size_t dims = o.parameters.size();
+    const std::size_t box_bytes = dims * 2 * sizeof(double) + sizeof(std::int32_t);
     for (std::size_t k = slice_begin(r); k < slice_begin(r + 1); ++k) {
-      RegionLeaf& leaf = decided[k];
-      const RegionBox& n = s.level[first + k];
-      leaf.box = n.box;
-      leaf.depth = n.depth;
-      leaf.decision = decode_decision(in);
-      leaf.relative_volume = relative_volume(n.box, o);
-      if (leaf.decision.verdict == Verdict::kFalsified) leaf.witness = midpoint(n.box);
+      const std::size_t pieces = in.get_count(box_bytes);
+      decided[k].resize(pieces);
+      for (RegionLeaf& leaf : decided[k]) {
+        const RegionBox b = decode_box(in, dims);
+        leaf.box = b.box;
+        leaf.depth = b.depth;
+        leaf.decision = decode_decision(in);
+        leaf.relative_volume = relative_volume(leaf.box, o);
+        if (leaf.decision.verdict == Verdict::kFalsified) leaf.witness = midpoint(leaf.box);
+      }
     }
   }
   return stop;
 }
 
 /// Files the decided boxes of a chunk: leaves in order, undecided splittable boxes as two
-/// children each, in order (the rule of the file comment).
-void file_decided(std::vector<RegionLeaf>& decided, const RegionOptions& o, RegionState& s) {
+/// children each, in order (the rule of the file comment). `held` is the dimension of the
+/// condition's monotone input (never bisected: its thresholds cut it), or -1.
+void file_decided(std::vector<SlotLeaves>& decided, const RegionOptions& o, int held,
+                  RegionState& s) {
   const std::size_t dims = o.parameters.size();
-  for (RegionLeaf& leaf : decided) {
-    if (leaf.decision.verdict == Verdict::kUndecided) {
-      // The dimension of largest relative width; the lowest index on ties.
-      std::size_t split = 0;
-      double widest = -1.0;
-      for (std::size_t j = 0; j < dims; ++j) {
-        const double rel = leaf.box[j].width() / (o.parameters[j].hi - o.parameters[j].lo);
-        if (rel > widest) {
-          widest = rel;
-          split = j;
+  for (SlotLeaves& slot : decided) {
+    for (RegionLeaf& leaf : slot) {
+      if (leaf.decision.verdict == Verdict::kUndecided) {
+        // The dimension of largest relative width; the lowest index on ties.
+        std::size_t split = 0;
+        double widest = -1.0;
+        for (std::size_t j = 0; j < dims; ++j) {
+          if (int(j) == held) continue;
+          const double rel = leaf.box[j].width() / (o.parameters[j].hi - o.parameters[j].lo);
+          if (rel > widest) {
+            widest = rel;
+            split = j;
+          }
+        }
+        const double cut = leaf.box[split].mid();
+        const bool splittable = leaf.depth < o.max_depth && widest > o.min_relative_width &&
+                                cut > leaf.box[split].lo() && cut < leaf.box[split].hi();
+        if (splittable) {
+          RegionBox a{leaf.box, leaf.depth + 1}, b{leaf.box, leaf.depth + 1};
+          a.box[split] = Interval(leaf.box[split].lo(), cut);
+          b.box[split] = Interval(cut, leaf.box[split].hi());
+          s.next.push_back(std::move(a));
+          s.next.push_back(std::move(b));
+          continue;
         }
       }
-      const double cut = leaf.box[split].mid();
-      const bool splittable = leaf.depth < o.max_depth && widest > o.min_relative_width &&
-                              cut > leaf.box[split].lo() && cut < leaf.box[split].hi();
-      if (splittable) {
-        RegionBox a{leaf.box, leaf.depth + 1}, b{leaf.box, leaf.depth + 1};
-        a.box[split] = Interval(leaf.box[split].lo(), cut);
-        b.box[split] = Interval(cut, leaf.box[split].hi());
-        s.next.push_back(std::move(a));
-        s.next.push_back(std::move(b));
-        continue;
-      }
+      add_leaf_volume(leaf, s.certified_volume, s.falsified_volume, s.undecided_volume);
+      s.leaves.push_back(std::move(leaf));
     }
-    add_leaf_volume(leaf, s.certified_volume, s.falsified_volume, s.undecided_volume);
-    s.leaves.push_back(std::move(leaf));
   }
 }
 
@@ -414,7 +480,8 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o,
     return seconds_before +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  std::vector<RegionLeaf> decided;
+  std::vector<SlotLeaves> decided;
+  const int held = monotone_dimension(c, binding);
   while (!s.finished()) {
     if (s.level_done >= s.level.size()) {
       s.level = std::move(s.next);
@@ -425,7 +492,7 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o,
         std::min(std::max<std::size_t>(1, control.chunk_boxes), s.level.size() - s.level_done);
     const bool stop =
         decide_chunk(c, binding, o, s, s.level_done, count, decided, control.exchange);
-    file_decided(decided, o, s);
+    file_decided(decided, o, held, s);
     s.level_done += count;
     s.boxes_evaluated += long(count);
     if (s.level_done >= s.level.size() && !s.next.empty()) {

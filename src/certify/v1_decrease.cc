@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
 #include <type_traits>
 #include <vector>
 
@@ -34,165 +35,190 @@ MpfiInterval make_like(const MpfiInterval& like, double lo, double hi) {
   return MpfiInterval(lo, hi, like.precision());
 }
 
-/// An upper bound of (*) that is exact in q = m·atan s + n·atan w. With ∂V1/∂x̃2 = l·q + k·x̃2
-/// (position_v1_gradient_given_atans) the closed form of V1'_0 is -l·q² - k·n·|x̃2|·|atan w|, so
-///   (*) = max over σ = ±1 of  l·(-q² + σ·D·q) + σ·D·k·x̃2 - k·n·|x̃2|·|atan w|.
-/// Over a box, q ranges over an interval Q and -q² + σ·D·q is concave with its vertex at
-/// σ·D/2: its maximum over Q is at the vertex clipped to Q (exact), evaluated in interval
-/// arithmetic. Across the sliding line s = 0, where Q is wide, this is much tighter than the
-/// plain interval evaluation (which maximises -l·q² and l·|q|·D at different q).
+/// h_σ(q) = -q² + σ·D·q on a point interval (the q-dependent part of V1' under d = σ·D,
+/// divided by l).
 template <class I>
-double q_exact_upper_bound(const PositionAxisGainsOf<I>& g, const I& e2, const I& atan_s,
-                           const I& atan_w, const I& d_bound) {
+I q_part(const I& q_point, double sigma, const I& d_bound) {
+  return -square(q_point) + sigma * d_bound * q_point;
+}
+
+/// Bounds of (*) that are exact in q = m·a + n·atan w (a = atan s). With ∂V1/∂x̃2 = l·q + k·x̃2
+/// (position_v1_gradient_given_atans) and the closed form V1'_0 = -l·q² - k·n·|x̃2|·|atan w|,
+/// V1' under d = σ·D (σ = ±1) is  l·h_σ(q) + σ·D·k·x̃2 - k·n·|x̃2|·|atan w|,  and (*) is the
+/// larger of the two. Over a box, q ranges over an interval Q and h_σ is concave with its vertex
+/// at σ·D/2: its largest value over Q is at the vertex clipped to Q and its smallest at an end of
+/// Q, each evaluated on a point interval. This is much tighter than the plain interval form
+/// (which maximises -l·q² and l·|q|·D at different q). Returns {lower, upper} bounds.
+template <class I>
+std::pair<double, double> q_exact_bounds(const PositionAxisGainsOf<I>& g, const I& e2,
+                                         const I& atan_s, const I& atan_w, const I& d_bound) {
   using std::abs;
   const I q = g.m * atan_s + g.n * atan_w;
   const I damping = g.k * g.n * (abs(e2) * abs(atan_w));
   const double d = d_bound.lo();  // a fixed value (checked by the caller)
-  double best = -kInf;
+  double lower = -kInf, upper = -kInf;
   for (const double sigma : {1.0, -1.0}) {
     const double vertex = std::clamp(sigma * d / 2.0, q.lo(), q.hi());
-    const I qv = make_like(q, vertex, vertex);
-    const I h = -square(qv) + sigma * d_bound * qv;  // max over Q of -q² + σ·D·q
-    const I u = g.l * h + sigma * d_bound * g.k * e2 - damping;
-    best = std::max(best, u.hi());
+    const I h_max = q_part(make_like(q, vertex, vertex), sigma, d_bound);
+    const I h_lo_end = q_part(make_like(q, q.lo(), q.lo()), sigma, d_bound);
+    const I h_hi_end = q_part(make_like(q, q.hi(), q.hi()), sigma, d_bound);
+    const double h_min = std::min(h_lo_end.lo(), h_hi_end.lo());
+    const I rest = sigma * d_bound * g.k * e2 - damping;
+    upper = std::max(upper, (g.l * h_max + rest).hi());
+    lower = std::max(lower, (g.l * make_like(q, h_min, h_min) + rest).lo());
   }
-  return best;
+  return {lower, upper};
 }
 
-/// Bounds of (*) (file comment of v1_decrease.h) over states e1, e2 and gains g.
+/// tan over an interval inside (-π/2, π/2): tan is increasing there, so its range is the hull
+/// of its values at the ends, each sin/cos on a point interval (rigorous, no dependency loss).
 template <class I>
-V1DotSupBounds sup_bounds(const PositionAxisGainsOf<I>& g, const I& e1, const I& e2,
-                          const I& d_bound) {
+I tan_increasing(const I& a) {
+  using std::cos;
+  using std::sin;
+  const I lo = lower_point(a), hi = upper_point(a);
+  return hull(sin(lo) / cos(lo), sin(hi) / cos(hi));
+}
+
+/// A box of the search coordinates: a = atan s in [a_lo, a_hi], ξ = x̃2 in [xi_lo, xi_hi].
+struct SearchBox {
+  double a_lo, a_hi, xi_lo, xi_hi;
+};
+
+/// Bounds over a search box and the whole gain box: of (*) and of the state's max-norm
+/// N = max(|x̃1|, |x̃2|) with x̃1 = (tan a - l·ξ)/k.
+struct SearchBounds {
+  double sup_lo = 0.0, sup_hi = 0.0;  ///< (*)
+  double norm_lo = 0.0, norm_hi = 0.0;
+};
+
+template <class I>
+SearchBounds bound_box(const PositionAxisGainsOf<I>& g, const I& d_bound, const SearchBox& b) {
   using std::abs;
   using std::atan;
-  const I atan_s = atan(sliding_argument(g, e1, e2));
-  const I atan_w = atan(velocity_argument(g, e2));
-  const auto grad = position_v1_gradient_given_atans(g, e2, atan_s, atan_w);
-  const I push = d_bound * abs(grad[1]);  // sup over |d| <= D of d·∂V1/∂x̃2
-  const I closed = position_v1_dot_closed_form_given_atan(g, e2, atan_s, atan_w) + push;
-  const double hi = std::min(closed.hi(), q_exact_upper_bound(g, e2, atan_s, atan_w, d_bound));
-  if (hi < 0.0 || closed.lo() >= 0.0) return {closed.lo(), hi};  // decided without ∇V1·f
-  const PositionErrorSystem<I> system{g, I(0.0)};
-  const std::array<I, 2> x{e1, e2};
-  std::array<I, 2> f{I(0.0), I(0.0)};
-  system(x, f, 0.0);
-  const I along = grad[0] * f[0] + grad[1] * f[1] + push;
-  return {std::max(closed.lo(), along.lo()), std::min(hi, along.hi())};
+  const I a = make_like(d_bound, b.a_lo, b.a_hi);
+  const I xi = make_like(d_bound, b.xi_lo, b.xi_hi);
+  const I atan_w = atan(velocity_argument(g, xi));
+  const auto grad = position_v1_gradient_given_atans(g, xi, a, atan_w);
+  const I closed = position_v1_dot_closed_form_given_atan(g, xi, a, atan_w) +
+                   d_bound * abs(grad[1]);  // (*) in interval form
+  const auto [q_lo, q_hi] = q_exact_bounds(g, xi, a, atan_w, d_bound);
+  const I e1 = (tan_increasing(a) - g.l * xi) / g.k;  // s = tan a = k·x̃1 + l·x̃2
+  const I abs_e1 = abs(e1);
+  SearchBounds out;
+  out.sup_lo = std::max(closed.lo(), q_lo);
+  out.sup_hi = std::min(closed.hi(), q_hi);
+  out.norm_lo = std::max(abs_e1.lo(), b.xi_lo);
+  out.norm_hi = std::max(abs_e1.hi(), b.xi_hi);
+  return out;
 }
 
-struct StateBox {
-  double x1_lo, x1_hi, x2_lo, x2_hi;
-  double sup_norm() const {
-    return std::max(std::max(std::fabs(x1_lo), std::fabs(x1_hi)),
-                    std::max(std::fabs(x2_lo), std::fabs(x2_hi)));
-  }
-  double width() const { return std::max(x1_hi - x1_lo, x2_hi - x2_lo); }
-  /// The two halves across the wider side (x̃1 on ties), in a fixed order.
-  std::pair<StateBox, StateBox> split() const {
-    StateBox a = *this, b = *this;
-    if (x1_hi - x1_lo >= x2_hi - x2_lo) {
-      const double c = 0.5 * (x1_lo + x1_hi);
-      a.x1_hi = c;
-      b.x1_lo = c;
-    } else {
-      const double c = 0.5 * (x2_lo + x2_hi);
-      a.x2_hi = c;
-      b.x2_lo = c;
-    }
-    return {a, b};
-  }
-  /// The corner farthest from the origin in max-norm (x̃1 >= 0 here), fixed by the box alone.
-  std::pair<double, double> far_corner() const {
-    return {std::fabs(x1_hi) >= std::fabs(x1_lo) ? x1_hi : x1_lo,
-            std::fabs(x2_hi) >= std::fabs(x2_lo) ? x2_hi : x2_lo};
-  }
+/// A search box waiting in the queue with its bounds; the queue pops the largest norm_hi first.
+struct Queued {
+  SearchBox box;
+  SearchBounds bounds;
 };
-
-/// The outcome of the inner search.
-struct InnerResult {
-  Verdict verdict = Verdict::kUndecided;
-  double worst_hi = -kInf;   ///< largest upper bound of (*) over the certifying boxes
-  double witness_lo = kInf;  ///< lower bound of (*) at the falsifying state
+struct ByNormHi {
+  bool operator()(const Queued& x, const Queued& y) const {
+    return x.bounds.norm_hi < y.bounds.norm_hi;
+  }
 };
 
 template <class I>
-InnerResult search_states(const PositionAxisGainsOf<I>& g, const I& r, double r_outer,
-                          const I& d_bound, const V1DecreaseSearch& search) {
-  const double min_width = r_outer * search.min_state_width_fraction;
-  InnerResult out;
-  const auto eval = [&](const StateBox& b) {
-    return sup_bounds(g, make_like(r, b.x1_lo, b.x1_hi), make_like(r, b.x2_lo, b.x2_hi), d_bound);
-  };
-  // Phase 1, certify: cover the half-annulus x̃1 >= 0, r.lo <= max-norm <= R.
-  {
-    const double rl = r.lo();
-    std::vector<StateBox> stack;
-    if (rl > 0.0) {
-      stack.push_back({0.0, rl, -r_outer, -rl});
-      stack.push_back({0.0, rl, rl, r_outer});
-    }
-    stack.push_back({rl, r_outer, -r_outer, r_outer});
-    long evaluated = 0;
-    bool certified = true;
-    double worst = -kInf;
-    while (!stack.empty()) {
-      const StateBox b = stack.back();
-      stack.pop_back();
-      if (++evaluated > search.max_state_boxes) {
-        certified = false;
-        break;
-      }
-      const V1DotSupBounds e = eval(b);
-      if (e.hi < 0.0) {
-        worst = std::max(worst, e.hi);
-        continue;
-      }
-      if (e.lo >= 0.0 || b.width() <= min_width) {
-        certified = false;
-        break;
-      }
-      const auto [a, c] = b.split();
-      stack.push_back(c);
-      stack.push_back(a);
-    }
-    if (certified) {
-      out.verdict = Verdict::kCertified;
-      out.worst_hi = worst;
-      return out;
-    }
+V1DecreaseThresholds search_thresholds(const PositionAxisGainsOf<I>& g, double r_lo, double r_hi,
+                                       double r_outer, const I& d_bound,
+                                       const V1DecreaseSearch& search) {
+  // Every state of the annulus with x̃2 >= 0 (the other half is its mirror image: (*) is even)
+  // has |s| <= (k + l)·R, so a = atan s lies in [-A, A] with A below π/2.
+  // Everything that shapes the search tree (the root box, the smallest boxes) is computed in
+  // double-based intervals from the bounds of the gains alone, so that the MPFI re-check
+  // (--recheck) of a certified part builds the same tree as the search that certified it.
+  const Interval k(g.k.lo(), g.k.hi()), l(g.l.lo(), g.l.hi());
+  const double a_max = atan((k + l) * r_outer).hi();
+  if (!(cos(Interval(a_max)).lo() > 0.0)) {
+    throw InvalidInput("v1-decrease: " + std::string(kV1DecreaseOuterRadiusKey) + " = " +
+                       format_number(r_outer) +
+                       " is too large for the search (atan s reaches π/2)");
   }
-  // Phase 2, falsify: a state of max-norm >= r.hi where (*) >= 0 for every gain of the box.
-  // The bisection of the half-square does not depend on the gains or on r (file comment).
-  const double rh = r.hi();
-  std::vector<StateBox> stack{{0.0, r_outer, -r_outer, r_outer}};
-  long evaluated = 0;
-  while (!stack.empty() && evaluated < search.max_state_boxes) {
-    const StateBox b = stack.back();
-    stack.pop_back();
-    if (b.sup_norm() < rh) continue;  // no state of the annulus of every r of the box
-    ++evaluated;
-    const V1DotSupBounds e = eval(b);
-    if (e.hi < 0.0) continue;  // V1' < 0 on the whole state box: no witness here
-    const auto [c1, c2] = b.far_corner();
-    if (e.lo >= 0.0) {  // every state of the box fails, the far corner (norm >= r.hi) too
-      out.verdict = Verdict::kFalsified;
-      out.witness_lo = e.lo;
-      return out;
+  // Smallest search boxes: the configured fractions, or coarser where the gain box itself
+  // spreads the norm more. At a state of norm N the gains move N by about N·(Δk/k + Δl/l),
+  // while a search box moves it by (l/k)·Δξ and Δa/k; refining a search box below a fraction
+  // of the gains' spread cannot tighten the thresholds.
+  const double spread = search.spread_reference_norm_m * (k.width() / k.lo() + l.width() / l.lo()) *
+                        search.gain_spread_fraction;
+  const double min_a = std::max(2.0 * a_max * search.min_atan_width_fraction, k.lo() * spread);
+  const double min_xi =
+      std::max(r_outer * search.min_state_width_fraction, k.lo() / l.hi() * spread);
+  V1DecreaseThresholds t;
+  std::priority_queue<Queued, std::vector<Queued>, ByNormHi> queue;
+  const auto push = [&](const SearchBox& b) {
+    ++t.boxes;
+    const SearchBounds sb = bound_box(g, d_bound, b);
+    if (sb.norm_lo > r_outer) return;  // outside the annulus for every gain of the box
+    queue.push({b, sb});
+  };
+  const auto witness = [&](double norm_lo, double norm_hi, double sup_lo) {
+    // Every state of the box is bad for every gain (sup_lo >= 0) and lies in the annulus of
+    // every r <= norm_lo (norm_hi <= R).
+    if (sup_lo >= 0.0 && norm_hi <= r_outer && norm_lo > t.falsified_to) {
+      t.falsified_to = norm_lo;
+      t.witness_sup_lo = sup_lo;
     }
-    if (b.width() <= min_width) {
-      const V1DotSupBounds p = eval({c1, c1, c2, c2});
-      if (p.lo >= 0.0) {
-        out.verdict = Verdict::kFalsified;
-        out.witness_lo = p.lo;
-        return out;
-      }
+  };
+  push({-a_max, a_max, 0.0, r_outer});
+  bool certify_done = false;
+  while (!queue.empty()) {
+    const Queued top = queue.top();
+    if (!certify_done && (t.boxes >= search.max_state_boxes || top.bounds.norm_hi < r_lo)) {
+      // Every box not yet shown good is in the queue, with norm_hi <= top's.
+      t.certified_above = top.bounds.norm_hi;
+      certify_done = true;
+    }
+    if (certify_done &&
+        (t.boxes >= search.max_state_boxes ||
+         top.bounds.norm_hi <= std::max(t.falsified_to, r_lo) || t.certified_above < r_lo)) {
+      break;  // no witness that matters is left to find
+    }
+    if (t.falsified_to >= r_hi) break;  // the whole r range is falsified
+    queue.pop();
+    const SearchBounds& sb = top.bounds;
+    if (sb.sup_hi < 0.0) {  // (*) < 0 on the box for every gain
+      if (!certify_done) t.certified_worst_sup = std::max(t.certified_worst_sup, sb.sup_hi);
       continue;
     }
-    const auto [a, c] = b.split();
-    stack.push_back(c);
-    stack.push_back(a);
+    witness(sb.norm_lo, sb.norm_hi, sb.sup_lo);
+    const SearchBox& b = top.box;
+    const double wa = b.a_hi - b.a_lo, wx = b.xi_hi - b.xi_lo;
+    if (wa <= min_a && wx <= min_xi) {
+      if (!certify_done) {
+        // The largest norm a state not shown good can have: the certificate starts above it.
+        t.certified_above = sb.norm_hi;
+        certify_done = true;
+      }
+      // A witness at the box's centre (a point of the search coordinates).
+      const double ac = 0.5 * (b.a_lo + b.a_hi), xc = 0.5 * (b.xi_lo + b.xi_hi);
+      const SearchBounds pb = bound_box(g, d_bound, {ac, ac, xc, xc});
+      witness(pb.norm_lo, pb.norm_hi, pb.sup_lo);
+      continue;
+    }
+    SearchBox lo = b, hi = b;
+    if (wa / min_a >= wx / min_xi) {
+      const double c = 0.5 * (b.a_lo + b.a_hi);
+      lo.a_hi = c;
+      hi.a_lo = c;
+    } else {
+      const double c = 0.5 * (b.xi_lo + b.xi_hi);
+      lo.xi_hi = c;
+      hi.xi_lo = c;
+    }
+    push(lo);
+    push(hi);
   }
-  return out;
+  if (!certify_done) {
+    // Stopped by a witness for the whole r range, or every state of the annulus shown good.
+    t.certified_above = queue.empty() ? -kInf : queue.top().bounds.norm_hi;
+  }
+  return t;
 }
 
 class V1DecreaseCondition : public Condition {
@@ -316,8 +342,9 @@ class V1DecreaseCondition : public Condition {
     return x.degenerate() ? format_number(x.lo())
                           : "[" + format_number(x.lo()) + ", " + format_number(x.hi()) + "]";
   }
+  /// The search for the values v (inputs() order) after checking them.
   template <IntervalScalar I>
-  BoxDecision decide_impl(const std::vector<I>& v) const {
+  V1DecreaseThresholds thresholds(const std::vector<I>& v) const {
     const PositionAxisGainsOf<I> g{v[0], v[1], v[2], v[3]};
     const double r_outer = fixed_input_value(v[5], name(), kV1DecreaseOuterRadiusKey);
     fixed_input_value(v[6], name(), kV1DecreaseDisturbanceKey);
@@ -325,36 +352,81 @@ class V1DecreaseCondition : public Condition {
         !(v[0].lo() > 0.0 && v[1].lo() > 0.0 && v[2].lo() > 0.0 && v[3].lo() > 0.0)) {
       throw InvalidInput("v1-decrease: need 0 <= r < r_outer and gains > 0 on every box");
     }
-    InnerResult inner = search_states(g, v[4], r_outer, v[6], search_);
-    if constexpr (std::is_same_v<I, Interval>) {
-      // The branch and bound checks a falsified box's midpoint (region.h): keep a box
-      // falsified only if its midpoint is falsified by this same search, so the two agree.
-      const bool is_point =
-          std::all_of(v.begin(), v.end(), [](const I& x) { return x.degenerate(); });
-      if (inner.verdict == Verdict::kFalsified && !is_point) {
-        std::vector<Interval> mid;
-        for (const auto& x : v) mid.emplace_back(x.mid());
-        if (decide_impl(mid).verdict != Verdict::kFalsified) inner = InnerResult{};
-      }
-    }
+    return search_thresholds(g, v[4].lo(), v[4].hi(), r_outer, v[6], search_);
+  }
+  static BoxDecision certified_decision(const V1DecreaseThresholds& t) {
+    // -sup (*) over the annulus lies in [-max hi, ...]; its upper end is not tracked.
     BoxDecision d;
-    d.verdict = inner.verdict;
-    switch (inner.verdict) {
-      case Verdict::kCertified:
-        // -sup (*) over the annulus lies in [-max hi, ...]; its upper end is not tracked.
-        d.margins = {Interval(-inner.worst_hi, kInf)};
-        break;
-      case Verdict::kFalsified:
-        d.margins = {Interval(-kInf, -inner.witness_lo)};
-        break;
-      default:
-        d.margins = {Interval(-kInf, kInf)};
-        break;
-    }
+    d.verdict = Verdict::kCertified;
+    d.margins = {Interval(-t.certified_worst_sup, kInf)};
     d.worst_margin_lo = d.margins[0].lo();
     return d;
   }
+  static BoxDecision falsified_decision(const V1DecreaseThresholds& t) {
+    BoxDecision d;
+    d.verdict = Verdict::kFalsified;
+    d.margins = {Interval(-kInf, -t.witness_sup_lo)};
+    d.worst_margin_lo = -kInf;
+    return d;
+  }
+  static BoxDecision undecided_decision() {
+    BoxDecision d;
+    d.margins = {Interval(-kInf, kInf)};
+    d.worst_margin_lo = -kInf;
+    return d;
+  }
+  template <IntervalScalar I>
+  BoxDecision decide_impl(const std::vector<I>& v) const {
+    const V1DecreaseThresholds t = thresholds(v);
+    if (t.certified_above < v[4].lo()) return certified_decision(t);
+    if (t.falsified_to >= v[4].hi()) {
+      if constexpr (std::is_same_v<I, Interval>) {
+        // The branch and bound checks a falsified box's midpoint (region.h): keep a box
+        // falsified only if its midpoint is falsified by this same search, so the two agree.
+        const bool is_point =
+            std::all_of(v.begin(), v.end(), [](const I& x) { return x.degenerate(); });
+        if (!is_point && decide_impl(midpoint_values(v)).verdict != Verdict::kFalsified) {
+          return undecided_decision();
+        }
+      }
+      return falsified_decision(t);
+    }
+    return undecided_decision();
+  }
+  static std::vector<Interval> midpoint_values(const std::vector<Interval>& v) {
+    std::vector<Interval> mid;
+    for (const auto& x : v) mid.emplace_back(x.mid());
+    return mid;
+  }
 
+ public:
+  std::optional<std::size_t> monotone_input() const override { return kRadiusInput; }
+  MonotoneDecision decide_monotone(const std::vector<Interval>& v) const override {
+    const V1DecreaseThresholds t = thresholds(v);
+    MonotoneDecision md;
+    const double r_lo = v[kRadiusInput].lo(), r_hi = v[kRadiusInput].hi();
+    if (t.certified_above < r_hi) {
+      // (*) < 0 at every norm > certified_above: certified from the next double up.
+      md.certified_from = std::max(r_lo, std::nextafter(t.certified_above, kInf));
+      if (t.certified_above < r_lo) md.certified_from = r_lo;
+      md.certified = certified_decision(t);
+    }
+    if (t.falsified_to >= r_lo) {
+      const double to = std::min(t.falsified_to, r_hi);
+      // The falsified part's midpoint must be falsified by the same search (region.h checks
+      // it); the point's own search finds its own witness, so check it here.
+      std::vector<Interval> mid = midpoint_values(v);
+      mid[kRadiusInput] = Interval(Interval(r_lo, to).mid());
+      if (decide_impl(mid).verdict == Verdict::kFalsified) {
+        md.falsified_to = to;
+        md.falsified = falsified_decision(t);
+      }
+    }
+    return md;
+  }
+
+ private:
+  static constexpr std::size_t kRadiusInput = 4;
   std::string axis_;
   V1DecreaseSearch search_;
 };
@@ -434,6 +506,12 @@ double v1_dot_sup(const PositionAxisGains& g, double e1, double e2, double d_bou
   const auto grad = position_v1_gradient_given_atans(g, e2, atan_s, atan_w);
   return position_v1_dot_closed_form_given_atan(g, e2, atan_s, atan_w) +
          d_bound * std::fabs(grad[1]);
+}
+
+V1DecreaseThresholds v1_decrease_thresholds(const PositionAxisGainsOf<Interval>& g, double r_lo,
+                                            double r_hi, double r_outer, double d_bound,
+                                            const V1DecreaseSearch& search) {
+  return search_thresholds(g, r_lo, r_hi, r_outer, Interval(d_bound), search);
 }
 
 std::unique_ptr<Condition> make_v1_decrease_condition(const std::string& axis,

@@ -36,6 +36,7 @@
 /// position error.
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -51,21 +52,44 @@ inline constexpr const char* kV1DecreaseInnerRadiusKey = "v1_decrease.r";
 inline constexpr const char* kV1DecreaseOuterRadiusKey = "v1_decrease.r_outer";
 inline constexpr const char* kV1DecreaseDisturbanceKey = "v1_decrease.d_bound_m_s2";
 
-/// Limits of the inner branch and bound over states (per box decided).
+/// Limits of the inner search over states (per box decided).
 struct V1DecreaseSearch {
-  /// Smallest state box width, as a fraction of R: about 1/16 of the 1/256 cell of r the
-  /// presets resolve, so that the enclosure's overestimation (first order in the width) is
-  /// below the margin one r cell away from the boundary r*(gains).
-  double min_state_width_fraction = 1.0 / 4096.0;
-  /// State boxes evaluated per phase (certify, falsify) before giving up: undecided.
-  long max_state_boxes = 3000;
+  /// Smallest search box: width in ξ = x̃2 as a fraction of R, and in a = atan s as a fraction
+  /// of the range of a. Near the far end of the set where (*) >= 0 the max-norm moves by
+  /// about (l/k)·Δξ + Δa/k, so these keep the gap between the certified and the falsified
+  /// radius of a point of gains at about 1e-3 m (R = 20, Table 1), well below the 1/256 of
+  /// the presets' r range.
+  double min_state_width_fraction = 1.0 / 65536.0;
+  double min_atan_width_fraction = 1.0 / 4096.0;
+  /// On a box of gains, the smallest search box is also no smaller than what moves the norm by
+  /// gain_spread_fraction of the spread the gains give a state of norm spread_reference_norm_m
+  /// (N·(Δk/k + Δl/l)). Only the effort depends on these, never the soundness; they depend on
+  /// the gains alone, so that a part's re-check builds the same search tree.
+  double gain_spread_fraction = 0.25;
+  double spread_reference_norm_m = 0.5;
+  /// Search boxes evaluated per box decided before stopping; the thresholds found so far stay
+  /// sound (the certified radius is then the largest norm of a box not yet shown good).
+  long max_state_boxes = 4000;
 };
 
-/// Lower and upper bounds [lo, hi] of (*) over a state box and a gain box.
-struct V1DotSupBounds {
-  double lo = 0.0;
-  double hi = 0.0;
+/// The two radii the search gives for a box of gains (see the file comment): for every gain of
+/// the box, (*) < 0 at every state of norm N in (certified_above, R], and some state of norm in
+/// [falsified_to, R] has (*) >= 0. The claim is certified for r > certified_above and falsified
+/// for r <= falsified_to.
+struct V1DecreaseThresholds {
+  double certified_above = std::numeric_limits<double>::infinity();       ///< -inf: every r
+  double falsified_to = -std::numeric_limits<double>::infinity();         ///< -inf: no witness
+  double certified_worst_sup = -std::numeric_limits<double>::infinity();  ///< max of (*)'s
+                                                                          ///< upper bounds there
+  double witness_sup_lo = 0.0;  ///< lower bound of (*) at the witness
+  long boxes = 0;               ///< search boxes evaluated
 };
+
+/// The search for gains g (intervals: every gain of a box), annulus radii of interest
+/// [r_lo, r_hi] (it stops once the answer for that range is known), R and D.
+V1DecreaseThresholds v1_decrease_thresholds(const PositionAxisGainsOf<Interval>& g, double r_lo,
+                                            double r_hi, double r_outer, double d_bound,
+                                            const V1DecreaseSearch& search = {});
 
 /// sup_{|d| <= D} V1' of (*) at a point, in double (not rigorous; tests and reports).
 double v1_dot_sup(const PositionAxisGains& g, double e1, double e2, double d_bound);
