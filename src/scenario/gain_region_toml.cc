@@ -90,12 +90,14 @@ resolution = 256
 )"},
     {"v1-ultimate-bound",
      R"(# k, l of the x law against the annulus radius r where V1' < 0 under |d| <= D (Table 1:
-# k = 2.3, l = 7.5); the map is the (k, l) slice at the reference r
+# k = 2.3, l = 7.5); the map is the (k, l) slice at the reference r. v1-decrease is monotone
+# in r: each (k, l) box is cut in r at its two thresholds and only k and l are bisected
+# (15 levels: cells of 1/256 in k by 1/128 in l)
 scenario = "paper-sim"
 conditions = ["v1-decrease"]
 position_axis = "x"
 max_depth = 15
-resolution = 16
+resolution = 256
 [parameters]
 "position.x.k" = [1.5, 3.5]
 "position.x.l" = [5.0, 10.0]

@@ -128,6 +128,126 @@ TEST(V1DecreaseTest, TheUltimateBoundHoldsTheRSquareAndV1ExceedsItsLevelBeyondIt
   }
 }
 
+/// The radius r*(g) of the far end of the set where (*) >= 0, derived independently of the
+/// search. For x̃2 = ξ, (*) = max over σ = ±1 of l·(-q² + σ·D·q) + σ·D·k·ξ - k·n·|ξ|·|atan(l·ξ)|
+/// with q = m·atan s + n·atan(l·ξ) (V1'_0 + d·∂V1/∂x̃2, ∂V1/∂x̃2 = l·q + k·ξ). For each σ it is
+/// >= 0 exactly for q in [σ·D/2 - √Δ, σ·D/2 + √Δ], Δ = D²/4 + (σ·D·k·ξ - k·n·ξ·atan(l·ξ))/l, and
+/// x̃1 = (tan((q - n·atan(l·ξ))/m) - l·ξ)/k is increasing in q, so the largest max-norm on that
+/// line is at an end of the q-interval. (*) is even, so ξ >= 0 suffices; the sup over ξ is
+/// taken on a grid of step 1e-5 m/s in [0, 2] (so it can only be below the true r*, by less
+/// than (l/k)·1e-5 + rounding).
+double analytic_radius(const PositionAxisGains& g, double d) {
+  double best = 0.0;
+  for (int i = 0; i <= 200000; ++i) {
+    const double xi = 1e-5 * i;
+    const double aw = std::atan(g.l * xi);
+    for (const double sigma : {1.0, -1.0}) {
+      const double disc = d * d / 4.0 + (sigma * d * g.k * xi - g.k * g.n * xi * aw) / g.l;
+      if (disc < 0.0) continue;
+      for (const double q :
+           {sigma * d / 2.0 - std::sqrt(disc), sigma * d / 2.0 + std::sqrt(disc)}) {
+        const double e1 = (std::tan((q - g.n * aw) / g.m) - g.l * xi) / g.k;
+        best = std::max(best, std::max(std::fabs(e1), xi));
+      }
+    }
+  }
+  return best;
+}
+constexpr double kGridSlack = 1e-3;  // > (l/k)·1e-5 for every gain used here
+
+TEST(V1DecreaseTest, ThresholdsAtAPointOfGainsBracketTheAnalyticRadiusTightly) {
+  const double d = 0.25, r_outer = 20.0;
+  for (const PositionAxisGains& g :
+       {kTable1X, PositionAxisGains{5.0, 0.5, 1.5, 10.0}, PositionAxisGains{5.0, 0.5, 3.5, 5.0},
+        PositionAxisGains{4.0, 1.0, 2.0, 6.0}}) {
+    const double r_star = analytic_radius(g, d);
+    const PositionAxisGainsOf<Interval> gi{Interval(g.m), Interval(g.n), Interval(g.k),
+                                           Interval(g.l)};
+    const V1DecreaseThresholds t = v1_decrease_thresholds(gi, 0.0, r_outer * 0.99, r_outer, d);
+    EXPECT_GE(t.certified_above, r_star) << g.k << " " << g.l;
+    EXPECT_LE(t.falsified_to, r_star + kGridSlack) << g.k << " " << g.l;
+    EXPECT_LT(t.certified_above - t.falsified_to, 5e-3) << g.k << " " << g.l;
+    // The far end really is a bad state: (*) >= 0 at norms up to falsified_to (sampled).
+    EXPECT_GT(t.falsified_to, 0.0);
+  }
+}
+
+TEST(V1DecreaseTest, TableOneIsDecidedFiveMillimetresEitherSideOfTheAnalyticRadius) {
+  // Table 1 x with D = 0.25 m/s² (r* of the derivation above is about 0.703 m).
+  const double r_star = analytic_radius(kTable1X, 0.25);
+  const auto c = make_v1_decrease_condition("x");
+  EXPECT_EQ(c->decide(box(kTable1X, Interval(r_star + 0.005), 20.0, 0.25)).verdict,
+            Verdict::kCertified);
+  EXPECT_EQ(c->decide(box(kTable1X, Interval(r_star - 0.005), 20.0, 0.25)).verdict,
+            Verdict::kFalsified);
+}
+
+TEST(V1DecreaseTest, EveryLeafAgreesWithTheAnalyticRadiusAtItsCornersAndCentre) {
+  // The region over (k, l, r) cut by the monotone thresholds: a certified leaf needs
+  // r* < r.lo for every gain of it, a falsified one r* >= r.hi; checked at the corners and the
+  // centre of each leaf's gain box against the derivation (not the search).
+  const auto c = make_v1_decrease_condition("x");
+  RegionOptions o;
+  const double d = 0.25;
+  o.parameters = {{"position.x.k", "", 2.0, 2.6},
+                  {"position.x.l", "", 7.0, 8.0},
+                  {"v1_decrease.r", "", 0.3, 1.2}};
+  o.fixed = {{"position.x.m", 5.0},
+             {"position.x.n", 0.5},
+             {"v1_decrease.r_outer", 20.0},
+             {"v1_decrease.d_bound_m_s2", d}};
+  o.max_depth = 4;
+  const RegionResult r = certify_region(*c, o);
+  long certified = 0, falsified = 0;
+  double total = 0.0;
+  for (const auto& leaf : r.leaves) {
+    total += leaf.relative_volume;
+    if (leaf.decision.verdict == Verdict::kUndecided) continue;
+    const bool cert = leaf.decision.verdict == Verdict::kCertified;
+    (cert ? certified : falsified)++;
+    for (const double fk : {0.0, 0.5, 1.0}) {
+      for (const double fl : {0.0, 0.5, 1.0}) {
+        const PositionAxisGains g{5.0, 0.5, leaf.box[0].lo() + fk * leaf.box[0].width(),
+                                  leaf.box[1].lo() + fl * leaf.box[1].width()};
+        const double r_star = analytic_radius(g, d);
+        if (cert) {
+          EXPECT_LT(r_star, leaf.box[2].lo()) << g.k << " " << g.l;
+        } else {
+          EXPECT_GE(r_star + kGridSlack, leaf.box[2].hi()) << g.k << " " << g.l;
+        }
+      }
+    }
+  }
+  EXPECT_GT(certified, 0);
+  EXPECT_GT(falsified, 0);
+  EXPECT_NEAR(total, 1.0, 1e-12);
+}
+
+TEST(V1DecreaseTest, TheRangeOfRIsCutAtTheThresholdsNotBisected) {
+  // One gain point, r in [0.3, 1.2]: one decision gives the three parts, falsified up to
+  // falsified_to, undecided between, certified above certified_above; r is never bisected.
+  const auto c = make_v1_decrease_condition("x");
+  RegionOptions o;
+  o.parameters = {{"v1_decrease.r", "", 0.3, 1.2}};
+  o.fixed = {{"position.x.m", 5.0},         {"position.x.n", 0.5},
+             {"position.x.k", 2.3},         {"position.x.l", 7.5},
+             {"v1_decrease.r_outer", 20.0}, {"v1_decrease.d_bound_m_s2", 0.25}};
+  const RegionResult r = certify_region(*c, o);
+  ASSERT_EQ(r.leaves.size(), 3u);
+  EXPECT_EQ(r.boxes_evaluated, 1);
+  EXPECT_EQ(r.leaves[0].decision.verdict, Verdict::kFalsified);
+  EXPECT_EQ(r.leaves[1].decision.verdict, Verdict::kUndecided);
+  EXPECT_EQ(r.leaves[2].decision.verdict, Verdict::kCertified);
+  EXPECT_EQ(r.leaves[0].box[0].lo(), 0.3);
+  EXPECT_EQ(r.leaves[0].box[0].hi(), r.leaves[1].box[0].lo());
+  EXPECT_EQ(r.leaves[1].box[0].hi(), r.leaves[2].box[0].lo());
+  EXPECT_EQ(r.leaves[2].box[0].hi(), 1.2);
+  const double r_star = analytic_radius(kTable1X, 0.25);
+  EXPECT_LE(r.leaves[1].box[0].lo(), r_star + kGridSlack);
+  EXPECT_GE(r.leaves[1].box[0].hi(), r_star);
+  EXPECT_LT(r.undecided_fraction, 5e-3 / 0.9);
+}
+
 TEST(V1DecreaseTest, BadRangesNameTheKeyAndTheAllowedRange) {
   const auto c = make_v1_decrease_condition("x");
   // Inputs in inputs() order: m, n, k, l, r, R, D.
