@@ -109,7 +109,9 @@ class Condition {
   /// decide_monotone for the two thresholds instead of bisecting that input. Default: none.
   virtual std::optional<std::size_t> monotone_input() const { return std::nullopt; }
   /// For a condition with a monotone input: decides the box in up to three parts along it
-  /// (MonotoneDecision). Default: throws std::logic_error (no monotone input).
+  /// (MonotoneDecision). A falsified part must have its midpoint (the witness the reports show)
+  /// falsified by decide() at that point: the implementation checks it, and the branch and
+  /// bound does not repeat that point decision. Default: throws std::logic_error.
   virtual MonotoneDecision decide_monotone(const std::vector<Interval>& values) const;
   /// Checks the values the condition will read over the whole box (inputs() order) before any
   /// work, and throws InvalidInput naming the key, the value and the allowed range when one is

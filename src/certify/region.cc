@@ -169,16 +169,24 @@ void check_falsified(const Condition& c, const Binding& binding, RegionLeaf& lea
 void decide_box(const Condition& c, const Binding& binding, const RegionOptions& o,
                 const RegionBox& n, SlotLeaves& out) {
   out.clear();
+  const int j = monotone_dimension(c, binding);
   const auto piece = [&](const std::vector<Interval>& box, BoxDecision d) {
     RegionLeaf leaf;
     leaf.box = box;
     leaf.depth = n.depth;
     leaf.decision = std::move(d);
     leaf.relative_volume = relative_volume(box, o);
-    if (leaf.decision.verdict == Verdict::kFalsified) check_falsified(c, binding, leaf);
+    if (leaf.decision.verdict == Verdict::kFalsified) {
+      // decide_monotone has already checked its falsified part's midpoint with decide() (its
+      // contract, condition.h; tested per condition): the same point decision is not repeated.
+      if (j < 0) {
+        check_falsified(c, binding, leaf);
+      } else {
+        leaf.witness = midpoint(leaf.box);
+      }
+    }
     out.push_back(std::move(leaf));
   };
-  const int j = monotone_dimension(c, binding);
   if (j < 0) {
     piece(n.box, c.decide(values_of(binding, n.box)));
     return;

@@ -205,6 +205,11 @@ TEST(V1DecreaseTest, EveryLeafAgreesWithTheAnalyticRadiusAtItsCornersAndCentre) 
     if (leaf.decision.verdict == Verdict::kUndecided) continue;
     const bool cert = leaf.decision.verdict == Verdict::kCertified;
     (cert ? certified : falsified)++;
+    if (!cert) {
+      // decide_monotone's contract: the falsified part's midpoint is falsified by decide().
+      ASSERT_TRUE(leaf.witness.has_value());
+      EXPECT_EQ(point_verdict(*c, condition_values(*c, o, *leaf.witness)), Verdict::kFalsified);
+    }
     for (const double fk : {0.0, 0.5, 1.0}) {
       for (const double fl : {0.0, 0.5, 1.0}) {
         const PositionAxisGains g{5.0, 0.5, leaf.box[0].lo() + fk * leaf.box[0].width(),
