@@ -35,36 +35,50 @@ MpfiInterval make_like(const MpfiInterval& like, double lo, double hi) {
   return MpfiInterval(lo, hi, like.precision());
 }
 
-/// h_σ(q) = -q² + σ·D·q on a point interval (the q-dependent part of V1' under d = σ·D,
-/// divided by l).
+/// The gain terms of (*) that do not depend on the state, computed once per search.
 template <class I>
-I q_part(const I& q_point, double sigma, const I& d_bound) {
-  return -square(q_point) + sigma * d_bound * q_point;
-}
+struct SearchGains {
+  PositionAxisGainsOf<I> g;
+  I kn;                 ///< k·n
+  std::array<I, 2> sd;  ///< σ·D for σ = +1, -1 (exact)
+  I dk;                 ///< D·k
+  double d = 0.0;       ///< D
+  SearchGains(const PositionAxisGainsOf<I>& gains, const I& d_bound)
+      : g(gains),
+        kn(gains.k * gains.n),
+        sd{d_bound, -d_bound},
+        dk(d_bound * gains.k),
+        d(d_bound.lo()) {}
+};
 
-/// Bounds of (*) that are exact in q = m·a + n·atan w (a = atan s). With ∂V1/∂x̃2 = l·q + k·x̃2
-/// (position_v1_gradient_given_atans) and the closed form V1'_0 = -l·q² - k·n·|x̃2|·|atan w|,
-/// V1' under d = σ·D (σ = ±1) is  l·h_σ(q) + σ·D·k·x̃2 - k·n·|x̃2|·|atan w|,  and (*) is the
-/// larger of the two. Over a box, q ranges over an interval Q and h_σ is concave with its vertex
-/// at σ·D/2: its largest value over Q is at the vertex clipped to Q and its smallest at an end of
-/// Q, each evaluated on a point interval. This is much tighter than the plain interval form
-/// (which maximises -l·q² and l·|q|·D at different q). Returns {lower, upper} bounds.
+/// Bounds of (*) that are exact in q = m·a + n·atan w (a = atan s), from the closed forms of
+/// lyapunov/position_lyapunov.h: with ∂V1/∂x̃2 = l·q + k·x̃2 and V1'_0 = -l·q² - k·n·|x̃2|·|atan w|,
+/// V1' under d = σ·D (σ = ±1) is  l·h_σ(q) + σ·D·k·x̃2 - k·n·|x̃2|·|atan w|  with
+/// h_σ(q) = -q² + σ·D·q, and (*) is the larger of the two (tests compare it with v1_dot_sup,
+/// which evaluates those closed forms). Over a box, q ranges over an interval Q and h_σ is
+/// concave with its vertex at σ·D/2: its largest value over Q is at the vertex clipped to Q and
+/// its smallest at an end of Q, each evaluated on a point interval. This is much tighter than
+/// the plain interval form of (*), which maximises -l·q² and l·|q|·D at different q.
+/// Returns {lower, upper}.
 template <class I>
-std::pair<double, double> q_exact_bounds(const PositionAxisGainsOf<I>& g, const I& e2,
-                                         const I& atan_s, const I& atan_w, const I& d_bound) {
+std::pair<double, double> q_exact_bounds(const SearchGains<I>& sg, const I& e2, const I& atan_s,
+                                         const I& atan_w) {
   using std::abs;
+  const auto& g = sg.g;
   const I q = g.m * atan_s + g.n * atan_w;
-  const I damping = g.k * g.n * (abs(e2) * abs(atan_w));
-  const double d = d_bound.lo();  // a fixed value (checked by the caller)
+  const I damping = sg.kn * (abs(e2) * abs(atan_w));
+  const I push = sg.dk * e2;  // D·k·x̃2
+  const auto h = [&](double at, std::size_t i) {
+    const I p = make_like(q, at, at);
+    return -square(p) + sg.sd[i] * p;
+  };
   double lower = -kInf, upper = -kInf;
-  for (const double sigma : {1.0, -1.0}) {
-    const double vertex = std::clamp(sigma * d / 2.0, q.lo(), q.hi());
-    const I h_max = q_part(make_like(q, vertex, vertex), sigma, d_bound);
-    const I h_lo_end = q_part(make_like(q, q.lo(), q.lo()), sigma, d_bound);
-    const I h_hi_end = q_part(make_like(q, q.hi(), q.hi()), sigma, d_bound);
-    const double h_min = std::min(h_lo_end.lo(), h_hi_end.lo());
-    const I rest = sigma * d_bound * g.k * e2 - damping;
-    upper = std::max(upper, (g.l * h_max + rest).hi());
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double sigma = i == 0 ? 1.0 : -1.0;
+    const double vertex = std::clamp(sigma * sg.d / 2.0, q.lo(), q.hi());
+    const double h_min = std::min(h(q.lo(), i).lo(), h(q.hi(), i).lo());
+    const I rest = (i == 0 ? push : -push) - damping;
+    upper = std::max(upper, (g.l * h(vertex, i) + rest).hi());
     lower = std::max(lower, (g.l * make_like(q, h_min, h_min) + rest).lo());
   }
   return {lower, upper};
@@ -93,21 +107,20 @@ struct SearchBounds {
 };
 
 template <class I>
-SearchBounds bound_box(const PositionAxisGainsOf<I>& g, const I& d_bound, const SearchBox& b) {
+SearchBounds bound_box(const SearchGains<I>& sg, const SearchBox& b) {
   using std::abs;
   using std::atan;
-  const I a = make_like(d_bound, b.a_lo, b.a_hi);
-  const I xi = make_like(d_bound, b.xi_lo, b.xi_hi);
-  const I atan_w = atan(velocity_argument(g, xi));
-  const auto grad = position_v1_gradient_given_atans(g, xi, a, atan_w);
-  const I closed = position_v1_dot_closed_form_given_atan(g, xi, a, atan_w) +
-                   d_bound * abs(grad[1]);  // (*) in interval form
-  const auto [q_lo, q_hi] = q_exact_bounds(g, xi, a, atan_w, d_bound);
-  const I e1 = (tan_increasing(a) - g.l * xi) / g.k;  // s = tan a = k·x̃1 + l·x̃2
+  const auto& g = sg.g;
+  const I a = make_like(sg.kn, b.a_lo, b.a_hi);
+  const I xi = make_like(sg.kn, b.xi_lo, b.xi_hi);
+  const I w = velocity_argument(g, xi);
+  const I atan_w = atan(w);
+  const auto [sup_lo, sup_hi] = q_exact_bounds(sg, xi, a, atan_w);
+  const I e1 = (tan_increasing(a) - w) / g.k;  // s = tan a = k·x̃1 + l·x̃2
   const I abs_e1 = abs(e1);
   SearchBounds out;
-  out.sup_lo = std::max(closed.lo(), q_lo);
-  out.sup_hi = std::min(closed.hi(), q_hi);
+  out.sup_lo = sup_lo;
+  out.sup_hi = sup_hi;
   out.norm_lo = std::max(abs_e1.lo(), b.xi_lo);
   out.norm_hi = std::max(abs_e1.hi(), b.xi_hi);
   return out;
@@ -149,11 +162,12 @@ V1DecreaseThresholds search_thresholds(const PositionAxisGainsOf<I>& g, double r
   const double min_a = std::max(2.0 * a_max * search.min_atan_width_fraction, k.lo() * spread);
   const double min_xi =
       std::max(r_outer * search.min_state_width_fraction, k.lo() / l.hi() * spread);
+  const SearchGains<I> sg(g, d_bound);
   V1DecreaseThresholds t;
   std::priority_queue<Queued, std::vector<Queued>, ByNormHi> queue;
   const auto push = [&](const SearchBox& b) {
     ++t.boxes;
-    const SearchBounds sb = bound_box(g, d_bound, b);
+    const SearchBounds sb = bound_box(sg, b);
     if (sb.norm_lo > r_outer) return;  // outside the annulus for every gain of the box
     queue.push({b, sb});
   };
@@ -197,7 +211,7 @@ V1DecreaseThresholds search_thresholds(const PositionAxisGainsOf<I>& g, double r
       }
       // A witness at the box's centre (a point of the search coordinates).
       const double ac = 0.5 * (b.a_lo + b.a_hi), xc = 0.5 * (b.xi_lo + b.xi_hi);
-      const SearchBounds pb = bound_box(g, d_bound, {ac, ac, xc, xc});
+      const SearchBounds pb = bound_box(sg, {ac, ac, xc, xc});
       witness(pb.norm_lo, pb.norm_hi, pb.sup_lo);
       continue;
     }
@@ -506,6 +520,14 @@ double v1_dot_sup(const PositionAxisGains& g, double e1, double e2, double d_bou
   const auto grad = position_v1_gradient_given_atans(g, e2, atan_s, atan_w);
   return position_v1_dot_closed_form_given_atan(g, e2, atan_s, atan_w) +
          d_bound * std::fabs(grad[1]);
+}
+
+V1DotSupBounds v1_dot_sup_bounds(const PositionAxisGainsOf<Interval>& g, const Interval& atan_s,
+                                 const Interval& e2, double d_bound) {
+  using std::atan;
+  const SearchGains<Interval> sg(g, Interval(d_bound));
+  const auto [lo, hi] = q_exact_bounds(sg, e2, atan_s, atan(velocity_argument(g, e2)));
+  return {lo, hi};
 }
 
 V1DecreaseThresholds v1_decrease_thresholds(const PositionAxisGainsOf<Interval>& g, double r_lo,

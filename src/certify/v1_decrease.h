@@ -91,6 +91,17 @@ V1DecreaseThresholds v1_decrease_thresholds(const PositionAxisGainsOf<Interval>&
                                             double r_hi, double r_outer, double d_bound,
                                             const V1DecreaseSearch& search = {});
 
+/// Lower and upper bounds [lo, hi] of (*) over a box of states and gains.
+struct V1DotSupBounds {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+/// Bounds of (*) over a box of a = atan s and x̃2 (and every gain of g), in the form exact in q
+/// that the search uses (v1_decrease.cc). Rigorous; tests check it against v1_dot_sup.
+V1DotSupBounds v1_dot_sup_bounds(const PositionAxisGainsOf<Interval>& g, const Interval& atan_s,
+                                 const Interval& e2, double d_bound);
+
 /// sup_{|d| <= D} V1' of (*) at a point, in double (not rigorous; tests and reports).
 double v1_dot_sup(const PositionAxisGains& g, double e1, double e2, double d_bound);
 

@@ -34,6 +34,35 @@ TEST(V1DecreaseTest, SupOverTheDisturbanceIsTheLargerOfTheTwoExtremeDisturbances
   }
 }
 
+TEST(V1DecreaseTest, TheSearchBoundsEncloseTheClosedFormAtEveryPointOfTheirBox) {
+  // The search's form of (*), exact in q, against v1_dot_sup (the closed forms of
+  // position_lyapunov.h) at random points of random boxes of (atan s, x̃2) and gains.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto range = [&](double lo, double hi, double max_width) {
+    const double a = lo + u(rng) * (hi - lo), w = u(rng) * max_width;
+    return Interval(a, std::min(hi, a + w));
+  };
+  for (int trial = 0; trial < 300; ++trial) {
+    const Interval k = range(1.0, 4.0, 0.3), l = range(4.0, 10.0, 0.5);
+    const Interval a = range(-1.5, 1.5, trial % 3 == 0 ? 1.0 : 0.01);
+    const Interval e2 = range(-2.0, 2.0, trial % 2 == 0 ? 0.5 : 0.005);
+    const double d = 0.5 * u(rng);
+    const PositionAxisGainsOf<Interval> g{Interval(5.0), Interval(0.5), k, l};
+    const V1DotSupBounds b = v1_dot_sup_bounds(g, a, e2, d);
+    for (int i = 0; i < 20; ++i) {
+      const auto at = [&](const Interval& x) { return x.lo() + u(rng) * x.width(); };
+      const PositionAxisGains p{5.0, 0.5, at(k), at(l)};
+      const double x2 = at(e2), s = std::tan(at(a));
+      const double x1 = (s - p.l * x2) / p.k;
+      const double v = v1_dot_sup(p, x1, x2, d);
+      const double slack = 1e-9 * (1.0 + std::fabs(v));  // x1 -> s round trip in double
+      EXPECT_LE(b.lo, v + slack) << trial;
+      EXPECT_GE(b.hi, v - slack) << trial;
+    }
+  }
+}
+
 TEST(V1DecreaseTest, WithoutDisturbanceTheAnnulusReachesDownToSmallRadiiForTableOne) {
   // D = 0: V1' = -l·q² - k·n·x̃2·atan(l·x̃2) < 0 away from the origin (Theorem 1, E6).
   const auto c = make_v1_decrease_condition("x");
