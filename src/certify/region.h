@@ -7,8 +7,17 @@
 ///
 /// Rule: a box that is undecided is split in two at the midpoint of the dimension of largest
 /// relative width (width over the initial range's width; the lowest index on ties), unless it
-/// is at max_depth or every dimension is already at most min_relative_width. The boxes are
-/// processed level by level; within a level they are decided in parallel (core/parallel.h),
+/// is at max_depth or every dimension is already at most min_relative_width.
+///
+/// A condition whose claim is monotone in one input (Condition::monotone_input: v1-decrease in
+/// its annulus radius r) that is a box dimension is not bisected along it. Each box is decided
+/// by decide_monotone into up to three leaves along that dimension: the part up to the falsified
+/// threshold, the part from the certified threshold (both exact cuts, not bisections), and the
+/// undecided part between them, which alone is split further, along the other dimensions by
+/// the rule above. This is the smarter rule of the issue: for a monotone claim the undecided
+/// set is the band between the two thresholds, and bisecting across it would only repeat the
+/// same decision on halves of it. The leaves still tile the box, so volumes add up to 1. The boxes
+/// are processed level by level; within a level they are decided in parallel (core/parallel.h),
 /// each into its own slot, and the children are queued in slot order, so that the leaves, their
 /// order and every number reported do not depend on the thread count.
 ///

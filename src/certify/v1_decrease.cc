@@ -20,8 +20,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Points per side of the grid of the double (reporting-only) evaluation of the margin.
-constexpr int kDoubleGridPoints = 129;
+/// Lines x̃2 = ξ in [0, R] of the double (reporting-only) evaluation of the margin.
+constexpr int kDoubleGridLines = 65536;
 /// Pieces of the 1-D searches of v1_ultimate_bound (lower bounds of V1 along a line) and the
 /// largest number of halvings of one piece there.
 constexpr int kLinePieces = 256;
@@ -296,20 +296,10 @@ class V1DecreaseCondition : public Condition {
     }
   }
   std::vector<double> evaluate(const std::vector<double>& v) const override {
-    // A grid estimate of the margin (reports only): -max of (*) over grid points of the
-    // half-annulus.
+    // An estimate of the margin (reports only, never used to decide): -sup of (*) over the
+    // annulus, exact along each line x̃2 = ξ of a grid (v1_dot_sup_on_annulus).
     const PositionAxisGains g{v[0], v[1], v[2], v[3]};
-    const double r = v[4], big_r = v[5], d = v[6];
-    double worst = -kInf;
-    for (int i = 0; i < kDoubleGridPoints; ++i) {
-      const double x1 = big_r * i / (kDoubleGridPoints - 1);
-      for (int j = 0; j < 2 * kDoubleGridPoints - 1; ++j) {
-        const double x2 = -big_r + big_r * j / (kDoubleGridPoints - 1);
-        if (std::max(x1, std::fabs(x2)) < r) continue;
-        worst = std::max(worst, v1_dot_sup(g, x1, x2, d));
-      }
-    }
-    return {-worst};
+    return {-v1_dot_sup_on_annulus(g, v[4], v[5], v[6])};
   }
   std::vector<Interval> evaluate(const std::vector<Interval>& v) const override {
     return decide(v).margins;
@@ -534,6 +524,35 @@ V1DecreaseThresholds v1_decrease_thresholds(const PositionAxisGainsOf<Interval>&
                                             double r_hi, double r_outer, double d_bound,
                                             const V1DecreaseSearch& search) {
   return search_thresholds(g, r_lo, r_hi, r_outer, Interval(d_bound), search);
+}
+
+double v1_dot_sup_on_annulus(const PositionAxisGains& g, double r, double r_outer, double d_bound) {
+  // On the line x̃2 = ξ (ξ >= 0; (*) is even), q = m·atan(k·x̃1 + l·ξ) + n·atan(l·ξ) increases
+  // with x̃1, and (*) = max over σ of l·(-q² + σ·D·q) + σ·D·k·ξ - k·n·ξ·atan(l·ξ) is, for each
+  // σ, a concave quadratic in q: its largest value over the q-interval of an x̃1-interval is at
+  // the vertex σ·D/2 clipped to it. The annulus on the line is |x̃1| <= R when ξ >= r, and
+  // r <= |x̃1| <= R otherwise.
+  double best = -kInf;
+  for (int i = 0; i <= kDoubleGridLines; ++i) {
+    const double xi = r_outer * i / kDoubleGridLines;
+    const double aw = std::atan(g.l * xi);
+    const auto q_at = [&](double e1) { return g.m * std::atan(g.k * e1 + g.l * xi) + g.n * aw; };
+    const auto line_max = [&](double e1_lo, double e1_hi) {
+      const double qa = q_at(e1_lo), qb = q_at(e1_hi);
+      for (const double sigma : {1.0, -1.0}) {
+        const double q = std::clamp(sigma * d_bound / 2.0, qa, qb);
+        best = std::max(best, g.l * (-q * q + sigma * d_bound * q) + sigma * d_bound * g.k * xi -
+                                  g.k * g.n * xi * aw);
+      }
+    };
+    if (xi >= r) {
+      line_max(-r_outer, r_outer);
+    } else {
+      line_max(-r_outer, -r);
+      line_max(r, r_outer);
+    }
+  }
+  return best;
 }
 
 std::unique_ptr<Condition> make_v1_decrease_condition(const std::string& axis,

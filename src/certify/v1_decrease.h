@@ -10,23 +10,35 @@
 ///   sup_{|d| <= D} V1' = V1'_0 + D·|∂V1/∂x̃2|                                      (*)
 /// exactly. The claim at a point of the box (gains, r) is: (*) < 0 on the whole annulus.
 ///
-/// Deciding a box (gains and r intervals, R and D fixed) is a branch and bound over the states
-/// inside it (the state dimensions are part of the search, the gains stay the box's intervals):
-///  - certify: the half-annulus {x̃1 >= 0} (V1 is even and the system odd, so (*) is even in
-///    the state) is covered by boxes on which the interval enclosure of (*) over the state box
-///    and the gain box is < 0. The annulus starts at r.lo, so the certificate holds for every r
-///    of the box. A state box that cannot be decided at the smallest state width, or a search
-///    over its box budget, leaves the box undecided.
-///  - falsify: a state x* with max(|x̃1*|, |x̃2*|) >= r.hi where the enclosure of (*) over the
-///    gain box is >= 0: then for every gain and every r of the box, the annulus holds a state
-///    where some |d| <= D makes V1' >= 0. The search bisects the half-square [0, R] x [-R, R]
-///    in a fixed way (not depending on the gains or r), so that a box falsified this way has
-///    its midpoint falsified by the same state (region.cc checks that).
-/// Enclosures: (*) is evaluated from the closed form of V1'_0 plus D·|∂V1/∂x̃2| (from
-/// position_v1_gradient_given_atans), its upper bound also in a form exact in
-/// q = m·atan s + n·atan w (v1_decrease.cc), and, when those do not decide the state box, from
-/// ∇V1 · f with f the error-system functor (PositionErrorSystem); every one encloses the same
-/// real number, so the intersection of their bounds does too.
+/// The claim is monotone in r (a larger r removes states from the annulus), so for a box of
+/// gains G the answer is two radii, found by one search over the states (search_thresholds in
+/// v1_decrease.cc, v1_decrease_thresholds here):
+///  - certified_above: for every gain of G, (*) < 0 at every state of max-norm N in
+///    (certified_above, R]. The claim holds for every r > certified_above.
+///  - falsified_to: a set of states that, for every gain of G, has (*) >= 0 and N in
+///    [falsified_to, R]. The claim fails for every r <= falsified_to.
+/// The branch and bound cuts the r range of a box at those radii (Condition::decide_monotone,
+/// region.h) and bisects only the gains of the band between them.
+///
+/// The search runs in the coordinates a = atan s (s = k·x̃1 + l·x̃2) and ξ = x̃2 >= 0 (half the
+/// plane: V1 is even and the system odd, so (*) is even in the state). There
+/// q = m·a + n·atan(l·ξ) is affine in a and (*) is, for each sign σ of the worst disturbance,
+/// a concave quadratic in q, so its bounds over a box are exact in q (v1_dot_sup_bounds); the
+/// set where (*) >= 0, a thin sliver along the sliding line in (x̃1, x̃2), is a band of a few
+/// hundredths in a. The state x̃1 = (tan a - l·ξ)/k moves with the gains; N is bounded over the
+/// box and all of G. Every state of the annulus with x̃2 >= 0 has |s| <= (k + l)·R, so the root
+/// box [-A, A] x [0, R], A = atan((k + l)·R) < π/2, covers it. Boxes are taken best-first by
+/// the upper bound of N:
+///  - a box with (*) < 0 (upper bound) is done; one whose N is > R for every point is dropped;
+///  - the first box that is not shown good at the smallest width ends the certification:
+///    certified_above is its upper bound of N, and every box not yet shown good has at most
+///    that N (best-first order). A box budget ends it the same way, at the queue's top.
+///  - a box (or a box's centre point) with (*) >= 0 (lower bound) over the whole of G and
+///    N <= R is a witness: falsified_to is the largest lower bound of N among witnesses. The
+///    search goes on below certified_above only while a better witness can exist.
+/// The smallest widths, the budget and the root depend on the bounds of the gains and on R and
+/// D only, never on r, so that the MPFI re-check of a certified part (r from the threshold up)
+/// builds the same tree with tighter enclosures and stays within it.
 ///
 /// What a certificate gives (summarize(), v1_ultimate_bound()): with c_r = max V1 on the
 /// r-square and c_R = min V1 on the boundary of the R-square, c_r < c_R, every error with
@@ -104,6 +116,10 @@ V1DotSupBounds v1_dot_sup_bounds(const PositionAxisGainsOf<Interval>& g, const I
 
 /// sup_{|d| <= D} V1' of (*) at a point, in double (not rigorous; tests and reports).
 double v1_dot_sup(const PositionAxisGains& g, double e1, double e2, double d_bound);
+
+/// sup of (*) over the annulus r <= max(|x̃1|, |x̃2|) <= R in double, exact along each of
+/// 65537 lines x̃2 = const in [0, R] (not rigorous: the margin reported for a point).
+double v1_dot_sup_on_annulus(const PositionAxisGains& g, double r, double r_outer, double d_bound);
 
 /// The condition (see the file comment) for position axis "x", "y" or "z"; throws
 /// InvalidInput for another axis.

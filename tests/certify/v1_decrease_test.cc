@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "certify/conditions.h"
@@ -280,6 +281,27 @@ TEST(V1DecreaseTest, TheRangeOfRIsCutAtTheThresholdsNotBisected) {
   EXPECT_LE(r.leaves[1].box[0].lo(), r_star + kGridSlack);
   EXPECT_GE(r.leaves[1].box[0].hi(), r_star);
   EXPECT_LT(r.undecided_fraction, 5e-3 / 0.9);
+}
+
+TEST(V1DecreaseTest, TheReportedMarginLiesInsideTheRigorousBracket) {
+  // The double margin -sup (*) of a point (reports) against the certificate's lower bound and
+  // a dense sample of the annulus: lower bound <= margin <= -max over the samples.
+  const auto c = make_v1_decrease_condition("x");
+  const double r = 1.0, r_outer = 20.0, d = 0.25;
+  const double margin = c->evaluate(std::vector<double>{5.0, 0.5, 2.3, 7.5, r, r_outer, d})[0];
+  const BoxDecision dec = c->decide(box(kTable1X, Interval(r), r_outer, d));
+  ASSERT_EQ(dec.verdict, Verdict::kCertified);
+  EXPECT_GE(margin, dec.margins[0].lo());
+  double sampled = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= 400; ++i) {         // x̃2 in [0, 2]
+    for (int j = -4000; j <= 4000; ++j) {  // x̃1 in [-4, 4]
+      const double e2 = 0.005 * i, e1 = 0.001 * j;
+      if (std::max(std::fabs(e1), e2) < r) continue;
+      sampled = std::max(sampled, v1_dot_sup(kTable1X, e1, e2, d));
+    }
+  }
+  EXPECT_LE(margin, -sampled + 1e-9);
+  EXPECT_NEAR(margin, -sampled, 0.02);  // the samples are within 0.005 of every state
 }
 
 TEST(V1DecreaseTest, BadRangesNameTheKeyAndTheAllowedRange) {

@@ -16,7 +16,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using GainRegionMpiCliTest = qc::test::CliTest;
+class GainRegionMpiCliTest : public qc::test::CliTest {
+ protected:
+  /// Runs `args` in one process (--out one) and under mpirun with 2 ranks (--out two), expects
+  /// exit status `code` from both and the same region.json apart from the command and times.
+  void expect_two_ranks_match(const std::string& args, int code);
+};
 
 /// OpenMPI settings for a test run (see the file comment).
 const std::string kMpiEnvironment =
@@ -40,22 +45,35 @@ nlohmann::json comparable(const std::string& text) {
   return j;
 }
 
-TEST_F(GainRegionMpiCliTest, TwoRanksGiveTheRegionOfOneProcess) {
-  const std::string args =
-      "gain-region --preset eso-gains --set resolution=64 --set max_depth=14 --no-maps "
-      "--threads 1 --recheck";
-  ASSERT_EQ(run(args + " --out one"), 1) << read("stderr.txt");
+void GainRegionMpiCliTest::expect_two_ranks_match(const std::string& args, int code) {
+  ASSERT_EQ(run(args + " --out one"), code) << read("stderr.txt");
   const std::string cmd = "cd '" + dir_.string() + "' && " + kMpiEnvironment +
                           kSanitizerEnvironment + "'" + QUADCERT_MPIEXEC +
                           "' -n 2 --oversubscribe '" + QUADCERT_BINARY + "' " + args +
                           " --out two > mpi.out 2> mpi.err";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << read("mpi.err");
-  EXPECT_EQ(WEXITSTATUS(status), 1) << read("mpi.err");  // the paper's point is falsified
+  EXPECT_EQ(WEXITSTATUS(status), code) << read("mpi.err");
   EXPECT_NE(read("mpi.out").find("Decided on 2 MPI processes"), std::string::npos)
       << read("mpi.out") << read("mpi.err");
   ASSERT_TRUE(fs::exists(dir_ / "two/region.json")) << read("mpi.err");
   EXPECT_EQ(comparable(read("two/region.json")), comparable(read("one/region.json")));
+}
+
+TEST_F(GainRegionMpiCliTest, TwoRanksGiveTheRegionOfOneProcess) {
+  expect_two_ranks_match(
+      "gain-region --preset eso-gains --set resolution=64 --set max_depth=14 --no-maps "
+      "--threads 1 --recheck",
+      1);  // the paper's point is falsified
+}
+
+TEST_F(GainRegionMpiCliTest, TwoRanksGiveTheRegionOfOneProcessForAMonotoneCondition) {
+  // v1-decrease is decided in up to three parts per box (monotone in r): the ranks exchange
+  // the parts.
+  expect_two_ranks_match(
+      "gain-region --preset v1-ultimate-bound --set resolution=64 --set max_depth=6 --no-maps "
+      "--threads 1 --recheck",
+      0);  // the paper's point is certified
 }
 
 }  // namespace
