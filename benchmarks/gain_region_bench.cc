@@ -53,7 +53,8 @@ void BM_EsoDeltaT256(benchmark::State& s) {
 }
 void BM_EsoCondition256(benchmark::State& s) { run_preset(s, "eso-gains", "eso-condition", 256); }
 void BM_Theorem223(benchmark::State& s) { run_preset(s, "alpha1-m1", "theorem2-23", 256); }
-/// v1-decrease on its preset (each box is an inner branch and bound over the states).
+/// v1-decrease on its preset (each box is a best-first search over the states, cut in r at its
+/// two thresholds): threads and resolution; 256 is the preset itself.
 void BM_V1Decrease(benchmark::State& s) {
   run_preset(s, "v1-ultimate-bound", "v1-decrease", int(s.range(1)));
 }
@@ -73,8 +74,9 @@ BENCHMARK(BM_EsoDeltaT256)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRe
 BENCHMARK(BM_EsoCondition256)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Theorem223)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_V1Decrease)
-    ->Args({1, 8})
-    ->Args({2, 16})
+    ->Args({1, 64})
+    ->Args({2, 64})
+    ->Args({2, 256})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
