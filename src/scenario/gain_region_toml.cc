@@ -361,11 +361,20 @@ void apply_override(toml::table& file, const std::string& text) {
   try {
     parsed = toml::parse("v = " + value, std::string_view(where));
   } catch (const toml::parse_error&) {
-    try {  // unquoted text for a string key
-      toml::table t;
-      t.insert("v", value);
-      parsed = std::move(t);
-    } catch (...) {
+    // Unquoted text (for a string key): read it as a TOML basic string, so that the value
+    // still carries its source ("--set ...") for the messages about it.
+    std::string quoted = "\"";
+    for (const char ch : value) {
+      if (ch == '"' || ch == '\\') quoted += '\\';
+      if (static_cast<unsigned char>(ch) < 0x20) {
+        throw GainRegionConfigError(where + ": cannot read the value");
+      }
+      quoted += ch;
+    }
+    quoted += '"';
+    try {
+      parsed = toml::parse("v = " + quoted, std::string_view(where));
+    } catch (const toml::parse_error&) {
       throw GainRegionConfigError(where + ": cannot read the value");
     }
   }
@@ -384,7 +393,7 @@ void apply_override(toml::table& file, const std::string& text) {
       key == "performance") {
     throw GainRegionConfigError(where + ": " + key +
                                 ": unknown key (a top-level key, or parameters.KEY, values.KEY, "
-                                "reference.KEY)");
+                                "reference.KEY, performance.KEY)");
   }
   file.insert_or_assign(key, std::move(*v));
 }

@@ -68,6 +68,11 @@ TEST(GainRegionTomlTest, BadInputIsRejectedWithTheLocationAndTheKey) {
   EXPECT_NE(e.find("does not apply to parameter scenario.sample_period_s"), std::string::npos) << e;
   e = error_of(kGood, {"conditions=[\"warp-drive\"]"});
   EXPECT_NE(e.find("unknown"), std::string::npos) << e;
+  // A --set value that is not TOML is read as a string and keeps its source for the message.
+  e = error_of(std::string(kGood) + "[performance]\nmetric = \"max_tilt_deg\"\nbound = 1\n",
+               {"conditions=[\"performance\"]", "performance.bound=abc"});
+  EXPECT_NE(e.find("--set performance.bound=abc"), std::string::npos) << e;
+  EXPECT_EQ(e.find(":0:0"), std::string::npos) << e;
   e = error_of("conditions = [\"eso-condition\"\n");
   EXPECT_NE(e.find("malformed TOML"), std::string::npos) << e;
 }
