@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.25)
-project(quadcert VERSION 0.1.0 LANGUAGES CXX)
+project(quadcert VERSION 0.2.0 LANGUAGES CXX)
 
 option(QUADCERT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QUADCERT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
