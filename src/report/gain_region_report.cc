@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "core/format.h"
 #include "report/atomic_file.h"
@@ -22,6 +25,13 @@ constexpr const char* kUndecidedColour = "#e08214";
 constexpr const char* kFalsifiedColour = "#fff3b0";
 /// How many counterexamples region.json and index.html list per condition.
 constexpr std::size_t kListedCounterexamples = 5;
+/// Leaves listed per condition in region.json's leaf_list (in the branch and bound's order);
+/// a larger run lists the first ones and says so (leaf_list_complete), because the file would
+/// reach tens of MB (v1-ultimate-bound has 162,566 leaves). The maps, fractions, summaries and
+/// counterexamples always use every leaf.
+constexpr std::size_t kListedLeaves = 20000;
+/// Stands for a condition's leaf_list while the document is indented (region_json_text).
+const char* const kLeafListPlaceholder = "@@quadcert-leaf-list@@";
 
 Json interval_json(const Interval& x) { return Json::array({x.lo(), x.hi()}); }
 
@@ -302,10 +312,11 @@ Json gain_region_json(const GainRegionResult& result, const GainRegionReportCont
                          {"replay", replay_command(ctx, r, *leaf.witness)}});
         }
       }
-      leaves.push_back(l);
+      if (leaves.size() < kListedLeaves) leaves.push_back(l);
     }
     c["counterexamples"] = cex;
     c["leaf_list"] = leaves;
+    c["leaf_list_complete"] = r.leaves.size() <= kListedLeaves;
     conds.push_back(c);
   }
   j["findings"] = findings;
@@ -313,11 +324,43 @@ Json gain_region_json(const GainRegionResult& result, const GainRegionReportCont
   return j;
 }
 
+namespace {
+
+/// region.json's text: indented by 2, except that each leaf of a leaf_list takes one compact
+/// line (the same JSON value; a third of the size).
+std::string region_json_text(Json j) {  // a copy: its leaf lists are moved out
+  std::vector<Json> lists;
+  for (auto& c : j["conditions"]) {
+    lists.push_back(std::move(c["leaf_list"]));
+    c["leaf_list"] = kLeafListPlaceholder;
+  }
+  std::string text = j.dump(2);
+  // The key and the quoted placeholder: inside a JSON string a quote is escaped, so this text
+  // can only be the placeholder's own entry.
+  const std::string token = std::string("\"leaf_list\": \"") + kLeafListPlaceholder + "\"";
+  std::size_t from = 0;
+  for (const Json& list : lists) {
+    const std::size_t at = text.find(token, from);
+    if (at == std::string::npos) throw std::logic_error("region.json: leaf_list placeholder lost");
+    std::string compact = "[";
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      compact += (i == 0 ? "\n        " : ",\n        ") + list[i].dump();
+    }
+    compact += list.empty() ? "]" : "\n      ]";
+    compact = "\"leaf_list\": " + compact;
+    text.replace(at, token.size(), compact);
+    from = at + compact.size();
+  }
+  return text + "\n";
+}
+
+}  // namespace
+
 void write_gain_region_report(const GainRegionResult& result, const GainRegionReportContext& ctx,
                               const fs::path& dir) {
   fs::create_directories(dir);
   const Json j = gain_region_json(result, ctx);
-  write_file_atomic(dir / "region.json", j.dump(2) + "\n");
+  write_file_atomic(dir / "region.json", region_json_text(j));
 
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
