@@ -17,18 +17,7 @@
 
 namespace {
 
-/// `min_width` empty: the preset's own smallest width; otherwise the smallest split width
-/// (a TOML number, written exactly).
-void run_options(benchmark::State& state, qc::GainRegionOptions o);
-
-void run_preset(benchmark::State& state, const std::string& preset, const std::string& condition,
-                int resolution, const std::string& min_width = "") {
-  std::vector<std::string> sets = {"conditions=[\"" + condition + "\"]",
-                                   "resolution=" + std::to_string(resolution)};
-  if (!min_width.empty()) sets.push_back("min_relative_width=" + min_width);
-  run_options(state, qc::gain_region_preset(preset, sets));
-}
-
+/// Runs `o` on state.range(0) threads; counters "boxes/s" and "undecided_%" (first condition).
 void run_options(benchmark::State& state, qc::GainRegionOptions o) {
   o.threads = int(state.range(0));
   long boxes = 0;
@@ -41,6 +30,16 @@ void run_options(benchmark::State& state, qc::GainRegionOptions o) {
   }
   state.counters["boxes/s"] = benchmark::Counter(double(boxes), benchmark::Counter::kIsRate);
   state.counters["undecided_%"] = 100.0 * undecided;
+}
+
+/// `min_width` empty: the preset's own smallest width; otherwise the smallest split width
+/// (a TOML number, written exactly).
+void run_preset(benchmark::State& state, const std::string& preset, const std::string& condition,
+                int resolution, const std::string& min_width = "") {
+  std::vector<std::string> sets = {"conditions=[\"" + condition + "\"]",
+                                   "resolution=" + std::to_string(resolution)};
+  if (!min_width.empty()) sets.push_back("min_relative_width=" + min_width);
+  run_options(state, qc::gain_region_preset(preset, sets));
 }
 
 /// The 256 × 256 slice as the preset decides it (boundary split to 1/1024).

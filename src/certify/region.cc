@@ -165,11 +165,10 @@ void check_falsified(const Condition& c, const Binding& binding, RegionLeaf& lea
   }
 }
 
-/// Decides one box into `out` (the work of one slot).
-void decide_box(const Condition& c, const Binding& binding, const RegionOptions& o,
+/// Decides one box into `out` (the work of one slot). `j` is monotone_dimension(c, binding).
+void decide_box(const Condition& c, const Binding& binding, const RegionOptions& o, int j,
                 const RegionBox& n, SlotLeaves& out) {
   out.clear();
-  const int j = monotone_dimension(c, binding);
   const auto piece = [&](const std::vector<Interval>& box, BoxDecision d) {
     RegionLeaf leaf;
     leaf.box = box;
@@ -204,19 +203,19 @@ void decide_box(const Condition& c, const Binding& binding, const RegionOptions&
     box[std::size_t(j)] = Interval(a, b);
     return box;
   };
-  // Parts of zero width are left out unless the box itself has zero width there.
-  const bool degenerate = !(lo < hi);
-  if (f >= lo && (f > lo || degenerate)) piece(part(lo, std::min(f, hi)), md.falsified);
-  const double mid_lo = f >= lo ? std::min(f, hi) : lo, mid_hi = std::min(cf, hi);
-  if (mid_lo < mid_hi || (degenerate && f < lo && cf > hi)) {
+  // Every box has lo < hi in every dimension (validate(), midpoint splits, and parts of zero
+  // width are left out here), so each part below is a proper interval.
+  if (f > lo) piece(part(lo, std::min(f, hi)), md.falsified);
+  const double mid_lo = std::max(lo, std::min(f, hi)), mid_hi = std::min(cf, hi);
+  if (mid_lo < mid_hi) {
     BoxDecision undecided;
     undecided.margins.assign(c.margin_specs().size(),
                              Interval(-std::numeric_limits<double>::infinity(),
                                       std::numeric_limits<double>::infinity()));
     undecided.worst_margin_lo = -std::numeric_limits<double>::infinity();
-    piece(part(mid_lo, std::max(mid_lo, mid_hi)), std::move(undecided));
+    piece(part(mid_lo, mid_hi), std::move(undecided));
   }
-  if (cf <= hi && (cf < hi || degenerate)) piece(part(std::max(cf, lo), hi), md.certified);
+  if (cf < hi) piece(part(std::max(cf, lo), hi), md.certified);
 }
 
 void encode_decision(const BoxDecision& d, ByteWriter& out) {
@@ -257,6 +256,11 @@ void encode_box(const std::vector<Interval>& box, int depth, ByteWriter& out) {
   out.put<std::int32_t>(depth);
 }
 
+/// Bytes of one encode_box record with `dims` dimensions (the smallest size of a counted item).
+std::size_t encoded_box_bytes(std::size_t dims) {
+  return dims * 2 * sizeof(double) + sizeof(std::int32_t);
+}
+
 RegionBox decode_box(ByteReader& in, std::size_t dims) {
   RegionBox b;
   b.box.reserve(dims);
@@ -277,7 +281,7 @@ enum class SliceStatus : std::uint8_t { kOk = 0, kFailed = 1 };
 /// Decides boxes [first, first + count) of the current level into `decided` (indexed from
 /// `first`), sharing the work with the other processes of `exchange` when there are any.
 /// Returns whether any process has received a signal.
-bool decide_chunk(const Condition& c, const Binding& binding, const RegionOptions& o,
+bool decide_chunk(const Condition& c, const Binding& binding, const RegionOptions& o, int held,
                   const RegionState& s, std::size_t first, std::size_t count,
                   std::vector<SlotLeaves>& decided, const BoxExchange* exchange) {
   ParallelOptions po;
@@ -287,7 +291,9 @@ bool decide_chunk(const Condition& c, const Binding& binding, const RegionOption
   if (size <= 1) {
     parallel_for(
         long(count),
-        [&](long i) { decide_box(c, binding, o, s.level[first + std::size_t(i)], decided[i]); },
+        [&](long i) {
+          decide_box(c, binding, o, held, s.level[first + std::size_t(i)], decided[i]);
+        },
         po);
     return interrupt_requested();
   }
@@ -300,7 +306,7 @@ bool decide_chunk(const Condition& c, const Binding& binding, const RegionOption
         long(hi - lo),
         [&](long i) {
           const std::size_t k = lo + std::size_t(i);
-          decide_box(c, binding, o, s.level[first + k], decided[k]);
+          decide_box(c, binding, o, held, s.level[first + k], decided[k]);
         },
         po);
     mine.put<std::uint8_t>(std::uint8_t(SliceStatus::kOk));
@@ -330,9 +336,8 @@ bool decide_chunk(const Condition& c, const Binding& binding, const RegionOption
     }
     if (r == rank) continue;
     const std::size_t dims = o.parameters.size();
-    const std::size_t box_bytes = dims * 2 * sizeof(double) + sizeof(std::int32_t);
     for (std::size_t k = slice_begin(r); k < slice_begin(r + 1); ++k) {
-      const std::size_t pieces = in.get_count(box_bytes);
+      const std::size_t pieces = in.get_count(encoded_box_bytes(dims));
       decided[k].resize(pieces);
       for (RegionLeaf& leaf : decided[k]) {
         const RegionBox b = decode_box(in, dims);
@@ -432,7 +437,7 @@ RegionState decode_region_state(ByteReader& in, const RegionOptions& o) {
   RegionState s;
   s.boxes_evaluated = in.get<std::int64_t>();
   s.seconds = in.get<double>();
-  const std::size_t box_bytes = dims * 2 * sizeof(double) + sizeof(std::int32_t);
+  const std::size_t box_bytes = encoded_box_bytes(dims);
   const std::size_t leaves = in.get_count(box_bytes);
   if (stored_dims != dims && stored_dims != 0) in.fail();
   s.leaves.reserve(leaves);
@@ -499,7 +504,7 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o,
     const std::size_t count =
         std::min(std::max<std::size_t>(1, control.chunk_boxes), s.level.size() - s.level_done);
     const bool stop =
-        decide_chunk(c, binding, o, s, s.level_done, count, decided, control.exchange);
+        decide_chunk(c, binding, o, held, s, s.level_done, count, decided, control.exchange);
     file_decided(decided, o, held, s);
     s.level_done += count;
     s.boxes_evaluated += long(count);

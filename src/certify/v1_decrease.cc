@@ -8,7 +8,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "control/error_systems.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "core/mpfi_interval.h"

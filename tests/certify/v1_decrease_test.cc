@@ -197,7 +197,7 @@ TEST(V1DecreaseTest, ThresholdsAtAPointOfGainsBracketTheAnalyticRadiusTightly) {
     EXPECT_GE(t.certified_above, r_star) << g.k << " " << g.l;
     EXPECT_LE(t.falsified_to, r_star + kGridSlack) << g.k << " " << g.l;
     EXPECT_LT(t.certified_above - t.falsified_to, 5e-3) << g.k << " " << g.l;
-    // The far end really is a bad state: (*) >= 0 at norms up to falsified_to (sampled).
+    // A witness was found (falsified_to is -inf without one).
     EXPECT_GT(t.falsified_to, 0.0);
   }
 }
