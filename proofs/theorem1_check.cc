@@ -39,7 +39,7 @@ int main() {
   const ex closed = -l * pow(m * atan(s) + n * atan(w), 2) - k * n * x2 * atan(w);
   expect("V1' along (7)-(9) = -l[m atan(s) + n atan(l x2)]^2 - k n x2 atan(l x2)", v1dot, closed,
          true);
-  // The gradient that src/lyapunov/position_lyapunov.h implements.
+  // The gradient that src/loops/position_lyapunov.h implements.
   expect("dV1/dx1 = m k atan(s)", diff(v1, x1), m * k * atan(s), true);
   expect("dV1/dx2 = m l atan(s) + n l atan(l x2) + k x2", diff(v1, x2),
          m * l * atan(s) + n * l * atan(w) + k * x2, true);

@@ -67,7 +67,10 @@ class EsoConditionCondition : public TemplatedCondition<EsoConditionCondition> {
   std::vector<S> margins(const std::vector<S>& v) const {
     std::vector<S> out;
     for (std::size_t i = 0; i < axes_.size(); ++i) {
-      out.push_back(eso_condition_margin(v[2 * i], v[2 * i + 1]));
+      EsoGainsOf<S> g;
+      g.beta1 = v[2 * i];
+      g.beta2 = v[2 * i + 1];
+      out.push_back(eso_condition_margin(g));
     }
     return out;
   }
@@ -201,7 +204,7 @@ class Theorem223Condition : public TemplatedCondition<Theorem223Condition> {
   std::vector<S> margins(const std::vector<S>& v) const {
     const double sigma1 = fixed_input_value(v[1], name(), "attitude." + axis_ + ".sigma1");
     const double delta2 = fixed_input_value(v[2], name(), "attitude." + axis_ + ".delta2");
-    return {v[0] * fal(v[4], sigma1, delta2) - v[3]};
+    return {condition23_margin(NlsefGainsOf<S>{v[0], S(sigma1), S(delta2)}, v[3], v[4])};
   }
 
  private:

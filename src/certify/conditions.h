@@ -40,10 +40,4 @@ std::unique_ptr<Condition> make_condition(const std::string& name,
 /// {"position_saturation.max_tilt_rad": 0.5}. Empty for conditions without own keys.
 std::map<std::string, double> condition_defaults(const std::string& name);
 
-/// β2 - ¾·β1² (the condition of [30]), templated on the scalar.
-template <class S>
-S eso_condition_margin(const S& beta1, const S& beta2) {
-  return beta2 - 0.75 * square(beta1);
-}
-
 }  // namespace qc

@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "core/format.h"
 #include "core/mpfi_interval.h"
-#include "lyapunov/position_lyapunov.h"
+#include "loops/position_lyapunov.h"
 
 namespace qc {
 
@@ -51,7 +51,7 @@ struct SearchGains {
 };
 
 /// Bounds of (*) that are exact in q = m·a + n·atan w (a = atan s), from the closed forms of
-/// lyapunov/position_lyapunov.h: with ∂V1/∂x̃2 = l·q + k·x̃2 and V1'_0 = -l·q² - k·n·|x̃2|·|atan w|,
+/// loops/position_lyapunov.h: with ∂V1/∂x̃2 = l·q + k·x̃2 and V1'_0 = -l·q² - k·n·|x̃2|·|atan w|,
 /// V1' under d = σ·D (σ = ±1) is  l·h_σ(q) + σ·D·k·x̃2 - k·n·|x̃2|·|atan w|  with
 /// h_σ(q) = -q² + σ·D·q, and (*) is the larger of the two (tests compare it with v1_dot_sup,
 /// which evaluates those closed forms). Over a box, q ranges over an interval Q and h_σ is

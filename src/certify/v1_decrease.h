@@ -6,7 +6,7 @@
 /// every state of the annulus r <= max(|x̃1|, |x̃2|) <= R and every gain of the box.
 ///
 /// Along x̃1' = x̃2, x̃2' = τ - ẍ^d + d (control/error_systems.h), V1' = V1'_0 + d·∂V1/∂x̃2 with
-/// V1'_0 the undisturbed derivative (the proof's closed form, lyapunov/position_lyapunov.h), so
+/// V1'_0 the undisturbed derivative (the proof's closed form, loops/position_lyapunov.h), so
 ///   sup_{|d| <= D} V1' = V1'_0 + D·|∂V1/∂x̃2|                                      (*)
 /// exactly. The claim at a point of the box (gains, r) is: (*) < 0 on the whole annulus.
 ///

@@ -28,6 +28,7 @@
 
 #include "control/gain_scalar.h"
 #include "core/error.h"
+#include "core/scalar.h"
 #include "model/fal.h"
 
 namespace qc {
@@ -56,6 +57,20 @@ struct EsoGainsOf {
 using EsoGains = EsoGainsOf<double>;
 template <>
 void EsoGainsOf<double>::validate(const std::string& prefix) const;
+
+/// The sufficient stability condition the paper quotes from [30] after (19): β2 > ¾·β1².
+/// ¾·β1² on scalar `S` (square(β1): no dependency problem on intervals).
+template <class S>
+S eso_condition_bound(const S& beta1) {
+  return S(0.75 * square(beta1));
+}
+
+/// β2 - ¾·β1², positive where the condition of [30] holds (lyapunov-check's eso.condition and
+/// gain-region's eso-condition both judge this one expression).
+template <class S>
+S eso_condition_margin(const EsoGainsOf<S>& g) {
+  return S(g.beta2 - eso_condition_bound(g.beta1));
+}
 
 /// Right side of (16)-(17) at observer state (z1, z2), measurement x1 and input u.
 template <class G, class S>

@@ -5,7 +5,7 @@
 /// Lyapunov checker's hot loop, two lanes at a time on baseline x86-64 (SSE2, GCC vector
 /// extensions, no -march flag), and thin scalar types (qc::FastAtanReal, qc::Fast<N>) that make
 /// the templated equations (qc::position_virtual_control of (9), V1 of
-/// lyapunov/position_lyapunov.h) use them, so that every equation is still written once.
+/// loops/position_lyapunov.h) use them, so that every equation is still written once.
 ///
 /// atan: Cephes' algorithm (S. Moshier): reduce |x| to [0, 0.66] with
 /// atan x = π/2 - atan(1/x) for |x| > tan(3π/8) and atan x = π/4 + atan((x-1)/(x+1)) for

@@ -14,7 +14,7 @@
 #include "core/error.h"
 #include "core/scalar.h"
 #include "falsify/error_system.h"
-#include "lyapunov/inner_loop_lyapunov.h"
+#include "loops/inner_loop_lyapunov.h"
 #include "lyapunov/sinusoid.h"
 
 namespace qc {

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "core/format.h"
-#include "lyapunov/inner_loop_lyapunov.h"
+#include "loops/inner_loop_lyapunov.h"
 
 namespace qc {
 
@@ -448,7 +448,7 @@ ClaimEntry eso_condition_claim(const std::string& axis, const EsoGains& g) {
   c.statement =
       "beta2 > (3/4) beta1^2 on the configured ESO gains (the sufficient condition quoted from "
       "[30] after (19))";
-  const double bound = 0.75 * g.beta1 * g.beta1;
+  const double bound = eso_condition_bound(g.beta1);
   c.values["beta1"] = g.beta1;
   c.values["beta2"] = g.beta2;
   c.values["three_quarters_beta1_squared"] = bound;
@@ -456,7 +456,7 @@ ClaimEntry eso_condition_claim(const std::string& axis, const EsoGains& g) {
   set_judgement(c, judge_above(g.beta2, bound, "(3/4) beta1^2"));
   Counterexample x;
   x.state = {{"beta1", g.beta1}, {"beta2", g.beta2}};
-  x.value = g.beta2 - bound;
+  x.value = eso_condition_margin(g);
   c.counterexample = x;
   c.note =
       "a sufficient condition only: proofs/eso_condition.md shows that for omega = 0 the "

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "lyapunov/inner_loop_lyapunov.h"
+#include "loops/inner_loop_lyapunov.h"
 #include "lyapunov/trajectory_sampling.h"
 #include "model/plant.h"
 #include "sim/closed_loop.h"

@@ -10,7 +10,7 @@
 #include "core/interrupt.h"
 #include "core/parallel.h"
 #include "lyapunov/closed_loop_run.h"
-#include "lyapunov/inner_loop_lyapunov.h"
+#include "loops/inner_loop_lyapunov.h"
 #include "model/plant.h"
 #include "sim/closed_loop.h"
 

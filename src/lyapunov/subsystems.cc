@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "control/error_systems.h"
-#include "lyapunov/inner_loop_lyapunov.h"
+#include "loops/inner_loop_lyapunov.h"
 #include "lyapunov/sinusoid.h"
 
 namespace qc {

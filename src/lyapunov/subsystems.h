@@ -20,7 +20,7 @@
 #include "control/attitude.h"
 #include "control/error_systems.h"
 #include "core/simd_scalar.h"
-#include "lyapunov/position_lyapunov.h"
+#include "loops/position_lyapunov.h"
 #include "sim/closed_loop.h"
 
 namespace qc {

@@ -10,7 +10,7 @@
 #include "certify/conditions.h"
 #include "certify/region.h"
 #include "core/error.h"
-#include "lyapunov/position_lyapunov.h"
+#include "loops/position_lyapunov.h"
 
 namespace qc {
 namespace {

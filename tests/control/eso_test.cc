@@ -6,10 +6,27 @@
 #include <cmath>
 #include <random>
 
+#include "core/interval.h"
 #include "scalar_test_util.h"
 
 namespace qc {
 namespace {
+
+// The condition of [30]: β2 > ¾β1². Table 2's roll gains (β1 = 1400, β2 = 29000) violate it
+// by far (¾·1400² = 1.47e6); β2 = 1.5e6 satisfies it. Values are exact in binary.
+TEST(EsoTest, ConditionMarginIsBeta2MinusThreeQuartersBeta1Squared) {
+  EsoGains g;
+  EXPECT_EQ(eso_condition_bound(g.beta1), 1470000.0);
+  EXPECT_EQ(eso_condition_margin(g), 29000.0 - 1470000.0);
+  g.beta2 = 1.5e6;
+  EXPECT_GT(eso_condition_margin(g), 0.0);
+  EsoGainsOf<Interval> box;
+  box.beta1 = Interval(1000.0, 2000.0);
+  box.beta2 = Interval(1.0e6, 2.0e6);
+  const Interval m = eso_condition_margin(box);
+  EXPECT_EQ(m.lo(), 1.0e6 - 3.0e6);
+  EXPECT_EQ(m.hi(), 2.0e6 - 0.75e6);
+}
 
 // GIVEN the plant ẋ1 = f + b0 u with a constant f and u = 0, sampled at T = 1 ms (x1 exact:
 // x1 = f·t), WHEN the ESO runs with Table 2's roll gains, THEN z2 -> f and z1 -> x1. The

@@ -13,8 +13,8 @@
 #include "control/outer_loop.h"
 #include "control/position_law.h"
 #include "control/target_angles.h"
-#include "lyapunov/inner_loop_lyapunov.h"
-#include "lyapunov/position_lyapunov.h"
+#include "loops/inner_loop_lyapunov.h"
+#include "loops/position_lyapunov.h"
 #include "model/fal.h"
 #include "model/plant.h"
 

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "control/position_law.h"
-#include "lyapunov/position_lyapunov.h"
+#include "loops/position_lyapunov.h"
 #include "model/fal.h"
 
 namespace qc {

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "lyapunov/inner_loop_lyapunov.h"
+#include "loops/inner_loop_lyapunov.h"
 
 namespace qc {
 namespace {
@@ -31,7 +31,7 @@ ErrorSystemRun short_run(double e1, double e2) {
 }
 
 // The checker's V1 (V1Candidate, which reuses the RK4 stage's arctangents) is the V1 of
-// lyapunov/position_lyapunov.h, and its V' along the system is ∇V1·(x̃2, x̃2'), on a grid that
+// loops/position_lyapunov.h, and its V' along the system is ∇V1·(x̃2, x̃2'), on a grid that
 // spans the saturated and the linear regions.
 TEST(SubsystemsTest, V1CandidateIsPositionV1) {
   const V1Candidate cand{kTable1X};

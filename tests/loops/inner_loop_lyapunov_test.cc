@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/inner_loop_lyapunov.h"
+#include "loops/inner_loop_lyapunov.h"
 
 #include <gtest/gtest.h>
+
+#include "core/interval.h"
 
 namespace qc {
 namespace {
@@ -47,6 +49,42 @@ TEST(InnerLoopLyapunovTest, PointwiseAlpha1MinMakesV3DotZero) {
   const double zeta = -0.3, g = 2.0;
   nl.alpha1 = pointwise_alpha1_min(nl, zeta, g);
   EXPECT_NEAR(inner_loop_v3_dot_closed_form(eso, nl, zeta, g, 0.0), 0.0, 1e-12);
+}
+
+// (23) as a margin: α1·fal(ζ0) - M1 is zero at the α1 condition23_alpha1_min returns, and
+// positive above it (ζ0 = 4 above the knee: fal = 2, α1* = 15 for M1 = 30).
+TEST(InnerLoopLyapunovTest, Condition23MarginVanishesAtAlpha1Min) {
+  NlsefGains nl;
+  nl.alpha1 = condition23_alpha1_min(nl, 30.0, 4.0);
+  EXPECT_NEAR(condition23_margin(nl, 30.0, 4.0), 0.0, 1e-12);
+  nl.alpha1 = 20.0;
+  EXPECT_NEAR(condition23_margin(nl, 30.0, 4.0), 20.0 * 2.0 - 30.0, 1e-12);
+}
+
+// Interval gains: the margin over a box of α1 contains the margin at every α1 of the box, and
+// V3' over boxes of (α1, ζ) contains the double value at their points.
+TEST(InnerLoopLyapunovTest, IntervalGainsEncloseEveryPointOfTheBox) {
+  NlsefGainsOf<Interval> box;
+  box.alpha1 = Interval(10.0, 20.0);
+  const Interval m = condition23_margin(box, Interval(30.0), Interval(4.0));
+  EsoGainsOf<Interval> eso_box;
+  eso_box.beta1 = Interval(1.0e3, 2.0e3);
+  for (double a : {10.0, 12.5, 17.0, 20.0}) {
+    NlsefGains nl;
+    nl.alpha1 = a;
+    const double point = condition23_margin(nl, 30.0, 4.0);
+    EXPECT_LE(m.lo(), point);
+    EXPECT_GE(m.hi(), point);
+    for (double b1 : {1.0e3, 1.5e3, 2.0e3}) {
+      EsoGains eso;
+      eso.beta1 = b1;
+      const double v = inner_loop_v3_dot_closed_form(eso, nl, 0.3, 1.2, -0.01);
+      const Interval vi = inner_loop_v3_dot_closed_form(eso_box, box, Interval(0.3), Interval(1.2),
+                                                        Interval(-0.01));
+      EXPECT_LE(vi.lo(), v);
+      EXPECT_GE(vi.hi(), v);
+    }
+  }
 }
 
 }  // namespace

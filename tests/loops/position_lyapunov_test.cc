@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/position_lyapunov.h"
+#include "loops/position_lyapunov.h"
 
 #include <gtest/gtest.h>
 
