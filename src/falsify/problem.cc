@@ -8,6 +8,7 @@
 #include "control/error_systems.h"
 #include "core/error.h"
 #include "falsify/error_system.h"
+#include "loops/inner_loop.h"
 #include "loops/inner_loop_lyapunov.h"
 #include "loops/position_lyapunov.h"
 #include "lyapunov/subsystems.h"
@@ -17,7 +18,6 @@
 namespace qc {
 
 namespace {
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kDegPerRad = 180.0 / kPi;
 /// The value of an objective whose domain no sample reached (v1dot with no sample at the
 /// radius, v3dot with none outside ζ0*): below every value a sample can give, and finite so
@@ -299,30 +299,20 @@ Evaluation evaluate_error_system(const FalsifyProblem& pr, const Disturbance& di
 
 // ---- inner loop --------------------------------------------------------------------------------
 
-/// Runs the real ADRC inner loop with f' = d(t); returns the rows analyse_inner_series needs.
+/// Runs the sampled inner loop (loops/inner_loop.h) with f' = d(t) from rest, ESO at z = 0;
+/// returns the rows analyse_inner_series needs.
 std::vector<InnerSeriesRow> run_inner(const InnerLoopSetup& s, const Disturbance& dist) {
   const double T = s.sample_period_s;
   const long n = std::lround(s.horizon_s / T);
   std::vector<InnerSeriesRow> rows;
   rows.reserve(std::size_t(n + 1));
-  AdrcAxisController ctl(s.params, T, false);
-  ctl.reset();
-  const double wv = kTwoPi * s.v_frequency_hz;
-  double x1 = 0.0;
+  InnerLoopStepper loop(inner_loop_options(s));
   for (long k = 0; k <= n; ++k) {
     const double t = double(k) * T;
-    const double v = s.v_amplitude * std::sin(wv * t);
-    const double v_dot = s.v_amplitude * wv * std::cos(wv * t);
-    const double f = s.f0 + dist.integral(t);
-    const AxisCommand c = ctl.step_rate(v, x1);  // (20) from z[k], then ESO update (16)-(17)
-    const double zeta = v - c.z1;
-    const double e1 = c.z1 - x1;
-    rows.push_back({t, v, v_dot, x1, c.z1, c.z2, f, zeta, e1, c.z2 - f, inner_loop_v3(zeta),
-                    inner_loop_v3_dot_closed_form(s.params.eso, s.params.nlsef, zeta, v_dot, e1),
-                    std::numeric_limits<double>::quiet_NaN()});
-    // Plant (14) over [t, t+T] with u held, exact: ∫f = f0·T + ∫∫ω over the period.
-    const double f_integral = s.f0 * T + (dist.integral2(t + T) - dist.integral2(t));
-    x1 = inner_loop_plant_zoh_step(x1, f_integral, s.b_true, c.torque_Nm, T);
+    // f = f0 + ∫ω, and the plant's ∫f = f0·T + ∫∫ω over the period (exact).
+    const InnerLoopForcingOf<double> forcing{s.f0 + dist.integral(t),
+                                             s.f0 * T + (dist.integral2(t + T) - dist.integral2(t))};
+    rows.push_back(inner_series_row(s.params, loop.step(k, forcing)));
   }
   return rows;
 }
@@ -432,6 +422,15 @@ std::vector<ResponseRow> response(const FalsifyProblem& problem, const std::vect
     }
   }
   return out;
+}
+
+InnerLoopOptions inner_loop_options(const InnerLoopSetup& s) {
+  InnerLoopOptions o;
+  o.params = s.params;
+  o.b_true = s.b_true;
+  o.sample_period_s = s.sample_period_s;
+  o.reference = {s.v_amplitude, s.v_frequency_hz, 0.0};
+  return o;
 }
 
 }  // namespace qc

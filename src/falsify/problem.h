@@ -25,6 +25,7 @@
 #include "control/position_law.h"
 #include "falsify/closed_loop.h"
 #include "falsify/disturbance_class.h"
+#include "loops/inner_loop.h"
 
 namespace qc {
 
@@ -73,6 +74,10 @@ struct InnerLoopSetup {
   double zeta0 = 0.05;          ///< the ζ0 asked of (23) [rad/s]
   int eso_error_component = 1;  ///< peak-eso-error: 1 for |e1|, 2 for |e2|
 };
+
+/// The sampled inner loop's options of a set-up (loops/inner_loop.h): its gains, b, T and
+/// v(t) = A_v sin(2π F_v t).
+InnerLoopOptions inner_loop_options(const InnerLoopSetup& s);
 
 /// A problem. `threshold` is the claim's bound (value > threshold: counterexample); NaN means
 /// the objective's default (v1dot, v3dot: 0; m1: α1·fal(ζ0), i.e. (23) with the configured α1

@@ -15,6 +15,7 @@
 #include "core/scalar.h"
 #include "falsify/error_system.h"
 #include "loops/inner_loop_lyapunov.h"
+#include "loops/inner_loop.h"
 #include "lyapunov/sinusoid.h"
 
 namespace qc {
@@ -126,23 +127,21 @@ std::array<S, 4> advance_piece(const FalsifyProblem& pr, const Grid& g, long pie
     }
     return {e[0], e[1], x[2], x[3]};
   }
-  const InnerLoopSetup& in = pr.inner;
   const double T = g.dt;
-  const double wv = kTwoPi * in.v_frequency_hz;
-  AdrcAxisControllerOf<S> ctl(in.params.template cast<S>(), S(T), false);
-  ctl.reset(x[1], x[2]);
-  S x1 = x[0], f = x[3];
+  InnerLoopStepperOf<S> loop(inner_loop_options(pr.inner));
+  loop.reset({x[0], x[1], x[2]});
+  S f = x[3];
   for (long s = 0; s < count; ++s) {
-    const double t = double(k0 + s) * T;
-    const double v = in.v_amplitude * std::sin(wv * t);
-    const AxisCommandOf<S> c = ctl.step_rate(S(v), x1);  // (20) from z[k], then (16)-(17)
+    const long k = k0 + s;
+    const double t = double(k) * T;
     // f' = ω linear on the period: ω(t) = c0 + slope·(t - t_piece); exact integrals.
     const S w_start = S(c0 + slope * (t - t_piece));
     const std::array<S, 2> integrals = linear_piece_integrals<S>(w_start, slope, T);
-    x1 = inner_loop_plant_zoh_step(x1, S(f * T + integrals[1]), S(in.b_true), c.torque_Nm, T);
+    loop.step(k, {f, S(f * T + integrals[1])});  // (20), (16)-(17), then the plant (14)
     f = S(f + integrals[0]);
   }
-  return {x1, ctl.eso().z1(), ctl.eso().z2(), f};
+  const InnerLoopStateOf<S> end = loop.state();
+  return {end.x1, end.z1, end.z2, f};
 }
 
 /// The objective's quantity at sample k of state x (see the file comment).
@@ -150,16 +149,23 @@ template <class S>
 S end_quantity(const FalsifyProblem& pr, const Grid& g, long k, const std::array<S, 4>& x) {
   if (pr.system == FalsifySystem::kErrorSystem) return x[0];
   const InnerLoopSetup& in = pr.inner;
-  const double t = double(k) * g.dt;
-  const double wv = kTwoPi * in.v_frequency_hz;
-  const S e1 = S(x[1] - x[0]);  // z1 - x1
+  const InnerLoopOptions o = inner_loop_options(in);
+  InnerLoopSampleOf<S> at;  // the sample's state (no command is needed)
+  at.t_s = double(k) * g.dt;
+  at.v = o.reference.v(at.t_s);
+  at.v_dot = o.reference.v_dot(at.t_s);
+  at.x1 = x[0];
+  at.z1 = x[1];
+  at.z2 = x[2];
+  at.f = x[3];
+  const std::array<S, 2> e = inner_loop_eso_errors(at);
   switch (pr.objective) {
     case FalsifyObjective::kPeakEsoError:
-      return in.eso_error_component == 1 ? e1 : S(x[2] - x[3]);  // e2 = z2 - f
+      return in.eso_error_component == 1 ? e[0] : e[1];
     case FalsifyObjective::kM1:
-      return S(inner_loop_drive(in.params.eso, S(in.v_amplitude * wv * std::cos(wv * t)), e1));
-    default:  // zeta-peak: ζ = v - z1
-      return S(in.v_amplitude * std::sin(wv * t) - x[1]);
+      return S(inner_loop_drive(in.params.eso, S(at.v_dot), e[0]));
+    default:  // zeta-peak
+      return inner_loop_zeta(at);
   }
 }
 
@@ -434,7 +440,6 @@ S sinusoid_end_quantity(const FalsifyProblem& pr, const Grid& g, const std::vect
   }
   const InnerLoopSetup& in = pr.inner;
   const double T = g.dt;
-  const double wv = kTwoPi * in.v_frequency_hz;
   const auto f_of = [&](double t) {  // f = f0 + ∫ω and ∫f, closed forms
     S f = S(in.f0), fi = S(in.f0 * t);
     for (std::size_t j = 0; j + 2 < p.size(); j += 3) {
@@ -443,19 +448,16 @@ S sinusoid_end_quantity(const FalsifyProblem& pr, const Grid& g, const std::vect
     }
     return std::array<S, 2>{f, fi};
   };
-  AdrcAxisControllerOf<S> ctl(in.params.template cast<S>(), S(T), false);
-  ctl.reset();
-  S x1 = S(0.0);
+  InnerLoopStepperOf<S> loop(inner_loop_options(in));
   std::array<S, 2> now = f_of(0.0);
   const long last = objective_sample(pr, g);
   for (long k = 0; k < last; ++k) {
-    const double t = double(k) * T;
-    const AxisCommandOf<S> c = ctl.step_rate(S(in.v_amplitude * std::sin(wv * t)), x1);
-    const std::array<S, 2> next = f_of(t + T);
-    x1 = inner_loop_plant_zoh_step(x1, S(next[1] - now[1]), S(in.b_true), c.torque_Nm, T);
+    const std::array<S, 2> next = f_of(double(k) * T + T);
+    loop.step(k, {now[0], S(next[1] - now[1])});
     now = next;
   }
-  return end_quantity<S>(pr, g, last, {x1, ctl.eso().z1(), ctl.eso().z2(), now[0]});
+  const InnerLoopStateOf<S> end = loop.state();
+  return end_quantity<S>(pr, g, last, {end.x1, end.z1, end.z2, now[0]});
 }
 
 /// Single shooting for the sinusoids class: the class's parameters (A_j, F_j, φ_j) are the

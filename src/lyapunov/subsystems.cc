@@ -5,14 +5,11 @@
 #include <limits>
 
 #include "control/error_systems.h"
+#include "loops/inner_loop.h"
 #include "loops/inner_loop_lyapunov.h"
 #include "lyapunov/sinusoid.h"
 
 namespace qc {
-
-namespace {
-constexpr double kTwoPi = 2.0 * kPi;
-}  // namespace
 
 void ErrorSystemStats::merge(const ErrorSystemStats& o) {
   samples += o.samples;
@@ -52,6 +49,21 @@ double OmegaSignal::bound() const {
   return b;
 }
 
+InnerLoopOptions inner_loop_options(const InnerLoopRun& run) {
+  InnerLoopOptions o;
+  o.params = run.params;
+  o.b_true = run.b_true;
+  o.sample_period_s = run.sample_period_s;
+  o.reference = {run.v_amplitude, run.v_frequency_hz, run.v_phase_rad};
+  return o;
+}
+
+InnerSeriesRow inner_series_row(const AdrcAxisParams& params, const InnerLoopSample& s) {
+  const InnerLoopObservables o = inner_loop_observables(params, s);
+  return {s.t_s, s.v,    s.v_dot, s.x1, s.z1, s.z2, s.f, o.zeta, o.e1, o.e2,
+          o.v3,  o.v3_dot_closed, kNaN};
+}
+
 InnerLoopStats run_inner_loop(const InnerLoopRun& run, std::vector<InnerSeriesRow>* series) {
   std::vector<InnerSeriesRow> local;
   std::vector<InnerSeriesRow>& rows = series != nullptr ? *series : local;
@@ -59,27 +71,15 @@ InnerLoopStats run_inner_loop(const InnerLoopRun& run, std::vector<InnerSeriesRo
   const double T = run.sample_period_s;
   const long n = std::lround(run.horizon_s / T);
   rows.reserve(std::size_t(n + 1));
-  AdrcAxisController ctl(run.params, T, false);
-  ctl.reset();
+  InnerLoopStepper loop(inner_loop_options(run));
   // The ESO starts from z = 0 as in the simulator (notes §3); the sampled x1(0) and f(0)
   // make the initial observer errors e1(0) = -x1(0), e2(0) = -f(0).
-  const double wv = kTwoPi * run.v_frequency_hz;
-  double x1 = run.x1_0;
+  loop.reset({run.x1_0, 0.0, 0.0});
   for (long k = 0; k <= n; ++k) {
     const double t = double(k) * T;
-    const double v = run.v_amplitude * std::sin(wv * t + run.v_phase_rad);
-    const double v_dot = run.v_amplitude * wv * std::cos(wv * t + run.v_phase_rad);
-    const double f = run.disturbance.f(t);
-    const AxisCommand c = ctl.step_rate(v, x1);  // (20) from z[k], then ESO update (16)-(17)
-    const double zeta = v - c.z1;
-    const double e1 = c.z1 - x1;
-    rows.push_back(
-        {t, v, v_dot, x1, c.z1, c.z2, f, zeta, e1, c.z2 - f, inner_loop_v3(zeta),
-         inner_loop_v3_dot_closed_form(run.params.eso, run.params.nlsef, zeta, v_dot, e1), kNaN});
-    // Plant (14) over [t, t+T] with u held: x1 += ∫ f + b_true·u·T (exact).
-    x1 = inner_loop_plant_zoh_step(
-        x1, run.disturbance.f_integral(t + T) - run.disturbance.f_integral(t), run.b_true,
-        c.torque_Nm, T);
+    const InnerLoopForcingOf<double> forcing{
+        run.disturbance.f(t), run.disturbance.f_integral(t + T) - run.disturbance.f_integral(t)};
+    rows.push_back(inner_series_row(run.params, loop.step(k, forcing)));
   }
   return analyse_inner_series(rows, run.params, run.settle_s, run.zeta0_target, run.trajectory);
 }

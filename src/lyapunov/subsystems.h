@@ -6,8 +6,8 @@
 ///  (a) the position error system (7)-(9) alone, RK4 at a fixed step, optionally with an
 ///      additive acceleration perturbation d: x̃1' = x̃2, x̃2' = τ - ẍ^d + d;
 ///  (b) the ADRC inner loop (14)-(20) alone: plant x1' = f + b_true·u with f' = ω(t) bounded,
-///      controlled by the real qc::AdrcAxisController::step_rate sampled at T with zero-order
-///      hold (the code the simulator runs);
+///      the sampled loop of loops/inner_loop.h (the real qc::AdrcAxisController::step_rate
+///      sampled at T with zero-order hold, the code the simulator runs);
 ///  (c) the full closed loop of qc::simulate (sim/closed_loop.h), read through its observer.
 
 #include <array>
@@ -19,6 +19,7 @@
 
 #include "control/attitude.h"
 #include "control/error_systems.h"
+#include "loops/inner_loop.h"
 #include "core/simd_scalar.h"
 #include "loops/position_lyapunov.h"
 #include "sim/closed_loop.h"
@@ -360,8 +361,15 @@ struct InnerLoopStats {
   bool finite = true;
 };
 
-/// Runs one inner-loop trajectory: the real AdrcAxisController::step_rate at T, plant
-/// x1' = f(t) + b_true·u integrated exactly over each held interval.
+/// The loop's options of a run (gains, b, T and the reference v(t)).
+InnerLoopOptions inner_loop_options(const InnerLoopRun& run);
+
+/// A sample of the loop and its observables as one row of the series.
+InnerSeriesRow inner_series_row(const AdrcAxisParams& params, const InnerLoopSample& s);
+
+/// Runs one inner-loop trajectory: the sampled loop of loops/inner_loop.h (the real
+/// AdrcAxisController::step_rate at T, plant x1' = f(t) + b_true·u integrated exactly over
+/// each held interval) driven by run.disturbance.
 InnerLoopStats run_inner_loop(const InnerLoopRun& run,
                               std::vector<InnerSeriesRow>* series = nullptr);
 
