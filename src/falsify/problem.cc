@@ -7,7 +7,7 @@
 
 #include "control/error_systems.h"
 #include "core/error.h"
-#include "falsify/error_system.h"
+#include "loops/error_system.h"
 #include "loops/inner_loop.h"
 #include "loops/inner_loop_lyapunov.h"
 #include "loops/position_lyapunov.h"

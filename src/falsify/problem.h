@@ -5,7 +5,7 @@
 /// objective is a function of the class's parameter vector p, maximised by the search
 /// (falsify/search.h); every evaluation is one simulation with the project's own code:
 ///  - error-system (axis x, y, z): (7)-(9) with additive acceleration disturbance d(t)
-///    (falsify/error_system.h over qc::position_error_accel_perturbed of control/error_systems.h,
+///    (loops/error_system.h over qc::position_error_accel_perturbed of control/error_systems.h,
 ///    Odeint RK4 at a fixed step);
 ///  - inner-loop (axis roll, pitch, yaw): the real qc::AdrcAxisController::step_rate at T on the
 ///    plant (14) x1' = f + b·u with f' = ω(t) = d(t), (14) integrated exactly over each held

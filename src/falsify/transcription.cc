@@ -13,7 +13,7 @@
 #include "core/autodiff.h"
 #include "core/error.h"
 #include "core/scalar.h"
-#include "falsify/error_system.h"
+#include "loops/error_system.h"
 #include "loops/inner_loop_lyapunov.h"
 #include "loops/inner_loop.h"
 #include "lyapunov/sinusoid.h"

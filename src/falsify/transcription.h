@@ -9,7 +9,7 @@
 /// |d_{j+1} - d_j| <= R·Δ as linear constraints). The states at the piece boundaries are variables
 /// tied by the defects x_{j+1} - Φ_j(x_j, controls of piece j) = 0, where Φ_j runs the piece with
 /// the project's own templated equations on an AD scalar:
-///  - error-system: the RK4 step of falsify/error_system.h over (7)-(9) with d additive
+///  - error-system: the RK4 step of loops/error_system.h over (7)-(9) with d additive
 ///    (state x̃1, x̃2);
 ///  - inner-loop: the real qc::AdrcAxisControllerOf (ESO (16)-(17) forward Euler, NLSEF (20))
 ///    at T on the plant (14) with f' = d, (14) stepped exactly by

@@ -3,7 +3,8 @@
 /// @file
 /// The trajectories along which the Lyapunov claims are checked, one trajectory at a time and
 /// without storing it (each sample is checked as it is produced):
-///  (a) the position error system (7)-(9) alone, RK4 at a fixed step, optionally with an
+///  (a) the position error system (7)-(9) alone, RK4 at a fixed step (the one Odeint step of
+///      loops/error_system.h), optionally with an
 ///      additive acceleration perturbation d: x̃1' = x̃2, x̃2' = τ - ẍ^d + d;
 ///  (b) the ADRC inner loop (14)-(20) alone: plant x1' = f + b_true·u with f' = ω(t) bounded,
 ///      the sampled loop of loops/inner_loop.h (the real qc::AdrcAxisController::step_rate
@@ -19,6 +20,7 @@
 
 #include "control/attitude.h"
 #include "control/error_systems.h"
+#include "loops/error_system.h"
 #include "loops/inner_loop.h"
 #include "core/simd_scalar.h"
 #include "loops/position_lyapunov.h"
@@ -168,7 +170,7 @@ CandidateValueOf<Fast<W>> candidate_lanes(const Candidate& c, const ErrorPointOf
 
 }  // namespace detail
 
-/// Simulates `L` trajectories of the error system in lockstep with RK4 and checks `candidate`
+/// Simulates `L` trajectories of the error system in lockstep with Odeint's RK4 and checks `candidate`
 /// at every sample. All runs must share gains, step, horizon, perturbation and radius (they
 /// differ in the initial state). The lanes are qc::Fast<W> (W = L rounded up to 2, padded
 /// with copies of lane 0; W/2 SSE2 registers per quantity, whose dependency chains
@@ -194,10 +196,7 @@ void run_error_system_lanes(const ErrorSystemRun* runs, const Candidate& candida
   const D radius = splat<2>(run0.origin_radius);
   const long n = std::lround(run0.horizon_s / h);
   // x̃2' = τ - ẍ^d (+ d): the error system (7)-(9) of control/error_systems.h, on every lane
-  // at once (RK4 stages 2-4 below; stage 1 reuses the arctangents V1 needs).
-  const auto accel = [&g, d](const V& x1, const V& x2) {
-    return position_error_accel_perturbed(g, x1, x2, d);
-  };
+  // at once (stage 1 below reuses the arctangents V1 needs; stages 2-4 are Odeint's).
   V e1, e2;
   for (int j = 0; j < W; ++j) {
     const ErrorSystemRun& r = runs[j < L ? j : 0];
@@ -257,15 +256,12 @@ void run_error_system_lanes(const ErrorSystemRun* runs, const Candidate& candida
       e2_km1[p] = x2;
     }
     if (k == n) break;
-    // RK4 stages 2-4 (each operation covers every lane: the lanes' chains interleave).
-    const V k2x = e2 + 0.5 * h * a1;
-    const V k2v = accel(e1 + 0.5 * h * e2, k2x);
-    const V k3x = e2 + 0.5 * h * k2v;
-    const V k3v = accel(e1 + 0.5 * h * k2x, k3x);
-    const V k4x = e2 + h * k3v;
-    const V k4v = accel(e1 + h * k3x, k4x);
-    e1 = e1 + h / 6.0 * (e2 + 2.0 * k2x + 2.0 * k3x + k4x);
-    e2 = e2 + h / 6.0 * (a1 + 2.0 * k2v + 2.0 * k3v + k4v);
+    // RK4 stages 2-4: Odeint's runge_kutta4 from stage 1 above (loops/error_system.h, the
+    // step falsify/ takes too); each operation covers every lane, so the chains interleave.
+    const std::array<V, 2> next = error_system_rk4_step_from<V>(
+        g, {e1, e2}, {e2, a1}, t, h, [&d](double) -> const V& { return d; });
+    e1 = next[0];
+    e2 = next[1];
   }
   for (int i = 0; i < L; ++i) {
     const int p = i / 2, j = i % 2;

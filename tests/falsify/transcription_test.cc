@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 #include "core/scalar.h"
-#include "falsify/error_system.h"
+#include "loops/error_system.h"
 
 namespace qc {
 namespace {
