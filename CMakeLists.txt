@@ -47,6 +47,9 @@ if(QUADCERT_DEV_EXCLUDE)
   list(FILTER QC_LIB_SOURCES EXCLUDE REGEX "${QUADCERT_DEV_EXCLUDE}")
 endif()
 add_library(quadcert_lib STATIC ${QC_LIB_SOURCES})
+# The AVX2 block of the Lyapunov checker: see the comment at the top of the file.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/lyapunov/error_system_block.cc
+                            PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 target_include_directories(quadcert_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(quadcert_lib PUBLIC
   QUADCERT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"

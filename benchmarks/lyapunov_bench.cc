@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "lyapunov/error_system_block.h"
 #include "lyapunov/lyapunov_check.h"
 #include "scenario/scenario.h"
 
@@ -30,32 +31,48 @@ void BM_ErrorSystemTrajectory(benchmark::State& state) {
 }
 BENCHMARK(BM_ErrorSystemTrajectory)->Unit(benchmark::kMillisecond);
 
-/// kErrorSystemLanes (16) trajectories in lockstep on one core (what the checker does per job).
-/// Before the SIMD rewrite (scalar lanes, 4 of them): ~88 ns per RK4 step and trajectory; now
-/// ~50 ns (8 fast atan and 2 fast log1p per step and lane are ~37 ns of it).
+/// The path a benchmark argument names: 0 SSE2, 1 AVX2 (skipped where the processor lacks it).
+bool select_path(benchmark::State& state, qc::SimdPath& path) {
+  path = state.range(0) == 0 ? qc::SimdPath::kSse2 : qc::SimdPath::kAvx2;
+  if (path == qc::SimdPath::kAvx2 && !qc::simd_avx2_available()) {
+    state.SkipWithError("no AVX2 on this processor");
+    return false;
+  }
+  return true;
+}
+
+/// kErrorSystemLanes (16) trajectories in lockstep on one core (what the checker does per job),
+/// on SSE2 (argument 0: packs of 2 lanes) and AVX2 (argument 1: packs of 4). Before the SIMD
+/// rewrite (scalar lanes, 4 of them): ~88 ns per RK4 step and trajectory; on SSE2 ~50 ns (8 fast
+/// atan and 2 fast log1p per step and lane are ~37 ns of it).
 void BM_ErrorSystemLockstepLanes(benchmark::State& state) {
   const qc::Scenario s{};
   qc::LyapunovCheckOptions o;
+  qc::SimdPath path{};
+  if (!select_path(state, path)) return;
   long j = 0;
   for (auto _ : state) {
     qc::ErrorSystemRun runs[qc::kErrorSystemLanes];
     qc::ErrorSystemStats out[qc::kErrorSystemLanes];
     for (int i = 0; i < qc::kErrorSystemLanes; ++i)
       runs[i] = qc::error_system_run(s, o, 0, j++ % 256);
-    qc::run_error_system_lanes<qc::kErrorSystemLanes>(runs, qc::V1Candidate{runs[0].gains}, out);
+    qc::run_error_system_block(runs, qc::V1Candidate{runs[0].gains}, out, nullptr, 100, path);
     benchmark::DoNotOptimize(out);
   }
   state.counters["trajectories_per_s"] = benchmark::Counter(
       double(state.iterations()) * qc::kErrorSystemLanes, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ErrorSystemLockstepLanes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ErrorSystemLockstepLanes)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-/// 10,000 idealised x error-system trajectories on all cores (the issue's target: well under 10 s;
-/// about 5 s on this machine's two cores, 9.6-15 s before the SIMD rewrite).
+/// 10,000 idealised x error-system trajectories on all cores, on SSE2 (argument 0) and AVX2
+/// (argument 1) (issue 15's target: under 3 s on this machine's two cores; about 5 s on SSE2,
+/// 9.6-15 s before the SIMD rewrite).
 void BM_TenThousandErrorSystemTrajectoriesAllCores(benchmark::State& state) {
   const qc::Scenario s{};
   qc::LyapunovCheckOptions o;
   o.samples = 10000;
+  qc::SimdPath path{};
+  if (!select_path(state, path)) return;
   for (auto _ : state) {
     // Only the x axis: run the trajectories through the same worker pool as the checker by
     // selecting the ideal systems and timing the x share (one third of the error-system jobs).
@@ -70,7 +87,8 @@ void BM_TenThousandErrorSystemTrajectoriesAllCores(benchmark::State& state) {
         for (long j; (j = next.fetch_add(L)) < 10000;) {
           qc::ErrorSystemRun runs[L];
           for (int i = 0; i < L; ++i) runs[i] = qc::error_system_run(s, o, 0, j + i);
-          qc::run_error_system_lanes<L>(runs, qc::V1Candidate{runs[0].gains}, &out[std::size_t(j)]);
+          qc::run_error_system_block(runs, qc::V1Candidate{runs[0].gains}, &out[std::size_t(j)],
+                                     nullptr, 100, path);
         }
       });
     }
@@ -81,6 +99,8 @@ void BM_TenThousandErrorSystemTrajectoriesAllCores(benchmark::State& state) {
       benchmark::Counter(10000.0 * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TenThousandErrorSystemTrajectoriesAllCores)
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime();

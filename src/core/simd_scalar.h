@@ -33,10 +33,13 @@
 
 namespace qc {
 
-/// `N` doubles as one GCC vector (N = 2: one SSE2 register). D: the doubles, I: lane masks
-/// (a comparison gives all-ones or zero lanes), U: the unsigned bit patterns. Only N = 2 is
-/// defined: GCC lowers comparisons and selects of wider vectors lane by lane without AVX, so
-/// wider packs are arrays of these (qc::Fast).
+/// `N` doubles as one GCC vector (N = 2: one SSE2 register; N = 4: one AVX register). D: the
+/// doubles, I: lane masks (a comparison gives all-ones or zero lanes), U: the unsigned bit
+/// patterns. Wider packs are arrays of these (qc::Fast). N = 4 is only for code compiled for
+/// AVX2 (a function with __attribute__((target("avx2"))) that inlines everything it calls,
+/// chosen at run time: lyapunov/subsystems.cc): without AVX, GCC lowers comparisons and
+/// selects of 32-byte vectors lane by lane. AVX2 without FMA rounds every operation as SSE2
+/// does, so both give the same bits.
 template <int N>
 struct SimdTypes;
 template <>
@@ -44,6 +47,12 @@ struct SimdTypes<2> {
   typedef double D __attribute__((vector_size(16)));
   typedef std::int64_t I __attribute__((vector_size(16)));
   typedef std::uint64_t U __attribute__((vector_size(16)));
+};
+template <>
+struct SimdTypes<4> {
+  typedef double D __attribute__((vector_size(32)));
+  typedef std::int64_t I __attribute__((vector_size(32)));
+  typedef std::uint64_t U __attribute__((vector_size(32)));
 };
 template <int N>
 using SimdD = typename SimdTypes<N>::D;
@@ -174,21 +183,24 @@ inline FastAtanReal operator-(FastAtanReal a, FastAtanReal b) { return a.v - b.v
 inline FastAtanReal operator*(FastAtanReal a, FastAtanReal b) { return a.v * b.v; }
 inline FastAtanReal operator-(FastAtanReal a) { return -a.v; }
 
-/// `N` lanes of doubles (N even, N/2 SSE2 registers) whose atan and log1p are atan_fast_lanes
-/// and log1p_fast_lanes: the templated equations run on it unchanged (a double operand is
-/// broadcast to every lane). Every operation covers all N/2 registers, so the registers'
+/// `N` lanes of doubles (N a multiple of the pack width PW: N/PW registers of PW = 2 (SSE2) or
+/// 4 (AVX, see SimdTypes) lanes) whose atan and log1p are atan_fast_lanes and
+/// log1p_fast_lanes: the templated equations run on it unchanged (a double operand is
+/// broadcast to every lane). Every operation covers all N/PW registers, so the registers'
 /// dependency chains interleave (the arctangent chain of one register is latency bound).
-template <int N>
+template <int N, int PW = 2>
 struct Fast {
-  static_assert(N >= 2 && N % 2 == 0, "Fast<N>: N even");
-  static constexpr int kParts = N / 2;
-  using Part = SimdD<2>;
+  static_assert(PW == 2 || PW == 4, "Fast<N, PW>: packs of 2 (SSE2) or 4 (AVX) lanes");
+  static_assert(N >= PW && N % PW == 0, "Fast<N, PW>: N a multiple of PW");
+  static constexpr int kParts = N / PW;
+  static constexpr int kPackWidth = PW;
+  using Part = SimdD<PW>;
   Part part[kParts];
   Fast(double x = 0.0) {  // NOLINT: implicit, like a scalar
-    for (Part& p : part) p = splat<2>(x);
+    for (Part& p : part) p = splat<PW>(x);
   }
-  double lane(int j) const { return part[j / 2][j % 2]; }
-  void set_lane(int j, double x) { part[j / 2][j % 2] = x; }
+  double lane(int j) const { return part[j / PW][j % PW]; }
+  void set_lane(int j, double x) { part[j / PW][j % PW] = x; }
   template <class F>
   static Fast map(const Fast& a, F f) {
     Fast r;
@@ -202,13 +214,13 @@ struct Fast {
     return r;
   }
   friend Fast atan(const Fast& x) {
-    return map(x, [](Part p) { return atan_fast_lanes<2>(p); });
+    return map(x, [](Part p) { return atan_fast_lanes<PW>(p); });
   }
   friend Fast abs(const Fast& x) {
-    return map(x, [](Part p) { return abs_lanes<2>(p); });
+    return map(x, [](Part p) { return abs_lanes<PW>(p); });
   }
   friend Fast log1p(const Fast& x) {
-    return map(x, [](Part p) { return log1p_fast_lanes<2>(p); });
+    return map(x, [](Part p) { return log1p_fast_lanes<PW>(p); });
   }
   friend Fast operator+(const Fast& a, const Fast& b) {
     return map(a, b, [](Part p, Part q) { return p + q; });

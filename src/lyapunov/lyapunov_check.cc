@@ -9,8 +9,9 @@
 #include "core/format.h"
 #include "core/interrupt.h"
 #include "core/parallel.h"
-#include "lyapunov/closed_loop_run.h"
 #include "loops/inner_loop_lyapunov.h"
+#include "lyapunov/closed_loop_run.h"
+#include "lyapunov/error_system_block.h"
 #include "model/plant.h"
 #include "sim/closed_loop.h"
 
@@ -83,8 +84,7 @@ LyapunovCheckResult run_lyapunov_check(const ClosedLoopSetup& scenario,
         ErrorSystemRun runs[kErrorSystemLanes];
         for (int i = 0; i < kErrorSystemLanes; ++i)
           runs[i] = error_system_run(scenario, o, ref.axis, ref.j + i);
-        run_error_system_lanes<kErrorSystemLanes>(runs, cand, &err[std::size_t(idx)], nullptr, pts,
-                                                  o.heat_map_stride);
+        run_error_system_block(runs, cand, &err[std::size_t(idx)], pts, o.heat_map_stride);
       } else {
         for (long j = ref.j; j < n; ++j) {
           err[std::size_t(idx + j - ref.j)] =

@@ -60,8 +60,8 @@ InnerLoopOptions inner_loop_options(const InnerLoopRun& run) {
 
 InnerSeriesRow inner_series_row(const AdrcAxisParams& params, const InnerLoopSample& s) {
   const InnerLoopObservables o = inner_loop_observables(params, s);
-  return {s.t_s, s.v,    s.v_dot, s.x1, s.z1, s.z2, s.f, o.zeta, o.e1, o.e2,
-          o.v3,  o.v3_dot_closed, kNaN};
+  return {s.t_s, s.v,  s.v_dot,         s.x1, s.z1, s.z2, s.f, o.zeta, o.e1,
+          o.e2,  o.v3, o.v3_dot_closed, kNaN};
 }
 
 InnerLoopStats run_inner_loop(const InnerLoopRun& run, std::vector<InnerSeriesRow>* series) {

@@ -20,9 +20,9 @@
 
 #include "control/attitude.h"
 #include "control/error_systems.h"
+#include "core/simd_scalar.h"
 #include "loops/error_system.h"
 #include "loops/inner_loop.h"
-#include "core/simd_scalar.h"
 #include "loops/position_lyapunov.h"
 #include "sim/closed_loop.h"
 
@@ -121,21 +121,21 @@ struct ErrorSeriesRow {
 
 namespace detail {
 
-/// Per-lane MaxTracker of two lanes: the best key and what the tracker reports of it; a lane
-/// takes a sample when `take` is set and its key is larger (first one on ties, as MaxTracker).
-/// `ValueIsKey` = +1 or -1: the reported value is ±key (no value kept), 0: kept.
-template <int ValueIsKey = 0>
-struct MaxTrackerPair {
-  using D = SimdD<2>;
-  D key = splat<2>(-std::numeric_limits<double>::infinity());
-  D t = splat<2>(kNaN), e1 = splat<2>(kNaN), e2 = splat<2>(kNaN), value = splat<2>(kNaN);
-  void offer(SimdI<2> take, D k, D t_s, D x1, D x2, D val) {
-    const SimdI<2> m = take & (k > key);
-    key = select<2>(m, k, key);
-    t = select<2>(m, t_s, t);
-    e1 = select<2>(m, x1, e1);
-    e2 = select<2>(m, x2, e2);
-    if constexpr (ValueIsKey == 0) value = select<2>(m, val, value);
+/// Per-lane MaxTracker of one pack of PW lanes: the best key and what the tracker reports of
+/// it; a lane takes a sample when `take` is set and its key is larger (first one on ties, as
+/// MaxTracker). `ValueIsKey` = +1 or -1: the reported value is ±key (no value kept), 0: kept.
+template <int ValueIsKey = 0, int PW = 2>
+struct MaxTrackerPack {
+  using D = SimdD<PW>;
+  D key = splat<PW>(-std::numeric_limits<double>::infinity());
+  D t = splat<PW>(kNaN), e1 = splat<PW>(kNaN), e2 = splat<PW>(kNaN), value = splat<PW>(kNaN);
+  void offer(SimdI<PW> take, D k, D t_s, D x1, D x2, D val) {
+    const SimdI<PW> m = take & (k > key);
+    key = select<PW>(m, k, key);
+    t = select<PW>(m, t_s, t);
+    e1 = select<PW>(m, x1, e1);
+    e2 = select<PW>(m, x2, e2);
+    if constexpr (ValueIsKey == 0) value = select<PW>(m, val, value);
   }
   /// Lane `j` as a MaxTracker (no sample taken: the default one).
   MaxTracker lane(int j, long trajectory) const {
@@ -150,13 +150,15 @@ struct MaxTrackerPair {
   }
 };
 
-/// Calls a candidate on `W` lanes: directly if it accepts qc::Fast<W>, else lane by lane.
-template <int W, class Candidate>
-CandidateValueOf<Fast<W>> candidate_lanes(const Candidate& c, const ErrorPointOf<Fast<W>>& p) {
-  if constexpr (std::is_invocable_v<const Candidate&, const ErrorPointOf<Fast<W>>&>) {
+/// Calls a candidate on the lanes of V = qc::Fast<W, PW>: directly if it accepts V, else lane by
+/// lane.
+template <class V, class Candidate>
+CandidateValueOf<V> candidate_lanes(const Candidate& c, const ErrorPointOf<V>& p) {
+  constexpr int W = V::kParts * V::kPackWidth;
+  if constexpr (std::is_invocable_v<const Candidate&, const ErrorPointOf<V>&>) {
     return c(p);
   } else {
-    CandidateValueOf<Fast<W>> r;
+    CandidateValueOf<V> r;
     for (int j = 0; j < W; ++j) {
       const CandidateValue cj = c(ErrorPoint{p.e1.lane(j), p.e2.lane(j), p.atan_s.lane(j),
                                              p.atan_w.lane(j), p.accel.lane(j)});
@@ -170,30 +172,31 @@ CandidateValueOf<Fast<W>> candidate_lanes(const Candidate& c, const ErrorPointOf
 
 }  // namespace detail
 
-/// Simulates `L` trajectories of the error system in lockstep with Odeint's RK4 and checks `candidate`
-/// at every sample. All runs must share gains, step, horizon, perturbation and radius (they
-/// differ in the initial state). The lanes are qc::Fast<W> (W = L rounded up to 2, padded
-/// with copies of lane 0; W/2 SSE2 registers per quantity, whose dependency chains
-/// interleave); every lane runs the same instructions, so a trajectory's results do not
-/// depend on L or on its lane. No allocation unless a sink is given: `series` receives lane
-/// 0's rows, `points` (an array of L vectors) every `point_stride`-th (x̃1, x̃2, V') of each
-/// lane.
-template <int L, class Candidate>
+/// Simulates `L` trajectories of the error system in lockstep with Odeint's RK4 and checks
+/// `candidate` at every sample. All runs must share gains, step, horizon, perturbation and radius
+/// (they differ in the initial state). The lanes are qc::Fast<W, PW> (W = L rounded up to PW,
+/// padded with copies of lane 0; W/PW registers of PW lanes per quantity, whose dependency
+/// chains interleave; PW = 2 is SSE2, PW = 4 needs a caller compiled for AVX2, see
+/// run_error_system_block); every lane runs the same instructions, so a trajectory's results
+/// do not depend on L, on its lane or on PW. No allocation unless a sink is given: `series`
+/// receives lane 0's rows, `points` (an array of L vectors) every `point_stride`-th
+/// (x̃1, x̃2, V') of each lane.
+template <int L, class Candidate, int PW = 2>
 void run_error_system_lanes(const ErrorSystemRun* runs, const Candidate& candidate,
                             ErrorSystemStats* out, std::vector<ErrorSeriesRow>* series = nullptr,
                             std::vector<std::array<double, 3>>* points = nullptr,
                             long point_stride = 100) {
-  static_assert(L >= 1 && (L == 1 || L % 2 == 0), "lanes: 1 or even");
-  constexpr int W = L < 2 ? 2 : L;  // lanes computed
-  constexpr int P = W / 2;          // SSE2 registers per quantity
-  using V = Fast<W>;
-  using D = SimdD<2>;
-  using I = SimdI<2>;
+  static_assert(L >= 1 && (L == 1 || L % PW == 0), "lanes: 1 or a multiple of the pack width");
+  constexpr int W = L < PW ? PW : L;  // lanes computed
+  constexpr int P = W / PW;           // registers per quantity
+  using V = Fast<W, PW>;
+  using D = SimdD<PW>;
+  using I = SimdI<PW>;
   const ErrorSystemRun& run0 = runs[0];
   const PositionAxisGains& g = run0.gains;
   const double h = run0.step_s;
   const V d = run0.accel_perturbation;
-  const D radius = splat<2>(run0.origin_radius);
+  const D radius = splat<PW>(run0.origin_radius);
   const long n = std::lround(run0.horizon_s / h);
   // x̃2' = τ - ẍ^d (+ d): the error system (7)-(9) of control/error_systems.h, on every lane
   // at once (stage 1 below reuses the arctangents V1 needs; stages 2-4 are Odeint's).
@@ -203,35 +206,35 @@ void run_error_system_lanes(const ErrorSystemRun* runs, const Candidate& candida
     e1.set_lane(j, r.e1_0);
     e2.set_lane(j, r.e2_0);
   }
-  const D nan = splat<2>(kNaN), zero = splat<2>(0.0);
-  const I all = I{-1, -1};
+  const D nan = splat<PW>(kNaN), zero = splat<PW>(0.0);
+  const I none = I{}, all = ~none;
   D v_km2[P], v_km1[P], closed_km1[P], e1_km1[P], e2_km1[P], max_abs_closed[P];
   I finite[P], away[P];
   for (int p = 0; p < P; ++p) {
     v_km2[p] = v_km1[p] = closed_km1[p] = e1_km1[p] = e2_km1[p] = nan;
     max_abs_closed[p] = zero;
     finite[p] = all;
-    away[p] = I{0, 0};
+    away[p] = none;
   }
-  detail::MaxTrackerPair<-1> v_nonpositive[P];  // key -V, value V
-  detail::MaxTrackerPair<1> vdot_max[P];        // key = value = V'
-  detail::MaxTrackerPair<> vdot_nonneg_norm[P], disagreement[P];
+  detail::MaxTrackerPack<-1, PW> v_nonpositive[P];  // key -V, value V
+  detail::MaxTrackerPack<1, PW> vdot_max[P];        // key = value = V'
+  detail::MaxTrackerPack<0, PW> vdot_nonneg_norm[P], disagreement[P];
   for (long k = 0; k <= n; ++k) {
     const double t = double(k) * h;
-    const D tv = splat<2>(t), tv_prev = splat<2>(t - h);
+    const D tv = splat<PW>(t), tv_prev = splat<PW>(t - h);
     // Stage 1 at the current state: its two arctangents give the acceleration of (9) and
     // serve V and V' (each evaluated once).
     const V as = atan(sliding_argument(g, e1, e2));
     const V aw = atan(velocity_argument(g, e2));
     const V a1 = position_law_from_atans(g, as, aw, 0.0) + d;
     const CandidateValueOf<V> cv =
-        detail::candidate_lanes<W>(candidate, ErrorPointOf<V>{e1, e2, as, aw, a1});
+        detail::candidate_lanes<V>(candidate, ErrorPointOf<V>{e1, e2, as, aw, a1});
     for (int p = 0; p < P; ++p) {
       const D x1 = e1.part[p], x2 = e2.part[p];
       const D v = cv.v.part[p], dot = cv.dot_along.part[p], closed = cv.closed.part[p];
       finite[p] &= ((v - v) == zero) & ((dot - dot) == zero);
-      const D norm = fmax_lanes<2>(abs_lanes<2>(x1), abs_lanes<2>(x2));
-      max_abs_closed[p] = fmax_lanes<2>(max_abs_closed[p], abs_lanes<2>(closed));
+      const D norm = fmax_lanes<PW>(abs_lanes<PW>(x1), abs_lanes<PW>(x2));
+      max_abs_closed[p] = fmax_lanes<PW>(max_abs_closed[p], abs_lanes<PW>(closed));
       const I is_away = norm > radius;
       away[p] -= is_away;  // a true lane is -1
       v_nonpositive[p].offer(is_away, -v, tv, x1, x2, v);
@@ -240,14 +243,14 @@ void run_error_system_lanes(const ErrorSystemRun* runs, const Candidate& candida
       if (k >= 2) {
         const D diff = (v - v_km2[p]) / (2.0 * h);  // central difference at k-1, error O(h²)
         const D dev = closed_km1[p] - diff;
-        disagreement[p].offer(all, abs_lanes<2>(dev), tv_prev, e1_km1[p], e2_km1[p], dev);
+        disagreement[p].offer(all, abs_lanes<PW>(dev), tv_prev, e1_km1[p], e2_km1[p], dev);
         if (series != nullptr && p == 0) (*series)[std::size_t(k - 1)].differenced = diff[0];
       }
       if (series != nullptr && p == 0)
         series->push_back({t, x1[0], x2[0], v[0], dot[0], closed[0], kNaN});
       if (points != nullptr && k % point_stride == 0) {
-        for (int j = 0; j < 2 && 2 * p + j < L; ++j)
-          points[2 * p + j].push_back({x1[j], x2[j], dot[j]});
+        for (int j = 0; j < PW && PW * p + j < L; ++j)
+          points[PW * p + j].push_back({x1[j], x2[j], dot[j]});
       }
       v_km2[p] = v_km1[p];
       v_km1[p] = v;
@@ -264,7 +267,7 @@ void run_error_system_lanes(const ErrorSystemRun* runs, const Candidate& candida
     e2 = next[1];
   }
   for (int i = 0; i < L; ++i) {
-    const int p = i / 2, j = i % 2;
+    const int p = i / PW, j = i % PW;
     const long traj = runs[i].trajectory;
     ErrorSystemStats& st = out[i];
     st = ErrorSystemStats{};
