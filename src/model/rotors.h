@@ -8,10 +8,15 @@
 ///
 /// with w_i = Ω_i². Allocation inverts this map exactly, clamps each w_i to [0, Ω_max²], and the
 /// plant receives the force and torques of the clamped speeds (Figure 1: "assigned to four
-/// brushless DC motors").
+/// brushless DC motors"). Written once on the scalar type: `double` (simulation), AD (gradients)
+/// and intervals (enclosures, see clamp_speed_sq for what the clamp does on each).
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <type_traits>
 
+#include "core/scalar.h"
 #include "model/vehicle.h"
 
 namespace qc {
@@ -37,17 +42,95 @@ Wrench<S> wrench_from_speed_sq(const RotorParams& r, const std::array<S, 4>& w) 
 }
 
 /// The exact inverse of wrench_from_speed_sq (no clamping): the w_i that produce `cmd`.
-std::array<double, 4> speed_sq_from_wrench(const RotorParams& r, const Wrench<double>& cmd);
+template <class S>
+std::array<S, 4> speed_sq_from_wrench(const RotorParams& r, const Wrench<S>& cmd) {
+  const S s = cmd.thrust_N / r.thrust_coeff_N_s2;                         // Σ w
+  const S a = cmd.torque_Nm[0] / (r.arm_length_m * r.thrust_coeff_N_s2);  // w4 - w2
+  const S b = cmd.torque_Nm[1] / (r.arm_length_m * r.thrust_coeff_N_s2);  // w3 - w1
+  const S c = cmd.torque_Nm[2] / r.drag_coeff_N_m_s2;                     // -w1+w2-w3+w4
+  const S odd = 0.5 * (s - c);                                            // w1 + w3
+  const S even = 0.5 * (s + c);                                           // w2 + w4
+  return {S(0.5 * (odd - b)), S(0.5 * (even - a)), S(0.5 * (odd + b)), S(0.5 * (even + a))};
+}
 
-/// Result of allocating a commanded wrench to the four rotors.
-struct Allocation {
-  std::array<double, 4> speed_rad_s{};  ///< Ω_i after clamping [rad/s]
-  Wrench<double> applied{};             ///< wrench of the clamped speeds [N], [N·m]
-  double gyro_speed_rad_s = 0.0;        ///< Ω_r = -Ω1 + Ω2 - Ω3 + Ω4 [rad/s]
-  bool saturated = false;               ///< true when any w_i was clamped
+/// One squared speed clamped to [0, w_max] [rad²/s²], and whether the clamp (possibly) acted.
+template <class S>
+struct ClampedSpeedSq {
+  S value{};
+  bool clamped = false;
 };
 
-/// Solves the mixing for w_i, clamps each to [0, Ω_max²] and returns the applied wrench.
-Allocation allocate(const RotorParams& r, const Wrench<double>& cmd);
+/// w clamped to [0, w_max] on scalar `S`:
+///  - double: std::clamp; a NaN command stays NaN (so that the simulator's divergence check
+///    sees it), and `clamped` is w != clamp(w) (true for NaN);
+///  - interval: the image of the clamp over the interval, [clamp(lo), clamp(hi)] (the clamp is
+///    monotone), so an interval straddling 0 or w_max gives the hull of the clamped and the
+///    unclamped part; `clamped` is "possibly clamped" (some point of w lies outside [0, w_max]);
+///  - AD: clamped on the value; a clamped result is the bound as a constant (derivative zero),
+///    an unclamped one keeps its derivatives (at a bound itself, the one-sided derivative of the
+///    unclamped side).
+template <class S>
+ClampedSpeedSq<S> clamp_speed_sq(const S& w, double w_max) {
+  ClampedSpeedSq<S> out;
+  if constexpr (std::is_same_v<S, double>) {
+    out.value = std::isnan(w) ? w : std::clamp(w, 0.0, w_max);
+    out.clamped = out.value != w;
+  } else if constexpr (IntervalScalar<S>) {
+    out.value = min(max(w, S(0.0)), S(w_max));
+    out.clamped = certainly_lt(lower_point(w), S(0.0)) || certainly_lt(S(w_max), upper_point(w));
+  } else {
+    const double v = value_of(w);
+    if (v < 0.0) {
+      out.value = S(0.0);
+      out.clamped = true;
+    } else if (v > w_max) {
+      out.value = S(w_max);
+      out.clamped = true;
+    } else {
+      out.value = w;
+      out.clamped = std::isnan(v);
+    }
+  }
+  return out;
+}
+
+/// Result of allocating a commanded wrench to the four rotors, on scalar `S`.
+template <class S>
+struct AllocationOf {
+  std::array<S, 4> speed_rad_s{};  ///< Ω_i after clamping [rad/s]
+  Wrench<S> applied{};             ///< wrench of the clamped speeds [N], [N·m]
+  S gyro_speed_rad_s{};            ///< Ω_r = -Ω1 + Ω2 - Ω3 + Ω4 [rad/s]
+  /// True when any w_i was clamped; on an interval scalar "possibly saturated": some point of
+  /// the commanded box needs a clamp (false means no point does).
+  bool saturated = false;
+};
+using Allocation = AllocationOf<double>;
+
+/// Solves the mixing for w_i, clamps each to [0, Ω_max²] (clamp_speed_sq) and returns the
+/// applied wrench of the clamped speeds and Ω_r, on scalar `S`. On an interval scalar the result
+/// encloses the allocation of every point of `cmd`.
+template <class S>
+AllocationOf<S> allocate(const RotorParams& r, const Wrench<S>& cmd) {
+  using std::sqrt;
+  const std::array<S, 4> w_cmd = speed_sq_from_wrench(r, cmd);
+  const double w_max = r.max_speed_rad_s * r.max_speed_rad_s;
+  AllocationOf<S> out;
+  std::array<S, 4> w{};
+  for (int i = 0; i < 4; ++i) {
+    const ClampedSpeedSq<S> c = clamp_speed_sq(w_cmd[i], w_max);
+    w[i] = c.value;
+    if (c.clamped) out.saturated = true;
+    out.speed_rad_s[i] = sqrt(w[i]);
+  }
+  out.applied = wrench_from_speed_sq(r, w);
+  const auto& o = out.speed_rad_s;
+  out.gyro_speed_rad_s = -o[0] + o[1] - o[2] + o[3];
+  return out;
+}
+
+/// allocate on `double` (a non-template overload, so that a braced wrench converts).
+inline Allocation allocate(const RotorParams& r, const Wrench<double>& cmd) {
+  return allocate<double>(r, cmd);
+}
 
 }  // namespace qc

@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/autodiff.h"
+#include "core/interval.h"
 
 namespace qc {
 namespace {
@@ -63,6 +68,129 @@ TEST(RotorsTest, NegativeThrustClampsToZeroSpeeds) {
   const Allocation a = allocate(RotorParams{}, {-1.0, {0.0, 0.0, 0.0}});
   EXPECT_TRUE(a.saturated);
   EXPECT_DOUBLE_EQ(a.applied.thrust_N, 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Allocation on AD and intervals (the same template as on double).
+
+/// Hover thrust of the default vehicle, m·g [N], and its squared speed per rotor mg/(4 k_f).
+constexpr double kHoverThrustN = 0.5 * 9.81;
+
+Wrench<Interval> box(const Wrench<double>& lo, const Wrench<double>& hi) {
+  Wrench<Interval> w;
+  w.thrust_N = Interval(lo.thrust_N, hi.thrust_N);
+  for (int i = 0; i < 3; ++i) w.torque_Nm[i] = Interval(lo.torque_Nm[i], hi.torque_Nm[i]);
+  return w;
+}
+
+// GIVEN boxes of commanded wrenches: around hover (no clamp), straddling w2 = 0 (a roll torque
+// near 2·L·k_f·w_hover = 0.3066 N·m), straddling w_i = Ω_max² for every rotor (thrust near
+// 4·k_f·Ω_max² = 19.2 N), straddling zero thrust, and one wholly beyond the roll limit
+// WHEN they are allocated on intervals
+// THEN every output encloses the double allocation of random points of the box, and the
+// interval's saturated flag is true whenever some sampled point saturates (possibly saturated).
+TEST(RotorsTest, IntervalAllocationContainsTheDoubleAllocationOfEveryPointOfTheBox) {
+  const RotorParams r{};
+  struct Case {
+    const char* name;
+    Wrench<double> lo, hi;
+    bool expect_possibly_saturated;
+  };
+  const Case cases[] = {
+      {"hover", {4.8, {-0.01, -0.01, -0.001}}, {5.0, {0.01, 0.01, 0.001}}, false},
+      {"straddles w2 = 0", {4.905, {0.29, -0.001, 0.0}}, {4.905, {0.32, 0.001, 0.0}}, true},
+      {"straddles w_max", {18.5, {-0.001, 0.0, -0.001}}, {20.0, {0.001, 0.0, 0.001}}, true},
+      {"straddles zero thrust", {-0.5, {0.0, 0.0, 0.0}}, {0.5, {0.0, 0.0, 0.0}}, true},
+      {"beyond the roll limit", {4.9, {5.0, 0.0, 0.0}}, {4.91, {6.0, 0.0, 0.0}}, true},
+  };
+  std::mt19937_64 rng(20240611);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto pick = [&](double lo, double hi) { return lo + u(rng) * (hi - lo); };
+  for (const Case& c : cases) {
+    const AllocationOf<Interval> a = allocate(r, box(c.lo, c.hi));
+    EXPECT_EQ(a.saturated, c.expect_possibly_saturated) << c.name;
+    for (int n = 0; n < 2000; ++n) {
+      Wrench<double> p;
+      p.thrust_N = pick(c.lo.thrust_N, c.hi.thrust_N);
+      for (int i = 0; i < 3; ++i) p.torque_Nm[i] = pick(c.lo.torque_Nm[i], c.hi.torque_Nm[i]);
+      const Allocation d = allocate(r, p);
+      ASSERT_TRUE(a.applied.thrust_N.contains(d.applied.thrust_N)) << c.name;
+      for (int i = 0; i < 3; ++i)
+        ASSERT_TRUE(a.applied.torque_Nm[i].contains(d.applied.torque_Nm[i])) << c.name << i;
+      for (int i = 0; i < 4; ++i)
+        ASSERT_TRUE(a.speed_rad_s[i].contains(d.speed_rad_s[i])) << c.name << i;
+      ASSERT_TRUE(a.gyro_speed_rad_s.contains(d.gyro_speed_rad_s)) << c.name;
+      if (d.saturated) {
+        ASSERT_TRUE(a.saturated) << c.name;
+      }
+    }
+  }
+}
+
+// A box straddling a clamp bound gives the hull of the clamped and unclamped parts: with a
+// roll torque box straddling w2 = 0, rotor 2's speed interval starts at exactly 0 (the clamp)
+// and reaches the unclamped sqrt(w2) of the lower torque; with a thrust box straddling w_max
+// every speed interval ends at exactly Ω_max.
+TEST(RotorsTest, IntervalClampOfABoxStraddlingABoundIsTheHull) {
+  const RotorParams r{};
+  const Wrench<double> lo{4.905, {0.29, 0.0, 0.0}}, hi{4.905, {0.32, 0.0, 0.0}};
+  const AllocationOf<Interval> a = allocate(r, box(lo, hi));
+  EXPECT_EQ(a.speed_rad_s[1].lo(), 0.0);
+  const double w2_at_lo = speed_sq_from_wrench(r, lo)[1];
+  ASSERT_GT(w2_at_lo, 0.0);
+  EXPECT_TRUE(a.speed_rad_s[1].contains(std::sqrt(w2_at_lo)));
+  const AllocationOf<Interval> b =
+      allocate(r, box({18.5, {0.0, 0.0, 0.0}}, {20.0, {0.0, 0.0, 0.0}}));
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(b.speed_rad_s[i].hi(), r.max_speed_rad_s) << i;
+  // The thrust of four rotors at Ω_max, up to the outward rounding of k_f·Σw.
+  EXPECT_DOUBLE_EQ(b.applied.thrust_N.hi(),
+                   4.0 * r.thrust_coeff_N_s2 * r.max_speed_rad_s * r.max_speed_rad_s);
+}
+
+// AD through the allocation, against the mixing's hand derivatives. Unclamped at hover:
+// w_i = F/(4 k_f) + ..., so ∂Ω_i/∂F = 1/(8 k_f Ω_i) and ∂F_applied/∂F = 1. With a roll torque
+// beyond the limit (w2 < 0 and w4 > Ω_max², both clamped), rotors 2 and 4 are constants:
+// ∂M1_applied/∂M1 = 0, ∂Ω2/∂F = ∂Ω4/∂F = 0, and the thrust comes from w1 + w3 = F/(2 k_f) + ...
+// alone: ∂F_applied/∂F = k_f·2·(1/(4 k_f)) = 1/2.
+TEST(RotorsTest, AutoDiffAllocationHasTheMixingDerivativesAndZeroWhereClamped) {
+  const RotorParams r{};
+  const auto seeded = [](double thrust, double roll) {
+    Wrench<AutoDiff> w;
+    w.thrust_N = make_variable(thrust, 2, 0);
+    w.torque_Nm = {make_variable(roll, 2, 1), AutoDiff(0.0), AutoDiff(0.0)};
+    return w;
+  };
+  const AllocationOf<AutoDiff> hover = allocate(r, seeded(kHoverThrustN, 0.0));
+  EXPECT_FALSE(hover.saturated);
+  EXPECT_NEAR(hover.applied.thrust_N.derivative(0), 1.0, 1e-12);
+  EXPECT_NEAR(hover.applied.torque_Nm[0].derivative(1), 1.0, 1e-12);
+  for (int i = 0; i < 4; ++i) {
+    const double omega = hover.speed_rad_s[i].value();
+    EXPECT_NEAR(hover.speed_rad_s[i].derivative(0), 1.0 / (8.0 * r.thrust_coeff_N_s2 * omega),
+                1e-9 / (8.0 * r.thrust_coeff_N_s2 * omega));
+  }
+  const AllocationOf<AutoDiff> sat = allocate(r, seeded(kHoverThrustN, 5.0));
+  EXPECT_TRUE(sat.saturated);
+  EXPECT_EQ(sat.applied.torque_Nm[0].derivative(1), 0.0);
+  EXPECT_EQ(sat.speed_rad_s[1].derivative(0), 0.0);
+  EXPECT_EQ(sat.speed_rad_s[3].derivative(0), 0.0);
+  EXPECT_NEAR(sat.applied.thrust_N.derivative(0), 0.5, 1e-12);
+  // The values are the double allocation's.
+  const Allocation d = allocate(r, Wrench<double>{kHoverThrustN, {5.0, 0.0, 0.0}});
+  EXPECT_EQ(sat.applied.thrust_N.value(), d.applied.thrust_N);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(sat.speed_rad_s[i].value(), d.speed_rad_s[i]);
+}
+
+// A NaN command stays NaN on double (the simulator's divergence check sees it) and counts as
+// saturated; on AD the value stays NaN as well.
+TEST(RotorsTest, NanCommandStaysNan) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Allocation d = allocate(RotorParams{}, Wrench<double>{nan, {0.0, 0.0, 0.0}});
+  EXPECT_TRUE(std::isnan(d.applied.thrust_N));
+  EXPECT_TRUE(d.saturated);
+  const AllocationOf<AutoDiff> a =
+      allocate(RotorParams{}, Wrench<AutoDiff>{AutoDiff(nan), {0.0, 0.0, 0.0}});
+  EXPECT_TRUE(std::isnan(a.applied.thrust_N.value()));
 }
 
 }  // namespace
