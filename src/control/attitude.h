@@ -108,6 +108,20 @@ struct AxisCommandOf {
 };
 using AxisCommand = AxisCommandOf<double>;
 
+/// The value of a telemetry field that has no value (the PID baseline's ESO state z1, z2): NaN
+/// on `double` and AD; on an interval scalar, which cannot hold NaN, the whole line [-∞, +∞]
+/// (it says nothing).
+template <class S>
+S no_estimate() {
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if constexpr (IntervalScalar<S>) {
+    return S(-kInf, kInf);
+  } else {
+    return S(kNan);
+  }
+}
+
 /// The ADRC controller of one axis on scalar `S`: (24) -> (20) with the ESO (16)-(17).
 template <class S>
 class AdrcAxisControllerOf {
@@ -187,8 +201,8 @@ class PidAxisControllerOf {
     has_previous_ = true;
     AxisCommandOf<S> c;
     c.rate_ref_rad_s = rate_ref_rad_s;
-    c.z1 = S(std::numeric_limits<double>::quiet_NaN());
-    c.z2 = S(std::numeric_limits<double>::quiet_NaN());
+    c.z1 = no_estimate<S>();
+    c.z2 = no_estimate<S>();
     c.torque_Nm =
         params_.rate_kp * error + params_.rate_ki * integral_ + params_.rate_kd * derivative;
     return c;

@@ -7,12 +7,15 @@
 /// ρ' = 0 at the first sample, so that no measured angle is differentiated. For the yaw axis
 /// the error and the target increment are wrapped to (-π, π].
 
+#include <cmath>
 #include <string>
 #include <type_traits>
 
 #include "control/gain_scalar.h"
 #include "core/angles.h"
 #include "core/error.h"
+#include "core/format.h"
+#include "core/interval.h"
 #include "core/scalar.h"
 
 namespace qc {
@@ -49,14 +52,34 @@ MixedScalar<G, S, P> outer_loop_pd(const OuterLoopGainsOf<G>& g, const S& error,
   return R(g.kp * (error + g.td * error_rate));  // (24)
 }
 
-/// An angle error wrapped to (-π, π] (core/angles.h's wrap_to_pi on `double`). On another
-/// scalar the wrapped point value plus (x - value_of(x)): the value is wrap_to_pi's and the
-/// derivative 1 (AD); an interval must be a point (value_of throws otherwise: an interval
-/// straddling ±π has no single shift). [rad]
+/// An angle error wrapped to (-π, π] (core/angles.h's wrap_to_pi on `double`), on scalar `S`:
+///  - AD: the wrapped point value plus (x - value_of(x)): the value is wrap_to_pi's and the
+///    derivative 1;
+///  - qc::Interval: every point of x is shifted by the same n·2π when wrap_to_pi picks the same
+///    n for both bounds (n is non-decreasing in x, so then for every point); the result is
+///    x - n·2π, as the hull of the shift by the double 2π that wrap_to_pi subtracts and by an
+///    enclosure of the exact 2π, so it encloses both. An interval whose bounds need different
+///    shifts straddles an odd multiple of π, where the wrap jumps by 2π: no interval of width
+///    below 2π encloses the image, and the function throws qc::NumericalFailure;
+///  - other interval scalars: must be points (value_of throws otherwise). [rad]
 template <class S>
 S wrap_angle_error(const S& x) {
   if constexpr (std::is_same_v<S, double>) {
     return wrap_to_pi(x);
+  } else if constexpr (std::is_same_v<S, Interval>) {
+    const double two_pi = 2.0 * kPi;  // the period wrap_to_pi uses
+    const auto shift_count = [two_pi](double v) {
+      return std::nearbyint((v - wrap_to_pi(v)) / two_pi);
+    };
+    const double n = shift_count(x.lo());
+    if (shift_count(x.hi()) != n) {
+      throw NumericalFailure("wrap_angle_error: the interval [" + format_number(x.lo()) + ", " +
+                             format_number(x.hi()) +
+                             "] straddles an odd multiple of pi, where the wrap jumps by 2 pi");
+    }
+    if (n == 0.0) return x;
+    const Interval count(n);
+    return hull(x - count * Interval(two_pi), x - count * (Interval(2.0) * pi_interval()));
   } else {
     const double v = value_of(x);
     return S(S(wrap_to_pi(v)) + (x - S(v)));

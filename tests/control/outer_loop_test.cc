@@ -103,5 +103,39 @@ TEST(OuterLoopTest, IntervalEnclosureContainsSampledPoints) {
   }
 }
 
+// The yaw wrap on intervals: every point of an interval is shifted by the same n·2π when its
+// bounds need the same n, so the interval result contains wrap_to_pi of every point; an
+// interval straddling an odd multiple of π (where the wrap jumps by 2π) throws.
+TEST(OuterLoopTest, IntervalWrapContainsTheWrapOfEveryPointAndRejectsAStraddleOfPi) {
+  std::mt19937_64 rng(314);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const double centre : {0.3, 3.0, -3.0, 6.2, -9.0, 2.0 * kPi, 40.0}) {
+    const Interval x(centre - 0.1, centre + 0.1);
+    const Interval w = wrap_angle_error(x);
+    EXPECT_LE(w.width(), x.width() * (1.0 + 1e-12)) << centre;
+    for (int i = 0; i < 1000; ++i) {
+      const double p = x.lo() + u(rng) * (x.hi() - x.lo());
+      ASSERT_TRUE(w.contains(wrap_to_pi(p))) << centre << " " << p;
+    }
+  }
+  EXPECT_EQ(wrap_angle_error(Interval(-0.5, 0.5)), Interval(-0.5, 0.5));  // no shift: exact
+  EXPECT_THROW(wrap_angle_error(Interval(3.1, 3.2)), NumericalFailure);
+  EXPECT_THROW(wrap_angle_error(Interval(-3.2, -3.1)), NumericalFailure);
+}
+
+// The wrapped PD step on intervals (the yaw axis) contains the double loop's, across the wrap.
+TEST(OuterLoopTest, WrappedIntervalLoopContainsTheDoubleLoopAcrossTheWrap) {
+  OuterLoopPd pd({1.0, 0.1}, 1e-3, true);
+  OuterLoopPdOf<Interval> pi(OuterLoopGains{1.0, 0.1}.cast<Interval>(), Interval(1e-3), true);
+  for (int k = 0; k < 50; ++k) {
+    // The target crosses π while the measured angle sits near -π: ε = ρ - angle ≈ 2π wraps.
+    const double target = kPi - 0.01 + 0.001 * k, angle = -kPi + 0.02, rate = 0.1;
+    const double v = pd.step(target, angle, rate);
+    const Interval vi =
+        pi.step(Interval(target), Interval(angle - 1e-6, angle + 1e-6), Interval(rate));
+    ASSERT_TRUE(vi.contains(v)) << k;
+  }
+}
+
 }  // namespace
 }  // namespace qc
