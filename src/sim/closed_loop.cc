@@ -11,6 +11,7 @@
 #include "core/format.h"
 #include "core/interrupt.h"
 #include "model/plant.h"
+#include "sim/closed_loop_stepper.h"
 #include "sim/integrator.h"
 
 namespace qc {
@@ -23,13 +24,6 @@ constexpr double kClaimStartS = 3.0;
 constexpr double kRmsStartS = 10.0;
 constexpr double kEsoSettleS = 1.0;
 constexpr double kRadToDeg = 180.0 / kPi;
-
-AttitudeController make_attitude(const ClosedLoopSetup& s) {
-  if (s.controller == AttitudeControllerKind::kAdrc) {
-    return make_adrc_attitude(s.adrc, s.sample_period_s);
-  }
-  return make_pid_attitude(s.pid, s.sample_period_s);
-}
 
 /// Accumulates the metrics over all samples.
 class MetricsAccumulator {
@@ -319,29 +313,47 @@ long sample_count(const ClosedLoopSetup& setup) {
   return std::max(1L, std::lround(setup.duration_s / setup.sample_period_s));
 }
 
+namespace {
+
+/// The record of a sample of the stepper (sim/closed_loop_stepper.h), for the log, the
+/// metrics, the divergence check and the observer.
+SampleRecord to_record(const ClosedLoopSample& s) {
+  const FlightCommand& cmd = s.command;
+  SampleRecord r;
+  r.t_s = s.t_s;
+  r.state = s.state;
+  r.ref_position_m = s.reference.position_m;
+  r.ref_velocity_m_s = s.reference.velocity_m_s;
+  r.ref_accel_m_s2 = s.reference.accel_m_s2;
+  r.virtual_accel = cmd.virtual_accel;
+  r.thrust_cmd_N = cmd.wrench.thrust_N;
+  r.target_angle_rad = cmd.target_angle_rad;
+  r.ext_force_N = s.load.force_N;
+  r.ext_torque_Nm = s.load.torque_Nm;
+  r.measured_angle_rad = s.measurement.angle_rad;
+  r.measured_rate_rad_s = s.measurement.rate_rad_s;
+  for (int i = 0; i < 3; ++i) {
+    r.rate_ref_rad_s[i] = cmd.axis[i].rate_ref_rad_s;
+    r.z1[i] = cmd.axis[i].z1;
+    r.z2[i] = cmd.axis[i].z2;
+    r.torque_cmd_Nm[i] = cmd.axis[i].torque_Nm;
+    r.torque_applied_Nm[i] = s.allocation.applied.torque_Nm[i];
+    r.f_true[i] = s.f_true[i];
+  }
+  r.thrust_applied_N = s.allocation.applied.thrust_N;
+  r.rotor_speed_rad_s = s.allocation.speed_rad_s;
+  r.saturated = s.allocation.saturated;
+  return r;
+}
+
+}  // namespace
+
 SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptions& options) {
-  scenario.validate();
   const auto wall_start = std::chrono::steady_clock::now();
+  // Validates the set-up, then makes the controller, reference and disturbance model.
+  ClosedLoopStepper loop(scenario, options.added_disturbance);
   const double T = scenario.sample_period_s;
   const long n_samples = sample_count(scenario);
-  const VehicleParams plant_params = true_vehicle(scenario);
-
-  FlightControllerParams fcp;
-  fcp.position = scenario.position;
-  fcp.nominal_mass_kg = scenario.vehicle.mass_kg;
-  fcp.gravity_m_s2 = scenario.vehicle.gravity_m_s2;
-  fcp.target_angle_form = scenario.target_angle_form;
-  FlightController controller(fcp, make_attitude(scenario));
-  ReferenceGenerator reference(scenario.reference);
-  DisturbanceModel disturbance(scenario.disturbance, T, options.added_disturbance);
-
-  PlantState<double> x{};
-  for (int i = 0; i < 3; ++i) {
-    x[kX + i] = scenario.initial.position_m[i];
-    x[kVx + i] = scenario.initial.velocity_m_s[i];
-    x[kPhi + i] = scenario.initial.angle_rad[i];
-    x[kPhiDot + i] = scenario.initial.rate_rad_s[i];
-  }
 
   SimulationResult result;
   result.planned_samples = n_samples;
@@ -350,7 +362,6 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
     result.log.reserve(static_cast<std::size_t>(n_samples / scenario.output.decimation + 2));
   }
   MetricsAccumulator metrics(T, scenario.vehicle.gravity_m_s2);
-  HeldInputPlant plant{&plant_params, &disturbance, {}};
   const bool has_observer = scenario.controller == AttitudeControllerKind::kAdrc;
   const double cos_max_tilt = std::cos(scenario.bounds.max_tilt_deg / kRadToDeg);
   const long progress_every = std::max(1L, n_samples / 100);
@@ -365,49 +376,9 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
 
   for (long k = 0; k < n_samples; ++k) {
     if (k % kSimulateInterruptPollSamples == 0) throw_if_interrupted();
-    const double t = double(k) * T;
-    const FlightReference ref = reference.at(t);
-    disturbance.advance_to_sample();
-
-    FlightMeasurement meas;
-    for (int i = 0; i < 3; ++i) {
-      meas.position_m[i] = x[kX + i];
-      meas.velocity_m_s[i] = x[kVx + i];
-      meas.angle_rad[i] = x[kPhi + i] + disturbance.angle_noise_rad()[i];
-      meas.rate_rad_s[i] = x[kPhiDot + i] + disturbance.rate_noise_rad_s()[i];
-    }
-    const FlightCommand cmd = controller.step(meas, ref);
-    const Allocation alloc = allocate(plant_params.rotors, cmd.wrench);
-    plant.input.wrench = alloc.applied;
-    plant.input.gyro_speed_rad_s = alloc.gyro_speed_rad_s;
-
-    // True total disturbance f[k] (notes §3).
-    PlantState<double> dx{};
-    plant(x, dx, t);
-    SampleRecord r;
-    r.t_s = t;
-    r.state = x;
-    r.ref_position_m = ref.position_m;
-    r.ref_velocity_m_s = ref.velocity_m_s;
-    r.ref_accel_m_s2 = ref.accel_m_s2;
-    r.virtual_accel = cmd.virtual_accel;
-    r.thrust_cmd_N = cmd.wrench.thrust_N;
-    r.target_angle_rad = cmd.target_angle_rad;
-    r.ext_force_N = disturbance.force_N(t);
-    r.ext_torque_Nm = disturbance.torque_Nm(t);
-    r.measured_angle_rad = meas.angle_rad;
-    r.measured_rate_rad_s = meas.rate_rad_s;
-    for (int i = 0; i < 3; ++i) {
-      r.rate_ref_rad_s[i] = cmd.axis[i].rate_ref_rad_s;
-      r.z1[i] = cmd.axis[i].z1;
-      r.z2[i] = cmd.axis[i].z2;
-      r.torque_cmd_Nm[i] = cmd.axis[i].torque_Nm;
-      r.torque_applied_Nm[i] = alloc.applied.torque_Nm[i];
-      r.f_true[i] = dx[kPhiDot + i] - scenario.adrc[i].eso.b0 * cmd.axis[i].torque_Nm;
-    }
-    r.thrust_applied_N = alloc.applied.thrust_N;
-    r.rotor_speed_rad_s = alloc.speed_rad_s;
-    r.saturated = alloc.saturated;
+    // Measure, control, allocate at t_k (the stepper), then record.
+    const ClosedLoopSample& sample = loop.begin_sample();
+    const SampleRecord r = to_record(sample);
 
     // Divergence: the plant state at the sample, then the observer state z[k] and command
     // u[k] the controller used (the first cause stops the run; the sample is logged).
@@ -415,6 +386,7 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
       stop(r, k, std::move(d), options.keep_log);
       break;
     }
+    const PlantState<double>& dx = sample.state_rate;
     metrics.add(r, {dx[kVx], dx[kVy], dx[kVz]});
     if (options.observer) options.observer(r);
     if (options.keep_log && k % scenario.output.decimation == 0) result.log.push_back(r);
@@ -422,7 +394,7 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
       options.progress(double(k) / double(n_samples));
 
     try {
-      integrate_interval(scenario.integrator, plant, x, t, T, &dx);
+      loop.finish_sample();  // integrate over [t_k, t_k + T] with the input held
     } catch (const NumericalFailure& e) {
       Divergence d;
       d.cause = "integration";

@@ -25,29 +25,11 @@ void IntegratorOptions::validate(const std::string& prefix) const {
   require_positive(prefix + ".rel_tol", rel_tol);
 }
 
-void HeldInputPlant::operator()(const PlantState<double>& x, PlantState<double>& dxdt,
-                                double t) const {
-  PlantInput<double> in = input;
-  if (disturbance != nullptr) {
-    in.force_N = disturbance->force_N(t);
-    in.torque_Nm = disturbance->torque_Nm(t);
-  }
-  plant_rhs(*vehicle, x, in, dxdt);
-}
-
 void integrate_interval(const IntegratorOptions& options, const HeldInputPlant& plant,
                         PlantState<double>& x, double t_s, double dt_s,
                         const PlantState<double>* dxdt_at_start) {
   if (options.method == IntegratorMethod::kRk4) {
-    odeint::runge_kutta4<PlantState<double>> stepper;
-    const double h = dt_s / options.substeps;
-    for (int i = 0; i < options.substeps; ++i) {
-      if (i == 0 && dxdt_at_start != nullptr) {
-        stepper.do_step(plant, x, *dxdt_at_start, t_s, h);
-      } else {
-        stepper.do_step(plant, x, t_s + i * h, h);
-      }
-    }
+    integrate_interval_rk4(options.substeps, plant, x, t_s, dt_s, dxdt_at_start);
     return;
   }
   auto stepper = odeint::make_controlled(options.abs_tol, options.rel_tol,
