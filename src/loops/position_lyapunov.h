@@ -8,7 +8,8 @@
 ///   V1 = m·Φ(s) + n·Φ(w) + ½·k·x̃2²                                    (Theorem 1, proof)
 ///   ∇V1 = (m·k·atan s,  m·l·atan s + n·l·atan w + k·x̃2)
 ///
-/// Along x̃1' = x̃2, x̃2' = a (any acceleration error a):  V1' = ∇V1 · (x̃2, a).
+/// Along x̃1' = x̃2, x̃2' = a (any acceleration error a):  V1' = ∇V1 · (x̃2, a); under (9) with a
+/// disturbance d, a = d - q with q = m·atan s + n·atan w (position_v1_dot_disturbed_given_q).
 /// Along (7)-(9), a = τ - ẍ^d = -m·atan s - n·atan w, and the proof's closed form is
 ///   V1' = -l·[m·atan s + n·atan w]² - k·n·x̃2·atan w                    (checked by
 ///   proofs/theorem1_check.cc and by hand in proofs/theorem1.md).
@@ -133,6 +134,36 @@ MixedScalar<G, S> position_v1_dot_closed_form_given_atan(const PositionAxisGains
   using R = MixedScalar<G, S>;
   const R q = g.m * atan_s + g.n * atan_w;
   return R(-g.l * square(q) - g.k * g.n * (abs(e2) * abs(atan_w)));
+}
+
+/// q = m·atan s + n·atan w from the two arctangents: minus the acceleration error that (9)
+/// commands, q = -(τ - ẍ^d) (position_law_from_atans at ẍ^d = 0; the negation is exact).
+template <class G, class S>
+MixedScalar<G, S> position_law_q_given_atans(const PositionAxisGainsOf<G>& g, const S& atan_s,
+                                             const S& atan_w) {
+  using R = MixedScalar<G, S>;
+  return R(-position_law_from_atans(g, atan_s, atan_w, 0.0));
+}
+
+/// V1' along (7)-(8) under (9) with an acceleration disturbance d added (x̃2' = τ - ẍ^d + d =
+/// d - q), written in q = position_law_q_given_atans and atan w. With ∇V1 = (m·k·atan s,
+/// l·q + k·x̃2) (position_v1_gradient_given_atans: m·l·atan s + n·l·atan w = l·q),
+///   V1' = m·k·atan s·x̃2 + (l·q + k·x̃2)·(d - q)
+///       = l·(-q² + d·q) + (d·k·x̃2 - k·n·|x̃2|·|atan w|)
+/// since m·atan s = q - n·atan w cancels the k·x̃2·q terms: the proof's closed form plus
+/// d·∂V1/∂x̃2 (and x̃2·atan(l·x̃2) = |x̃2|·|atan w| for l >= 0, as in the closed form).
+/// The one form of V1' under a disturbance: the certifier's sup over |d| <= D is the larger of
+/// d = ±D (V1' is affine in d). q enters only through the concave quadratic l·(-q² + d·q), so
+/// a caller that bounds V1' over a box can evaluate it at chosen q (its vertex d/2 clipped to
+/// the box's range of q, and the range's ends) on point intervals: bounds exact in q, much
+/// tighter than the plain enclosure, which takes -l·q² and l·d·q at different q
+/// (certify/v1_decrease.cc). The grouping of the terms is the one the certifier's bounds use.
+template <class G, class S>
+MixedScalar<G, S> position_v1_dot_disturbed_given_q(const PositionAxisGainsOf<G>& g, const S& e2,
+                                                    const S& q, const S& atan_w, const S& d) {
+  using std::abs;
+  using R = MixedScalar<G, S>;
+  return R(g.l * (-square(q) + d * q) + ((d * g.k) * e2 - (g.k * g.n) * (abs(e2) * abs(atan_w))));
 }
 
 /// The proof's closed form V1' = -l·[m·atan s + n·atan w]² - k·n·x̃2·atan w along (7)-(9).

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -106,6 +107,54 @@ TEST(PositionLyapunovIntervalTest, EvenFormsGiveTheTextbookDoubles) {
       const double textbook = -g.l * q * q - g.k * g.n * e2 * std::atan(w);
       EXPECT_NEAR(position_v1_dot_closed_form(g, e1, e2), textbook,
                   4e-16 * std::fabs(textbook) + 1e-300);
+    }
+  }
+}
+
+TEST(PositionLyapunovTest, DisturbedV1DotInQIsTheGradientAlongTheDisturbedSystem) {
+  // position_v1_dot_disturbed_given_q against ∇V1·(x̃2, τ - ẍ^d + d) (position_v1_dot_along),
+  // which never forms q: the cancellation of the k·x̃2·q terms is exact algebra, so the two
+  // agree to rounding.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  for (int i = 0; i < 2000; ++i) {
+    const double e1 = u(rng), e2 = u(rng), d = 0.2 * u(rng);
+    const double atan_s = std::atan(sliding_argument(kTable1X, e1, e2));
+    const double atan_w = std::atan(velocity_argument(kTable1X, e2));
+    const double q = position_law_q_given_atans(kTable1X, atan_s, atan_w);
+    const double form = position_v1_dot_disturbed_given_q(kTable1X, e2, q, atan_w, d);
+    const double along =
+        position_v1_dot_along(kTable1X, e1, e2, position_error_accel(kTable1X, e1, e2) + d);
+    EXPECT_NEAR(form, along, 1e-9 * (1.0 + std::fabs(along))) << e1 << ", " << e2;
+  }
+}
+
+TEST(PositionLyapunovTest, DisturbedV1DotOnABoxContainsItsValueAtRandomPointsOfTheBox) {
+  // On intervals of gains, state and d (q enclosed from the interval arctangents, as a plain
+  // enclosure), the form contains the double form at every sampled point of the box.
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto box = [&](double lo, double hi) {
+    const double a = lo + (hi - lo) * u(rng), b = lo + (hi - lo) * u(rng);
+    return Interval(std::min(a, b), std::max(a, b));
+  };
+  const auto at = [&](const Interval& x) { return x.lo() + x.width() * u(rng); };
+  for (int i = 0; i < 300; ++i) {
+    const PositionAxisGainsOf<Interval> g{box(1.0, 8.0), box(0.1, 1.0), box(1.0, 4.0),
+                                          box(4.0, 10.0)};
+    const Interval e1 = box(-3.0, 3.0), e2 = box(-3.0, 3.0), d = box(-0.5, 0.5);
+    const Interval atan_s = atan(sliding_argument(g, e1, e2));
+    const Interval atan_w = atan(velocity_argument(g, e2));
+    const Interval q = position_law_q_given_atans(g, atan_s, atan_w);
+    const Interval form = position_v1_dot_disturbed_given_q(g, e2, q, atan_w, d);
+    for (int k = 0; k < 20; ++k) {
+      const PositionAxisGains p{at(g.m), at(g.n), at(g.k), at(g.l)};
+      const double x1 = at(e1), x2 = at(e2), dd = at(d);
+      const double as = std::atan(sliding_argument(p, x1, x2));
+      const double aw = std::atan(velocity_argument(p, x2));
+      const double v =
+          position_v1_dot_disturbed_given_q(p, x2, position_law_q_given_atans(p, as, aw), aw, dd);
+      ASSERT_TRUE(form.contains(v)) << "[" << form.lo() << ", " << form.hi() << "] " << v;
     }
   }
 }
