@@ -54,10 +54,27 @@ struct MarginSpec {
   bool strict = true;   ///< > 0 (true) or >= 0 (false)
 };
 
+/// Where the key of a condition input is defined: by scenario/ (a number key of the scenario,
+/// scenarios/README.md; the config reader checks at start-up that it exists there, so that a
+/// renamed scenario key fails before any work) or by the condition itself (its own key, with a
+/// default in condition_defaults()).
+enum class InputSource { kScenario, kCondition };
+
 /// One value a condition reads, with its unit for axis labels and reports.
 struct ConditionInput {
   std::string key;   ///< scenario key or condition key
   std::string unit;  ///< SI unit, "-" for dimensionless
+  InputSource source = InputSource::kScenario;
+};
+
+/// How a condition's verdicts are reached. The engines and the CLI read it, never the name.
+enum class ConditionKind {
+  /// Interval enclosures over boxes, decided by the branch and bound (region.h): certified,
+  /// falsified or undecided.
+  kRigorous,
+  /// Simulation at the centres of a grid of cells (sampled_region.h): holds-on-samples or
+  /// falsified, never certified; what happens between samples is not known.
+  kSimulated,
 };
 
 /// Outcome of deciding one box.
@@ -91,6 +108,16 @@ class Condition {
   virtual std::string claim() const = 0;
   /// The values it reads, in the order of the vectors passed to evaluate().
   virtual std::vector<ConditionInput> inputs() const = 0;
+  /// How its verdicts are reached (default: rigorous).
+  virtual ConditionKind kind() const { return ConditionKind::kRigorous; }
+  /// For a simulated condition: grid cells per box dimension, one simulation at each centre
+  /// (sampled_region.h). Rigorous conditions are not sampled (default 0).
+  virtual int samples_per_axis() const { return 0; }
+  /// The verdict of a box or point where every margin holds: certified (rigorous) or
+  /// holds-on-samples (simulated).
+  Verdict holds_verdict() const {
+    return kind() == ConditionKind::kRigorous ? Verdict::kCertified : Verdict::kHoldsOnSamples;
+  }
   virtual std::vector<MarginSpec> margin_specs() const = 0;
   /// Margins in double (a point evaluation: fast, not rigorous).
   virtual std::vector<double> evaluate(const std::vector<double>& values) const = 0;

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// @file
-/// The conditions of `quadcert gain-region` (certify/condition.h says how a box is decided).
-/// Each one evaluates the project's templated equations, never a copy of them:
-///  - eso-condition: β2 - ¾·β1² > 0 per attitude axis, the sufficient condition the paper
-///    quotes from [30] after (19) (a condition on the gains, stated here once as the claim);
-///  - (the other conditions are listed by condition_names() with what they need).
+/// The conditions of `quadcert gain-region` by name (certify/condition.h says how a box is
+/// decided). Each lives in its own file and evaluates the project's templated equations, never
+/// a copy of them:
+///  - eso-linear-discrete, eso-discrete-roa, eso-condition: certify/eso_conditions.h;
+///  - theorem2-23: certify/theorem2_23.h;
+///  - position-saturation: certify/position_saturation.h;
+///  - v1-decrease: certify/v1_decrease.h;
+///  - performance (judged by simulation, ConditionKind::kSimulated): certify/performance.h.
 ///
 /// The attitude conditions read `attitude.<axis>.<gain>` for the axes they are built for;
 /// condition-specific values (limits, bounds) are keys `<condition_with_underscores>.<name>`
@@ -17,6 +20,7 @@
 #include <vector>
 
 #include "certify/condition.h"
+#include "certify/performance.h"
 
 namespace qc {
 
@@ -26,6 +30,8 @@ struct ConditionSettings {
   std::vector<std::string> attitude_axes{"roll"};
   /// Position axis ("x", "y", "z") of the single-axis position conditions (v1-decrease).
   std::string position_axis = "x";
+  /// Settings of the `performance` condition (judged by simulation, never certified).
+  PerformanceSettings performance;
 };
 
 /// Names of every condition gain-region knows, in the order of the issue.
@@ -37,7 +43,7 @@ std::unique_ptr<Condition> make_condition(const std::string& name,
                                           const ConditionSettings& settings);
 
 /// Default values of a condition's own keys (those that are not scenario keys), e.g.
-/// {"position_saturation.max_tilt_rad": 0.5}. Empty for conditions without own keys.
+/// {"position_saturation.max_tilt_deg": 90}. Empty for conditions without own keys.
 std::map<std::string, double> condition_defaults(const std::string& name);
 
 }  // namespace qc

@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "certify/gain_region.h"
 
-#include <cstdint>
-
+#include "certify/sampled_region.h"
 #include "core/error.h"
 
 namespace qc {
@@ -35,9 +34,6 @@ RegionOptions region_options_base(const GainRegionOptions& o) {
   return r;
 }
 
-/// The condition judged by simulation (certify/performance.h), not by make_condition.
-constexpr const char* kPerformance = "performance";
-
 }  // namespace
 
 RegionOptions region_options_for(const Condition& condition, const GainRegionOptions& o) {
@@ -59,12 +55,6 @@ void GainRegionOptions::validate() const {
           min_relative_width, "in (0, 1] (0 or absent: 1 / resolution)");
   require(threads >= 0, "threads", threads, ">= 0 (0: all cores)");
   for (const auto& name : conditions) {
-    if (name == kPerformance) {
-      const RegionOptions r = region_options_base(*this);
-      r.validate();
-      performance.validate(r.parameters.size());
-      continue;
-    }
     const auto c = make_condition(name, settings);
     const RegionOptions r = region_options_for(*c, *this);
     r.validate();
@@ -85,20 +75,17 @@ GainRegionResult run_gain_region(const GainRegionOptions& options,
   out.options = options;
   std::vector<RegionState> finished;  // states of the conditions decided so far
   for (std::size_t i = 0; i < options.conditions.size(); ++i) {
-    const std::string& name = options.conditions[i];
-    if (name == kPerformance) {
-      // Sampled by simulation, not by the branch and bound: it has no chunks and is sampled
-      // again on a resume; its place in the checkpoint is an empty finished state.
-      const RegionOptions r = region_options_base(options);
-      if (out.regions.empty()) out.options.parameters = r.parameters;
-      out.regions.push_back(sample_performance(options.performance, r));
-      out.claims.push_back(performance_claim(options.performance));
+    const auto c = make_condition(options.conditions[i], options.settings);
+    const RegionOptions r = region_options_for(*c, options);
+    if (out.regions.empty()) out.options.parameters = r.parameters;  // with units
+    if (c->kind() == ConditionKind::kSimulated) {
+      // Sampled, not decided by the branch and bound: it has no chunks and is sampled again
+      // on a resume; its place in the checkpoint is an empty finished state.
+      out.regions.push_back(sample_region(*c, r));
+      out.claims.push_back(c->claim());
       if (control.after_chunk) finished.emplace_back();
       continue;
     }
-    const auto c = make_condition(name, options.settings);
-    const RegionOptions r = region_options_for(*c, options);
-    if (out.regions.empty()) out.options.parameters = r.parameters;  // with units
     RegionRunControl rc;
     rc.exchange = control.exchange;
     if (control.resume != nullptr && i < control.resume->conditions.size()) {
@@ -118,51 +105,16 @@ GainRegionResult run_gain_region(const GainRegionOptions& options,
   }
   if (options.recheck && control.recheck_here) {
     for (std::size_t i = 0; i < options.conditions.size(); ++i) {
-      if (options.conditions[i] == kPerformance) {
-        out.rechecks.push_back(RecheckResult{});  // nothing certified
+      const auto c = make_condition(options.conditions[i], options.settings);
+      if (c->kind() != ConditionKind::kRigorous) {
+        out.rechecks.push_back(RecheckResult{});  // nothing certified: nothing to recheck
         continue;
       }
-      const auto c = make_condition(options.conditions[i], options.settings);
       out.rechecks.push_back(
           recheck_certified(*c, region_options_for(*c, options), out.regions[i]));
     }
   }
   return out;
-}
-
-namespace {
-/// First bytes of an encoded run state (format version 1).
-constexpr std::uint64_t kStateMagic = 0x3176'7267'6371ull;  // "qcgrv1" in little-endian ASCII
-}  // namespace
-
-std::string encode_gain_region_state(const std::vector<const RegionState*>& states) {
-  ByteWriter out;
-  out.put(kStateMagic);
-  out.put<std::uint64_t>(states.size());
-  for (const RegionState* s : states) encode_region_state(*s, out);
-  return out.take();
-}
-
-GainRegionState decode_gain_region_state(const std::string& bytes, const std::string& what,
-                                         const GainRegionOptions& options) {
-  ByteReader in(bytes, what);
-  if (in.get<std::uint64_t>() != kStateMagic) in.fail();
-  const std::size_t n = in.get_count(1);
-  if (n > options.conditions.size()) in.fail();
-  GainRegionState state;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (options.conditions[i] == kPerformance) {
-      state.conditions.push_back(decode_region_state(in, region_options_base(options)));
-      continue;
-    }
-    const auto c = make_condition(options.conditions[i], options.settings);
-    state.conditions.push_back(decode_region_state(in, region_options_for(*c, options)));
-  }
-  if (!in.at_end()) in.fail();
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    if (!state.conditions[i].finished()) in.fail();  // only the last may be unfinished
-  }
-  return state;
 }
 
 }  // namespace qc

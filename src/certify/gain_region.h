@@ -2,9 +2,10 @@
 #pragma once
 /// @file
 /// The gain-region analysis: one or more conditions (certify/conditions.h) decided over one box
-/// of named parameters by the branch and bound of certify/region.h. Options come from a config
-/// file or a preset (scenario/gain_region_toml.h); reports are written by
-/// report/gain_region_report.h.
+/// of named parameters, the rigorous ones by the branch and bound of certify/region.h, the
+/// simulated ones (ConditionKind::kSimulated) by the grid of certify/sampled_region.h. Options
+/// come from a config file or a preset (scenario/gain_region_toml.h); reports are written by
+/// report/gain_region_report.h; a run's state is encoded by certify/checkpoint_codec.h.
 
 #include <cstddef>
 #include <functional>
@@ -13,7 +14,6 @@
 #include <vector>
 
 #include "certify/conditions.h"
-#include "certify/performance.h"
 #include "certify/region.h"
 
 namespace qc {
@@ -30,9 +30,8 @@ struct GainRegionOptions {
   /// The point reported as the paper's and cut through by the maps, per box key (default: the
   /// value in `values`, i.e. the scenario's: Tables 1 and 2).
   std::map<std::string, double> reference;
+  /// What the conditions are built for (axes; the performance condition's settings).
   ConditionSettings settings;
-  /// Settings of the `performance` condition (judged by simulation, never certified).
-  PerformanceSettings performance;
   int max_depth = 24;  ///< >= 1
   /// The map's pixel grid: a relative width of 1/resolution, >= 1. Also the smallest relative
   /// width of a split box unless min_relative_width is given.
@@ -85,13 +84,6 @@ struct GainRegionRunControl {
 /// boundary, after control.after_chunk saw the state).
 GainRegionResult run_gain_region(const GainRegionOptions& options,
                                  const GainRegionRunControl& control = {});
-
-/// Exact binary encoding of a run's state (core/bytes.h). decode throws InvalidInput when the
-/// bytes are damaged or do not fit `options` (more conditions than configured, other
-/// dimensions).
-std::string encode_gain_region_state(const std::vector<const RegionState*>& states);
-GainRegionState decode_gain_region_state(const std::string& bytes, const std::string& what,
-                                         const GainRegionOptions& options);
 
 /// The RegionOptions of one condition under `options` (units, fixed values, reference point).
 RegionOptions region_options_for(const Condition& condition, const GainRegionOptions& options);

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "certify/region.h"
+#include "certify/box_exchange.h"
 
 namespace qc {
 

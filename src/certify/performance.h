@@ -2,18 +2,26 @@
 #pragma once
 /// @file
 /// The `performance` condition of `quadcert gain-region`: a metric of a `simulate` run (a
-/// summary.json key, sim/run_metrics.h) against a bound, judged by SIMULATION at the centres of
-/// a grid of samples_per_axis cells per box dimension. Never certified: a box ends
-/// `holds-on-samples` (every sample satisfied the bound; the number of samples is reported) or
-/// `falsified` (a sample violated it, or the run diverged there: that point is the witness, with
-/// a replay command). What happens between samples is not known.
+/// summary.json key, sim/run_metrics.h) against a bound, judged by SIMULATION
+/// (ConditionKind::kSimulated) at the centres of a grid of samples_per_axis cells per box
+/// dimension (certify/sampled_region.h). Never certified: a box ends `holds-on-samples` (every
+/// sample satisfied the bound; the number of samples is reported) or `falsified` (a sample
+/// violated it, or the run diverged there: that point is the witness, with a replay command).
+/// What happens between samples is not known.
+///
+/// Its inputs are the scenario keys it varies (the box's keys): a point's margin is
+/// bound - metric (at most) or metric - bound (at least) of the run at those values, -inf when
+/// the run diverged. It has no interval evaluation (it is never decided on a box).
 
+#include <cstddef>
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
+#include <vector>
 
-#include "certify/region.h"
+#include "certify/condition.h"
 
 namespace qc {
 
@@ -24,6 +32,9 @@ struct PerformanceSettings {
   bool at_most = true;          ///< metric <= bound holds (false: metric >= bound)
   int samples_per_axis = 5;     ///< grid cells per box dimension, >= 1
   long max_simulations = 1000;  ///< refuse more samples than this (samples_per_axis^dims)
+  /// The scenario keys it varies, in the box's order (the config reader sets them from the
+  /// box: the condition applies to scenario keys only).
+  std::vector<std::string> keys;
   /// Runs the scenario with the given values of the box keys and returns the run's metrics by
   /// name and whether it diverged ("diverged" = 1). Set by the config reader (it knows the
   /// scenario); throws InvalidInput for a value the scenario rejects.
@@ -33,13 +44,7 @@ struct PerformanceSettings {
   void validate(std::size_t dims) const;
 };
 
-/// Judges the bound at the grid's cell centres (in parallel, results independent of the thread
-/// count) and at the reference point. Leaves are the grid cells, verdict holds-on-samples or
-/// falsified; certified_fraction is 0; falsified_fraction is the cells' volume where a sample
-/// violated; undecided_fraction the rest. summary: samples, violations, holds_on_samples (1/0).
-RegionResult sample_performance(const PerformanceSettings& settings, const RegionOptions& options);
-
-/// The claim text of the performance condition under `settings`.
-std::string performance_claim(const PerformanceSettings& settings);
+/// The performance condition under `settings` (checked when its values are: check_values).
+std::unique_ptr<Condition> make_performance_condition(const PerformanceSettings& settings);
 
 }  // namespace qc

@@ -5,10 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <cstdint>
 #include <limits>
 #include <set>
+#include <stdexcept>
 
+#include "certify/box_exchange.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "core/interrupt.h"
@@ -110,13 +111,6 @@ std::vector<S> values_of(const Binding& b, const std::vector<S>& box) {
   return v;
 }
 
-std::vector<double> midpoint(const std::vector<Interval>& box) {
-  std::vector<double> m;
-  m.reserve(box.size());
-  for (const auto& x : box) m.push_back(x.mid());
-  return m;
-}
-
 /// A rigorous check at a point: the condition provably fails there.
 bool fails_at(const Condition& c, const Binding& b, const std::vector<double>& point) {
   const std::vector<Interval> p(point.begin(), point.end());
@@ -124,6 +118,21 @@ bool fails_at(const Condition& c, const Binding& b, const std::vector<double>& p
 }
 
 }  // namespace
+
+std::vector<double> box_midpoint(const std::vector<Interval>& box) {
+  std::vector<double> m;
+  m.reserve(box.size());
+  for (const auto& x : box) m.push_back(x.mid());
+  return m;
+}
+
+double relative_volume(const std::vector<Interval>& box, const RegionOptions& o) {
+  double v = 1.0;
+  for (std::size_t j = 0; j < box.size(); ++j) {
+    v *= box[j].width() / (o.parameters[j].hi - o.parameters[j].lo);
+  }
+  return v;
+}
 
 std::vector<double> condition_values(const Condition& c, const RegionOptions& o,
                                      const std::vector<double>& point) {
@@ -137,14 +146,6 @@ std::vector<Interval> condition_values(const Condition& c, const RegionOptions& 
 
 namespace {
 
-double relative_volume(const std::vector<Interval>& box, const RegionOptions& o) {
-  double v = 1.0;
-  for (std::size_t j = 0; j < box.size(); ++j) {
-    v *= box[j].width() / (o.parameters[j].hi - o.parameters[j].lo);
-  }
-  return v;
-}
-
 /// The box dimension of the condition's monotone input, or -1 (none, or a fixed value).
 int monotone_dimension(const Condition& c, const Binding& b) {
   const auto input = c.monotone_input();
@@ -152,13 +153,9 @@ int monotone_dimension(const Condition& c, const Binding& b) {
   return b.dimension[*input];
 }
 
-/// The leaves one slot's box becomes: the box itself, or for a condition with a monotone input
-/// up to three parts of it along that input (falsified, undecided, certified; in that order).
-using SlotLeaves = std::vector<RegionLeaf>;
-
 /// Checks a falsified leaf's midpoint (its witness).
 void check_falsified(const Condition& c, const Binding& binding, RegionLeaf& leaf) {
-  leaf.witness = midpoint(leaf.box);
+  leaf.witness = box_midpoint(leaf.box);
   if (!fails_at(c, binding, *leaf.witness)) {
     throw NumericalFailure("certify_region: " + c.name() +
                            " falsified a box but not its midpoint (inconsistent)");
@@ -181,7 +178,7 @@ void decide_box(const Condition& c, const Binding& binding, const RegionOptions&
       if (j < 0) {
         check_falsified(c, binding, leaf);
       } else {
-        leaf.witness = midpoint(leaf.box);
+        leaf.witness = box_midpoint(leaf.box);
       }
     }
     out.push_back(std::move(leaf));
@@ -218,138 +215,28 @@ void decide_box(const Condition& c, const Binding& binding, const RegionOptions&
   if (cf < hi) piece(part(std::max(cf, lo), hi), md.certified);
 }
 
-void encode_decision(const BoxDecision& d, ByteWriter& out) {
-  out.put<std::uint8_t>(std::uint8_t(d.verdict));
-  out.put<std::uint64_t>(d.margins.size());
-  for (const auto& m : d.margins) {
-    out.put(m.lo());
-    out.put(m.hi());
-  }
-  out.put(d.worst_margin_lo);
-}
-
-BoxDecision decode_decision(ByteReader& in) {
-  BoxDecision d;
-  const auto v = in.get<std::uint8_t>();
-  if (v != std::uint8_t(Verdict::kCertified) && v != std::uint8_t(Verdict::kFalsified) &&
-      v != std::uint8_t(Verdict::kUndecided)) {
-    in.fail();
-  }
-  d.verdict = Verdict(v);
-  const std::size_t n = in.get_count(2 * sizeof(double));
-  d.margins.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double lo = in.get<double>();
-    const double hi = in.get<double>();
-    if (!(lo <= hi)) in.fail();
-    d.margins.emplace_back(lo, hi);
-  }
-  d.worst_margin_lo = in.get<double>();
-  return d;
-}
-
-void encode_box(const std::vector<Interval>& box, int depth, ByteWriter& out) {
-  for (const auto& x : box) {
-    out.put(x.lo());
-    out.put(x.hi());
-  }
-  out.put<std::int32_t>(depth);
-}
-
-/// Bytes of one encode_box record with `dims` dimensions (the smallest size of a counted item).
-std::size_t encoded_box_bytes(std::size_t dims) {
-  return dims * 2 * sizeof(double) + sizeof(std::int32_t);
-}
-
-RegionBox decode_box(ByteReader& in, std::size_t dims) {
-  RegionBox b;
-  b.box.reserve(dims);
-  for (std::size_t j = 0; j < dims; ++j) {
-    const double lo = in.get<double>();
-    const double hi = in.get<double>();
-    if (!(lo <= hi)) in.fail();
-    b.box.emplace_back(lo, hi);
-  }
-  b.depth = in.get<std::int32_t>();
-  if (b.depth < 0) in.fail();
-  return b;
-}
-
-/// What each process sends after deciding its slice of a chunk.
-enum class SliceStatus : std::uint8_t { kOk = 0, kFailed = 1 };
-
 /// Decides boxes [first, first + count) of the current level into `decided` (indexed from
-/// `first`), sharing the work with the other processes of `exchange` when there are any.
-/// Returns whether any process has received a signal.
+/// `first`; the leaves of each box in order: falsified, undecided, certified parts for a
+/// monotone condition), sharing the work with the other processes of `exchange` when there are
+/// any (certify/box_exchange.h). Returns whether any process has received a signal.
 bool decide_chunk(const Condition& c, const Binding& binding, const RegionOptions& o, int held,
                   const RegionState& s, std::size_t first, std::size_t count,
                   std::vector<SlotLeaves>& decided, const BoxExchange* exchange) {
   ParallelOptions po;
   po.threads = o.threads;
   decided.assign(count, SlotLeaves{});
-  const int size = exchange != nullptr ? exchange->size() : 1;
-  if (size <= 1) {
+  const auto decide = [&](std::size_t k) {
+    decide_box(c, binding, o, held, s.level[first + k], decided[k]);
+  };
+  if (exchange == nullptr || exchange->size() <= 1) {
     parallel_for(
-        long(count),
-        [&](long i) {
-          decide_box(c, binding, o, held, s.level[first + std::size_t(i)], decided[i]);
-        },
-        po);
+        long(count), [&](long i) { decide(std::size_t(i)); }, po);
     return interrupt_requested();
   }
-  const auto slice_begin = [&](int r) { return count * std::size_t(r) / std::size_t(size); };
-  const int rank = exchange->rank();
-  const std::size_t lo = slice_begin(rank), hi = slice_begin(rank + 1);
-  ByteWriter mine;
-  try {
+  return exchange_decided_slices(*exchange, o, count, decided, [&](ChunkSlice slice) {
     parallel_for(
-        long(hi - lo),
-        [&](long i) {
-          const std::size_t k = lo + std::size_t(i);
-          decide_box(c, binding, o, held, s.level[first + k], decided[k]);
-        },
-        po);
-    mine.put<std::uint8_t>(std::uint8_t(SliceStatus::kOk));
-    mine.put<std::uint8_t>(interrupt_requested() ? 1 : 0);
-    for (std::size_t k = lo; k < hi; ++k) {
-      mine.put<std::uint64_t>(decided[k].size());
-      for (const RegionLeaf& leaf : decided[k]) {
-        encode_box(leaf.box, leaf.depth, mine);
-        encode_decision(leaf.decision, mine);
-      }
-    }
-  } catch (const std::exception& e) {
-    ByteWriter failed;
-    failed.put<std::uint8_t>(std::uint8_t(SliceStatus::kFailed));
-    failed.put<std::uint8_t>(interrupt_requested() ? 1 : 0);
-    failed.put_string(e.what());
-    mine = std::move(failed);
-  }
-  const std::vector<std::string> all = exchange->all_gather(mine.bytes());
-  bool stop = false;
-  for (int r = 0; r < size; ++r) {
-    ByteReader in(all[std::size_t(r)], "the decisions of MPI rank " + std::to_string(r));
-    const auto status = SliceStatus(in.get<std::uint8_t>());
-    stop = stop || in.get<std::uint8_t>() != 0;
-    if (status != SliceStatus::kOk) {
-      throw NumericalFailure("MPI rank " + std::to_string(r) + ": " + in.get_string());
-    }
-    if (r == rank) continue;
-    const std::size_t dims = o.parameters.size();
-    for (std::size_t k = slice_begin(r); k < slice_begin(r + 1); ++k) {
-      const std::size_t pieces = in.get_count(encoded_box_bytes(dims));
-      decided[k].resize(pieces);
-      for (RegionLeaf& leaf : decided[k]) {
-        const RegionBox b = decode_box(in, dims);
-        leaf.box = b.box;
-        leaf.depth = b.depth;
-        leaf.decision = decode_decision(in);
-        leaf.relative_volume = relative_volume(leaf.box, o);
-        if (leaf.decision.verdict == Verdict::kFalsified) leaf.witness = midpoint(leaf.box);
-      }
-    }
-  }
-  return stop;
+        long(slice.end - slice.begin), [&](long i) { decide(slice.begin + std::size_t(i)); }, po);
+  });
 }
 
 /// Files the decided boxes of a chunk: leaves in order, undecided splittable boxes as two
@@ -406,77 +293,18 @@ RegionState finished_state(const RegionResult& result) {
   return s;
 }
 
-void encode_region_state(const RegionState& s, ByteWriter& out) {
-  std::size_t dims = 0;  // every box of a state has the same dimension
-  if (!s.leaves.empty()) {
-    dims = s.leaves[0].box.size();
-  } else if (!s.level.empty()) {
-    dims = s.level[0].box.size();
-  } else if (!s.next.empty()) {
-    dims = s.next[0].box.size();
-  }
-  out.put<std::uint64_t>(dims);
-  out.put<std::int64_t>(s.boxes_evaluated);
-  out.put(s.seconds);
-  out.put<std::uint64_t>(s.leaves.size());
-  for (const auto& leaf : s.leaves) {
-    encode_box(leaf.box, leaf.depth, out);
-    encode_decision(leaf.decision, out);
-  }
-  out.put<std::uint64_t>(s.level.size() - std::min(s.level_done, s.level.size()));
-  for (std::size_t i = s.level_done; i < s.level.size(); ++i) {
-    encode_box(s.level[i].box, s.level[i].depth, out);
-  }
-  out.put<std::uint64_t>(s.next.size());
-  for (const auto& n : s.next) encode_box(n.box, n.depth, out);
-}
-
-RegionState decode_region_state(ByteReader& in, const RegionOptions& o) {
-  const std::size_t dims = o.parameters.size();
-  const auto stored_dims = in.get<std::uint64_t>();
-  RegionState s;
-  s.boxes_evaluated = in.get<std::int64_t>();
-  s.seconds = in.get<double>();
-  const std::size_t box_bytes = encoded_box_bytes(dims);
-  const std::size_t leaves = in.get_count(box_bytes);
-  if (stored_dims != dims && stored_dims != 0) in.fail();
-  s.leaves.reserve(leaves);
-  for (std::size_t i = 0; i < leaves; ++i) {
-    const RegionBox b = decode_box(in, dims);
-    RegionLeaf leaf;
-    leaf.box = b.box;
-    leaf.depth = b.depth;
-    leaf.decision = decode_decision(in);
-    leaf.relative_volume = relative_volume(leaf.box, o);
-    switch (leaf.decision.verdict) {
-      case Verdict::kCertified:
-        s.certified_volume += leaf.relative_volume;
-        break;
-      case Verdict::kFalsified:
-        leaf.witness = midpoint(leaf.box);
-        s.falsified_volume += leaf.relative_volume;
-        break;
-      default:
-        s.undecided_volume += leaf.relative_volume;
-        break;
-    }
-    s.leaves.push_back(std::move(leaf));
-  }
-  const std::size_t level = in.get_count(box_bytes);
-  for (std::size_t i = 0; i < level; ++i) s.level.push_back(decode_box(in, dims));
-  const std::size_t next = in.get_count(box_bytes);
-  for (std::size_t i = 0; i < next; ++i) s.next.push_back(decode_box(in, dims));
-  if (s.boxes_evaluated < 0) in.fail();
-  return s;
-}
-
 RegionResult certify_region(const Condition& c, const RegionOptions& o,
                             const RegionRunControl& control) {
+  if (c.kind() != ConditionKind::kRigorous) {
+    throw std::logic_error("certify_region: " + c.name() +
+                           " is not rigorous (sample_region judges it)");
+  }
   o.validate();
   const Binding binding = bind(c, o);
   const auto start = std::chrono::steady_clock::now();
   RegionResult r;
   r.condition = c.name();
+  r.kind = c.kind();
   r.parameters = o.parameters;
   r.margin_specs = c.margin_specs();
   const std::size_t dims = o.parameters.size();
@@ -529,7 +357,7 @@ RegionResult certify_region(const Condition& c, const RegionOptions& o,
       [&](long i) {
         RegionLeaf& leaf = r.leaves[std::size_t(i)];
         if (leaf.decision.verdict != Verdict::kUndecided) return;
-        const auto m = midpoint(leaf.box);
+        const auto m = box_midpoint(leaf.box);
         if (fails_at(c, binding, m)) {
           leaf.witness = m;
           has_witness[std::size_t(i)] = 1;

@@ -23,10 +23,11 @@
 ///
 /// Each level is decided in chunks of at most kRegionChunkBoxes boxes; after every chunk the
 /// state (RegionState) is complete and consistent, so a run can be checkpointed there and
-/// resumed from it (RegionRunControl::resume) with the same leaves, in the same order, as a run
-/// that never stopped. Across processes (MPI, RegionRunControl::exchange) each process decides
-/// a contiguous slice of every chunk and the decisions are gathered in rank order, so every
-/// process holds the same state and the result does not depend on the number of processes.
+/// resumed from it (RegionRunControl::resume; the bytes: certify/checkpoint_codec.h) with the
+/// same leaves, in the same order, as a run that never stopped. Across processes (MPI,
+/// RegionRunControl::exchange) each process decides a contiguous slice of every chunk and the
+/// decisions are gathered in rank order (certify/box_exchange.h), so every process holds the
+/// same state and the result does not depend on the number of processes.
 ///
 /// Volumes are relative: a leaf's volume is the product of its relative widths, so the
 /// certified, falsified and undecided fractions add up to 1 (the leaves tile the box; adjacent
@@ -40,7 +41,6 @@
 #include <vector>
 
 #include "certify/condition.h"
-#include "core/bytes.h"
 
 namespace qc {
 
@@ -88,9 +88,12 @@ struct PointResult {
   std::vector<Interval> margin_enclosures;
 };
 
-/// Result of certify_region.
+/// Result of certify_region (or of sample_region, certify/sampled_region.h).
 struct RegionResult {
   std::string condition;
+  /// How the verdicts were reached (Condition::kind): the CLI and the reports read this, never
+  /// the condition's name.
+  ConditionKind kind = ConditionKind::kRigorous;
   std::vector<ParameterRange> parameters;
   std::vector<MarginSpec> margin_specs;
   std::vector<RegionLeaf> leaves;  ///< in a deterministic order
@@ -134,16 +137,9 @@ struct RegionState {
   std::size_t pending_boxes() const { return level.size() - level_done + next.size(); }
 };
 
-/// The exchange of the decisions of a chunk between the processes of one run (MPI). Every
-/// process of the run must call all_gather the same number of times (a collective).
-class BoxExchange {
- public:
-  virtual ~BoxExchange() = default;
-  virtual int rank() const = 0;  ///< this process, 0 .. size() - 1
-  virtual int size() const = 0;  ///< processes in the run, >= 1
-  /// Every process passes its bytes; returns every process's bytes in rank order.
-  virtual std::vector<std::string> all_gather(const std::string& mine) const = 0;
-};
+/// The exchange of the decisions of a chunk between the processes of one run (MPI):
+/// certify/box_exchange.h.
+class BoxExchange;
 
 /// How certify_region runs (none of it changes the result).
 struct RegionRunControl {
@@ -160,7 +156,9 @@ struct RegionRunControl {
   std::size_t chunk_boxes = kRegionChunkBoxes;
 };
 
-/// Runs the branch and bound of the file comment. Throws InvalidInput when the options are
+/// Runs the branch and bound of the file comment for a rigorous condition
+/// (ConditionKind::kRigorous; a simulated one is sampled by sample_region instead: logic_error).
+/// Throws InvalidInput when the options are
 /// bad, when a box parameter is not one of the condition's inputs (the condition does not apply
 /// to it), or when an input has neither a box range nor a fixed value; qc::Interrupted at a
 /// chunk boundary after SIGINT or SIGTERM (after calling after_chunk with stopping = true);
@@ -171,12 +169,6 @@ RegionResult certify_region(const Condition& condition, const RegionOptions& opt
 /// The state of a finished result (its leaves before the summaries), e.g. for a checkpoint
 /// that holds a finished condition.
 RegionState finished_state(const RegionResult& result);
-
-/// Exact binary encoding of a state (core/bytes.h); decode_region_state recomputes what
-/// follows from the boxes (volumes, falsified witnesses) for `options`. decode throws
-/// InvalidInput naming `what` when the bytes are damaged or do not fit the options.
-void encode_region_state(const RegionState& state, ByteWriter& out);
-RegionState decode_region_state(ByteReader& in, const RegionOptions& options);
 
 /// Result of recheck_certified.
 struct RecheckResult {
@@ -191,6 +183,12 @@ struct RecheckResult {
 /// certify it too (--recheck). Disagreement means a bug in one of the two interval types.
 RecheckResult recheck_certified(const Condition& condition, const RegionOptions& options,
                                 const RegionResult& result, long precision_bits = 113);
+
+/// A box's volume relative to the options' box: the product of its relative widths.
+double relative_volume(const std::vector<Interval>& box, const RegionOptions& options);
+
+/// The midpoint of a box (a falsified leaf's witness).
+std::vector<double> box_midpoint(const std::vector<Interval>& box);
 
 /// Values of the condition's inputs (in inputs() order) at a point of the box, and over a box.
 std::vector<double> condition_values(const Condition& condition, const RegionOptions& options,

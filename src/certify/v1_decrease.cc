@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "certify/condition_inputs.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "core/mpfi_interval.h"
@@ -34,51 +35,39 @@ MpfiInterval make_like(const MpfiInterval& like, double lo, double hi) {
   return MpfiInterval(lo, hi, like.precision());
 }
 
-/// The gain terms of (*) that do not depend on the state, computed once per search.
+/// The terms of the search that depend on the gains and D only, fixed once per search.
 template <class I>
 struct SearchGains {
   PositionAxisGainsOf<I> g;
-  I kn;                 ///< k·n
   std::array<I, 2> sd;  ///< σ·D for σ = +1, -1 (exact)
-  I dk;                 ///< D·k
   double d = 0.0;       ///< D
   SearchGains(const PositionAxisGainsOf<I>& gains, const I& d_bound)
-      : g(gains),
-        kn(gains.k * gains.n),
-        sd{d_bound, -d_bound},
-        dk(d_bound * gains.k),
-        d(d_bound.lo()) {}
+      : g(gains), sd{d_bound, -d_bound}, d(d_bound.lo()) {}
 };
 
-/// Bounds of (*) that are exact in q = m·a + n·atan w (a = atan s), from the closed forms of
-/// loops/position_lyapunov.h: with ∂V1/∂x̃2 = l·q + k·x̃2 and V1'_0 = -l·q² - k·n·|x̃2|·|atan w|,
-/// V1' under d = σ·D (σ = ±1) is  l·h_σ(q) + σ·D·k·x̃2 - k·n·|x̃2|·|atan w|  with
-/// h_σ(q) = -q² + σ·D·q, and (*) is the larger of the two (tests compare it with v1_dot_sup,
-/// which evaluates those closed forms). Over a box, q ranges over an interval Q and h_σ is
-/// concave with its vertex at σ·D/2: its largest value over Q is at the vertex clipped to Q and
-/// its smallest at an end of Q, each evaluated on a point interval. This is much tighter than
-/// the plain interval form of (*), which maximises -l·q² and l·|q|·D at different q.
-/// Returns {lower, upper}.
+/// Bounds of (*) over a box that are exact in q = m·a + n·atan w (a = atan s). V1' under
+/// d = σ·D (σ = ±1) is the one form position_v1_dot_disturbed_given_q
+/// (loops/position_lyapunov.h), l·(-q² + σ·D·q) + (σ·D·k·x̃2 - k·n·|x̃2|·|atan w|), and (*) is
+/// the larger of the two. Over a box, q ranges over an interval Q and the quadratic is concave
+/// with its vertex at σ·D/2: the largest value over Q is at the vertex clipped to Q and the
+/// smallest at an end of Q, so the form is evaluated there on point intervals of q (the rest
+/// of the box enters as intervals). This is much tighter than the plain interval form of (*),
+/// which maximises -l·q² and l·|q|·D at different q. Returns {lower, upper}.
 template <class I>
 std::pair<double, double> q_exact_bounds(const SearchGains<I>& sg, const I& e2, const I& atan_s,
                                          const I& atan_w) {
-  using std::abs;
   const auto& g = sg.g;
-  const I q = g.m * atan_s + g.n * atan_w;
-  const I damping = sg.kn * (abs(e2) * abs(atan_w));
-  const I push = sg.dk * e2;  // D·k·x̃2
-  const auto h = [&](double at, std::size_t i) {
-    const I p = make_like(q, at, at);
-    return -square(p) + sg.sd[i] * p;
+  const I q = position_law_q_given_atans(g, atan_s, atan_w);
+  const auto v1_dot_at = [&](double at, const I& d) {
+    return position_v1_dot_disturbed_given_q(g, e2, make_like(q, at, at), atan_w, d);
   };
   double lower = -kInf, upper = -kInf;
   for (std::size_t i = 0; i < 2; ++i) {
     const double sigma = i == 0 ? 1.0 : -1.0;
     const double vertex = std::clamp(sigma * sg.d / 2.0, q.lo(), q.hi());
-    const double h_min = std::min(h(q.lo(), i).lo(), h(q.hi(), i).lo());
-    const I rest = (i == 0 ? push : -push) - damping;
-    upper = std::max(upper, (g.l * h(vertex, i) + rest).hi());
-    lower = std::max(lower, (g.l * make_like(q, h_min, h_min) + rest).lo());
+    upper = std::max(upper, v1_dot_at(vertex, sg.sd[i]).hi());
+    lower = std::max(lower,
+                     std::min(v1_dot_at(q.lo(), sg.sd[i]).lo(), v1_dot_at(q.hi(), sg.sd[i]).lo()));
   }
   return {lower, upper};
 }
@@ -110,8 +99,8 @@ SearchBounds bound_box(const SearchGains<I>& sg, const SearchBox& b) {
   using std::abs;
   using std::atan;
   const auto& g = sg.g;
-  const I a = make_like(sg.kn, b.a_lo, b.a_hi);
-  const I xi = make_like(sg.kn, b.xi_lo, b.xi_hi);
+  const I a = make_like(g.k, b.a_lo, b.a_hi);
+  const I xi = make_like(g.k, b.xi_lo, b.xi_hi);
   const I w = velocity_argument(g, xi);
   const I atan_w = atan(w);
   const auto [sup_lo, sup_hi] = q_exact_bounds(sg, xi, a, atan_w);
@@ -237,7 +226,12 @@ V1DecreaseThresholds search_thresholds(const PositionAxisGainsOf<I>& g, double r
 class V1DecreaseCondition : public Condition {
  public:
   V1DecreaseCondition(std::string axis, V1DecreaseSearch search)
-      : axis_(std::move(axis)), search_(search) {}
+      : axis_(std::move(axis)),
+        search_(search),
+        gains_(PositionAxisSlots::declare(in_, axis_, PositionGainInputs::kAll)),
+        radius_(in_.condition_key(kV1DecreaseInnerRadiusKey, "max(m, m/s)")),
+        outer_radius_(in_.condition_key(kV1DecreaseOuterRadiusKey, "max(m, m/s)")),
+        disturbance_(in_.condition_key(kV1DecreaseDisturbanceKey, "m/s^2")) {}
   std::string name() const override { return "v1-decrease"; }
   std::string claim() const override {
     return "Theorem 1 under a bounded disturbance: V1' < 0 along the position error system "
@@ -248,28 +242,19 @@ class V1DecreaseCondition : public Condition {
            "certificate gives ultimate boundedness in the smallest sublevel set of V1 holding "
            "the r-square (summary: its |x~1| extent), not |x~1| <= r";
   }
-  std::vector<ConditionInput> inputs() const override {
-    const std::string p = "position." + axis_ + ".";
-    return {{p + "m", "m/s^2"},
-            {p + "n", "m/s^2"},
-            {p + "k", "1/m"},
-            {p + "l", "s/m"},
-            {kV1DecreaseInnerRadiusKey, "max(m, m/s)"},
-            {kV1DecreaseOuterRadiusKey, "max(m, m/s)"},
-            {kV1DecreaseDisturbanceKey, "m/s^2"}};
-  }
+  std::vector<ConditionInput> inputs() const override { return in_.inputs(); }
   std::vector<MarginSpec> margin_specs() const override {
     return {{"minus_sup_v1dot", "-sup over the annulus and |d| <= D of V1'", true}};
   }
   void check_values(const std::vector<Interval>& v) const override {
-    const auto in = inputs();
-    for (std::size_t i = 0; i < 4; ++i) {
-      if (!(v[i].lo() > 0.0)) {
-        throw InvalidInput("v1-decrease: " + in[i].key + " = " + range_text(v[i]) +
+    const InputValues<Interval> in(v);
+    for (const InputSlot gain : gains_.all()) {
+      if (!(in[gain].lo() > 0.0)) {
+        throw InvalidInput("v1-decrease: " + key(gain) + " = " + range_text(in[gain]) +
                            ": must be > 0 (Theorem 1's hypothesis)");
       }
     }
-    const Interval& d = v[6];
+    const Interval& d = in[disturbance_];
     if (!d.degenerate()) {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseDisturbanceKey + " = " +
                          range_text(d) + ": must be a fixed value, not a range");
@@ -278,7 +263,7 @@ class V1DecreaseCondition : public Condition {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseDisturbanceKey + " = " +
                          format_number(d.lo()) + ": must be >= 0 (the bound D on |d|)");
     }
-    const Interval& ro = v[5];
+    const Interval& ro = in[outer_radius_];
     if (!ro.degenerate()) {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseOuterRadiusKey + " = " +
                          range_text(ro) + ": must be a fixed value, not a range");
@@ -287,7 +272,7 @@ class V1DecreaseCondition : public Condition {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseOuterRadiusKey + " = " +
                          format_number(ro.lo()) + ": must be > 0");
     }
-    const Interval& r = v[4];
+    const Interval& r = in[radius_];
     if (!(r.lo() >= 0.0 && r.hi() < ro.lo())) {
       throw InvalidInput(std::string("v1-decrease: ") + kV1DecreaseInnerRadiusKey + " = " +
                          range_text(r) + ": must lie in [0, " + kV1DecreaseOuterRadiusKey +
@@ -297,8 +282,9 @@ class V1DecreaseCondition : public Condition {
   std::vector<double> evaluate(const std::vector<double>& v) const override {
     // An estimate of the margin (reports only, never used to decide): -sup of (*) over the
     // annulus, exact along each line x̃2 = ξ of a grid (v1_dot_sup_on_annulus).
-    const PositionAxisGains g{v[0], v[1], v[2], v[3]};
-    return {-v1_dot_sup_on_annulus(g, v[4], v[5], v[6])};
+    const InputValues<double> in(v);
+    return {
+        -v1_dot_sup_on_annulus(gains_.read(in), in[radius_], in[outer_radius_], in[disturbance_])};
   }
   std::vector<Interval> evaluate(const std::vector<Interval>& v) const override {
     return decide(v).margins;
@@ -319,17 +305,18 @@ class V1DecreaseCondition : public Condition {
     std::size_t best = values.size();
     for (std::size_t i = 0; i < values.size(); ++i) {
       if (verdicts[i] != Verdict::kCertified) continue;
-      if (best == values.size() || values[i][4].lo() < values[best][4].lo()) best = i;
+      if (best == values.size() || values[i][radius_.index].lo() < values[best][radius_.index].lo())
+        best = i;
     }
     if (best == values.size()) return out;
-    const auto& b = values[best];
-    const PositionAxisGainsOf<Interval> g{b[0], b[1], b[2], b[3]};
-    const V1UltimateBound u = v1_ultimate_bound(g, b[4].lo(), b[5].lo());
+    const InputValues<Interval> b(values[best]);
+    const PositionAxisGainsOf<Interval> g = gains_.read(b);
+    const V1UltimateBound u = v1_ultimate_bound(g, b[radius_].lo(), b[outer_radius_].lo());
     out["smallest_certified_r"] = u.r;
-    out["smallest_certified_r_at_k_lo"] = b[2].lo();
-    out["smallest_certified_r_at_k_hi"] = b[2].hi();
-    out["smallest_certified_r_at_l_lo"] = b[3].lo();
-    out["smallest_certified_r_at_l_hi"] = b[3].hi();
+    out["smallest_certified_r_at_k_lo"] = g.k.lo();
+    out["smallest_certified_r_at_k_hi"] = g.k.hi();
+    out["smallest_certified_r_at_l_lo"] = g.l.lo();
+    out["smallest_certified_r_at_l_hi"] = g.l.hi();
     out["v1_level_inner_square"] = u.level_inner;
     out["v1_level_outer_square_boundary"] = u.level_outer;
     out["ultimate_bound_applies"] = u.valid ? 1.0 : 0.0;
@@ -345,17 +332,20 @@ class V1DecreaseCondition : public Condition {
     return x.degenerate() ? format_number(x.lo())
                           : "[" + format_number(x.lo()) + ", " + format_number(x.hi()) + "]";
   }
+  const std::string& key(InputSlot slot) const { return in_.inputs()[slot.index].key; }
   /// The search for the values v (inputs() order) after checking them.
   template <IntervalScalar I>
   V1DecreaseThresholds thresholds(const std::vector<I>& v) const {
-    const PositionAxisGainsOf<I> g{v[0], v[1], v[2], v[3]};
-    const double r_outer = fixed_input_value(v[5], name(), kV1DecreaseOuterRadiusKey);
-    fixed_input_value(v[6], name(), kV1DecreaseDisturbanceKey);
-    if (!(v[4].lo() >= 0.0 && v[4].hi() < r_outer) ||
-        !(v[0].lo() > 0.0 && v[1].lo() > 0.0 && v[2].lo() > 0.0 && v[3].lo() > 0.0)) {
+    const InputValues<I> in(v);
+    const PositionAxisGainsOf<I> g = gains_.read(in);
+    const I& r = in[radius_];
+    const double r_outer = fixed_input_value(in[outer_radius_], name(), kV1DecreaseOuterRadiusKey);
+    fixed_input_value(in[disturbance_], name(), kV1DecreaseDisturbanceKey);
+    if (!(r.lo() >= 0.0 && r.hi() < r_outer) ||
+        !(g.m.lo() > 0.0 && g.n.lo() > 0.0 && g.k.lo() > 0.0 && g.l.lo() > 0.0)) {
       throw InvalidInput("v1-decrease: need 0 <= r < r_outer and gains > 0 on every box");
     }
-    return search_thresholds(g, v[4].lo(), v[4].hi(), r_outer, v[6], search_);
+    return search_thresholds(g, r.lo(), r.hi(), r_outer, in[disturbance_], search_);
   }
   static BoxDecision certified_decision(const V1DecreaseThresholds& t) {
     // -sup (*) over the annulus lies in [-max hi, ...]; its upper end is not tracked.
@@ -381,8 +371,9 @@ class V1DecreaseCondition : public Condition {
   template <IntervalScalar I>
   BoxDecision decide_impl(const std::vector<I>& v) const {
     const V1DecreaseThresholds t = thresholds(v);
-    if (t.certified_above < v[4].lo()) return certified_decision(t);
-    if (t.falsified_to >= v[4].hi()) {
+    const I& r = v[radius_.index];
+    if (t.certified_above < r.lo()) return certified_decision(t);
+    if (t.falsified_to >= r.hi()) {
       if constexpr (std::is_same_v<I, Interval>) {
         // The branch and bound checks a falsified box's midpoint (region.h): keep a box
         // falsified only if its midpoint is falsified by this same search, so the two agree.
@@ -403,11 +394,11 @@ class V1DecreaseCondition : public Condition {
   }
 
  public:
-  std::optional<std::size_t> monotone_input() const override { return kRadiusInput; }
+  std::optional<std::size_t> monotone_input() const override { return radius_.index; }
   MonotoneDecision decide_monotone(const std::vector<Interval>& v) const override {
     const V1DecreaseThresholds t = thresholds(v);
     MonotoneDecision md;
-    const double r_lo = v[kRadiusInput].lo(), r_hi = v[kRadiusInput].hi();
+    const double r_lo = v[radius_.index].lo(), r_hi = v[radius_.index].hi();
     if (t.certified_above < r_hi) {
       // (*) < 0 at every norm > certified_above: certified from the next double up.
       md.certified_from = std::max(r_lo, std::nextafter(t.certified_above, kInf));
@@ -419,7 +410,7 @@ class V1DecreaseCondition : public Condition {
       // The falsified part's midpoint must be falsified by the same search (region.h checks
       // it); the point's own search finds its own witness, so check it here.
       std::vector<Interval> mid = midpoint_values(v);
-      mid[kRadiusInput] = Interval(Interval(r_lo, to).mid());
+      mid[radius_.index] = Interval(Interval(r_lo, to).mid());
       if (decide_impl(mid).verdict == Verdict::kFalsified) {
         md.falsified_to = to;
         md.falsified = falsified_decision(t);
@@ -429,9 +420,13 @@ class V1DecreaseCondition : public Condition {
   }
 
  private:
-  static constexpr std::size_t kRadiusInput = 4;
   std::string axis_;
   V1DecreaseSearch search_;
+  InputList in_;
+  PositionAxisSlots gains_;  ///< m, n, k, l of the axis
+  InputSlot radius_;         ///< r: the annulus' inner radius (the monotone input)
+  InputSlot outer_radius_;   ///< R
+  InputSlot disturbance_;    ///< D
 };
 
 /// Lower bound of V1 over the segment {(e1, e2) : e1 in [a1, b1], e2 in [a2, b2]} (one of the
@@ -506,9 +501,9 @@ double v1_dot_sup(const PositionAxisGains& g, double e1, double e2, double d_bou
   using std::atan;
   const double atan_s = atan(sliding_argument(g, e1, e2));
   const double atan_w = atan(velocity_argument(g, e2));
-  const auto grad = position_v1_gradient_given_atans(g, e2, atan_s, atan_w);
-  return position_v1_dot_closed_form_given_atan(g, e2, atan_s, atan_w) +
-         d_bound * std::fabs(grad[1]);
+  const double q = position_law_q_given_atans(g, atan_s, atan_w);
+  return std::max(position_v1_dot_disturbed_given_q(g, e2, q, atan_w, d_bound),
+                  position_v1_dot_disturbed_given_q(g, e2, q, atan_w, -d_bound));
 }
 
 V1DotSupBounds v1_dot_sup_bounds(const PositionAxisGainsOf<Interval>& g, const Interval& atan_s,
@@ -527,21 +522,23 @@ V1DecreaseThresholds v1_decrease_thresholds(const PositionAxisGainsOf<Interval>&
 
 double v1_dot_sup_on_annulus(const PositionAxisGains& g, double r, double r_outer, double d_bound) {
   // On the line x̃2 = ξ (ξ >= 0; (*) is even), q = m·atan(k·x̃1 + l·ξ) + n·atan(l·ξ) increases
-  // with x̃1, and (*) = max over σ of l·(-q² + σ·D·q) + σ·D·k·ξ - k·n·ξ·atan(l·ξ) is, for each
-  // σ, a concave quadratic in q: its largest value over the q-interval of an x̃1-interval is at
-  // the vertex σ·D/2 clipped to it. The annulus on the line is |x̃1| <= R when ξ >= r, and
-  // r <= |x̃1| <= R otherwise.
+  // with x̃1, and (*) is the larger over σ = ±1 of position_v1_dot_disturbed_given_q at
+  // d = σ·D, for each σ a concave quadratic in q: its largest value over the q-interval of an
+  // x̃1-interval is at the vertex σ·D/2 clipped to it. The annulus on the line is |x̃1| <= R
+  // when ξ >= r, and r <= |x̃1| <= R otherwise.
   double best = -kInf;
   for (int i = 0; i <= kDoubleGridLines; ++i) {
     const double xi = r_outer * i / kDoubleGridLines;
-    const double aw = std::atan(g.l * xi);
-    const auto q_at = [&](double e1) { return g.m * std::atan(g.k * e1 + g.l * xi) + g.n * aw; };
+    const double atan_w = std::atan(velocity_argument(g, xi));
+    const auto q_at = [&](double e1) {
+      return position_law_q_given_atans(g, std::atan(sliding_argument(g, e1, xi)), atan_w);
+    };
     const auto line_max = [&](double e1_lo, double e1_hi) {
       const double qa = q_at(e1_lo), qb = q_at(e1_hi);
       for (const double sigma : {1.0, -1.0}) {
-        const double q = std::clamp(sigma * d_bound / 2.0, qa, qb);
-        best = std::max(best, g.l * (-q * q + sigma * d_bound * q) + sigma * d_bound * g.k * xi -
-                                  g.k * g.n * xi * aw);
+        const double d = sigma * d_bound;
+        const double q = std::clamp(d / 2.0, qa, qb);
+        best = std::max(best, position_v1_dot_disturbed_given_q(g, xi, q, atan_w, d));
       }
     };
     if (xi >= r) {
@@ -552,6 +549,13 @@ double v1_dot_sup_on_annulus(const PositionAxisGains& g, double r, double r_oute
     }
   }
   return best;
+}
+
+std::map<std::string, double> v1_decrease_defaults() {
+  const V1DecreaseDefaults d;
+  return {{kV1DecreaseInnerRadiusKey, d.inner_radius},
+          {kV1DecreaseOuterRadiusKey, d.outer_radius},
+          {kV1DecreaseDisturbanceKey, d.disturbance_bound_m_s2}};
 }
 
 std::unique_ptr<Condition> make_v1_decrease_condition(const std::string& axis,

@@ -5,10 +5,12 @@
 /// position error system (7)-(9) of one axis under every acceleration disturbance |d| <= D, for
 /// every state of the annulus r <= max(|x̃1|, |x̃2|) <= R and every gain of the box.
 ///
-/// Along x̃1' = x̃2, x̃2' = τ - ẍ^d + d (control/error_systems.h), V1' = V1'_0 + d·∂V1/∂x̃2 with
-/// V1'_0 the undisturbed derivative (the proof's closed form, loops/position_lyapunov.h), so
-///   sup_{|d| <= D} V1' = V1'_0 + D·|∂V1/∂x̃2|                                      (*)
-/// exactly. The claim at a point of the box (gains, r) is: (*) < 0 on the whole annulus.
+/// Along x̃1' = x̃2, x̃2' = τ - ẍ^d + d, V1' = V1'_0 + d·∂V1/∂x̃2 with V1'_0 the undisturbed
+/// derivative (the proof's closed form), affine in d, so
+///   sup_{|d| <= D} V1' = max over d = ±D of V1'                                   (*)
+/// exactly, with V1' in the one form position_v1_dot_disturbed_given_q
+/// (loops/position_lyapunov.h) that every evaluation here uses. The claim at a point of the box
+/// (gains, r) is: (*) < 0 on the whole annulus.
 ///
 /// The claim is monotone in r (a larger r removes states from the annulus), so for a box of
 /// gains G the answer is two radii, found by one search over the states (search_thresholds in
@@ -49,6 +51,7 @@
 
 #include <array>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -63,6 +66,17 @@ namespace qc {
 inline constexpr const char* kV1DecreaseInnerRadiusKey = "v1_decrease.r";
 inline constexpr const char* kV1DecreaseOuterRadiusKey = "v1_decrease.r_outer";
 inline constexpr const char* kV1DecreaseDisturbanceKey = "v1_decrease.d_bound_m_s2";
+
+/// Illustrative defaults of the condition's keys (the paper states no disturbance bound):
+/// D = 0.25 m/s², the annulus 1 <= max(|x̃1|, |x̃2|) <= 20.
+struct V1DecreaseDefaults {
+  double inner_radius = 1.0;
+  double outer_radius = 20.0;
+  double disturbance_bound_m_s2 = 0.25;
+};
+
+/// The defaults above by key.
+std::map<std::string, double> v1_decrease_defaults();
 
 /// Limits of the inner search over states (per box decided).
 struct V1DecreaseSearch {

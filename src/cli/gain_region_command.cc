@@ -214,7 +214,8 @@ int run_gain_region_command(const GainRegionArgs& a) {
   remove_gain_region_checkpoint(a.out);  // the run is complete: nothing to resume
   bool recheck_failed = false;
   for (std::size_t i = 0; i < result.rechecks.size(); ++i) {
-    if (result.regions[i].condition == "performance") continue;  // judged by simulation only
+    // Only rigorous conditions certify anything to recheck.
+    if (result.regions[i].kind != ConditionKind::kRigorous) continue;
     const RecheckResult& rc = result.rechecks[i];
     std::cout << result.regions[i].condition << ": MPFI recheck at " << rc.precision_bits
               << " bits: " << rc.agreed << " of " << rc.certified_boxes
@@ -222,11 +223,13 @@ int run_gain_region_command(const GainRegionArgs& a) {
     recheck_failed = recheck_failed || !rc.disagreements.empty();
   }
   for (const auto& r : result.regions) {
-    if (r.condition == "performance") {
+    if (r.kind == ConditionKind::kSimulated) {
+      // Judged by simulation at samples (certify/sampled_region.h): its own verdict words.
       const long samples = long(r.summary.at("samples"));
       const long violations = long(r.summary.at("violations"));
-      std::cout << "performance: " << (violations == 0 ? "holds-on-samples" : "falsified") << " ("
-                << violations << " of " << samples << " simulated samples violate the bound, "
+      const Verdict overall = violations == 0 ? Verdict::kHoldsOnSamples : Verdict::kFalsified;
+      std::cout << r.condition << ": " << to_string(overall) << " (" << violations << " of "
+                << samples << " simulated samples violate the bound, "
                 << format_significant(r.seconds, 3) << " s; never certified)";
       if (r.reference) {
         std::cout << "; paper's point: " << to_string(r.reference->verdict);

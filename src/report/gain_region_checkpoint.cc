@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "certify/checkpoint_codec.h"
 #include "core/bytes.h"
 #include "core/error.h"
 #include "core/interrupt.h"

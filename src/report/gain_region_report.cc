@@ -202,12 +202,12 @@ std::string gain_region_config_hash(const GainRegionOptions& o) {
   c["max_depth"] = o.max_depth;
   c["resolution"] = o.resolution;
   if (o.min_relative_width > 0.0) c["min_relative_width"] = o.min_relative_width;
-  if (!o.performance.metric.empty()) {
-    c["performance"] = {{"metric", o.performance.metric},
-                        {"bound", o.performance.bound},
-                        {"at_most", o.performance.at_most},
-                        {"samples_per_axis", o.performance.samples_per_axis},
-                        {"max_simulations", o.performance.max_simulations}};
+  if (!o.settings.performance.metric.empty()) {
+    c["performance"] = {{"metric", o.settings.performance.metric},
+                        {"bound", o.settings.performance.bound},
+                        {"at_most", o.settings.performance.at_most},
+                        {"samples_per_axis", o.settings.performance.samples_per_axis},
+                        {"max_simulations", o.settings.performance.max_simulations}};
   }
   const std::string text = c.dump();
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis

@@ -216,6 +216,12 @@ class ConfigReader {
       }
     }
     try {
+      // The scenario keys each condition reads are resolved here, at start-up: a key that
+      // scenario/ does not define (renamed, say) fails before any work, naming it.
+      const auto numbers = scenario_numbers(scenario);
+      for (const auto& name : o.conditions) {
+        check_condition_keys(*make_condition(name, o.settings), numbers);
+      }
       o.validate();
     } catch (const InvalidInput& e) {
       throw GainRegionConfigError(source_ + ": " + e.what());
@@ -248,7 +254,7 @@ class ConfigReader {
              "unknown key (known: metric, bound, direction, samples_per_axis, max_simulations)");
       }
     }
-    PerformanceSettings& p = o.performance;
+    PerformanceSettings& p = o.settings.performance;
     if (const auto* m = t->get("metric")) {
       p.metric = string(*m, "performance.metric");
       std::string known;
@@ -284,6 +290,7 @@ class ConfigReader {
                                     ": the performance condition does not apply to it (it "
                                     "simulates: give scenario keys)");
       }
+      p.keys.push_back(q.key);  // it varies the box's keys, in the box's order
     }
     p.simulate = [scenario](const std::map<std::string, double>& values) {
       Scenario s = scenario;
@@ -399,6 +406,22 @@ void apply_override(toml::table& file, const std::string& text) {
 }
 
 }  // namespace
+
+void check_condition_keys(const Condition& condition,
+                          const std::map<std::string, double>& scenario_numbers) {
+  const auto defaults = condition_defaults(condition.name());
+  for (const auto& in : condition.inputs()) {
+    if (in.source == InputSource::kScenario && scenario_numbers.count(in.key) == 0) {
+      throw InvalidInput("condition " + condition.name() + " reads the scenario key \"" + in.key +
+                         "\", which the scenario does not define (scenarios/README.md lists "
+                         "the number keys)");
+    }
+    if (in.source == InputSource::kCondition && defaults.count(in.key) == 0) {
+      throw InvalidInput("condition " + condition.name() + " reads its own key \"" + in.key +
+                         "\", which has no default (condition_defaults)");
+    }
+  }
+}
 
 GainRegionOptions parse_gain_region_config(const std::string& toml_text, const std::string& source,
                                            const std::vector<std::string>& overrides) {

@@ -30,6 +30,7 @@
 /// `performance.bound=0.05`). Every error names the
 /// file:line:column (or the --set) and the key.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,15 @@ class GainRegionConfigError : public InvalidInput {
  public:
   using InvalidInput::InvalidInput;
 };
+
+/// Resolves the keys `condition` reads against scenario/: every scenario key it declares
+/// (InputSource::kScenario) must be a number key of the scenario (`scenario_numbers`, from
+/// scenario_numbers()), and every key of its own must have a default (condition_defaults).
+/// Throws InvalidInput naming the condition and the key otherwise. The config reader calls it
+/// for every configured condition before any work, so a scenario key renamed in scenario/
+/// fails at start-up, not inside a run.
+void check_condition_keys(const Condition& condition,
+                          const std::map<std::string, double>& scenario_numbers);
 
 /// Parses config text; `source` names it in messages.
 GainRegionOptions parse_gain_region_config(const std::string& toml_text, const std::string& source,

@@ -6,129 +6,12 @@
 #include <cmath>
 #include <random>
 
+#include "certify/conditions.h"
 #include "certify/region.h"
 #include "core/error.h"
 
 namespace qc {
 namespace {
-
-/// The Jury conditions in closed form for A = [[1 - Tβ1, T], [-Tβ2δ^(α-1), 1]]
-/// (a = Tβ1, b = T²β2δ^(α-1)): det = 1 - a + b, tr = 2 - a, stable iff b > 0, b < a and
-/// 2a - b < 4. Returns the smallest of the three slacks (> 0: stable).
-double analytic_jury_slack(double t, double beta1, double beta2, double alpha, double delta) {
-  const double a = t * beta1;
-  const double b = t * t * beta2 * std::pow(delta, alpha - 1.0);
-  return std::min({b, a - b, 4.0 - 2.0 * a + b});
-}
-
-RegionOptions roll_plane(double t, double delta) {
-  RegionOptions o;
-  o.parameters = {{"attitude.roll.beta1", "1/s", 1.0, 4000.0},
-                  {"attitude.roll.beta2", "", 0.0, 4.0e5}};
-  o.fixed = {{"scenario.sample_period_s", t},
-             {"attitude.roll.eso_alpha", 0.5},
-             {"attitude.roll.delta1", delta}};
-  o.max_depth = 20;
-  o.min_relative_width = 1.0 / 128.0;
-  return o;
-}
-
-TEST(EsoLinearDiscreteTest, CertifiedBoxesLieInTheAnalyticStableSetAndFalsifiedOnesOutside) {
-  const auto c = make_condition("eso-linear-discrete", {});
-  for (const double t : {1e-3, 2e-3}) {
-    const RegionOptions o = roll_plane(t, 0.01);
-    const RegionResult r = certify_region(*c, o);
-    long certified = 0, falsified = 0;
-    for (const auto& leaf : r.leaves) {
-      // The stable set is convex in (β1, β2) (three half-planes): a box is inside iff its
-      // corners are.
-      for (const double b1 : {leaf.box[0].lo(), leaf.box[0].hi()}) {
-        for (const double b2 : {leaf.box[1].lo(), leaf.box[1].hi()}) {
-          const double slack = analytic_jury_slack(t, b1, b2, 0.5, 0.01);
-          if (leaf.decision.verdict == Verdict::kCertified) {
-            EXPECT_GT(slack, 0.0);
-          }
-          if (leaf.decision.verdict == Verdict::kFalsified) {
-            EXPECT_LE(slack, 1e-12);
-          }
-        }
-      }
-      certified += leaf.decision.verdict == Verdict::kCertified;
-      falsified += leaf.decision.verdict == Verdict::kFalsified;
-    }
-    EXPECT_GT(certified, 0);
-    EXPECT_GT(falsified, 0);
-    EXPECT_LT(r.undecided_fraction, 0.05);
-  }
-}
-
-TEST(EsoLinearDiscreteTest, MarginsAtAPointMatchTheClosedForm) {
-  const auto c = make_condition("eso-linear-discrete", {});
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> b1(1.0, 4000.0), b2(0.0, 4e5), dl(1e-4, 0.05);
-  for (int i = 0; i < 200; ++i) {
-    const double t = 1e-3, beta1 = b1(rng), beta2 = b2(rng), delta = dl(rng);
-    const std::vector<double> v = {t, beta1, beta2, 0.5, delta};
-    const auto m = c->evaluate(v);
-    const double a = t * beta1, b = t * t * beta2 / std::sqrt(delta);
-    const double det = 1.0 - a + b;
-    EXPECT_NEAR(m[0], 1.0 - det, 1e-9);
-    EXPECT_NEAR(m[1], 1.0 + det, 1e-9);
-    EXPECT_NEAR(m[2], b, 1e-9);                  // p(1) = 1 - tr + det
-    EXPECT_NEAR(m[3], 4.0 - 2.0 * a + b, 1e-9);  // p(-1) = 1 + tr + det
-    // The interval evaluation at the point encloses the double one.
-    const std::vector<Interval> vi(v.begin(), v.end());
-    const auto mi = c->evaluate(vi);
-    for (std::size_t k = 0; k < m.size(); ++k) EXPECT_TRUE(mi[k].contains(m[k]));
-  }
-}
-
-TEST(EsoLinearDiscreteTest, TableTwoRollIsStableAtOneMillisecondAndUnstableAtTwo) {
-  // a = Tβ1, b = T²·β2/sqrt(δ1): T = 1 ms: 2a - b = 2.8 - 0.29 < 4; T = 2 ms: 5.6 - 1.16 > 4.
-  const auto c = make_condition("eso-linear-discrete", {});
-  EXPECT_EQ(point_verdict(*c, {1e-3, 1.4e3, 2.9e4, 0.5, 0.01}), Verdict::kCertified);
-  EXPECT_EQ(point_verdict(*c, {2e-3, 1.4e3, 2.9e4, 0.5, 0.01}), Verdict::kFalsified);
-}
-
-TEST(EsoConditionTest, MarginIsBeta2MinusThreeQuartersBeta1Squared) {
-  const auto c = make_condition("eso-condition", {});
-  EXPECT_DOUBLE_EQ(c->evaluate(std::vector<double>{100.0, 8000.0})[0], 500.0);
-  // On the boundary the strict inequality fails, and the exact interval product shows it.
-  EXPECT_EQ(point_verdict(*c, {100.0, 7500.0}), Verdict::kFalsified);
-  EXPECT_EQ(point_verdict(*c, {100.0, 7501.0}), Verdict::kCertified);
-}
-
-TEST(Theorem223Test, RegionIsAboveTheLineAlpha1EqualsM1OverFalZeta0) {
-  // σ1 = 0.5, δ2 = 0.01, ζ0 = 0.1 > δ2: fal(ζ0) = sqrt(0.1); (23) holds iff α1 >= M1/sqrt(0.1).
-  const auto c = make_condition("theorem2-23", {});
-  RegionOptions o;
-  o.parameters = {{"attitude.roll.alpha1", "", 0.5, 60.0}, {"theorem2_23.m1", "", 0.0, 20.0}};
-  o.fixed = {{"attitude.roll.sigma1", 0.5},
-             {"attitude.roll.delta2", 0.01},
-             {"theorem2_23.zeta0_rad_s", 0.1}};
-  o.max_depth = 20;
-  o.min_relative_width = 1.0 / 64.0;
-  const RegionResult r = certify_region(*c, o);
-  const double slope = 1.0 / std::sqrt(0.1);  // α1 = slope·M1 on the boundary
-  for (const auto& leaf : r.leaves) {
-    if (leaf.decision.verdict == Verdict::kCertified) {
-      EXPECT_GE(leaf.box[0].lo(), slope * leaf.box[1].hi() * (1 - 1e-12));
-    } else if (leaf.decision.verdict == Verdict::kFalsified) {
-      EXPECT_LT(leaf.box[0].hi(), slope * leaf.box[1].lo());
-    }
-  }
-  // Exact certified area: α1 >= slope·M1 within the box, as a fraction.
-  // ∫_0^20 (60 - max(0.5, slope·M1))+ dM1 over 59.5·20.
-  double area = 0.0;
-  const int n = 200000;
-  for (int i = 0; i < n; ++i) {
-    const double m1 = 20.0 * (i + 0.5) / n;
-    area += std::max(0.0, 60.0 - std::max(0.5, slope * m1)) * 20.0 / n;
-  }
-  const double exact = area / (59.5 * 20.0);
-  EXPECT_LE(r.certified_fraction, exact + 1e-6);
-  EXPECT_GE(r.certified_fraction + r.undecided_fraction, exact - 1e-6);
-}
 
 TEST(ConditionsTest, UnknownNamesAndAxesAreRejected) {
   EXPECT_THROW(make_condition("no-such-condition", {}), InvalidInput);
@@ -137,71 +20,35 @@ TEST(ConditionsTest, UnknownNamesAndAxesAreRejected) {
   EXPECT_THROW(make_condition("eso-condition", s), InvalidInput);
 }
 
-}  // namespace
-}  // namespace qc
-
-namespace qc {
-namespace {
-
-RegionOptions roa_box(double t) {
-  RegionOptions o;
-  o.parameters = {{"eso_discrete_roa.e1_rad_s", "", -2.0, 2.0},
-                  {"eso_discrete_roa.e2_rad_s2", "", -2000.0, 2000.0}};
-  o.fixed = {{"scenario.sample_period_s", t},
-             {"attitude.roll.beta1", 1.4e3},
-             {"attitude.roll.beta2", 2.9e4},
-             {"attitude.roll.eso_alpha", 0.5},
-             {"attitude.roll.delta1", 0.01}};
-  o.max_depth = 40;
-  o.min_relative_width = 1.0 / 65536.0;
-  return o;
-}
-
-TEST(EsoDiscreteRoaTest, CertifiedLeavesDecreaseVAtSampledPointsAndTheLevelSetIsInsideTheBox) {
-  const auto c = make_condition("eso-discrete-roa", {});
-  const RegionOptions o = roa_box(1e-3);
-  const RegionResult r = certify_region(*c, o);
-  ASSERT_EQ(r.summary.at("linear_part_schur_stable"), 1.0);
-  const double level = r.summary.at("certified_level");
-  EXPECT_GT(level, 0.0);
-  // {V < c} inside the box: its extents are below the box's half-widths.
-  EXPECT_LE(r.summary.at("certified_max_abs_e1_rad_s"), 2.0);
-  EXPECT_LE(r.summary.at("certified_max_abs_e2_rad_s2"), 2000.0);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double p00 = r.summary.at("P00"), p01 = r.summary.at("P01"), p11 = r.summary.at("P11");
-  const auto v = [&](double e1, double e2) {
-    return p00 * e1 * e1 + 2 * p01 * e1 * e2 + p11 * e2 * e2;
-  };
-  // The error map at a point, written out from (18)-(19) by hand for the test (fal, α = 1/2).
-  const auto step = [](double e1, double e2) {
-    const double t = 1e-3, d = 0.01;
-    const double f =
-        std::abs(e1) <= d ? e1 / std::sqrt(d) : std::copysign(std::sqrt(std::abs(e1)), e1);
-    return std::pair<double, double>{e1 + t * (e2 - 1.4e3 * e1), e2 - t * 2.9e4 * f};
-  };
-  int checked = 0;
-  for (const auto& leaf : r.leaves) {
-    if (leaf.decision.verdict != Verdict::kCertified) continue;
-    for (int k = 0; k < 3; ++k) {
-      const double e1 = leaf.box[0].lo() + u(rng) * leaf.box[0].width();
-      const double e2 = leaf.box[1].lo() + u(rng) * leaf.box[1].width();
-      if (e1 == 0.0 && e2 == 0.0) continue;
-      const auto [n1, n2] = step(e1, e2);
-      EXPECT_LT(v(n1, n2), v(e1, e2) * (1 + 1e-12)) << e1 << ", " << e2;
-      ++checked;
+TEST(ConditionsTest, EveryNamedConditionIsBuiltAndDeclaresWhereEachKeyComesFrom) {
+  // Own keys are those with defaults; every other input is a scenario key (checked against
+  // the scenario by scenario/gain_region_toml.h at start-up).
+  for (const auto& name : condition_names()) {
+    const auto c = make_condition(name, {});
+    EXPECT_EQ(c->name(), name);
+    const auto defaults = condition_defaults(name);
+    for (const auto& in : c->inputs()) {
+      EXPECT_EQ(in.source == InputSource::kCondition, defaults.count(in.key) == 1)
+          << name << ": " << in.key;
     }
   }
-  EXPECT_GT(checked, 1000);
 }
 
-TEST(EsoDiscreteRoaTest, AtTwoMillisecondsTheLinearPartIsUnstableAndNothingIsCertified) {
-  const auto c = make_condition("eso-discrete-roa", {});
-  RegionOptions o = roa_box(2e-3);
-  o.min_relative_width = 1.0 / 8.0;
-  const RegionResult r = certify_region(*c, o);
-  EXPECT_EQ(r.summary.at("linear_part_schur_stable"), 0.0);
-  EXPECT_EQ(r.certified_fraction, 0.0);
+TEST(ConditionsTest, OnlyPerformanceIsJudgedBySimulation) {
+  for (const auto& name : condition_names()) {
+    const auto c = make_condition(name, {});
+    const bool simulated = name == "performance";
+    EXPECT_EQ(c->kind(), simulated ? ConditionKind::kSimulated : ConditionKind::kRigorous);
+    EXPECT_EQ(c->holds_verdict(), simulated ? Verdict::kHoldsOnSamples : Verdict::kCertified);
+  }
+}
+
+TEST(ConditionsTest, SingleAxisConditionsRefuseSeveralAxes) {
+  ConditionSettings s;
+  s.attitude_axes = {"roll", "pitch"};
+  EXPECT_THROW(make_condition("theorem2-23", s), InvalidInput);
+  EXPECT_THROW(make_condition("eso-discrete-roa", s), InvalidInput);
+  EXPECT_NO_THROW(make_condition("eso-linear-discrete", s));
 }
 
 }  // namespace

@@ -5,7 +5,10 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
+#include "certify/sampled_region.h"
 #include "core/error.h"
 
 namespace qc {
@@ -18,6 +21,7 @@ PerformanceSettings linear_metric(std::atomic<long>* calls = nullptr) {
   s.metric = "max_tilt_deg";
   s.bound = 30.0;
   s.samples_per_axis = 4;
+  s.keys = {"a", "b"};
   s.simulate = [calls](const std::map<std::string, double>& v) {
     if (calls != nullptr) ++*calls;
     return std::map<std::string, double>{{"max_tilt_deg", 10.0 * v.at("a") + v.at("b")},
@@ -26,39 +30,16 @@ PerformanceSettings linear_metric(std::atomic<long>* calls = nullptr) {
   return s;
 }
 
+/// The performance condition under `s` sampled on a grid (certify/sampled_region.h).
+RegionResult sample_performance(const PerformanceSettings& s, const RegionOptions& o) {
+  return sample_region(*make_performance_condition(s), o);
+}
+
 RegionOptions plane() {
   RegionOptions o;
   o.parameters = {{"a", "-", 0.0, 4.0}, {"b", "-", 0.0, 8.0}};
   o.reference_point = {1.0, 1.0};
   return o;
-}
-
-TEST(PerformanceTest, EachGridCentreIsJudgedOnceAndNeverCertified) {
-  std::atomic<long> calls{0};
-  const RegionResult r = sample_performance(linear_metric(&calls), plane());
-  ASSERT_EQ(r.leaves.size(), 16u);
-  EXPECT_EQ(calls.load(), 16 + 1);  // the grid and the reference point
-  long violations = 0;
-  for (const auto& leaf : r.leaves) {
-    const double a = leaf.box[0].mid(), b = leaf.box[1].mid();
-    EXPECT_NE(leaf.decision.verdict, Verdict::kCertified);
-    const bool holds = 10.0 * a + b <= 30.0;
-    EXPECT_EQ(leaf.decision.verdict, holds ? Verdict::kHoldsOnSamples : Verdict::kFalsified);
-    if (!holds) {
-      ++violations;
-      ASSERT_TRUE(leaf.witness.has_value());
-      EXPECT_DOUBLE_EQ((*leaf.witness)[0], a);
-    }
-  }
-  // Centres a in {0.5, 1.5, 2.5, 3.5}, b in {1, 3, 5, 7}: every a = 3.5 violates (>= 36), and
-  // of a = 2.5 (25 + b) only b = 7.
-  EXPECT_EQ(violations, 4 + 1);
-  EXPECT_EQ(r.summary.at("violations"), double(violations));
-  EXPECT_EQ(r.summary.at("samples"), 16.0);
-  EXPECT_EQ(r.certified_fraction, 0.0);
-  EXPECT_NEAR(r.falsified_fraction, 5.0 / 16.0, 1e-15);
-  ASSERT_TRUE(r.reference.has_value());
-  EXPECT_EQ(r.reference->verdict, Verdict::kHoldsOnSamples);  // 10 + 1 <= 30
 }
 
 TEST(PerformanceTest, AtLeastFlipsTheComparisonAndADivergedRunViolates) {
@@ -92,17 +73,23 @@ TEST(PerformanceTest, TooManySimulationsAndMissingSettingsAreRefusedBeforeAnyRun
   EXPECT_THROW(s.validate(2), InvalidInput);
 }
 
-TEST(PerformanceTest, ResultsDoNotDependOnTheThreadCount) {
-  RegionOptions one = plane(), two = plane();
-  one.threads = 1;
-  two.threads = 2;
-  const RegionResult a = sample_performance(linear_metric(), one);
-  const RegionResult b = sample_performance(linear_metric(), two);
-  ASSERT_EQ(a.leaves.size(), b.leaves.size());
-  for (std::size_t i = 0; i < a.leaves.size(); ++i) {
-    EXPECT_EQ(a.leaves[i].decision.verdict, b.leaves[i].decision.verdict);
-    EXPECT_EQ(a.leaves[i].box[0].lo(), b.leaves[i].box[0].lo());
-  }
+TEST(PerformanceTest, APointIsOneSimulationAndABoxIsNeverEvaluated) {
+  std::atomic<long> calls{0};
+  const auto c = make_performance_condition(linear_metric(&calls));
+  EXPECT_EQ(c->kind(), ConditionKind::kSimulated);
+  EXPECT_EQ(c->samples_per_axis(), 4);
+  ASSERT_EQ(c->inputs().size(), 2u);
+  EXPECT_EQ(c->inputs()[1].key, "b");
+  EXPECT_EQ(c->inputs()[1].source, InputSource::kScenario);
+  EXPECT_EQ(c->evaluate(std::vector<double>{1.0, 2.0}), std::vector<double>{30.0 - 12.0});
+  EXPECT_EQ(calls.load(), 1);
+  EXPECT_THROW(c->evaluate(std::vector<Interval>{Interval(1.0), Interval(2.0)}), std::logic_error);
+  PerformanceSettings diverging = linear_metric();
+  diverging.simulate = [](const std::map<std::string, double>&) {
+    return std::map<std::string, double>{{"max_tilt_deg", 0.0}, {"diverged", 1.0}};
+  };
+  EXPECT_EQ(make_performance_condition(diverging)->evaluate(std::vector<double>{1.0, 2.0})[0],
+            -std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

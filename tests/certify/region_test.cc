@@ -3,11 +3,11 @@
 
 #include <gtest/gtest.h>
 
-#include <barrier>
 #include <csignal>
 #include <limits>
-#include <thread>
+#include <stdexcept>
 
+#include "certify/checkpoint_codec.h"
 #include "certify/conditions.h"
 #include "core/error.h"
 #include "core/interrupt.h"
@@ -183,91 +183,11 @@ TEST(RegionTest, ResumingFromTheStateAfterAnyChunkGivesTheLeavesOfAnUninterrupte
   }
 }
 
-TEST(RegionTest, EncodedStatesRoundTripExactlyIncludingInfiniteMargins) {
-  RegionState s;
-  RegionLeaf leaf;
-  leaf.box = {Interval(0.1, 0.3), Interval(-2.0, 5.0)};
-  leaf.depth = 3;
-  leaf.decision.verdict = Verdict::kUndecided;
-  leaf.decision.margins = {Interval(-std::numeric_limits<double>::infinity(), 0.7),
-                           Interval(-0.0, 1e-300)};
-  leaf.decision.worst_margin_lo = -std::numeric_limits<double>::infinity();
-  s.leaves.push_back(leaf);
-  s.level = {{leaf.box, 4}, {{Interval(0.3, 0.5), Interval(-2.0, 5.0)}, 4}};
-  s.level_done = 1;
-  s.boxes_evaluated = 17;
-  s.seconds = 0.25;
-  RegionOptions o;
-  o.parameters = {{"a", "-", 0.0, 1.0}, {"b", "-", -2.0, 6.0}};
-  ByteWriter w;
-  encode_region_state(s, w);
-  ByteReader in(w.bytes(), "state");
-  const RegionState t = decode_region_state(in, o);
-  ASSERT_EQ(t.leaves.size(), 1u);
-  EXPECT_EQ(t.leaves[0].decision.margins[0].lo(), -std::numeric_limits<double>::infinity());
-  EXPECT_TRUE(std::signbit(t.leaves[0].decision.margins[1].lo()));
-  EXPECT_EQ(t.leaves[0].decision.margins[1].hi(), 1e-300);
-  EXPECT_EQ(t.leaves[0].depth, 3);
-  ASSERT_EQ(t.level.size(), 1u);  // only the boxes not yet decided
-  EXPECT_EQ(t.level[0].box[0].lo(), 0.3);
-  EXPECT_EQ(t.boxes_evaluated, 17);
-  EXPECT_DOUBLE_EQ(t.undecided_volume, 0.2 * 7.0 / 8.0);  // relative widths 0.2 and 7/8
-  // Truncated bytes or a state of another dimension are damaged.
-  const std::string cut = w.bytes().substr(0, w.bytes().size() - 3);
-  ByteReader short_in(cut, "state");
-  EXPECT_THROW(decode_region_state(short_in, o), InvalidInput);
-  RegionOptions three = o;
-  three.parameters.push_back({"c", "-", 0.0, 1.0});
-  ByteReader other_in(w.bytes(), "state");
-  EXPECT_THROW(decode_region_state(other_in, three), InvalidInput);
-}
-
-/// An in-process stand-in for MPI: `size` threads, each a "rank", meeting at a barrier.
-class ThreadExchange final : public BoxExchange {
- public:
-  struct Shared {
-    explicit Shared(int n) : size(n), slots(std::size_t(n)), barrier(n) {}
-    int size;
-    std::vector<std::string> slots;
-    std::barrier<> barrier;
-  };
-  ThreadExchange(Shared& shared, int rank) : shared_(shared), rank_(rank) {}
-  int rank() const override { return rank_; }
-  int size() const override { return shared_.size; }
-  std::vector<std::string> all_gather(const std::string& mine) const override {
-    shared_.slots[std::size_t(rank_)] = mine;
-    shared_.barrier.arrive_and_wait();
-    std::vector<std::string> all = shared_.slots;
-    shared_.barrier.arrive_and_wait();  // nobody overwrites a slot before all have read it
-    return all;
-  }
-
- private:
-  Shared& shared_;
-  int rank_;
-};
-
-TEST(RegionTest, SeveralProcessesGiveTheLeavesOfOne) {
-  const auto c = make_condition("eso-condition", {});
-  RegionOptions o = fine_eso_condition_plane();
-  o.threads = 1;
-  const RegionResult one = certify_region(*c, o);
-  for (const int size : {2, 3}) {
-    ThreadExchange::Shared shared(size);
-    std::vector<RegionResult> results(static_cast<std::size_t>(size));
-    std::vector<std::thread> ranks;
-    for (int r = 0; r < size; ++r) {
-      ranks.emplace_back([&, r] {
-        const ThreadExchange exchange(shared, r);
-        RegionRunControl control;
-        control.exchange = &exchange;
-        control.chunk_boxes = kTestChunkBoxes;
-        results[std::size_t(r)] = certify_region(*c, o, control);
-      });
-    }
-    for (auto& t : ranks) t.join();
-    for (const auto& r : results) expect_same_leaves(one, r);
-  }
+TEST(RegionTest, ASimulatedConditionIsNotBranchedAndBounded) {
+  PerformanceSettings p;
+  p.keys = {"attitude.roll.beta1", "attitude.roll.beta2"};
+  const auto c = make_performance_condition(p);
+  EXPECT_THROW(certify_region(*c, eso_condition_plane()), std::logic_error);
 }
 
 TEST(RegionTest, ASignalStopsAtAChunkBoundaryAfterShowingTheState) {

@@ -5,6 +5,9 @@
 
 #include <string>
 
+#include "certify/conditions.h"
+#include "scenario/scenario_toml.h"
+
 namespace qc {
 namespace {
 
@@ -75,6 +78,49 @@ TEST(GainRegionTomlTest, BadInputIsRejectedWithTheLocationAndTheKey) {
   EXPECT_EQ(e.find(":0:0"), std::string::npos) << e;
   e = error_of("conditions = [\"eso-condition\"\n");
   EXPECT_NE(e.find("malformed TOML"), std::string::npos) << e;
+}
+
+/// A condition that reads a scenario key under a name the scenario does not define (as if
+/// scenario/ had renamed attitude.roll.beta1).
+class RenamedKeyCondition final : public TemplatedCondition<RenamedKeyCondition> {
+ public:
+  std::string name() const override { return "renamed-key"; }
+  std::string claim() const override { return "a test condition"; }
+  std::vector<ConditionInput> inputs() const override {
+    return {{"attitude.roll.beta_one", "1/s", InputSource::kScenario}};
+  }
+  std::vector<MarginSpec> margin_specs() const override { return {{"m", "", true}}; }
+  template <class S>
+  std::vector<S> margins(const std::vector<S>& v) const {
+    return {v[0]};
+  }
+};
+
+TEST(GainRegionTomlTest, AConditionsScenarioKeysAreResolvedAgainstTheScenarioAtStartUp) {
+  const auto numbers = scenario_numbers(load_scenario("paper-sim"));
+  // Every condition's declared keys exist (scenario keys in the scenario, own keys with a
+  // default).
+  for (const auto& name : condition_names()) {
+    EXPECT_NO_THROW(check_condition_keys(*make_condition(name, {}), numbers)) << name;
+  }
+  // A renamed key fails before any work, with a message naming it.
+  try {
+    check_condition_keys(RenamedKeyCondition{}, numbers);
+    ADD_FAILURE();
+  } catch (const InvalidInput& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("renamed-key"), std::string::npos) << m;
+    EXPECT_NE(m.find("\"attitude.roll.beta_one\""), std::string::npos) << m;
+  }
+  // The same for a real condition whose key the scenario lost: the config reader says so.
+  auto without = numbers;
+  without.erase("attitude.roll.beta2");
+  try {
+    check_condition_keys(*make_condition("eso-condition", {}), without);
+    ADD_FAILURE();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("attitude.roll.beta2"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GainRegionTomlTest, EveryPresetReadsAndValidates) {
