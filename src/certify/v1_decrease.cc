@@ -40,34 +40,37 @@ template <class I>
 struct SearchGains {
   PositionAxisGainsOf<I> g;
   std::array<I, 2> sd;  ///< σ·D for σ = +1, -1 (exact)
-  double d = 0.0;       ///< D
   SearchGains(const PositionAxisGainsOf<I>& gains, const I& d_bound)
-      : g(gains), sd{d_bound, -d_bound}, d(d_bound.lo()) {}
+      : g(gains), sd{d_bound, -d_bound} {}
 };
 
 /// Bounds of (*) over a box that are exact in q = m·a + n·atan w (a = atan s). V1' under
 /// d = σ·D (σ = ±1) is the one form position_v1_dot_disturbed_given_q
 /// (loops/position_lyapunov.h), l·(-q² + σ·D·q) + (σ·D·k·x̃2 - k·n·|x̃2|·|atan w|), and (*) is
-/// the larger of the two. Over a box, q ranges over an interval Q and the quadratic is concave
-/// with its vertex at σ·D/2: the largest value over Q is at the vertex clipped to Q and the
-/// smallest at an end of Q, so the form is evaluated there on point intervals of q (the rest
-/// of the box enters as intervals). This is much tighter than the plain interval form of (*),
-/// which maximises -l·q² and l·|q|·D at different q. Returns {lower, upper}.
+/// the larger of the two. Over a box, q ranges over an interval Q and the q term is concave
+/// with its vertex at σ·D/2: its largest value over Q is at the vertex clipped to Q and its
+/// smallest at an end of Q, so it is evaluated there on point intervals of q, and the state
+/// term (the rest of the box, as intervals) is added once per σ. This is much tighter than
+/// the plain interval form of (*), which maximises -l·q² and l·|q|·D at different q.
+/// Returns {lower, upper}.
 template <class I>
 std::pair<double, double> q_exact_bounds(const SearchGains<I>& sg, const I& e2, const I& atan_s,
                                          const I& atan_w) {
   const auto& g = sg.g;
   const I q = position_law_q_given_atans(g, atan_s, atan_w);
-  const auto v1_dot_at = [&](double at, const I& d) {
-    return position_v1_dot_disturbed_given_q(g, e2, make_like(q, at, at), atan_w, d);
+  const auto q_term_at = [&](double at, const I& d) {
+    return position_v1_dot_disturbed_q_term(g, make_like(q, at, at), d);
   };
   double lower = -kInf, upper = -kInf;
   for (std::size_t i = 0; i < 2; ++i) {
-    const double sigma = i == 0 ? 1.0 : -1.0;
-    const double vertex = std::clamp(sigma * sg.d / 2.0, q.lo(), q.hi());
-    upper = std::max(upper, v1_dot_at(vertex, sg.sd[i]).hi());
-    lower = std::max(lower,
-                     std::min(v1_dot_at(q.lo(), sg.sd[i]).lo(), v1_dot_at(q.hi(), sg.sd[i]).lo()));
+    const I& d = sg.sd[i];
+    const double vertex = std::clamp(d.lo() / 2.0, q.lo(), q.hi());
+    const I rest = position_v1_dot_disturbed_state_term(g, e2, atan_w, d);
+    // The smallest q term is at an end of Q; l > 0, so its lower bound is that of the
+    // smaller of the two (one addition of `rest`, as in the one form).
+    const double q_min = std::min(q_term_at(q.lo(), d).lo(), q_term_at(q.hi(), d).lo());
+    upper = std::max(upper, I(q_term_at(vertex, d) + rest).hi());
+    lower = std::max(lower, I(make_like(q, q_min, q_min) + rest).lo());
   }
   return {lower, upper};
 }

@@ -152,18 +152,38 @@ MixedScalar<G, S> position_law_q_given_atans(const PositionAxisGainsOf<G>& g, co
 ///       = l·(-q² + d·q) + (d·k·x̃2 - k·n·|x̃2|·|atan w|)
 /// since m·atan s = q - n·atan w cancels the k·x̃2·q terms: the proof's closed form plus
 /// d·∂V1/∂x̃2 (and x̃2·atan(l·x̃2) = |x̃2|·|atan w| for l >= 0, as in the closed form).
-/// The one form of V1' under a disturbance: the certifier's sup over |d| <= D is the larger of
-/// d = ±D (V1' is affine in d). q enters only through the concave quadratic l·(-q² + d·q), so
-/// a caller that bounds V1' over a box can evaluate it at chosen q (its vertex d/2 clipped to
-/// the box's range of q, and the range's ends) on point intervals: bounds exact in q, much
-/// tighter than the plain enclosure, which takes -l·q² and l·d·q at different q
-/// (certify/v1_decrease.cc). The grouping of the terms is the one the certifier's bounds use.
+/// The one form of V1' under a disturbance (position_v1_dot_disturbed_given_q), in its two
+/// terms: the certifier's sup over |d| <= D is the larger of d = ±D (V1' is affine in d). q
+/// enters only through the concave quadratic term l·(-q² + d·q), so a caller that bounds V1'
+/// over a box evaluates that term at chosen q (its vertex d/2 clipped to the box's range of q,
+/// and the range's ends) on point intervals and adds the other term once: bounds exact in q,
+/// much tighter than the plain enclosure, which takes -l·q² and l·d·q at different q
+/// (certify/v1_decrease.cc).
+///
+/// The term of V1' under d that depends on q: l·(-q² + d·q).
+template <class G, class S>
+MixedScalar<G, S> position_v1_dot_disturbed_q_term(const PositionAxisGainsOf<G>& g, const S& q,
+                                                   const S& d) {
+  using R = MixedScalar<G, S>;
+  return R(g.l * (-square(q) + d * q));
+}
+
+/// The term of V1' under d that does not depend on q: d·k·x̃2 - k·n·|x̃2|·|atan w|.
+template <class G, class S>
+MixedScalar<G, S> position_v1_dot_disturbed_state_term(const PositionAxisGainsOf<G>& g, const S& e2,
+                                                       const S& atan_w, const S& d) {
+  using std::abs;
+  using R = MixedScalar<G, S>;
+  return R((d * g.k) * e2 - (g.k * g.n) * (abs(e2) * abs(atan_w)));
+}
+
+/// V1' under d: the sum of the two terms above.
 template <class G, class S>
 MixedScalar<G, S> position_v1_dot_disturbed_given_q(const PositionAxisGainsOf<G>& g, const S& e2,
                                                     const S& q, const S& atan_w, const S& d) {
-  using std::abs;
   using R = MixedScalar<G, S>;
-  return R(g.l * (-square(q) + d * q) + ((d * g.k) * e2 - (g.k * g.n) * (abs(e2) * abs(atan_w))));
+  return R(position_v1_dot_disturbed_q_term(g, q, d) +
+           position_v1_dot_disturbed_state_term(g, e2, atan_w, d));
 }
 
 /// The proof's closed form V1' = -l·[m·atan s + n·atan w]² - k·n·x̃2·atan w along (7)-(9).
