@@ -14,6 +14,7 @@
 #include "control/eso.h"
 #include "core/error.h"
 #include "core/mpfi_interval.h"
+#include "loops/inner_loop_lyapunov.h"
 #include "model/fal.h"
 
 namespace qc {
