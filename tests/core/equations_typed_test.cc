@@ -1,10 +1,17 @@
 // SPDX-License-Identifier: MIT
 // Every equation that is a templated free function, instantiated on double, qc::AutoDiff,
 // qc::Interval and qc::MpfiInterval (issue 8 §1), with the checks of tests/support/
-// typed_equation.h: AD against finite differences, interval enclosures against 128-bit MPFI
-// values at random points, widths that shrink with the box.
+// typed_equation.h: AD against finite differences; containment of the 128-bit MPFI values and
+// of the double values at points of boxes in the Interval and MPFI enclosures of the boxes
+// (boxes of three sizes about each point, the point box included); widths that shrink with the
+// box.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../support/typed_equation.h"
@@ -22,23 +29,44 @@ namespace qc {
 namespace {
 
 using typed_equation::expect_ad_matches_fd;
+using typed_equation::expect_encloses_around;
 using typed_equation::expect_interval_encloses;
 using typed_equation::expect_widths_shrink;
 
+/// Random points per box (three boxes per equation). Sanitised builds run the same boxes on
+/// fewer points.
+#ifdef QUADCERT_SANITIZED
+constexpr int kSamples = 12;
+#else
 constexpr int kSamples = 50;
+#endif
+constexpr std::uint64_t kSeed = 20191201;
+/// Finite-difference step, relative to the input's magnitude where that exceeds 1.
 constexpr double kFdStep = 1e-6;
-/// Central differences with h = 1e-6 on these smooth O(1)-scaled functions: truncation
-/// h²·|f'''|/6 plus rounding eps·|f|/h, both below 1e-6 relative.
+/// Central differences with h = 1e-6·max(1, |x_i|) on these smooth functions: truncation
+/// h²·|f'''|/6 plus rounding eps·|f|/h, both below 1e-6 relative to max(1, |f'|).
 constexpr double kFdTol = 1e-6;
 
-/// Runs the three checks on one equation at one point, with a box of radius r about it.
+std::vector<double> fd_steps(const std::vector<double>& x0) {
+  std::vector<double> h;
+  for (double v : x0) h.push_back(kFdStep * std::max(1.0, std::fabs(v)));
+  return h;
+}
+
+/// Runs the three checks on one equation at x0, with boxes of radii `radii` (and radii/16, and
+/// the point box) about it.
+template <class F>
+void check_equation(const std::string& name, F f, const std::vector<double>& x0,
+                    const std::vector<double>& radii) {
+  expect_ad_matches_fd(name, f, x0, fd_steps(x0), kFdTol);
+  expect_encloses_around(name, f, x0, radii, kSamples, kSeed);
+  expect_widths_shrink(name, f, x0, radii);
+}
+
+/// The same with radius r on every input.
 template <class F>
 void check_equation(const std::string& name, F f, const std::vector<double>& x0, double r) {
-  expect_ad_matches_fd(name, f, x0, kFdStep, kFdTol);
-  std::vector<Interval> box;
-  for (double c : x0) box.emplace_back(c - r, c + r);
-  expect_interval_encloses(name, f, box, kSamples, 20191201);
-  expect_widths_shrink(name, f, x0, r);
+  check_equation(name, f, x0, std::vector<double>(x0.size(), r));
 }
 
 const PositionAxisGains kGains;  // Table 1 (x)
