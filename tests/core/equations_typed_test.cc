@@ -6,7 +6,9 @@
 // (boxes of three sizes about each point, the point box included); widths that shrink with the
 // box. Each equation with gains runs twice: with the gains as double constants, and with the
 // gains as entries of the input vector, so that they vary over the boxes like the states (the
-// fal exponents α, σ1 stay fixed doubles, by design).
+// fal exponents α, σ1 stay fixed doubles, by design). TypedEquationCheckerTest at the end shows
+// that the containment check reports wrong enclosures.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -397,6 +399,102 @@ TEST(EquationsTypedTest, PlantOneToSixWithIntervalInputs) {
         return std::vector<S>(ds.begin(), ds.end());
       },
       x0, states_then_gains(x0, std::vector<double>(kStateSize, 0.01)));
+}
+
+// ---- The containment check can fail: wrong enclosures of (9)/(10), each reported as the one
+// failure of its check call, naming the violated inclusion.
+
+/// (9)/(10) at the Table 1 gains, with the Interval, MPFI or double evaluation replaced by
+/// `wrong` for the scalar it is given (and the correct one for the others).
+template <class Wrong>
+auto position_law_with(Wrong wrong) {
+  return [wrong](const auto& x) {
+    using S = std::decay_t<decltype(x[0])>;
+    return std::vector<S>{wrong(x, position_virtual_control(kGains, x[0], x[1], 0.3))};
+  };
+}
+
+const std::vector<Interval> kBox{Interval(0.19, 0.21), Interval(-0.41, -0.39)};
+const std::vector<Interval> kPointBox{Interval(0.2), Interval(-0.4)};
+
+TEST(TypedEquationCheckerTest, ReportsAnIntervalEnclosureShrunkToItsMiddleHalf) {
+  const auto f = position_law_with([](const auto&, const auto& y) {
+    using S = std::decay_t<decltype(y)>;
+    if constexpr (std::is_same_v<S, Interval>) {
+      const double q = y.width() / 4.0;
+      return Interval(y.lo() + q, y.hi() - q);
+    } else {
+      return y;
+    }
+  });
+  const auto run = [&] { expect_interval_encloses("shrunk", f, kBox, kSamples, kSeed); };
+  EXPECT_NONFATAL_FAILURE(run(), "f_M(p) is not inside the Interval enclosure f_I(B)");
+}
+
+TEST(TypedEquationCheckerTest, ReportsAnIntervalEvaluationOfADifferentFormula) {
+  // +n·atan(l·x̃2) instead of -n·atan(l·x̃2) in the Interval evaluation only: off by
+  // 2n·|atan(l·x̃2)| ≈ 1.25 at the box, far more than the box's enclosure is wide.
+  const auto f = position_law_with([](const auto& x, const auto& y) {
+    using S = std::decay_t<decltype(y)>;
+    if constexpr (std::is_same_v<S, Interval>) {
+      using std::atan;
+      return S(y + 2.0 * kGains.n * atan(kGains.l * x[1]));
+    } else {
+      return y;
+    }
+  });
+  const auto run = [&] { expect_interval_encloses("other formula", f, kBox, kSamples, kSeed); };
+  EXPECT_NONFATAL_FAILURE(run(), "f_M(p) is not inside the Interval enclosure f_I(B)");
+}
+
+TEST(TypedEquationCheckerTest, ReportsAPointEnclosureThatIsNotRoundedOutward) {
+  // The Interval result collapsed to its midpoint: on the point box this is the double value
+  // rounded to nearest, which misses the (irrational) exact value.
+  const auto f = position_law_with([](const auto&, const auto& y) {
+    using S = std::decay_t<decltype(y)>;
+    if constexpr (std::is_same_v<S, Interval>) {
+      return Interval(y.mid());
+    } else {
+      return y;
+    }
+  });
+  const auto run = [&] { expect_interval_encloses("nearest", f, kPointBox, kSamples, kSeed); };
+  EXPECT_NONFATAL_FAILURE(run(), "f_M(p) is not inside the Interval enclosure f_I(B)");
+}
+
+TEST(TypedEquationCheckerTest, ReportsAnMpfiBoxEnclosureThatIsTheValueAtTheBoxMidpoint) {
+  const auto f = position_law_with([](const auto& x, const auto& y) {
+    using S = std::decay_t<decltype(y)>;
+    if constexpr (std::is_same_v<S, MpfiInterval>) {
+      if (x[0].degenerate()) return y;
+      const S m0(x[0].mid(), x[0].mid(), typed_equation::kReferenceBits);
+      const S m1(x[1].mid(), x[1].mid(), typed_equation::kReferenceBits);
+      return S(position_virtual_control(kGains, m0, m1, 0.3));
+    } else {
+      return y;
+    }
+  });
+  const auto run = [&] { expect_interval_encloses("MPFI midpoint", f, kBox, kSamples, kSeed); };
+  EXPECT_NONFATAL_FAILURE(run(), "f_M(p) is not inside the MPFI enclosure f_M(B)");
+}
+
+TEST(TypedEquationCheckerTest, ReportsADoubleValueOffByOnePartInATrillion) {
+  // 1e-12 relative is thousands of ulps but far inside the enclosures of the boxes of radius
+  // 0.01 and 0.01/16: only the point enclosures, a few ulps wide, see it, f_I([p, p]) directly
+  // and f_M(B) of the point box through the allowance w(p).
+  const auto f = position_law_with([](const auto&, const auto& y) {
+    using S = std::decay_t<decltype(y)>;
+    if constexpr (std::is_same_v<S, double>) {
+      return y * (1.0 + 1e-12);
+    } else {
+      return y;
+    }
+  });
+  const auto run = [&] {
+    expect_encloses_around("double off", f, {0.2, -0.4}, {0.01, 0.01}, kSamples, kSeed);
+  };
+  EXPECT_NONFATAL_FAILURE(run(), "f(p) is not inside the Interval enclosure f_I([p, p])");
+  EXPECT_NONFATAL_FAILURE(run(), "f(p) is not inside the MPFI enclosure f_M(B) widened by w(p)");
 }
 
 }  // namespace

@@ -11,7 +11,8 @@
 //    expect_encloses_around runs it on boxes of three sizes about a double point x0, the
 //    smallest the point box [x0, x0];
 //  - expect_widths_shrink: the enclosure width falls as the box shrinks.
-// tests/core/equations_typed_test.cc uses it.
+// tests/core/equations_typed_test.cc uses it, and shows there that the containment check
+// reports a wrong enclosure (TypedEquationCheckerTest).
 //
 // What containment means. For the points p of B (the midpoint and `samples` seeded random
 // points; the point itself for a point box), with f_I(B) the Interval enclosure and f_M(B) the
