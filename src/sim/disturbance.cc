@@ -12,6 +12,12 @@ namespace {
 void require_finite3(const std::string& key, const std::array<double, 3>& v) {
   for (int i = 0; i < 3; ++i) require_finite(key + "[" + std::to_string(i) + "]", v[i]);
 }
+/// Whether every component is finite (the series check builds its messages only on failure:
+/// a 20 s series at T = 1 ms has 40,000 vectors, and their message strings cost as much as
+/// the simulation itself).
+bool all_finite3(const std::array<double, 3>& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
 void require_non_negative3(const std::string& key, const std::array<double, 3>& v) {
   for (int i = 0; i < 3; ++i) require_non_negative(key + "[" + std::to_string(i) + "]", v[i]);
 }
@@ -57,6 +63,7 @@ void DisturbanceSeries::validate() const {
   require(force_N.size() == torque_Nm.size(), "disturbance series rows", double(torque_Nm.size()),
           "as many torque rows as force rows (" + std::to_string(force_N.size()) + ")");
   for (std::size_t k = 0; k < force_N.size(); ++k) {
+    if (all_finite3(force_N[k]) && all_finite3(torque_Nm[k])) continue;
     require_finite3("disturbance series row " + std::to_string(k) + " force_N", force_N[k]);
     require_finite3("disturbance series row " + std::to_string(k) + " torque_Nm", torque_Nm[k]);
   }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/autodiff.h"
 #include "core/interval.h"
 
 namespace qc {
@@ -60,6 +61,21 @@ TEST(PositionLyapunovTest, GradientMatchesFiniteDifferences) {
                 1e-6);
     EXPECT_NEAR(g[1], (position_v1(kTable1X, a, b + h) - position_v1(kTable1X, a, b - h)) / (2 * h),
                 1e-6);
+  }
+}
+
+// The hand-derived ∇V1 (kept because the SIMD checker and the interval certificate need its
+// closed form, which AD on those scalars would not give) is the gradient AD takes of V1 itself,
+// to rounding, across the saturated and linear regions.
+TEST(PositionLyapunovTest, GradientIsTheAutoDiffGradientOfV1) {
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  for (int i = 0; i < 200; ++i) {
+    const double a = u(rng), b = u(rng);
+    const AutoDiff v = position_v1(kTable1X, make_variable(a, 2, 0), make_variable(b, 2, 1));
+    const auto g = position_v1_gradient(kTable1X, a, b);
+    EXPECT_NEAR(g[0], v.derivatives()(0), 1e-13 * (1.0 + std::abs(g[0]))) << a << " " << b;
+    EXPECT_NEAR(g[1], v.derivatives()(1), 1e-13 * (1.0 + std::abs(g[1]))) << a << " " << b;
   }
 }
 
