@@ -58,19 +58,23 @@ std::pair<double, double> q_exact_bounds(const SearchGains<I>& sg, const I& e2, 
                                          const I& atan_w) {
   const auto& g = sg.g;
   const I q = position_law_q_given_atans(g, atan_s, atan_w);
-  const auto q_term_at = [&](double at, const I& d) {
-    return position_v1_dot_disturbed_q_term(g, make_like(q, at, at), d);
+  const auto parabola_at = [&](double at, const I& d) {
+    return position_v1_dot_q_parabola(make_like(q, at, at), d);
   };
+  // The state term of the one form, d·k·x̃2 - k·n·|x̃2|·|atan w|, from its two pieces, each
+  // evaluated once: the push is odd in d (σ = -1 negates it exactly).
+  const I damping = position_v1_damping_term(g, e2, atan_w);
+  const I push = position_v1_disturbance_push(g, e2, sg.sd[0]);
   double lower = -kInf, upper = -kInf;
   for (std::size_t i = 0; i < 2; ++i) {
     const I& d = sg.sd[i];
     const double vertex = std::clamp(d.lo() / 2.0, q.lo(), q.hi());
-    const I rest = position_v1_dot_disturbed_state_term(g, e2, atan_w, d);
-    // The smallest q term is at an end of Q; l > 0, so its lower bound is that of the
-    // smaller of the two (one addition of `rest`, as in the one form).
-    const double q_min = std::min(q_term_at(q.lo(), d).lo(), q_term_at(q.hi(), d).lo());
-    upper = std::max(upper, I(q_term_at(vertex, d) + rest).hi());
-    lower = std::max(lower, I(make_like(q, q_min, q_min) + rest).lo());
+    const I rest = (i == 0 ? push : -push) - damping;
+    // The smallest parabola value is at an end of Q; l > 0, so the smallest q term is l times
+    // the smaller of the two (one product by l and one addition of `rest`, as in the one form).
+    const double h_min = std::min(parabola_at(q.lo(), d).lo(), parabola_at(q.hi(), d).lo());
+    upper = std::max(upper, I(g.l * parabola_at(vertex, d) + rest).hi());
+    lower = std::max(lower, I(g.l * make_like(q, h_min, h_min) + rest).lo());
   }
   return {lower, upper};
 }

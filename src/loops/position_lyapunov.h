@@ -145,6 +145,13 @@ MixedScalar<G, S> position_law_q_given_atans(const PositionAxisGainsOf<G>& g, co
   return R(-position_law_from_atans(g, atan_s, atan_w, 0.0));
 }
 
+/// The q term without its factor l: the concave parabola -q² + d·q (a caller bounding it over
+/// a range of q multiplies by l once, after choosing the points).
+template <class S>
+S position_v1_dot_q_parabola(const S& q, const S& d) {
+  return S(-square(q) + d * q);
+}
+
 /// V1' along (7)-(8) under (9) with an acceleration disturbance d added (x̃2' = τ - ẍ^d + d =
 /// d - q), written in q = position_law_q_given_atans and atan w. With ∇V1 = (m·k·atan s,
 /// l·q + k·x̃2) (position_v1_gradient_given_atans: m·l·atan s + n·l·atan w = l·q),
@@ -165,16 +172,33 @@ template <class G, class S>
 MixedScalar<G, S> position_v1_dot_disturbed_q_term(const PositionAxisGainsOf<G>& g, const S& q,
                                                    const S& d) {
   using R = MixedScalar<G, S>;
-  return R(g.l * (-square(q) + d * q));
+  return R(g.l * position_v1_dot_q_parabola(q, d));
+}
+
+/// The damping of the proof's closed form, k·n·|x̃2|·|atan w| (>= 0; V1' has it with a minus).
+template <class G, class S>
+MixedScalar<G, S> position_v1_damping_term(const PositionAxisGainsOf<G>& g, const S& e2,
+                                           const S& atan_w) {
+  using std::abs;
+  using R = MixedScalar<G, S>;
+  return R((g.k * g.n) * (abs(e2) * abs(atan_w)));
+}
+
+/// What the disturbance adds besides the q term, d·k·x̃2 (odd in d: -d gives its negation,
+/// exactly, on every scalar).
+template <class G, class S>
+MixedScalar<G, S> position_v1_disturbance_push(const PositionAxisGainsOf<G>& g, const S& e2,
+                                               const S& d) {
+  using R = MixedScalar<G, S>;
+  return R((d * g.k) * e2);
 }
 
 /// The term of V1' under d that does not depend on q: d·k·x̃2 - k·n·|x̃2|·|atan w|.
 template <class G, class S>
 MixedScalar<G, S> position_v1_dot_disturbed_state_term(const PositionAxisGainsOf<G>& g, const S& e2,
                                                        const S& atan_w, const S& d) {
-  using std::abs;
   using R = MixedScalar<G, S>;
-  return R((d * g.k) * e2 - (g.k * g.n) * (abs(e2) * abs(atan_w)));
+  return R(position_v1_disturbance_push(g, e2, d) - position_v1_damping_term(g, e2, atan_w));
 }
 
 /// V1' under d: the sum of the two terms above.
