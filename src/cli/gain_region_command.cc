@@ -136,7 +136,14 @@ int run_gain_region_command(const GainRegionArgs& a) {
     options.threads = std::max(1, cores / std::max(1, mpi->local_size()));
   }
   std::optional<OutputFolder> folder;  // never lists the checkpoint, so it survives a resume
-  if (writer) folder.emplace(a.out);
+  if (writer) {
+    folder.emplace(a.out);
+    // A kill -9 between writing a checkpoint's temporary and renaming it leaves the temporary.
+    for (const auto& stale : remove_stale_checkpoint_temporaries(a.out)) {
+      std::cout << "Removed " << stale.string() << " (the temporary checkpoint of a process "
+                << "that no longer runs)\n";
+    }
+  }
 
   GainRegionReportContext ctx;
   ctx.replay_base =

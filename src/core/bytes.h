@@ -10,11 +10,30 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <type_traits>
 
 #include "core/error.h"
 
 namespace qc {
+
+/// FNV-1a, 64 bits (Fowler, Noll, Vo; the published definition:
+/// http://www.isthe.com/chongo/tech/comp/fnv/ and draft-eastlake-fnv, "The FNV Non-Cryptographic
+/// Hash Algorithm"): start at the offset basis; for each byte, XOR it into the low byte, then
+/// multiply by the FNV prime modulo 2^64. Each step is a bijection of the 64-bit state (the
+/// prime is odd), so changing any one byte always changes the result; a truncated or extended
+/// input changes it except by chance (2^-64). Not a cryptographic hash: it detects damage, not
+/// tampering.
+inline std::uint64_t fnv1a_64(std::string_view bytes) {
+  constexpr std::uint64_t kOffsetBasis = 14695981039346656037ull;  // FNV-1a 64 offset basis
+  constexpr std::uint64_t kPrime = 1099511628211ull;               // 2^40 + 2^8 + 0xb3
+  std::uint64_t h = kOffsetBasis;
+  for (const char ch : bytes) {
+    h ^= static_cast<std::uint8_t>(ch);
+    h *= kPrime;
+  }
+  return h;
+}
 
 /// Appends values to a byte string.
 class ByteWriter {

@@ -7,6 +7,13 @@
 /// redoing a decided box. It is written atomically (a temporary file renamed into place), so a
 /// kill at any moment leaves either the previous checkpoint or the new one.
 ///
+/// File format 2: the strings (core/bytes.h: a uint64 length, then the bytes) "QCGRCKPT2", the
+/// configuration hash, the quadcert version and the encoded run state
+/// (certify/checkpoint_codec.h), then the FNV-1a 64 checksum (core/bytes.h) of every byte
+/// before it. A file whose checksum does not match (a byte changed, cut short, extended) is
+/// refused as damaged; a format-1 file (no checksum, magic "QCGRCKPT1") is refused by its
+/// format number.
+///
 /// The checkpoint is not an output file: it is not listed in DIR/.quadcert-manifest, so opening
 /// the folder for the resumed run (report/output_folder.h) does not remove it; the finished run
 /// removes it.
@@ -37,5 +44,12 @@ std::optional<GainRegionState> read_gain_region_checkpoint(const std::filesystem
 
 /// Removes DIR's checkpoint (a finished run). Returns whether there was one.
 bool remove_gain_region_checkpoint(const std::filesystem::path& dir);
+
+/// Removes DIR's temporary checkpoint files (`.gain-region.checkpoint.tmp.PID[.N]`, core/
+/// interrupt.h's TemporaryFile) left by a process that no longer runs (a kill -9 between the
+/// write and the rename); a temporary of a live process (another run into DIR) or of this
+/// one, and any other file, stays. Returns the paths removed.
+std::vector<std::filesystem::path> remove_stale_checkpoint_temporaries(
+    const std::filesystem::path& dir);
 
 }  // namespace qc

@@ -2,7 +2,7 @@
 // Checkpoint and resume of `quadcert gain-region` end to end: a run killed part-way (SIGKILL,
 // then SIGTERM) and resumed by the same command gives the region of a run that never stopped;
 // a checkpoint of another configuration, or a damaged one, is refused with exit status 2 and
-// nothing written.
+// nothing written; a temporary checkpoint left by the killed run is removed by the next.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -119,6 +119,23 @@ TEST_F(GainRegionCheckpointCliTest, KilledAndResumedRunEqualsAnUninterruptedOne)
   ASSERT_FALSE(fs::exists(dir_ / "r/region.json")) << "killed after the end, not part-way";
   const ino_t after_kill = checkpoint_inode();
   ASSERT_NE(after_kill, 0u);
+  // What a kill -9 between writing the temporary and renaming it leaves (the killed PID).
+  const fs::path stale = dir_ / "r" / (".gain-region.checkpoint.tmp." + std::to_string(pid));
+  std::ofstream(stale, std::ios::binary) << "partial";
+
+  // 1b. The checkpoint damaged in the middle (4 bytes of 0xFF) is refused, left as it is.
+  const fs::path ck = qc::gain_region_checkpoint_path(dir_ / "r");
+  const std::string intact = read(ck);
+  std::string damaged = intact;
+  for (std::size_t i = 0; i < 4; ++i) damaged[damaged.size() / 2 + i] = char(0xFF);
+  std::ofstream(ck, std::ios::binary | std::ios::trunc) << damaged;
+  ASSERT_EQ(wait_exit(spawn(args_, "d.out", "d.err")), 2) << read("d.out");
+  EXPECT_NE(read("d.err").find("is damaged"), std::string::npos) << read("d.err");
+  EXPECT_NE(read("d.err").find("delete it"), std::string::npos) << read("d.err");
+  EXPECT_EQ(read(ck), damaged);
+  EXPECT_FALSE(fs::exists(dir_ / "r/region.json"));
+  std::ofstream(ck, std::ios::binary | std::ios::trunc) << intact;
+  ASSERT_EQ(checkpoint_inode(), after_kill);  // rewritten in place: the same file
 
   // 2. The same command resumes; SIGTERM once it has written a checkpoint of its own.
   pid = spawn(args_, "2.out", "2.err");
@@ -136,6 +153,12 @@ TEST_F(GainRegionCheckpointCliTest, KilledAndResumedRunEqualsAnUninterruptedOne)
   EXPECT_NE(read("3.out").find("boxes already decided"), std::string::npos) << read("3.out");
   EXPECT_FALSE(fs::exists(qc::gain_region_checkpoint_path(dir_ / "r")));
   EXPECT_EQ(comparable("r/region.json"), comparable("whole/region.json"));
+  EXPECT_NE(read("2.out").find("Removed " + ("r" / stale.filename()).string()), std::string::npos)
+      << read("2.out");
+  for (const auto& e : fs::directory_iterator(dir_ / "r")) {
+    EXPECT_EQ(e.path().filename().string().find(".gain-region.checkpoint.tmp."), std::string::npos)
+        << e.path() << " survived the resumed and finished run";
+  }
 }
 
 TEST_F(GainRegionCheckpointCliTest, ACheckpointOfAnotherConfigurationIsRefused) {
