@@ -4,12 +4,15 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string_view>
+#include <utility>
 
 #include "core/format.h"
+#include "scenario/scenario.h"
 #include "scenario/scenario_toml.h"
 #include "sim/closed_loop.h"
 #include "sim/run_metrics.h"
@@ -121,6 +124,10 @@ std::string location(const std::string& source, const toml::node& node) {
   return path + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
 }
 
+/// Most ranged scenario keys whose box corners (2^n scenarios) are validated: a box has a few
+/// dimensions (the presets 2 or 3); beyond this the ends of each range are still validated.
+constexpr std::size_t kMaxCornerCheckedKeys = 12;
+
 const std::set<std::string> kTopKeys = {"scenario",      "scenario_set",       "conditions",
                                         "attitude_axes", "position_axis",      "max_depth",
                                         "resolution",    "parameters",         "values",
@@ -215,6 +222,7 @@ class ConfigReader {
         o.reference[key] = number(node, "reference." + key);
       }
     }
+    check_against_scenario(file, scenario, o);
     try {
       // The scenario keys each condition reads are resolved here, at start-up: a key that
       // scenario/ does not define (renamed, say) fails before any work, naming it.
@@ -303,6 +311,84 @@ class ConfigReader {
       out["diverged"] = r.diverged ? 1.0 : 0.0;
       return out;
     };
+  }
+  /// Holds the box and the fixed values to the rules of the scenario's own values
+  /// (Scenario::validate, the rules of simulate): first the scenario with the config's fixed
+  /// values; then each ranged scenario key at each end of its range, the others fixed; then
+  /// every corner of the ranged scenario keys (rules that tie two keys). An end may be the
+  /// limit of an open rule (0 for β2 > 0: the presets' [0, ...]) when the value one step
+  /// inside the range is allowed, since every point of the range but the end itself is; the
+  /// corners are taken one step inside for that reason.
+  void check_against_scenario(const toml::table& file, const Scenario& scenario,
+                              const GainRegionOptions& o) const {
+    const auto numbers = scenario_numbers(scenario);
+    Scenario fixed = scenario;
+    for (const auto& [key, value] : o.values) {
+      if (numbers.count(key) > 0) set_scenario_number(fixed, key, value);
+    }
+    try {
+      fixed.validate();
+    } catch (const InvalidInput& e) {
+      // The [values] entry the message names (Scenario::validate's "<key> = <value>: ..."),
+      // else the scenario itself (one of its keys ties to a fixed value).
+      const std::string message = e.what();
+      if (const auto* values = file.get_as<toml::table>("values")) {
+        for (const auto& [k, node] : *values) {
+          const std::string key(k.str());
+          if (message.rfind(key + " = ", 0) == 0) fail(node, "values." + key, message);
+        }
+      }
+      throw GainRegionConfigError(source_ + ": the fixed values: " + message);
+    }
+    const toml::table* ranges = file.get_as<toml::table>("parameters");
+    std::vector<const ParameterRange*> ranged;  // the box's scenario keys
+    for (const auto& p : o.parameters) {
+      if (numbers.count(p.key) > 0) ranged.push_back(&p);
+    }
+    const auto inside = [](double end, double other) { return std::nextafter(end, other); };
+    for (const ParameterRange* p : ranged) {
+      for (const auto& [end, other] : {std::pair{p->lo, p->hi}, std::pair{p->hi, p->lo}}) {
+        Scenario at = fixed;
+        set_scenario_number(at, p->key, end);
+        try {
+          at.validate();
+        } catch (const InvalidInput& e) {
+          Scenario next = fixed;
+          set_scenario_number(next, p->key, inside(end, other));
+          try {
+            next.validate();
+            continue;  // the end is the limit of an open rule
+          } catch (const InvalidInput&) {
+            const std::string full = "parameters." + p->key;
+            const std::string problem = "range [" + format_number(p->lo) + ", " +
+                                        format_number(p->hi) +
+                                        "] holds values that simulate rejects: " + e.what();
+            const toml::node* n = ranges ? ranges->get(p->key) : nullptr;
+            if (n != nullptr) fail(*n, full, problem);
+            throw GainRegionConfigError(source_ + ": " + full + ": " + problem);
+          }
+        }
+      }
+    }
+    if (ranged.size() < 2 || ranged.size() > kMaxCornerCheckedKeys) return;
+    for (std::size_t corner = 0; corner < (std::size_t(1) << ranged.size()); ++corner) {
+      Scenario at = fixed;
+      std::string where;
+      for (std::size_t j = 0; j < ranged.size(); ++j) {
+        const bool high = ((corner >> j) & 1u) != 0;
+        const ParameterRange& p = *ranged[j];
+        const double v = high ? inside(p.hi, p.lo) : inside(p.lo, p.hi);
+        set_scenario_number(at, p.key, v);
+        where += (where.empty() ? "" : ", ") + p.key + " = " + (high ? "max " : "min ") +
+                 format_number(high ? p.hi : p.lo);
+      }
+      try {
+        at.validate();
+      } catch (const InvalidInput& e) {
+        throw GainRegionConfigError(source_ + ": parameters: the corner (" + where +
+                                    ") of the box holds values that simulate rejects: " + e.what());
+      }
+    }
   }
   [[noreturn]] void fail(const toml::node& node, const std::string& key,
                          const std::string& problem) const {

@@ -96,6 +96,30 @@ class RenamedKeyCondition final : public TemplatedCondition<RenamedKeyCondition>
   }
 };
 
+TEST(GainRegionTomlTest, RangesAndFixedValuesFollowTheScenarioRulesOfSimulate) {
+  // simulate rejects beta1 <= 0: so does a range reaching it, naming key, range and rule.
+  std::string e = error_of(kGood, {"parameters.attitude.roll.beta1=[-100, 1000]"});
+  EXPECT_NE(e.find("parameters.attitude.roll.beta1: range [-100, 1000]"), std::string::npos) << e;
+  EXPECT_NE(e.find("attitude.roll.beta1 = -100: must be finite and > 0"), std::string::npos) << e;
+  // Both ends are checked: eso_alpha must be in (0, 1].
+  e = error_of(R"(conditions = ["eso-linear-discrete"]
+attitude_axes = ["roll"]
+[parameters]
+"attitude.roll.eso_alpha" = [0.5, 1.5]
+)");
+  EXPECT_NE(e.find("cfg.toml:4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("attitude.roll.eso_alpha = 1.5: must be in (0, 1]"), std::string::npos) << e;
+  // A fixed value is held to the same rules, at its own entry.
+  e = error_of(kGood, {"values.scenario.sample_period_s=-1"});
+  EXPECT_NE(e.find("values.scenario.sample_period_s: scenario.sample_period_s = -1"),
+            std::string::npos)
+      << e;
+  // An end at the limit of an open rule (beta2 > 0 at 0, the presets' ranges) is accepted:
+  // every other point of the range is allowed.
+  EXPECT_EQ(error_of(kGood), "");
+  EXPECT_EQ(error_of(kGood, {"parameters.attitude.roll.beta1=[0, 1000]"}), "");
+}
+
 TEST(GainRegionTomlTest, AConditionsScenarioKeysAreResolvedAgainstTheScenarioAtStartUp) {
   const auto numbers = scenario_numbers(load_scenario("paper-sim"));
   // Every condition's declared keys exist (scenario keys in the scenario, own keys with a
