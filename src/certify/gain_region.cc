@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "certify/gain_region.h"
 
+#include <algorithm>
+#include <optional>
+
 #include "certify/sampled_region.h"
 #include "core/error.h"
 
@@ -47,6 +50,40 @@ RegionOptions region_options_for(const Condition& condition, const GainRegionOpt
   return r;
 }
 
+std::vector<std::pair<std::string, double>> fixed_inputs_of(const Condition& condition,
+                                                            const GainRegionOptions& o) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& in : condition.inputs()) {
+    const bool ranged = std::any_of(o.parameters.begin(), o.parameters.end(),
+                                    [&](const ParameterRange& p) { return p.key == in.key; });
+    const auto v = o.values.find(in.key);
+    if (!ranged && v != o.values.end()) out.emplace_back(in.key, v->second);
+  }
+  return out;
+}
+
+bool reference_is_papers(const Condition& condition, const GainRegionOptions& o) {
+  const RegionOptions r = region_options_base(o);
+  if (r.reference_point.size() != o.parameters.size()) return false;
+  const auto matches = [&](const std::map<std::string, double>& paper) {
+    for (const auto& in : condition.inputs()) {
+      if (in.source != InputSource::kScenario) continue;  // the paper gives no analysis keys
+      std::optional<double> value;
+      for (std::size_t j = 0; j < o.parameters.size(); ++j) {
+        if (o.parameters[j].key == in.key) value = r.reference_point[j];
+      }
+      if (!value) {
+        const auto v = o.values.find(in.key);
+        if (v != o.values.end()) value = v->second;
+      }
+      const auto p = paper.find(in.key);
+      if (!value || p == paper.end() || *value != p->second) return false;
+    }
+    return true;
+  };
+  return std::any_of(o.paper_values.begin(), o.paper_values.end(), matches);
+}
+
 void GainRegionOptions::validate() const {
   if (conditions.empty()) throw InvalidInput("conditions: none given (known: eso-condition, ...)");
   require(max_depth >= 1, "max_depth", max_depth, ">= 1");
@@ -83,6 +120,8 @@ GainRegionResult run_gain_region(const GainRegionOptions& options,
       // on a resume; its place in the checkpoint is an empty finished state.
       out.regions.push_back(sample_region(*c, r));
       out.claims.push_back(c->claim());
+      out.fixed_inputs.push_back(fixed_inputs_of(*c, options));
+      out.reference_is_papers.push_back(reference_is_papers(*c, options));
       if (control.after_chunk) finished.emplace_back();
       continue;
     }
@@ -101,6 +140,8 @@ GainRegionResult run_gain_region(const GainRegionOptions& options,
     }
     out.regions.push_back(certify_region(*c, r, rc));
     out.claims.push_back(c->claim());
+    out.fixed_inputs.push_back(fixed_inputs_of(*c, options));
+    out.reference_is_papers.push_back(reference_is_papers(*c, options));
     if (control.after_chunk) finished.push_back(finished_state(out.regions.back()));
   }
   if (options.recheck && control.recheck_here) {

@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "certify/conditions.h"
@@ -30,6 +31,11 @@ struct GainRegionOptions {
   /// The point reported as the paper's and cut through by the maps, per box key (default: the
   /// value in `values`, i.e. the scenario's: Tables 1 and 2).
   std::map<std::string, double> reference;
+  /// The paper's sets of values of the scenario keys (the built-in paper scenarios': §5.1's
+  /// simulation and §5.2's experiment, Tables 1 and 2 and their T), to tell whether a
+  /// condition's reference point is the paper's; empty: it is called the reference point. Not
+  /// part of the configuration (it changes no result).
+  std::vector<std::map<std::string, double>> paper_values;
   /// What the conditions are built for (axes; the performance condition's settings).
   ConditionSettings settings;
   int max_depth = 24;  ///< >= 1
@@ -54,7 +60,21 @@ struct GainRegionResult {
   std::vector<RegionResult> regions;    ///< one per condition, in options order
   std::vector<std::string> claims;      ///< Condition::claim() per condition
   std::vector<RecheckResult> rechecks;  ///< per condition when options.recheck, else empty
+  /// Per condition, the value of every input it reads that is not a box dimension (the
+  /// scenario's, its own default or the config's [values]), in inputs() order: with the box
+  /// they are everything the condition was evaluated at.
+  std::vector<std::vector<std::pair<std::string, double>>> fixed_inputs;
+  /// Per condition, whether its reference point, with its fixed inputs, is the paper's: every
+  /// scenario key it reads equals one set of options.paper_values.
+  std::vector<bool> reference_is_papers;
 };
+
+/// The fixed (non-box) inputs of `condition` under `options` (GainRegionResult::fixed_inputs).
+std::vector<std::pair<std::string, double>> fixed_inputs_of(const Condition& condition,
+                                                            const GainRegionOptions& options);
+/// Whether the reference point of `condition` under `options` is the paper's
+/// (GainRegionResult::reference_is_papers).
+bool reference_is_papers(const Condition& condition, const GainRegionOptions& options);
 
 /// The resumable state of a run: one RegionState per condition started, in options order
 /// (all but the last finished).

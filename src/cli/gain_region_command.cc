@@ -6,8 +6,8 @@
 /// (report/gain_region_report.h); checkpoints to DIR/gain-region.checkpoint and resumes from it
 /// (report/gain_region_checkpoint.h); under mpirun the ranks share the boxes
 /// (certify/mpi_exchange.h) and rank 0 writes. Exit status 0 when the
-/// paper's point is not falsified under any condition, 1 when it is (a finding), 2 for bad input
-/// (nothing is written).
+/// reference point (the paper's unless overridden) is not falsified under any condition, 1 when
+/// it is (a finding), 2 for bad input (nothing is written).
 
 #include <algorithm>
 #include <chrono>
@@ -150,7 +150,12 @@ int run_gain_region_command(const GainRegionArgs& a) {
       "quadcert gain-region " + (a.config.empty() ? "--preset " + shell_quote(a.preset)
                                                   : "--config " + shell_quote(a.config));
   for (const auto& s : a.sets) ctx.replay_base += " --set " + shell_quote(s);
-  ctx.command_line = ctx.replay_base + " --out " + shell_quote(a.out);
+  ctx.command_line = ctx.replay_base;
+  // The flags that change what the report holds (the recheck's counts, the maps); --threads,
+  // --checkpoint-interval-s and --restart do not change it.
+  if (a.recheck) ctx.command_line += " --recheck";
+  if (a.no_maps) ctx.command_line += " --no-maps";
+  ctx.command_line += " --out " + shell_quote(a.out);
   ctx.render_maps = !a.no_maps;
 
   long boxes_before = 0;
@@ -210,12 +215,12 @@ int run_gain_region_command(const GainRegionArgs& a) {
     throw;
   }
   if (show) progress.end_line();
-  bool paper_point_falsified = false;
+  bool reference_falsified = false;
   for (const auto& r : result.regions) {
-    paper_point_falsified =
-        paper_point_falsified || (r.reference && r.reference->verdict == Verdict::kFalsified);
+    reference_falsified =
+        reference_falsified || (r.reference && r.reference->verdict == Verdict::kFalsified);
   }
-  if (!writer) return paper_point_falsified ? kExitClaimViolated : kExitOk;
+  if (!writer) return reference_falsified ? kExitClaimViolated : kExitOk;
 
   write_gain_region_report(result, ctx, a.out);
   remove_gain_region_checkpoint(a.out);  // the run is complete: nothing to resume
@@ -229,7 +234,14 @@ int run_gain_region_command(const GainRegionArgs& a) {
               << " certified boxes agree\n";
     recheck_failed = recheck_failed || !rc.disagreements.empty();
   }
-  for (const auto& r : result.regions) {
+  // The point is the paper's only when it and the fixed inputs are (GainRegionResult).
+  const auto reference_name = [&](std::size_t i) -> std::string {
+    return i < result.reference_is_papers.size() && result.reference_is_papers[i]
+               ? "paper's point"
+               : "reference point";
+  };
+  for (std::size_t i = 0; i < result.regions.size(); ++i) {
+    const RegionResult& r = result.regions[i];
     if (r.kind == ConditionKind::kSimulated) {
       // Judged by simulation at samples (certify/sampled_region.h): its own verdict words.
       const long samples = long(r.summary.at("samples"));
@@ -239,9 +251,8 @@ int run_gain_region_command(const GainRegionArgs& a) {
                 << samples << " simulated samples violate the bound, "
                 << format_significant(r.seconds, 3) << " s; never certified)";
       if (r.reference) {
-        std::cout << "; paper's point: " << to_string(r.reference->verdict);
-        paper_point_falsified =
-            paper_point_falsified || r.reference->verdict == Verdict::kFalsified;
+        std::cout << "; " << reference_name(i) << ": " << to_string(r.reference->verdict);
+        reference_falsified = reference_falsified || r.reference->verdict == Verdict::kFalsified;
       }
       std::cout << "\n";
       continue;
@@ -250,7 +261,9 @@ int run_gain_region_command(const GainRegionArgs& a) {
               << " %, falsified " << format_significant(100 * r.falsified_fraction, 4)
               << " %, undecided " << format_significant(100 * r.undecided_fraction, 4) << " % ("
               << r.boxes_evaluated << " boxes, " << format_significant(r.seconds, 3) << " s)";
-    if (r.reference) std::cout << "; paper's point: " << to_string(r.reference->verdict);
+    if (r.reference) {
+      std::cout << "; " << reference_name(i) << ": " << to_string(r.reference->verdict);
+    }
     std::cout << "\n";
   }
   if (mpi != nullptr) std::cout << "Decided on " << mpi->size() << " MPI processes\n";
@@ -259,7 +272,7 @@ int run_gain_region_command(const GainRegionArgs& a) {
     std::cerr << "gain-region: the MPFI recheck disagrees with a certificate (internal failure)\n";
     return kExitFailure;
   }
-  return paper_point_falsified ? kExitClaimViolated : kExitOk;
+  return reference_falsified ? kExitClaimViolated : kExitOk;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bytes.h"
 #include "core/format.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
@@ -99,7 +100,8 @@ std::string gp_string(const std::string& s) {
 }
 
 /// Renders the map of one condition to `png`; returns the gnuplot message when it fails.
-PlotResult render_map(const RegionResult& r, const fs::path& png, const fs::path& dir) {
+PlotResult render_map(const RegionResult& r, const std::string& reference_name, const fs::path& png,
+                      const fs::path& dir) {
   const std::vector<double> ref = slice_point(r);
   const bool two_d = r.parameters.size() >= 2;
   const fs::path data = dir / ("." + png.stem().string() + ".dat");
@@ -151,13 +153,24 @@ PlotResult render_map(const RegionResult& r, const fs::path& png, const fs::path
     gp << ", \\\n  '+' using (" << format_number(ref[0]) << "):(" << format_number(y)
        << ") every ::0::0 with points pt 7 ps 2.2 lc rgb '#ffffff' notitle, \\\n";
     gp << "  '+' using (" << format_number(ref[0]) << "):(" << format_number(y)
-       << ") every ::0::0 with points pt 7 ps 1.4 lc rgb '#000000' title \"paper's point\"";
+       << ") every ::0::0 with points pt 7 ps 1.4 lc rgb '#000000' title "
+       << gp_string(reference_name);
   }
   gp << "\n";
   PlotResult p = render_png(gp.str(), png, dir);
   std::error_code ec;
   fs::remove(data, ec);
   return p;
+}
+
+/// Whether condition `ci`'s reference point is the paper's (GainRegionResult).
+bool is_papers(const GainRegionResult& result, std::size_t ci) {
+  return ci < result.reference_is_papers.size() && result.reference_is_papers[ci];
+}
+
+/// What the report calls condition `ci`'s reference point.
+std::string reference_name(const GainRegionResult& result, std::size_t ci) {
+  return is_papers(result, ci) ? "paper's point" : "reference point";
 }
 
 }  // namespace
@@ -210,11 +223,7 @@ std::string gain_region_config_hash(const GainRegionOptions& o) {
                         {"max_simulations", o.settings.performance.max_simulations}};
   }
   const std::string text = c.dump();
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
-  for (const char ch : text) {
-    h ^= std::uint8_t(ch);
-    h *= 1099511628211ull;  // FNV-1a 64 prime
-  }
+  const std::uint64_t h = fnv1a_64(text);
   char buf[17];
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
   return buf;
@@ -261,6 +270,11 @@ Json gain_region_json(const GainRegionResult& result, const GainRegionReportCont
     Json summary = Json::object();
     for (const auto& [k, v] : r.summary) summary[k] = number_or_null(v);
     c["summary"] = summary;
+    Json fixed = Json::object();  // with the box, every value the condition was evaluated at
+    if (ci < result.fixed_inputs.size()) {
+      for (const auto& [k, v] : result.fixed_inputs[ci]) fixed[k] = v;
+    }
+    c["fixed_inputs"] = fixed;
     if (ci < result.rechecks.size()) {
       const RecheckResult& rc = result.rechecks[ci];
       c["recheck"] = {{"precision_bits", rc.precision_bits},
@@ -280,9 +294,11 @@ Json gain_region_json(const GainRegionResult& result, const GainRegionReportCont
       for (const auto& m : r.reference->margin_enclosures) me.push_back(interval_json(m));
       ref["margin_enclosures"] = me;
       ref["replay"] = replay_command(ctx, r, r.reference->point);
+      ref["is_papers"] = is_papers(result, ci);
       c["reference"] = ref;
       finding["papers_point_verdict"] = to_string(r.reference->verdict);
       finding["papers_point_margins"] = ms;
+      finding["reference_is_papers"] = is_papers(result, ci);
     }
     finding["certified_fraction"] = r.certified_fraction;
     finding["falsified_fraction"] = r.falsified_fraction;
@@ -376,12 +392,17 @@ void write_gain_region_report(const GainRegionResult& result, const GainRegionRe
        "is re-checked with a point enclosure); undecided boxes are neither at the configured "
        "depth and resolution (a counterexample inside one is listed when its midpoint "
        "fails).</p>\n";
-  h << "<h2>Findings</h2>\n<table><tr><th>condition</th><th>claim</th><th>paper's point</th>"
-       "<th>margins there</th><th>certified</th><th>falsified</th><th>undecided</th></tr>\n";
+  h << "<h2>Findings</h2>\n<table><tr><th>condition</th><th>claim</th><th>reference point "
+       "(the paper's where marked)</th><th>margins "
+       "there</th><th>certified</th><th>falsified</th><th>undecided</th></tr>\n";
   for (std::size_t ci = 0; ci < result.regions.size(); ++ci) {
     const RegionResult& r = result.regions[ci];
     h << "<tr><td>" << html_escape(r.condition) << "</td><td>" << html_escape(result.claims[ci])
-      << "</td><td>" << (r.reference ? to_string(r.reference->verdict) : "n/a") << "</td><td>";
+      << "</td><td>"
+      << (r.reference ? std::string(to_string(r.reference->verdict)) +
+                            (is_papers(result, ci) ? " (paper's point)" : " (reference point)")
+                      : std::string("n/a"))
+      << "</td><td>";
     if (r.reference) {
       for (std::size_t m = 0; m < r.reference->margins.size(); ++m) {
         h << html_escape(r.margin_specs[m].name) << " = "
@@ -399,7 +420,7 @@ void write_gain_region_report(const GainRegionResult& result, const GainRegionRe
       << "</p>\n";
     const fs::path png = dir / ("map-" + r.condition + ".png");
     if (ctx.render_maps) {
-      const PlotResult p = render_map(r, png, dir);
+      const PlotResult p = render_map(r, reference_name(result, ci), png, dir);
       if (p.rendered) {
         std::ifstream in(png, std::ios::binary);
         std::ostringstream bytes;
@@ -417,6 +438,31 @@ void write_gain_region_report(const GainRegionResult& result, const GainRegionRe
         << (m.strict ? " &gt; 0" : " &ge; 0") << "; ";
     }
     h << "</p>\n";
+    if (ci < result.fixed_inputs.size() && !result.fixed_inputs[ci].empty()) {
+      h << "<p>Fixed inputs (every value the condition read that is not a box dimension): ";
+      for (const auto& [k, v] : result.fixed_inputs[ci]) {
+        h << "<code>" << html_escape(k) << "</code> = " << format_number(v) << "; ";
+      }
+      h << "</p>\n";
+    }
+    if (r.reference) {
+      h << "<p>" << (is_papers(result, ci) ? "Paper's point" : "Reference point") << ": ";
+      for (std::size_t d = 0; d < r.parameters.size() && d < r.reference->point.size(); ++d) {
+        h << "<code>" << html_escape(r.parameters[d].key)
+          << "</code> = " << format_number(r.reference->point[d]) << "; ";
+      }
+      h << to_string(r.reference->verdict) << ".</p>\n";
+    }
+    if (ci < result.rechecks.size() && r.kind == ConditionKind::kRigorous) {
+      const RecheckResult& rc = result.rechecks[ci];
+      h << "<p>MPFI recheck at " << rc.precision_bits << " bits: " << rc.agreed << " of "
+        << rc.certified_boxes << " certified boxes agree";
+      if (!rc.disagreements.empty()) {
+        h << ", <strong>" << rc.disagreements.size()
+          << " disagree (an internal failure: the certificate is not trusted)</strong>";
+      }
+      h << ".</p>\n";
+    }
     if (!r.summary.empty()) {
       h << "<p>Summary: ";
       for (const auto& [k, v] : r.summary) {

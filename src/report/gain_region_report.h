@@ -2,14 +2,16 @@
 #pragma once
 /// @file
 /// Reports of `quadcert gain-region`: DIR/region.json (every leaf with its verdict and its
-/// certificate, the volume fractions, the paper's point, the tightest margin, the findings, the
-/// command and a configuration hash) and DIR/index.html, self-contained: each condition's region
-/// map is a PNG rendered by gnuplot and embedded as a base64 data URI.
+/// certificate, the volume fractions, the reference point (called the paper's only when it and
+/// the fixed inputs are the paper's values), the fixed inputs each condition read, the MPFI
+/// recheck, the tightest margin, the findings, the command and a configuration hash) and
+/// DIR/index.html, self-contained: each condition's region map is a PNG rendered by gnuplot and
+/// embedded as a base64 data URI.
 ///
 /// Maps show a 2-D slice (the first two parameters) through the reference point: the leaves
 /// whose other intervals contain the reference point's coordinates. One parameter gives a 1-D
 /// strip. Colours: certified dark blue, undecided mid orange, falsified pale yellow, whose
-/// luminances (about 0.2, 0.55 and 0.9) stay distinct in greyscale; the paper's point is a
+/// luminances (about 0.2, 0.55 and 0.9) stay distinct in greyscale; the reference point is a
 /// black circle with a white ring.
 
 #include <filesystem>

@@ -161,6 +161,8 @@ class ConfigReader {
                                   "scenario: " + e.what());
     }
     o.values = scenario_numbers(scenario);
+    o.paper_values = {scenario_numbers(paper_sim_scenario()),
+                      scenario_numbers(paper_experiment_scenario())};
     if (const auto* n = file.get("conditions")) o.conditions = strings(*n, "conditions");
     if (o.conditions.empty()) {
       const toml::node* n = file.get("conditions");

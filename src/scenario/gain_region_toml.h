@@ -4,7 +4,7 @@
 /// Configs of `quadcert gain-region`: strict-key TOML read into qc::GainRegionOptions, and the
 /// built-in presets (TOML texts read by the same reader). Keys:
 ///
-///   scenario = "paper-sim"            # scenario the fixed values and the paper's point come from
+///   scenario = "paper-sim"            # scenario the fixed values and reference point come from
 ///   scenario_set = ["attitude.roll.delta1=0.005"]   # overrides of that scenario (its --set)
 ///   conditions = ["eso-linear-discrete"]            # certify/conditions.h
 ///   attitude_axes = ["roll"]          # axes the attitude conditions check
@@ -13,11 +13,13 @@
 ///   resolution = 256                  # map grid 1/resolution, >= 1
 ///   min_relative_width = 0.0009765625 # smallest split width, in (0, 1] (default 1/resolution):
 ///                                     # undecided boxes split below the pixel (boundary only)
-///   [parameters]                      # the box: key = [min, max], min < max
+///   [parameters]                      # the box: key = [min, max], min < max (scenario keys:
+///                                     # within simulate's rules at both ends and the corners)
 ///   "attitude.roll.beta1" = [100.0, 4000.0]
 ///   [values]                          # fixed values of inputs (condition keys or scenario keys)
 ///   "theorem2_23.m1" = 5.0
-///   [reference]                       # the point marked as the paper's (default: the scenario's)
+///   [reference]                       # the point marked (default: the scenario's; called the
+///                                     # paper's only when it is the paper's scenario's)
 ///   [performance]                     # only with conditions = [..., "performance", ...]
 ///   metric = "max_xy_axis_error_after_3s_m"   # a summary.json metric (sim/run_metrics.h)
 ///   bound = 0.02                      # in the metric's unit

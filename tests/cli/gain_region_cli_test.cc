@@ -32,6 +32,8 @@ TEST_F(GainRegionCliTest, RecheckWithMpfiAgreesOnEveryPreset) {
     const std::string out = read("stdout.txt");
     EXPECT_NE(out.find("certified boxes agree"), std::string::npos) << preset << out;
     const auto j = nlohmann::json::parse(read("r/region.json"));
+    EXPECT_NE(j["command"].get<std::string>().find(" --recheck"), std::string::npos) << preset;
+    EXPECT_NE(read("r/index.html").find("certified boxes agree"), std::string::npos) << preset;
     for (const auto& c : j["conditions"]) {
       EXPECT_EQ(c["recheck"]["disagreements"], 0) << preset;
       EXPECT_EQ(c["recheck"]["agreed"], c["recheck"]["certified_boxes"]) << preset;
@@ -46,6 +48,56 @@ TEST_F(GainRegionCliTest,
   EXPECT_EQ(j["conditions"][0]["name"], "eso-linear-discrete");
   EXPECT_EQ(j["conditions"][0]["reference"]["verdict"], "certified");
   EXPECT_EQ(j["conditions"][1]["reference"]["verdict"], "falsified");
+}
+
+TEST_F(GainRegionCliTest, TheReportStatesTheFixedInputsAndCallsOnlyThePapersPointThePapers) {
+  EXPECT_EQ(run("gain-region --preset eso-gains --set max_depth=8 --no-maps --out r"), 1);
+  auto j = nlohmann::json::parse(read("r/region.json"));
+  const auto& fixed = j["conditions"][0]["fixed_inputs"];  // eso-linear-discrete: T, alpha, δ1
+  EXPECT_EQ(fixed["scenario.sample_period_s"], 0.001) << fixed;
+  EXPECT_EQ(fixed["attitude.roll.delta1"], 0.01) << fixed;
+  EXPECT_EQ(fixed["attitude.roll.eso_alpha"], 0.5) << fixed;
+  EXPECT_TRUE(j["conditions"][1]["fixed_inputs"].empty());  // reads only β1, β2: the box
+  EXPECT_EQ(j["conditions"][0]["reference"]["is_papers"], true);
+  EXPECT_NE(read("stdout.txt").find("paper's point: certified"), std::string::npos);
+  const std::string html = read("r/index.html");
+  EXPECT_NE(html.find("<code>scenario.sample_period_s</code> = 0.001"), std::string::npos);
+  EXPECT_NE(html.find("<code>attitude.roll.delta1</code> = 0.01"), std::string::npos);
+
+  // A user's own point is the reference point under every condition.
+  EXPECT_EQ(run("gain-region --preset eso-gains --set max_depth=8 --no-maps --set "
+                "reference.attitude.roll.beta1=1000 --out r"),
+            1);
+  std::string out = read("stdout.txt");
+  EXPECT_EQ(out.find("paper's point"), std::string::npos) << out;
+  EXPECT_NE(out.find("eso-condition: certified 8.594 %"), std::string::npos) << out;
+  j = nlohmann::json::parse(read("r/region.json"));
+  EXPECT_EQ(j["conditions"][0]["reference"]["is_papers"], false);
+  EXPECT_EQ(j["conditions"][1]["reference"]["is_papers"], false);
+  EXPECT_EQ(read("r/index.html").find("(paper's point)"), std::string::npos);
+  // The paper's gains at another delta1: not the paper's point for the condition reading
+  // delta1, still the paper's for the one reading only beta1, beta2.
+  EXPECT_EQ(run("gain-region --preset eso-gains --set max_depth=8 --no-maps --set "
+                "values.attitude.roll.delta1=0.005 --out r"),
+            1);
+  out = read("stdout.txt");
+  EXPECT_NE(out.find("; reference point: certified\neso-condition"), std::string::npos) << out;
+  EXPECT_NE(out.find("; paper's point: falsified\n"), std::string::npos) << out;
+  j = nlohmann::json::parse(read("r/region.json"));
+  EXPECT_EQ(j["conditions"][0]["reference"]["is_papers"], false);
+  EXPECT_EQ(j["conditions"][1]["reference"]["is_papers"], true);
+}
+
+TEST_F(GainRegionCliTest, ARangeSimulateWouldRejectIsBadInputNamingKeyRangeAndRule) {
+  EXPECT_EQ(run("gain-region --preset eso-gains --set 'parameters.attitude.roll.beta1=[-100,1000]'"
+                " --no-maps --out r"),
+            2);
+  const std::string err = read("stderr.txt");
+  EXPECT_NE(err.find("parameters.attitude.roll.beta1: range [-100, 1000]"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("attitude.roll.beta1 = -100: must be finite and > 0"), std::string::npos)
+      << err;
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
 
 TEST_F(GainRegionCliTest, V1DecreaseBadRangesNameTheKeyTheValueAndTheAllowedRange) {
