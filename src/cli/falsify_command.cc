@@ -5,8 +5,10 @@
 /// [--out DIR] [--no-plots]`: the worst-case search of falsify/search.h. Writes DIR/falsify.json,
 /// DIR/disturbance.csv, DIR/response.csv, DIR/history.csv and PNGs (report/falsify_report.h).
 /// Exit status 0 when no counterexample was found, 1 when one was (a finding), 2 for bad input
-/// (nothing written), 3 when no method produced a value.
+/// (nothing written), 3 when no method produced a value (no verdict then), 130 / 143 when
+/// stopped by SIGINT / SIGTERM.
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -16,6 +18,7 @@
 #include "core/error.h"
 #include "core/format.h"
 #include "report/falsify_report.h"
+#include "report/output_folder.h"
 #include "scenario/falsify_problem.h"
 
 namespace qc::cli {
@@ -28,7 +31,7 @@ struct FalsifyArgs {
   std::string problem_file;
   std::string out = "out/falsify";
   long budget = 0;
-  std::uint64_t seed = 0;
+  std::string seed = "1";
   bool no_plots = false;
 };
 
@@ -46,12 +49,20 @@ std::string replay_command(const FalsifySpec& s, long budget, std::uint64_t seed
   return cmd;
 }
 
+/// A method's best value for the summary line: "none" without a value, and no number when no
+/// evaluation reached the claim's domain (the objective's "unreached" value is not a value).
+std::string method_best_text(const MethodResult& m) {
+  if (!m.produced_value) return "none";
+  if (!m.best.in_domain) return "none in the claim's domain";
+  return format_number(m.best_value);
+}
+
 int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
   // Everything is parsed and validated before anything is written.
   FalsifySpec given = a.spec;
   for (const auto& s : a.sets) given.settings.push_back(split_falsify_setting(s));
   if (sub.count("--budget") > 0) given.budget = a.budget;
-  if (sub.count("--seed") > 0) given.seed = a.seed;
+  if (sub.count("--seed") > 0) given.seed = parse_seed(a.seed, "--seed");
   FalsifySpec spec = a.problem_file.empty()
                          ? given
                          : merge_falsify_specs(load_falsify_problem_file(a.problem_file), given);
@@ -70,6 +81,8 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
     if (!method_applies(m, problem)) throw InvalidInput(method_unsupported_reason(m, problem));
     methods.push_back(m);
   }
+  check_falsify_work(problem, options, methods);
+  check_output_folder(a.out, "--out");
   const FalsifyResult result = run_falsify(problem, methods, options);
   FalsifyReportInput in{&problem, &options, spec.method,
                         replay_command(spec, options.budget, options.seed, a.out), ""};
@@ -81,20 +94,27 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
                 " --disturbance-file " + shell_quote(dir + "/disturbance.csv") + " --out " +
                 shell_quote(dir + "/replay") + " --no-plots";
   }
+  const OutputFolder folder(a.out);
   const auto plots = write_falsify_outputs(in, result, a.out, !a.no_plots);
   for (const auto& [name, st] : plots) {
     if (st != "rendered") std::cerr << "falsify: " << name << " " << st << "\n";
   }
   for (const auto& m : result.methods) {
-    std::cout << to_string(m.method) << ": best "
-              << (m.produced_value ? format_number(m.best_value) : "none") << " after "
+    std::cout << to_string(m.method) << ": best " << method_best_text(m) << " after "
               << m.evaluations << " evaluations (" << format_significant(m.wall_time_s, 3) << " s; "
               << m.optimizer_status << (m.error.empty() ? "" : "; error: " + m.error) << ")\n";
   }
-  std::cout << "Verdict: " << search_verdict_word(result.verdict) << " (" << result.claim
-            << ", threshold " << format_number(result.threshold) << ")\nWrote " << a.out
-            << "/falsify.json\n";
-  if (result.best_method < 0) return kExitFailure;
+  if (result.best_method < 0) {
+    // A failed run has no verdict: nothing was evaluated that could back one.
+    std::cout << "No verdict: no method produced a value (see the errors above)\nWrote " << a.out
+              << "/falsify.json\n";
+    return kExitFailure;
+  }
+  std::cout << "Verdict: " << search_verdict_word(result.verdict) << " (" << result.claim;
+  if (!result.reason.empty()) std::cout << "; " << result.reason;
+  if (std::isfinite(result.threshold))
+    std::cout << ", threshold " << format_number(result.threshold);
+  std::cout << ")\nWrote " << a.out << "/falsify.json\n";
   return result.verdict == Verdict::kFalsified ? kExitClaimViolated : kExitOk;
 }
 
@@ -117,12 +137,19 @@ void register_falsify(CLI::App& app, int& exit_code) {
   sub->add_option(
       "--method", args->spec.method,
       "random | isres | crs2 | direct-l | mlsl | multistart | ipopt | all (default all)");
-  sub->add_option("--budget", args->budget, "simulations per method (default 500)");
-  sub->add_option("--seed", args->seed, "RNG seed (default 1)");
+  sub->add_option("--budget", args->budget,
+                  "simulations per method (default 500, at most " +
+                      format_number(double(kMaxSearchBudget)) + ")");
+  sub->add_option("--seed", args->seed, "RNG seed, in [0, 2^64 - 1]")
+      ->type_name("UINT")
+      ->capture_default_str();
   sub->add_option("--scenario", args->spec.scenario,
                   "scenario name or file for gains and T (closed-loop: the scenario simulated)");
   sub->add_option("--problem", args->problem_file, "TOML problem file (strict keys)");
-  sub->add_option("--out", args->out, "output folder")->capture_default_str();
+  sub->add_option("--out", args->out,
+                  "output folder (created; checked before the search; the files an earlier "
+                  "quadcert run wrote there, listed in DIR/.quadcert-manifest, are removed first)")
+      ->capture_default_str();
   sub->add_flag("--no-plots", args->no_plots, "skip the gnuplot PNGs");
   sub->callback([args, sub, &exit_code] { exit_code = run_falsify_command(*args, *sub); });
 }

@@ -47,10 +47,15 @@ void DisturbanceClass::validate() const {
               "finite and > 0 (|d'| <= rate_bound)");
       [[fallthrough]];
     case DisturbanceClassKind::kPiecewiseConstant:
-      require(pieces >= 1, "pieces", pieces, ">= 1");
+      require(pieces >= 1 && pieces <= kMaxDisturbancePieces, "pieces", pieces,
+              "in [1, " + std::to_string(kMaxDisturbancePieces) +
+                  "] (each piece is a parameter of the search; NLopt's populations hold 10-20 "
+                  "(n + 1) points of n parameters)");
       break;
     case DisturbanceClassKind::kSinusoids:
-      require(sinusoids >= 1, "sinusoids", sinusoids, ">= 1");
+      require(sinusoids >= 1 && sinusoids <= kMaxDisturbanceSinusoids, "sinusoids", sinusoids,
+              "in [1, " + std::to_string(kMaxDisturbanceSinusoids) +
+                  "] (3 parameters each; every sample of every evaluation sums all of them)");
       require(std::isfinite(frequency_lo_hz) && frequency_lo_hz > 0.0, "frequency_lo_hz",
               frequency_lo_hz, "finite and > 0");
       require(std::isfinite(frequency_hi_hz) && frequency_hi_hz >= frequency_lo_hz,

@@ -30,6 +30,13 @@ const char* to_string(DisturbanceClassKind k);
 /// Inverse of to_string; throws InvalidInput naming the allowed words.
 DisturbanceClassKind parse_disturbance_class_kind(const std::string& word);
 
+/// Most pieces of a piecewise class: each is a parameter of the search (and for ipopt a piece
+/// of the transcription, its states and defect constraints); NLopt's populations hold 10-20
+/// (n + 1) points of n parameters.
+inline constexpr int kMaxDisturbancePieces = 10000;
+/// Most sinusoids: 3 parameters each, and every sample of every evaluation sums all of them.
+inline constexpr int kMaxDisturbanceSinusoids = 1000;
+
 /// A disturbance class with its bounds (the keys of `--set` and of the problem file).
 struct DisturbanceClass {
   DisturbanceClassKind kind = DisturbanceClassKind::kPiecewiseConstant;

@@ -7,6 +7,8 @@
 
 #include "control/error_systems.h"
 #include "core/error.h"
+#include "core/format.h"
+#include "core/interrupt.h"
 #include "loops/error_system.h"
 #include "loops/inner_loop.h"
 #include "loops/inner_loop_lyapunov.h"
@@ -26,6 +28,32 @@ constexpr double kUnreached = -std::numeric_limits<double>::max();
 /// Steps per horizon are rounded to an integer; the horizon must be this close to a multiple
 /// of the step (relative), else the problem is rejected.
 constexpr double kGridTolerance = 1e-9;
+
+/// The long sample loops of one evaluation poll the stop flag (core/interrupt.h) this often,
+/// as qc::simulate does (an atomic load per 1024 samples costs nothing measurable).
+constexpr long kInterruptPollSamples = 1024;
+
+/// Throws InvalidInput when one evaluation would take more than kMaxFalsifySamples samples.
+void check_samples(double horizon_s, double step_s, const std::string& key) {
+  const double n = horizon_s / step_s;
+  require(n <= kMaxFalsifySamples, key, step_s,
+          "at most " + format_number(kMaxFalsifySamples) + " samples per evaluation (horizon_s / " +
+              key + " = " + format_significant(n, 3) +
+              "; response.csv keeps one row per sample, about 60 MB at the limit, and every "
+              "evaluation simulates all of them)");
+}
+
+void check_parameter_count(const FalsifyProblem& p) {
+  const double n = p.system == FalsifySystem::kClosedLoop
+                       ? double(p.closed.channels.size()) * double(p.disturbance.dimension()) +
+                             double(p.closed.variables.size())
+                       : double(p.disturbance.dimension());
+  require(n <= kMaxFalsifyParameters, "parameters", n,
+          "at most " + std::to_string(kMaxFalsifyParameters) +
+              " entries of the parameter vector (pieces, sinusoids x 3, per closed-loop channel, "
+              "plus search variables): NLopt's populations hold 10-20 (n + 1) points of n entries "
+              "and random keeps every sample");
+}
 
 const char* const kErrorAxes[3] = {"x", "y", "z"};
 
@@ -125,6 +153,7 @@ void FalsifyProblem::validate() {
     closed.validate();
     disturbance.horizon_s = closed.scenario.duration_s;
     disturbance.validate();
+    check_parameter_count(*this);
     return;
   }
   if (system == FalsifySystem::kErrorSystem && !position_objective) {
@@ -143,6 +172,7 @@ void FalsifyProblem::validate() {
             "finite and > 0");
     require(std::isfinite(error.horizon_s) && error.horizon_s >= error.step_s, "horizon_s",
             error.horizon_s, "finite and >= step_s");
+    check_samples(error.horizon_s, error.step_s, "step_s");
     steps_of(error.horizon_s, error.step_s, "horizon_s");
     require(
         std::isfinite(error.start_s) && error.start_s >= 0.0 && error.start_s <= error.horizon_s,
@@ -160,6 +190,7 @@ void FalsifyProblem::validate() {
             inner.sample_period_s, "finite and > 0");
     require(std::isfinite(inner.horizon_s) && inner.horizon_s > 2.0 * inner.sample_period_s,
             "horizon_s", inner.horizon_s, "finite and > 2 sample periods");
+    check_samples(inner.horizon_s, inner.sample_period_s, "sample_period_s");
     require(
         std::isfinite(inner.settle_s) && inner.settle_s >= 0.0 && inner.settle_s < inner.horizon_s,
         "settle_s", inner.settle_s, "in [0, horizon_s)");
@@ -174,6 +205,7 @@ void FalsifyProblem::validate() {
     disturbance.horizon_s = inner.horizon_s;
   }
   disturbance.validate();
+  check_parameter_count(*this);
 }
 
 double FalsifyProblem::claim_threshold() const {
@@ -196,11 +228,11 @@ double FalsifyProblem::claim_threshold() const {
 std::string FalsifyProblem::claim() const {
   switch (objective) {
     case FalsifyObjective::kPeakPositionError:
-      return "peak |x~1| after start_s <= threshold (set one with --set threshold=...)";
+      return "peak |x~1| after start_s <= threshold";
     case FalsifyObjective::kV1dot:
       return "Theorem 1 under the class: V1' < 0 wherever max(|x~1|, |x~2|) >= radius";
     case FalsifyObjective::kPeakEsoError:
-      return "peak ESO error after settle_s <= threshold (set one with --set threshold=...)";
+      return "peak ESO error after settle_s <= threshold";
     case FalsifyObjective::kM1:
       return "condition (23) with the configured alpha1 and zeta0: M1 <= alpha1*fal(zeta0)";
     case FalsifyObjective::kV3dot:
@@ -259,6 +291,7 @@ bool run_error_system(const ErrorSystemSetup& s, const Disturbance& dist, Sink&&
   std::array<double, 2> x{s.e1_0, s.e2_0};
   bool finite = true;
   for (long k = 0; k <= n; ++k) {
+    if (k % kInterruptPollSamples == 0) throw_if_interrupted();
     const double t = double(k) * h;
     const double d = dist.value(t);
     const double accel = position_error_accel_perturbed(g, x[0], x[1], d);
@@ -293,6 +326,7 @@ Evaluation evaluate_error_system(const FalsifyProblem& pr, const Disturbance& di
       ev.peak_time_s = t;
     }
   });
+  ev.in_domain = counted > 0;
   ev.extras.push_back({"samples_in_domain", double(counted)});
   return ev;
 }
@@ -308,10 +342,11 @@ std::vector<InnerSeriesRow> run_inner(const InnerLoopSetup& s, const Disturbance
   rows.reserve(std::size_t(n + 1));
   InnerLoopStepper loop(inner_loop_options(s));
   for (long k = 0; k <= n; ++k) {
+    if (k % kInterruptPollSamples == 0) throw_if_interrupted();
     const double t = double(k) * T;
     // f = f0 + ∫ω, and the plant's ∫f = f0·T + ∫∫ω over the period (exact).
-    const InnerLoopForcingOf<double> forcing{s.f0 + dist.integral(t),
-                                             s.f0 * T + (dist.integral2(t + T) - dist.integral2(t))};
+    const InnerLoopForcingOf<double> forcing{
+        s.f0 + dist.integral(t), s.f0 * T + (dist.integral2(t + T) - dist.integral2(t))};
     rows.push_back(inner_series_row(s.params, loop.step(k, forcing)));
   }
   return rows;
@@ -345,11 +380,13 @@ Evaluation evaluate_inner_loop(const FalsifyProblem& pr, const Disturbance& dist
       ev.extras.push_back({"zeta0_star", st.zeta0_star});
       break;
     case FalsifyObjective::kV3dot:
-      ev.value = st.samples_outside_zeta0 > 0 ? st.v3dot_closed_outside.key : kUnreached;
+      ev.in_domain = st.samples_outside_zeta0 > 0;
+      ev.value = ev.in_domain ? st.v3dot_closed_outside.key : kUnreached;
       ev.peak_time_s = st.v3dot_closed_outside.at.t_s;
       break;
     case FalsifyObjective::kZetaPeak:
-      ev.value = st.zeta0_star > 0.0 ? zeta_max / st.zeta0_star : kUnreached;
+      ev.in_domain = st.zeta0_star > 0.0;
+      ev.value = ev.in_domain ? zeta_max / st.zeta0_star : kUnreached;
       ev.peak_time_s = zeta_t;
       break;
     default:
@@ -365,6 +402,7 @@ Evaluation evaluate_inner_loop(const FalsifyProblem& pr, const Disturbance& dist
 }  // namespace
 
 Evaluation evaluate(const FalsifyProblem& problem, const std::vector<double>& p) {
+  throw_if_interrupted();  // every evaluation starts at a safe point
   if (problem.system == FalsifySystem::kClosedLoop) {
     Evaluation ev = evaluate_closed_loop(problem, p);
     if (!ev.finite) ev.value = kUnreached;

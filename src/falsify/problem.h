@@ -50,6 +50,15 @@ FalsifyObjective parse_falsify_objective(const std::string& word);  ///< throws 
 int parse_falsify_axis(FalsifySystem system, const std::string& word);
 const char* falsify_axis_name(FalsifySystem system, int axis);
 
+/// Most samples of one evaluation (error-system horizon_s / step_s, inner-loop horizon_s / T):
+/// response.csv keeps one row per sample (about 60 MB of CSV at 10^6), and one evaluation of
+/// 10^6 RK4 steps takes about 0.3 s.
+inline constexpr double kMaxFalsifySamples = 1e6;
+/// Most entries of the parameter vector (closed-loop: every channel's class block and the
+/// search variables): NLopt's populations hold 10-20 (n + 1) points of n entries, and random
+/// keeps every sample.
+inline constexpr int kMaxFalsifyParameters = 10000;
+
 /// The error system's set-up (defaults: Table 1 x gains, from rest, 20 s).
 struct ErrorSystemSetup {
   PositionAxisGains gains{};
@@ -111,6 +120,9 @@ struct Evaluation {
   double value = 0.0;        ///< the objective (maximised) [objective's unit]
   bool finite = true;        ///< every sample finite (else value is -infinity)
   double peak_time_s = 0.0;  ///< where the value was attained
+  /// False when no sample fell in the claim's domain (v1dot: none at the radius; v3dot: none
+  /// outside ζ0*; zeta-peak: ζ0* = 0): `value` is then the lowest double, not a value.
+  bool in_domain = true;
   /// Objective-specific extras (m1: alpha1_min_23, zeta0_star; v3dot: samples_outside, ...).
   std::vector<std::pair<std::string, double>> extras;
 };

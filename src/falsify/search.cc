@@ -10,6 +10,8 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/format.h"
+#include "core/interrupt.h"
 #include "core/parallel.h"
 #include "falsify/transcription.h"
 
@@ -34,6 +36,7 @@ struct Recorder {
   double best = -std::numeric_limits<double>::infinity();
   std::string evaluation_error;          ///< an exception an evaluation threw inside NLopt
   std::vector<double>* trace = nullptr;  ///< optional: every evaluation's value, in order
+  int interrupt_signal = 0;  ///< a signal that stopped an evaluation inside NLopt (0: none)
 
   void offer(const std::vector<double>& p, const Evaluation& ev) {
     ++result->evaluations;
@@ -52,6 +55,7 @@ struct Recorder {
   }
   const SearchObjective* objective = nullptr;  ///< replaces evaluate() when set
   double evaluate_and_offer(const std::vector<double>& p) {
+    throw_if_interrupted();  // every evaluation is a safe point
     const Evaluation ev =
         objective != nullptr && *objective ? (*objective)(*problem, p) : evaluate(*problem, p);
     offer(p, ev);
@@ -108,6 +112,11 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
   if (rec->result->evaluations >= rec->limit) throw nlopt::forced_stop();
   try {
     return rec->evaluate_and_offer(std::vector<double>(x, x + n));
+  } catch (const Interrupted& e) {
+    // NLopt's wrapper turns every exception into a forced stop: remember the signal, so that
+    // run_nlopt rethrows it instead of reporting a finished search.
+    rec->interrupt_signal = e.signal_number();
+    throw nlopt::forced_stop();
   } catch (const std::exception& e) {
     // NLopt's wrapper would keep only a result code: keep the message, stop the run.
     rec->evaluation_error = e.what();
@@ -147,6 +156,7 @@ std::string run_nlopt(nlopt::algorithm algorithm, Recorder& rec, std::vector<dou
   try {
     return nlopt_result_name(opt.optimize(x, f));
   } catch (const nlopt::forced_stop&) {
+    if (rec.interrupt_signal != 0) throw Interrupted(rec.interrupt_signal);
     if (!rec.evaluation_error.empty()) {
       *error = rec.evaluation_error;
       return "NLOPT_FORCED_STOP (an evaluation threw)";
@@ -173,6 +183,7 @@ MethodResult run_random(const FalsifyProblem& pr, const SearchOptions& o) {
   std::vector<Evaluation> evals(samples.size());
   ParallelOptions po;
   po.threads = o.threads;
+  po.stop_requested = [] { return interrupt_requested(); };
   parallel_for(
       o.budget,
       [&](long i) {
@@ -180,6 +191,7 @@ MethodResult run_random(const FalsifyProblem& pr, const SearchOptions& o) {
         evals[std::size_t(i)] = o.objective ? o.objective(pr, x) : evaluate(pr, x);
       },
       po);
+  throw_if_interrupted();  // the pool stopped handing out samples: the result would be partial
   Recorder rec{&pr, &r, o.budget, -std::numeric_limits<double>::infinity(), {}};
   for (std::size_t i = 0; i < samples.size(); ++i) rec.offer(samples[i], evals[i]);
   r.optimizer_status = "budget exhausted";
@@ -216,7 +228,7 @@ MethodResult run_nlopt_method(const FalsifyProblem& pr, FalsifyMethod m, const S
 MethodResult run_multistart(const FalsifyProblem& pr, const SearchOptions& o) {
   MethodResult r;
   r.method = FalsifyMethod::kMultistart;
-  const auto lo = pr.disturbance.lower(), hi = pr.disturbance.upper();
+  const auto lo = pr.lower(), hi = pr.upper();  // the whole box (closed-loop: channels, variables)
   const long starts = std::clamp<long>(o.multistart_starts, 1, o.budget);
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -233,6 +245,7 @@ MethodResult run_multistart(const FalsifyProblem& pr, const SearchOptions& o) {
   std::vector<Local> local(static_cast<std::size_t>(starts));
   ParallelOptions po;
   po.threads = o.threads;
+  po.stop_requested = [] { return interrupt_requested(); };
   parallel_for(
       starts,
       [&](long k) {
@@ -245,6 +258,7 @@ MethodResult run_multistart(const FalsifyProblem& pr, const SearchOptions& o) {
         l.status = run_nlopt(nlopt::LN_BOBYQA, rec, x0[std::size_t(k)], evals, lo, hi, &l.error);
       },
       po);
+  throw_if_interrupted();
   double best = -std::numeric_limits<double>::infinity();
   std::string statuses;
   for (std::size_t k = 0; k < local.size(); ++k) {
@@ -344,7 +358,9 @@ bool method_applies(FalsifyMethod m, const FalsifyProblem& pr) {
 }
 
 void SearchOptions::validate() const {
-  require(budget > 0, "budget", budget, "> 0");
+  require(budget > 0 && budget <= kMaxSearchBudget, "budget", budget,
+          "in [1, " + std::to_string(kMaxSearchBudget) +
+              "] simulations per method (random keeps every sample and its evaluation)");
   require(polish_fraction >= 0.0 && polish_fraction < 1.0, "polish_fraction", polish_fraction,
           "in [0, 1)");
   require(threads >= 0, "threads", threads, ">= 0");
@@ -374,6 +390,8 @@ MethodResult run_method(const FalsifyProblem& problem, FalsifyMethod method,
     }
   } catch (const InvalidInput&) {
     throw;
+  } catch (const Interrupted&) {
+    throw;  // a signal stops the whole run (main() cleans up and exits 130 / 143)
   } catch (const std::exception& e) {
     r.method = method;
     r.error = e.what();
@@ -384,7 +402,67 @@ MethodResult run_method(const FalsifyProblem& problem, FalsifyMethod method,
 }
 
 const char* search_verdict_word(Verdict v) {
-  return v == Verdict::kFalsified ? "counterexample" : "none-found-within-budget";
+  switch (v) {
+    case Verdict::kFalsified:
+      return "counterexample";
+    case Verdict::kUndecided:
+      return "none-found-within-budget";
+    default:
+      return to_string(v);
+  }
+}
+
+Verdict method_verdict(const MethodResult& r, double threshold, std::string* reason) {
+  const auto say = [reason](Verdict v, const char* why) {
+    if (reason != nullptr) *reason = why;
+    return v;
+  };
+  if (!r.produced_value) return say(Verdict::kNotJudged, "no method produced a value");
+  if (!r.best.in_domain) {
+    return say(Verdict::kVacuous,
+               "no evaluation had a sample in the claim's domain: nothing was shown");
+  }
+  if (!std::isfinite(threshold)) {
+    return say(Verdict::kNotJudged,
+               "no threshold set: this objective makes no claim by default (set one with --set "
+               "threshold=...)");
+  }
+  if (reason != nullptr) reason->clear();
+  return r.best_value > threshold ? Verdict::kFalsified : Verdict::kUndecided;
+}
+
+void check_falsify_work(const FalsifyProblem& problem, const SearchOptions& options,
+                        const std::vector<FalsifyMethod>& methods) {
+  const double parameters = double(problem.lower().size());
+  const bool random =
+      std::find(methods.begin(), methods.end(), FalsifyMethod::kRandom) != methods.end();
+  if (random) {
+    const double stored = double(options.budget) * parameters;
+    require(stored <= kMaxSearchStoredValues, "budget", options.budget,
+            "at most " + format_significant(kMaxSearchStoredValues / parameters, 3) + " for " +
+                format_number(parameters) +
+                " parameters (random keeps every sample: "
+                "budget x parameters at most " +
+                format_significant(kMaxSearchStoredValues, 3) + " values, 200 MB)");
+  }
+  // Every method counts as `budget` simulations (ipopt's work is bounded by its iterations
+  // instead: counting it so over-estimates, on the safe side).
+  const double runs = double(methods.size()) * double(options.budget);
+  const bool closed = problem.system == FalsifySystem::kClosedLoop;
+  const double samples =
+      closed ? problem.closed.scenario.duration_s / problem.closed.scenario.sample_period_s
+      : problem.system == FalsifySystem::kErrorSystem
+          ? problem.error.horizon_s / problem.error.step_s
+          : problem.inner.horizon_s / problem.inner.sample_period_s;
+  const double limit = closed ? kMaxSearchClosedLoopSamples : kMaxSearchSteps;
+  require(runs * samples <= limit, "budget", options.budget,
+          "at most " + format_significant(limit / (double(methods.size()) * samples), 3) +
+              " here: methods x budget x samples per evaluation (" +
+              std::to_string(methods.size()) + " x " + std::to_string(options.budget) + " x " +
+              format_significant(samples, 3) + ") must stay within " +
+              format_significant(limit, 3) +
+              (closed ? " closed-loop samples (about 10 minutes at 1.7e5 samples/s)"
+                      : " integration steps (3-6 minutes at 3-6e6 steps/s)"));
 }
 
 FalsifyResult run_falsify(const FalsifyProblem& problem, const std::vector<FalsifyMethod>& methods,
@@ -413,7 +491,13 @@ FalsifyResult run_falsify(const FalsifyProblem& problem, const std::vector<Falsi
         }
       }
     }
-    if (best > res.threshold) res.verdict = Verdict::kFalsified;
+  }
+  if (res.best_method >= 0) {
+    res.verdict =
+        method_verdict(res.methods[std::size_t(res.best_method)], res.threshold, &res.reason);
+  } else {
+    res.verdict = Verdict::kNotJudged;
+    res.reason = "no method produced a value";
   }
   res.wall_time_s = seconds_since(t0);
   return res;

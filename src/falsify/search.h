@@ -22,7 +22,10 @@
 ///               peak-eso-error, m1, zeta-peak, with piecewise-constant or piecewise-linear d;
 ///               its solution is re-simulated by evaluate() and that value is the one reported.
 /// A search never proves: the verdict is counterexample (qc::Verdict::kFalsified) when the
-/// best value exceeds the claim's threshold, else none-found-within-budget (kUndecided).
+/// best value exceeds the claim's threshold, else none-found-within-budget (kUndecided);
+/// vacuous (kVacuous) when no evaluation had a sample in the claim's domain, and not-judged
+/// (kNotJudged) when the objective has no claim (no threshold set) or no method produced a
+/// value.
 
 #include <cstdint>
 #include <functional>
@@ -50,6 +53,18 @@ std::string method_unsupported_reason(FalsifyMethod m, const FalsifyProblem& pro
 /// library does not name (and for tests that need one that fails on part of the box).
 using SearchObjective =
     std::function<Evaluation(const FalsifyProblem&, const std::vector<double>&)>;
+
+/// Most simulations per method: random keeps every sample and its evaluation (about 0.2 kB
+/// each plus 8 bytes per parameter), and every method runs up to the budget.
+inline constexpr long kMaxSearchBudget = 1000000;
+/// Most parameter values random keeps at once (budget x parameters): 2.5·10^7 doubles = 200 MB.
+inline constexpr double kMaxSearchStoredValues = 2.5e7;
+/// Most integration steps of a whole run (methods x budget x samples per evaluation) on the
+/// error system and the inner loop: they run 3-6·10^6 steps/s, so 10^9 steps take 3-6 minutes.
+inline constexpr double kMaxSearchSteps = 1e9;
+/// The same for closed-loop samples (qc::simulate, about 1.7·10^5 samples/s on one core): 10^8
+/// samples take about 10 minutes.
+inline constexpr double kMaxSearchClosedLoopSamples = 1e8;
 
 struct SearchOptions {
   long budget = 500;             ///< simulations per method (> 0)
@@ -100,11 +115,25 @@ struct FalsifyResult {
   double threshold = 0.0;                 ///< the claim's bound
   std::string claim;                      ///< the claim a value above threshold defeats
   Verdict verdict = Verdict::kUndecided;  ///< kFalsified: a counterexample was found
+  std::string reason;  ///< why the verdict is vacuous or not-judged ("" otherwise)
   double wall_time_s = 0.0;
 };
 
-/// "counterexample" (kFalsified) or "none-found-within-budget" (kUndecided).
+/// "counterexample" (kFalsified), "none-found-within-budget" (kUndecided), and the
+/// vocabulary's own word for the others ("vacuous", "not-judged").
 const char* search_verdict_word(Verdict v);
+
+/// The verdict of one method's result against `threshold` (infinite: the objective makes no
+/// claim): not-judged without a value or a threshold, vacuous when its best evaluation had no
+/// sample in the claim's domain, falsified above the threshold, else undecided. `reason` (when
+/// given) receives why it is vacuous or not-judged.
+Verdict method_verdict(const MethodResult& r, double threshold, std::string* reason = nullptr);
+
+/// Throws InvalidInput when running `methods` on `problem` with `options` would exceed
+/// kMaxSearchStoredValues, kMaxSearchSteps or kMaxSearchClosedLoopSamples (the message names
+/// the limit and its reason). Call before the search.
+void check_falsify_work(const FalsifyProblem& problem, const SearchOptions& options,
+                        const std::vector<FalsifyMethod>& methods);
 
 /// Runs `methods` in order on the same problem, budget and seed and fills evaluations_to_99
 /// against the best value any of them found.

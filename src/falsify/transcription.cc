@@ -12,10 +12,11 @@
 #include "control/error_systems.h"
 #include "core/autodiff.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/scalar.h"
 #include "loops/error_system.h"
-#include "loops/inner_loop_lyapunov.h"
 #include "loops/inner_loop.h"
+#include "loops/inner_loop_lyapunov.h"
 #include "lyapunov/sinusoid.h"
 
 namespace qc {
@@ -233,6 +234,14 @@ class ShootingTnlp : public Ipopt::TNLP {
         out_(out) {
     const auto x0 = transcription_initial_state(pr);
     for (int i = 0; i < ns_; ++i) x0_[std::size_t(i)] = x0[std::size_t(i)];
+  }
+
+  /// Ipopt calls this after every iteration: returning false stops the solve
+  /// (User_Requested_Stop) once SIGINT or SIGTERM has arrived (core/interrupt.h).
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return !interrupt_requested();
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -473,6 +482,14 @@ class SinusoidTnlp : public Ipopt::TNLP {
         sign_(sign),
         out_(out) {}
 
+  /// Ipopt calls this after every iteration: returning false stops the solve
+  /// (User_Requested_Stop) once SIGINT or SIGTERM has arrived (core/interrupt.h).
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return !interrupt_requested();
+  }
+
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = Index(lo_.size());
@@ -599,6 +616,7 @@ TranscriptionResult solve_one_sign(const FalsifyProblem& pr, const Transcription
     out.error = e.what();
     if (out.status.empty()) out.status = "exception";
   }
+  throw_if_interrupted();  // a stopped solve is no result
   if (!out.controls.empty()) out.parameters = class_parameters(pr, out.controls);
   return out;
 }

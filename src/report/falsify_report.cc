@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "report/falsify_report.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
@@ -88,13 +93,42 @@ std::string history_csv(const FalsifyResult& r) {
   return s.str();
 }
 
-std::string series_script(const char* title, const char* ylabel, const std::string& columns) {
+/// A time-series plot. The terminal is noenhanced (as every quadcert plot): names such as
+/// position_error_m keep their underscores instead of becoming subscripts.
+std::string series_script(const std::string& title, const std::string& ylabel,
+                          const std::string& yrange, const std::string& columns) {
   std::ostringstream s;
-  s << "set terminal pngcairo size 1000,500\nset output @OUTPUT@\nset datafile separator ','\n"
-    << "set grid\nset xlabel 't [s]'\nset ylabel '" << ylabel << "'\nset title '" << title
-    << "' noenhanced\nplot " << columns << "\n";
+  s << "set terminal pngcairo size 1000,500 noenhanced\nset output @OUTPUT@\n"
+    << "set datafile separator ','\nset grid\nset key outside right\nset xlabel 't [s]'\n"
+    << "set ylabel '" << ylabel << "'\nset format y '%.4g'\n"
+    << yrange << "set title '" << title << "'\nplot " << columns << "\n";
   return s.str();
 }
+
+/// Share of the data's span (or of its magnitude, for a constant series) added above and below
+/// it: gnuplot's own range for a constant series is so narrow that every tick reads the same.
+constexpr double kPlotPadShare = 0.1;
+
+/// "set yrange [lo:hi]" around the values with kPlotPadShare of margin, never empty.
+std::string padded_yrange(const std::vector<double>& values) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double v : values) {
+    if (!std::isfinite(v)) continue;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  if (!(lo <= hi)) return "";  // no finite value: gnuplot's autoscale
+  double pad = kPlotPadShare * (hi - lo);
+  if (!(pad > 0.0)) pad = kPlotPadShare * std::max(std::abs(lo), std::abs(hi));
+  if (!(pad > 0.0)) pad = 1.0;  // a series of zeros: [-1, 1]
+  std::ostringstream s;
+  s.precision(17);
+  s << "set yrange [" << lo - pad << ":" << hi + pad << "]\n";
+  return s.str();
+}
+
+/// The unit of a channel of the closed loop ("N" for the forces, "N m" for the torques).
+const char* channel_unit(int channel) { return channel < 3 ? "N" : "N m"; }
 
 }  // namespace
 
@@ -106,7 +140,9 @@ nlohmann::json method_json(const FalsifyProblem& problem, const MethodResult& r,
   j["evaluations"] = r.evaluations;
   j["nonfinite_evaluations"] = r.nonfinite_evaluations;
   j["produced_value"] = r.produced_value;
-  j["best_value"] = r.produced_value ? nlohmann::json(r.best_value) : nlohmann::json(nullptr);
+  // No value, or no sample in the claim's domain (the lowest double is not a value): null.
+  j["best_value"] =
+      r.produced_value && r.best.in_domain ? nlohmann::json(r.best_value) : nlohmann::json(nullptr);
   nlohmann::json params = nlohmann::json::object();
   const auto names = problem.parameter_names();
   for (std::size_t i = 0; i < r.best_parameters.size() && i < names.size(); ++i)
@@ -123,8 +159,7 @@ nlohmann::json method_json(const FalsifyProblem& problem, const MethodResult& r,
   if (r.method == FalsifyMethod::kIpopt) j["iterations"] = r.iterations;
   j["evaluations_to_99_percent_of_best"] =
       r.evaluations_to_99 >= 0 ? nlohmann::json(r.evaluations_to_99) : nlohmann::json(nullptr);
-  const bool ce = r.produced_value && r.best_value > threshold;
-  j["verdict"] = search_verdict_word(ce ? Verdict::kFalsified : Verdict::kUndecided);
+  j["verdict"] = search_verdict_word(method_verdict(r, threshold));
   nlohmann::json hist = nlohmann::json::array();
   for (const auto& h : r.history) hist.push_back({h.evaluations, h.best_value});
   j["history"] = hist;
@@ -135,7 +170,8 @@ nlohmann::json falsify_json(const FalsifyReportInput& in, const FalsifyResult& r
   const FalsifyProblem& p = *in.problem;
   nlohmann::json j;
   j["system"] = to_string(p.system);
-  j["axis"] = falsify_axis_name(p.system, p.axis);
+  // closed-loop has no axis (its channels are in closed_loop.channels): no key.
+  if (p.system != FalsifySystem::kClosedLoop) j["axis"] = falsify_axis_name(p.system, p.axis);
   j["objective"] = to_string(p.objective);
   j["class"] = class_json(p.disturbance);
   j["method"] = in.method_word;
@@ -192,11 +228,21 @@ nlohmann::json falsify_json(const FalsifyReportInput& in, const FalsifyResult& r
   v["verdict"] = to_string(result.verdict);
   v["claim"] = result.claim;
   v["threshold"] = number_or_null(result.threshold);
-  v["note"] = result.verdict == Verdict::kFalsified
-                  ? "the best disturbance found defeats the claim (re-simulated value above the "
-                    "threshold)"
-                  : "no member of the class found within the budget defeats the claim; a "
-                    "search proves nothing";
+  v["reason"] = result.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(result.reason);
+  switch (result.verdict) {
+    case Verdict::kFalsified:
+      v["note"] =
+          "the best disturbance found defeats the claim (re-simulated value above the threshold)";
+      break;
+    case Verdict::kUndecided:
+      v["note"] =
+          "no member of the class found within the budget defeats the claim; a search proves "
+          "nothing";
+      break;
+    default:
+      v["note"] = "nothing was shown: " + result.reason;
+      break;
+  }
   j["verdict"] = v;
   if (p.system == FalsifySystem::kClosedLoop) {
     j["closed_loop"] = closed_loop_json(p, best);
@@ -227,16 +273,16 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
     r << csv_number(row.t_s) << "," << csv_number(row.d) << "," << csv_number(row.y1) << ","
       << csv_number(row.y2) << "\n";
   }
+  std::optional<ClosedLoopFalsifyRun> run;
   if (p.system == FalsifySystem::kClosedLoop) {
     // The exact added series and the effective scenario of the best run: the replay inputs.
-    const ClosedLoopFalsifyRun run =
-        run_closed_loop(p.closed, p.disturbance, best.best_parameters, false);
+    run = run_closed_loop(p.closed, p.disturbance, best.best_parameters, false);
     Scenario sc;
-    static_cast<ClosedLoopSetup&>(sc) = run.scenario;
+    static_cast<ClosedLoopSetup&>(sc) = run->scenario;
     sc.name = p.closed.scenario_name;
     sc.description = "quadcert falsify best run on " + p.closed.scenario_name + " (" +
                      p.closed.spec.text() + "); replay with " + in.replay;
-    write_file_atomic(dir / "disturbance.csv", disturbance_series_csv(run.series));
+    write_file_atomic(dir / "disturbance.csv", disturbance_series_csv(run->series));
     write_file_atomic(dir / "scenario.toml", scenario_to_toml(sc));
   } else {
     write_file_atomic(dir / "disturbance.csv", d.str());
@@ -246,7 +292,8 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
   const std::string title = std::string(to_string(p.system)) + " / " + to_string(p.objective) +
                             ": best disturbance (" + to_string(best.method) + ")";
   std::ostringstream hist;
-  hist << "set terminal pngcairo size 900,550\nset output @OUTPUT@\nset datafile separator ','\n"
+  hist << "set terminal pngcairo size 900,550 noenhanced\nset output @OUTPUT@\nset datafile "
+          "separator ','\n"
        << "set grid\nset logscale x\nset key bottom right\nset xlabel 'evaluations'\n"
        << "set ylabel 'best value'\nset title 'best value against evaluations' noenhanced\nplot ";
   bool first = true;
@@ -257,18 +304,42 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
     first = false;
   }
   hist << "\n";
-  const std::map<std::string, std::string> scripts = {
-      {"disturbance.png", series_script(title.c_str(), "d",
-                                        "'disturbance.csv' skip 1 using 1:2 with lines title 'd'")},
-      {"response.png",
-       series_script(
-           ("response to the best disturbance: " + std::string(cols[0]) + ", " + cols[1]).c_str(),
-           "state",
-           "'response.csv' skip 1 using 1:3 with lines title '" + std::string(cols[0]) +
-               "', 'response.csv' skip 1 using 1:4 "
-               "with lines title '" +
-               cols[1] + "'")},
-      {"history.png", hist.str()}};
+  std::map<std::string, std::string> scripts;
+  if (p.system == FalsifySystem::kClosedLoop) {
+    // Every searched channel of the added series (disturbance.csv: t_s then force x y z and
+    // torque roll pitch yaw), with its name and unit; none searched: no plot.
+    if (!p.closed.channels.empty()) {
+      const DisturbanceSeries& series = run->series;
+      std::vector<double> values;
+      std::string columns;
+      for (int ch : p.closed.channels) {
+        for (std::size_t k = 0; k < series.force_N.size(); ++k)
+          values.push_back(ch < 3 ? series.force_N[k][std::size_t(ch)]
+                                  : series.torque_Nm[k][std::size_t(ch - 3)]);
+        columns += std::string(columns.empty() ? "" : ", ") +
+                   "'disturbance.csv' skip 1 using 1:" + std::to_string(2 + ch) +
+                   " with steps title '" + closed_loop_channel_name(ch) + " [" + channel_unit(ch) +
+                   "]'";
+      }
+      scripts["disturbance.png"] =
+          series_script(title, "added disturbance [N, N m]", padded_yrange(values), columns);
+    }
+  } else {
+    std::vector<double> values;
+    for (const auto& row : rows) values.push_back(row.d);
+    const std::string label = p.system == FalsifySystem::kErrorSystem
+                                  ? "d: acceleration disturbance [m/s^2]"
+                                  : "omega = f': rate of the total disturbance [rad/s^3]";
+    scripts["disturbance.png"] =
+        series_script(title, label, padded_yrange(values),
+                      "'disturbance.csv' skip 1 using 1:2 with lines title '" + label + "'");
+  }
+  scripts["response.png"] =
+      series_script("response to the best disturbance: " + std::string(cols[0]) + ", " + cols[1],
+                    std::string(cols[0]) + ", " + cols[1], "",
+                    "'response.csv' skip 1 using 1:3 with lines title '" + std::string(cols[0]) +
+                        "', 'response.csv' skip 1 using 1:4 with lines title '" + cols[1] + "'");
+  scripts["history.png"] = hist.str();
   const bool available = gnuplot_available();
   for (const auto& [name, script] : scripts) {
     if (!available) {

@@ -30,7 +30,12 @@ TEST_F(FalsifyCliTest, MethodAllWritesTheJsonWithEveryKeyAndOneEntryPerMethod) {
                           "verdict", "history", "methods", "comparison", "replay"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  EXPECT_EQ(j["verdict"]["word"], "none-found-within-budget");
+  // peak-position-error makes no claim without --set threshold=...: nothing is judged.
+  EXPECT_EQ(j["verdict"]["word"], "not-judged");
+  EXPECT_EQ(j["verdict"]["verdict"], "not-judged");
+  EXPECT_TRUE(j["verdict"]["threshold"].is_null());
+  EXPECT_NE(j["verdict"]["reason"].get<std::string>().find("no threshold set"), std::string::npos);
+  EXPECT_EQ(j["axis"], "x");
   EXPECT_EQ(j["class"]["bound"], 2.0);
   EXPECT_EQ(j["methods"].size(), 7u);  // random, isres, crs2, direct-l, mlsl, multistart, ipopt
   for (const auto& m : j["methods"]) EXPECT_LE(m["evaluations"].get<long>(), 30);
