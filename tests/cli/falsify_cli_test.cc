@@ -2,11 +2,18 @@
 // End-to-end tests of `quadcert falsify`: run the built program (QUADCERT_BINARY) in a fresh
 // folder and read what it wrote.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
+#include <utility>
 
 #include "../support/cli_run.h"
 
@@ -73,6 +80,115 @@ TEST_F(FalsifyCliTest, BadInputExitsTwoAndWritesNothing) {
   }
 }
 
+TEST_F(FalsifyCliTest, SizesSeedAndOutAreCheckedFirstExitTwoNamingTheLimit) {
+  const std::string base =
+      "falsify --system error-system --axis x --objective peak-position-error --class "
+      "piecewise-constant ";
+  const std::pair<std::string, std::string> cases[] = {
+      {base + "--set pieces=100000000 --out out", "pieces = 100000000"},
+      {base + "--budget 1000000000000 --out out", "budget = 1000000000000"},
+      {base + "--set step_s=1e-9 --out out", "samples per evaluation"},
+      {"falsify --system error-system --objective v1dot --class sinusoids --set "
+       "sinusoids=100000 --out out",
+       "sinusoids = 100000"},
+      {base + "--budget 300000 --out out", "integration steps"},  // 7 x 300000 x 2000 steps
+      {base + "--seed -1 --out out", "--seed = -1"},
+      {base + "--budget 5 --out ''", "--out = ''"},
+      {base + "--budget 5 --out file.txt", "--out = 'file.txt'"},
+  };
+  std::ofstream(dir_ / "file.txt") << "mine\n";
+  for (const auto& [args, message] : cases) {
+    EXPECT_EQ(run(args), 2) << args << "\n" << read("stderr.txt");
+    EXPECT_NE(read("stderr.txt").find(message), std::string::npos) << args << "\n"
+                                                                   << read("stderr.txt");
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << args;
+  }
+  EXPECT_EQ(read("file.txt"), "mine\n");
+  if (::geteuid() != 0) {  // root writes into a read-only folder
+    fs::create_directory(dir_ / "ro");
+    fs::permissions(dir_ / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+    EXPECT_EQ(run(base + "--budget 5 --out ro"), 2) << read("stderr.txt");
+    EXPECT_TRUE(fs::is_empty(dir_ / "ro"));
+  }
+}
+
+TEST_F(FalsifyCliTest, ARerunRemovesThePreviousRunsFilesListedInTheManifestOnly) {
+  // A previous run's plot, listed in the manifest, and a user's own file beside it.
+  fs::create_directory(dir_ / "out");
+  std::ofstream(dir_ / "out" / "disturbance.png") << "old plot";
+  std::ofstream(dir_ / "out" / "notes.txt") << "mine";
+  std::ofstream(dir_ / "out" / ".quadcert-manifest") << "disturbance.png\n";
+  ASSERT_EQ(run(kSmall + " --method random"), 0) << read("stderr.txt");
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "disturbance.png"));  // --no-plots: no new PNG
+  EXPECT_EQ(read("out/notes.txt"), "mine");
+  const std::string manifest = read("out/.quadcert-manifest");
+  for (const char* f : {"falsify.json", "history.csv", "disturbance.csv", "response.csv"})
+    EXPECT_NE(manifest.find(f), std::string::npos) << f << "\n" << manifest;
+  EXPECT_EQ(manifest.find("notes.txt"), std::string::npos) << manifest;
+  EXPECT_EQ(manifest.find(".png"), std::string::npos) << manifest;
+}
+
+TEST_F(FalsifyCliTest, SigtermStopsALongSearchWithinTwoSecondsExit143NothingWritten) {
+  // isres over 200000 simulations of 2000 RK4 steps runs for about 90 s.
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(dir_.c_str()) != 0) _exit(99);
+    ::execl(QUADCERT_BINARY, QUADCERT_BINARY, "falsify", "--system", "error-system", "--axis", "x",
+            "--objective", "peak-position-error", "--class", "piecewise-constant", "--method",
+            "isres", "--budget", "200000", "--out", "out", "--no-plots",
+            static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  const double stop_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  EXPECT_LT(stop_s, 2.0);
+  EXPECT_FALSE(fs::exists(dir_ / "out"));  // no file of the run was complete
+}
+
+TEST_F(FalsifyCliTest, V1dotWithARadiusNoSampleReachesIsVacuousWithoutANumber) {
+  ASSERT_EQ(run("falsify --system error-system --axis x --objective v1dot --class "
+                "piecewise-constant --set bound=0.01 --set pieces=2 --set horizon_s=4 --set "
+                "radius=10 --method random --budget 5 --no-plots --out out"),
+            0)
+      << read("stderr.txt");
+  const auto j = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_EQ(j["verdict"]["verdict"], "vacuous");
+  EXPECT_EQ(j["verdict"]["word"], "vacuous");
+  EXPECT_TRUE(j["best_value"].is_null());
+  EXPECT_EQ(j["details"]["samples_in_domain"], 0.0);
+  const std::string out = read("stdout.txt");
+  EXPECT_NE(out.find("Verdict: vacuous"), std::string::npos) << out;
+  EXPECT_EQ(out.find("e+308"), std::string::npos) << out;
+}
+
+TEST_F(FalsifyCliTest, DefaultThresholdsAreTheClaimsOfTheirObjectives) {
+  // v1dot: Theorem 1 (V1' < 0 at the radius), threshold 0, judged without --set threshold.
+  ASSERT_EQ(run("falsify --system error-system --axis x --objective v1dot --class "
+                "piecewise-constant --set bound=2 --set pieces=2 --set horizon_s=4 --method "
+                "random --budget 5 --no-plots --out out"),
+            1)
+      << read("stderr.txt");
+  auto j = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_EQ(j["verdict"]["threshold"], 0.0);
+  EXPECT_EQ(j["verdict"]["word"], "counterexample");
+  // m1: condition (23), alpha1·fal(zeta0) = 15·sqrt(0.05).
+  ASSERT_EQ(run("falsify --system inner-loop --axis roll --objective m1 --class "
+                "piecewise-constant --set pieces=2 --set horizon_s=0.5 --set settle_s=0.1 "
+                "--method random --budget 3 --no-plots --out out"),
+            0)
+      << read("stderr.txt");
+  j = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_NEAR(j["verdict"]["threshold"].get<double>(), 3.3541019662496843, 1e-12);
+}
+
 /// A fast closed-loop problem: paper-sim for 1 s, force x and roll torque, an initial offset.
 const std::string kClosed =
     "falsify --system closed-loop --objective spec --class piecewise-constant --set bound=0.2 "
@@ -91,6 +207,7 @@ TEST_F(FalsifyCliTest, ClosedLoopReplayCommandReproducesTheSpecMetricBitForBit) 
   EXPECT_EQ(spec["robustness"].get<double>(), 1.0 - metric);
   EXPECT_EQ(j["best_value"].get<double>(), metric - 1.0);  // best_value = -robustness
   EXPECT_EQ(j["best_parameters"].size(), 5u);
+  EXPECT_FALSE(j.contains("axis"));  // closed-loop has no axis
   const std::string replay = j["replay"];
   ASSERT_EQ(replay.rfind("quadcert simulate ", 0), 0u) << replay;
   ASSERT_NE(replay.find("--disturbance-file out/disturbance.csv"), std::string::npos) << replay;
@@ -151,6 +268,23 @@ TEST_F(FalsifyCliTest, NoMethodWithAValueExitsThreeAndReportsTheOptimiserStatus)
             std::string::npos);
   EXPECT_TRUE(j["error"].is_string());
   EXPECT_TRUE(j["best_value"].is_null());
+  EXPECT_EQ(j["verdict"]["verdict"], "not-judged");
+  EXPECT_EQ(read("stdout.txt").find("Verdict:"), std::string::npos) << read("stdout.txt");
+  EXPECT_NE(read("stdout.txt").find("No verdict"), std::string::npos) << read("stdout.txt");
+}
+
+TEST_F(FalsifyCliTest, MultistartSearchesTheVariablesOfAClosedLoopProblemWithoutChannels) {
+  // paper-sim starts 5 m from the circle: the tilt exceeds 1 deg within 1 s.
+  ASSERT_EQ(run("falsify --system closed-loop --objective spec --class piecewise-constant --set "
+                "channels=none --set search.initial.roll=-0.2,0.2 --set "
+                "search.gust.start_s=0.1,0.5 --set 'spec=max_tilt_deg<=1' --set horizon_s=1 "
+                "--method multistart --budget 4 --no-plots --out out"),
+            1)
+      << read("stderr.txt");
+  const auto j = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_TRUE(j["error"].is_null()) << j["error"];
+  EXPECT_EQ(j["best_parameters"].size(), 2u);
+  EXPECT_NE(read("stdout.txt").find("Verdict: counterexample"), std::string::npos);
 }
 
 }  // namespace

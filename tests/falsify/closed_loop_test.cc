@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "falsify/problem.h"
+#include "falsify/search.h"
 #include "model/plant.h"
 #include "sim/run_metrics.h"
 
@@ -112,6 +113,32 @@ TEST(ClosedLoopFalsifyTest, SpecValueIsMinusRobustnessAndPositiveOnlyWhenViolate
   // >= flips the sign: tilt >= 30 is violated by the same run, by 30 deg.
   p.closed.spec = parse_threshold_spec("max_tilt_deg>=30");
   EXPECT_NEAR(evaluate(p, {0.0}).value, 30.0, 1e-6);
+}
+
+TEST(ClosedLoopFalsifyTest, EveryMethodSearchesTheVariablesAloneWithoutChannels) {
+  // channels=none: the box is the search variables only (3 entries, no class block); every
+  // method, multistart included, must search that box.
+  FalsifyProblem p;
+  p.system = FalsifySystem::kClosedLoop;
+  p.objective = FalsifyObjective::kSpec;
+  set_hover(p.closed.scenario, 0.2);
+  p.closed.channels = parse_closed_loop_channels("none");
+  for (const char* v : {"initial.roll", "initial.pitch", "initial.x"})
+    p.closed.variables.push_back(parse_search_variable(v, "-0.1,0.1", std::string("search.") + v));
+  p.closed.spec = parse_threshold_spec("max_tilt_deg<=20");
+  p.validate();
+  ASSERT_EQ(p.lower().size(), 3u);
+  SearchOptions o;
+  o.budget = 3;
+  o.multistart_starts = 2;
+  for (FalsifyMethod m : all_falsify_methods()) {
+    if (!method_applies(m, p)) continue;  // ipopt does not transcribe the closed loop
+    SCOPED_TRACE(to_string(m));
+    const MethodResult r = run_method(p, m, o);
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    ASSERT_TRUE(r.produced_value) << r.optimizer_status;
+    EXPECT_EQ(r.best_parameters.size(), 3u);
+  }
 }
 
 TEST(ClosedLoopFalsifyTest, ParameterVectorIsOneClassBlockPerChannelThenTheVariables) {

@@ -53,6 +53,23 @@ TEST(DisturbanceClassTest, EmptyOrInvertedBoundsAreInvalidInputNamingTheKey) {
   EXPECT_THROW(c.validate(), InvalidInput);
 }
 
+TEST(DisturbanceClassTest, PiecesAndSinusoidsAreBoundedNamingTheLimit) {
+  DisturbanceClass c = make(DisturbanceClassKind::kPiecewiseConstant);
+  c.pieces = kMaxDisturbancePieces;
+  EXPECT_NO_THROW(c.validate());
+  c.pieces = 100000000;  // grew to about 24 GB before it was bounded
+  try {
+    c.validate();
+    FAIL() << "pieces = 1e8 accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("pieces = 100000000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("10000"), std::string::npos) << e.what();
+  }
+  c = make(DisturbanceClassKind::kSinusoids);
+  c.sinusoids = kMaxDisturbanceSinusoids + 1;
+  EXPECT_THROW(c.validate(), InvalidInput);
+}
+
 TEST(DisturbanceClassTest, ParametersOutsideTheBoxOrOfWrongLengthAreRejected) {
   const DisturbanceClass c = make(DisturbanceClassKind::kPiecewiseConstant);
   EXPECT_THROW(Disturbance(c, {0.0, 0.0}), InvalidInput);

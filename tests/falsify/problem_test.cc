@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "core/error.h"
 
@@ -36,6 +37,34 @@ TEST(FalsifyProblemTest, ObjectiveMustFitTheSystem) {
   EXPECT_THROW(parse_falsify_axis(FalsifySystem::kErrorSystem, "roll"), InvalidInput);
   EXPECT_THROW(parse_falsify_system("closed"), InvalidInput);
   EXPECT_THROW(parse_falsify_objective("peak"), InvalidInput);
+}
+
+TEST(FalsifyProblemTest, SamplesPerEvaluationAndParametersAreBounded) {
+  FalsifyProblem p;       // the x error system over 20 s
+  p.error.step_s = 1e-9;  // 2e10 RK4 steps per evaluation: minutes each
+  try {
+    p.validate();
+    FAIL() << "step_s = 1e-9 accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("step_s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("samples per evaluation"), std::string::npos) << e.what();
+  }
+  p.error.step_s = 20.0 / kMaxFalsifySamples;
+  EXPECT_NO_THROW(p.validate());
+  FalsifyProblem inner;
+  inner.system = FalsifySystem::kInnerLoop;
+  inner.objective = FalsifyObjective::kM1;
+  inner.inner.sample_period_s = 1e-7;  // 2e7 samples over 2 s
+  EXPECT_THROW(inner.validate(), InvalidInput);
+  // Six closed-loop channels of 10000 pieces each: 60000 parameters.
+  FalsifyProblem closed;
+  closed.system = FalsifySystem::kClosedLoop;
+  closed.objective = FalsifyObjective::kSpec;
+  closed.closed.scenario.duration_s = 10.0;
+  closed.closed.channels =
+      parse_closed_loop_channels("force.x,force.y,force.z,torque.roll,torque.pitch,torque.yaw");
+  closed.disturbance.pieces = kMaxDisturbancePieces;
+  EXPECT_THROW(closed.validate(), InvalidInput);
 }
 
 TEST(FalsifyProblemTest, ConstantOmegaGivesTheSteadyEsoErrorsOfTheDiscreteErrorMap) {

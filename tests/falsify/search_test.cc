@@ -4,8 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
+#include <limits>
+#include <string>
+#include <utility>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/scalar.h"
 
 namespace qc {
@@ -167,6 +172,110 @@ TEST(FalsifySearchTest, BadBudgetIsInvalidInput) {
   SearchOptions o;
   o.budget = 0;
   EXPECT_THROW(run_method(p, FalsifyMethod::kRandom, o), InvalidInput);
+}
+
+TEST(FalsifySearchTest, BudgetAndTotalWorkAreBoundedNamingTheLimit) {
+  const FalsifyProblem p = position_problem(2);  // 2000 RK4 steps per evaluation
+  SearchOptions o;
+  o.budget = kMaxSearchBudget + 1;
+  try {
+    o.validate();
+    FAIL() << "budget above kMaxSearchBudget accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("budget"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("1000000"), std::string::npos) << e.what();
+  }
+  o.budget = 1000;
+  EXPECT_NO_THROW(check_falsify_work(p, o, all_falsify_methods()));
+  // 7 methods x 100000 x 2000 steps = 1.4e9 > kMaxSearchSteps; one method is 2e8.
+  o.budget = 100000;
+  EXPECT_THROW(check_falsify_work(p, o, all_falsify_methods()), InvalidInput);
+  EXPECT_NO_THROW(check_falsify_work(p, o, {FalsifyMethod::kIsres}));
+  // random keeps budget x parameters values: 10000 pieces x 10000 samples is 1e8 > 2.5e7.
+  FalsifyProblem wide = position_problem(1);
+  wide.disturbance.pieces = 10000;
+  wide.error.horizon_s = 100.0;
+  wide.validate();
+  o.budget = 10000;
+  EXPECT_THROW(check_falsify_work(wide, o, {FalsifyMethod::kRandom}), InvalidInput);
+  EXPECT_NO_THROW(check_falsify_work(wide, o, {FalsifyMethod::kDirectL}));
+}
+
+/// Restores the stop flag whatever the test does.
+struct InterruptGuard {
+  explicit InterruptGuard(int signal_number) { set_interrupt_for_testing(signal_number); }
+  ~InterruptGuard() { set_interrupt_for_testing(0); }
+};
+
+TEST(FalsifySearchTest, ASignalStopsEveryMethodWithInterruptedNotAnError) {
+  const FalsifyProblem p = position_problem(2);
+  SearchOptions o;
+  o.budget = 50;
+  const InterruptGuard guard(SIGTERM);
+  for (FalsifyMethod m : all_falsify_methods()) {
+    SCOPED_TRACE(to_string(m));
+    try {
+      (void)run_method(p, m, o);
+      FAIL() << "the method ran to the end after a signal";
+    } catch (const Interrupted& e) {
+      EXPECT_EQ(e.exit_status(), 143);
+    }
+  }
+}
+
+TEST(FalsifySearchTest, VerdictOfAMethodFollowsTheVocabulary) {
+  MethodResult r;
+  std::string reason;
+  EXPECT_EQ(method_verdict(r, 0.0, &reason), Verdict::kNotJudged);  // no value
+  EXPECT_NE(reason.find("no method produced a value"), std::string::npos);
+  r.produced_value = true;
+  r.best_value = 1.0;
+  r.best.in_domain = false;
+  EXPECT_EQ(method_verdict(r, 0.0, &reason), Verdict::kVacuous);
+  EXPECT_STREQ(search_verdict_word(Verdict::kVacuous), "vacuous");
+  r.best.in_domain = true;
+  EXPECT_EQ(method_verdict(r, std::numeric_limits<double>::infinity(), &reason),
+            Verdict::kNotJudged);
+  EXPECT_NE(reason.find("no threshold set"), std::string::npos);
+  EXPECT_EQ(method_verdict(r, 0.5, &reason), Verdict::kFalsified);
+  EXPECT_TRUE(reason.empty());
+  EXPECT_EQ(method_verdict(r, 2.0), Verdict::kUndecided);
+}
+
+TEST(FalsifySearchTest, DefaultThresholdsAreTheClaimsAndPeaksHaveNone) {
+  FalsifyProblem p = position_problem(2);
+  EXPECT_TRUE(std::isinf(p.claim_threshold()));  // peak-position-error: no claim by default
+  FalsifyResult r = run_falsify(p, {FalsifyMethod::kDirectL}, SearchOptions{.budget = 10});
+  EXPECT_EQ(r.verdict, Verdict::kNotJudged);
+  p.objective = FalsifyObjective::kV1dot;  // Theorem 1: V1' < 0
+  EXPECT_EQ(p.claim_threshold(), 0.0);
+  FalsifyProblem inner;
+  inner.system = FalsifySystem::kInnerLoop;
+  for (auto [o, want] :
+       {std::pair{FalsifyObjective::kV3dot, 0.0}, std::pair{FalsifyObjective::kZetaPeak, 1.0}}) {
+    inner.objective = o;
+    EXPECT_EQ(inner.claim_threshold(), want) << to_string(o);
+  }
+  inner.objective = FalsifyObjective::kM1;  // (23): alpha1·fal(zeta0) = 15·sqrt(0.05)
+  EXPECT_NEAR(inner.claim_threshold(), 3.3541019662496843, 1e-12);
+  inner.objective = FalsifyObjective::kPeakEsoError;
+  EXPECT_TRUE(std::isinf(inner.claim_threshold()));
+}
+
+TEST(FalsifySearchTest, V1dotWithARadiusNoSampleReachesIsVacuous) {
+  FalsifyProblem p = position_problem(2);
+  p.objective = FalsifyObjective::kV1dot;
+  p.disturbance.bound = 0.01;
+  p.error.horizon_s = 4.0;
+  p.error.radius = 10.0;  // |x̃1| stays below 0.01 m under |d| <= 0.01
+  p.validate();
+  SearchOptions o;
+  o.budget = 5;
+  const FalsifyResult r = run_falsify(p, {FalsifyMethod::kRandom}, o);
+  ASSERT_EQ(r.best_method, 0);
+  EXPECT_FALSE(r.methods[0].best.in_domain);
+  EXPECT_EQ(r.verdict, Verdict::kVacuous);
+  EXPECT_NE(r.reason.find("claim's domain"), std::string::npos);
 }
 
 TEST(FalsifySearchTest, IpoptAppliesToInnerLoopM1AndSinusoidsButNotToV3dotOrV1dot) {
