@@ -107,14 +107,16 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
   if (result.best_method < 0) {
     // A failed run has no verdict: nothing was evaluated that could back one.
     std::cout << "No verdict: no method produced a value (see the errors above)\nWrote " << a.out
-              << "/falsify.json\n";
+              << "/falsify.json\n"
+              << wall_time_line(result.wall_time_s) << "\n";
     return kExitFailure;
   }
   std::cout << "Verdict: " << search_verdict_word(result.verdict) << " (" << result.claim;
   if (!result.reason.empty()) std::cout << "; " << result.reason;
   if (std::isfinite(result.threshold))
     std::cout << ", threshold " << format_number(result.threshold);
-  std::cout << ")\nWrote " << a.out << "/falsify.json\n";
+  std::cout << ")\nWrote " << a.out << "/falsify.json\n"
+            << wall_time_line(result.wall_time_s) << "\n";
   return result.verdict == Verdict::kFalsified ? kExitClaimViolated : kExitOk;
 }
 

@@ -461,8 +461,8 @@ void check_falsify_work(const FalsifyProblem& problem, const SearchOptions& opti
               std::to_string(methods.size()) + " x " + std::to_string(options.budget) + " x " +
               format_significant(samples, 3) + ") must stay within " +
               format_significant(limit, 3) +
-              (closed ? " closed-loop samples (about 10 minutes at 1.7e5 samples/s)"
-                      : " integration steps (3-6 minutes at 3-6e6 steps/s)"));
+              (closed ? " closed-loop samples (about 6 minutes at 1.3e6 samples/s)"
+                      : " integration steps (1-2 minutes at 0.8-1.6e7 steps/s)"));
 }
 
 FalsifyResult run_falsify(const FalsifyProblem& problem, const std::vector<FalsifyMethod>& methods,

@@ -60,11 +60,13 @@ inline constexpr long kMaxSearchBudget = 1000000;
 /// Most parameter values random keeps at once (budget x parameters): 2.5·10^7 doubles = 200 MB.
 inline constexpr double kMaxSearchStoredValues = 2.5e7;
 /// Most integration steps of a whole run (methods x budget x samples per evaluation) on the
-/// error system and the inner loop: they run 3-6·10^6 steps/s, so 10^9 steps take 3-6 minutes.
+/// error system and the inner loop: measured 8·10^6 (error system) and 1.6·10^7 (inner loop)
+/// steps/s for the README's examples, so 10^9 steps take 1-2 minutes, longer for the methods
+/// whose own work grows with the parameters.
 inline constexpr double kMaxSearchSteps = 1e9;
-/// The same for closed-loop samples (qc::simulate, about 1.7·10^5 samples/s on one core): 10^8
-/// samples take about 10 minutes.
-inline constexpr double kMaxSearchClosedLoopSamples = 1e8;
+/// The same for closed-loop samples (qc::simulate, measured 1.3·10^6 samples/s for the
+/// README's mlsl example): 5·10^8 samples take about 6 minutes.
+inline constexpr double kMaxSearchClosedLoopSamples = 5e8;
 
 struct SearchOptions {
   long budget = 500;             ///< simulations per method (> 0)

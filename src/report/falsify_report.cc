@@ -93,7 +93,8 @@ std::string history_csv(const FalsifyResult& r) {
   return s.str();
 }
 
-/// A time-series plot. The terminal is noenhanced (as every quadcert plot): names such as
+/// A time-series plot (every text in it is single-quoted: no apostrophe in titles or labels).
+/// The terminal is noenhanced (as every quadcert plot): names such as
 /// position_error_m keep their underscores instead of becoming subscripts.
 std::string series_script(const std::string& title, const std::string& ylabel,
                           const std::string& yrange, const std::string& columns) {
@@ -329,7 +330,7 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
     for (const auto& row : rows) values.push_back(row.d);
     const std::string label = p.system == FalsifySystem::kErrorSystem
                                   ? "d: acceleration disturbance [m/s^2]"
-                                  : "omega = f': rate of the total disturbance [rad/s^3]";
+                                  : "omega = df/dt: rate of the total disturbance [rad/s^3]";
     scripts["disturbance.png"] =
         series_script(title, label, padded_yrange(values),
                       "'disturbance.csv' skip 1 using 1:2 with lines title '" + label + "'");

@@ -189,6 +189,27 @@ TEST_F(FalsifyCliTest, DefaultThresholdsAreTheClaimsOfTheirObjectives) {
   EXPECT_NEAR(j["verdict"]["threshold"].get<double>(), 3.3541019662496843, 1e-12);
 }
 
+TEST_F(FalsifyCliTest, EveryPlotScriptIsAcceptedByGnuplot) {
+  // Labels are single-quoted in the scripts; a bad one is reported as "not rendered: <gnuplot's
+  // message>" on stderr. Without gnuplot nothing is rendered and there is nothing to check.
+  for (const std::string& args :
+       {std::string("falsify --system inner-loop --axis roll --objective m1 --class "
+                    "piecewise-constant --set pieces=2 --set horizon_s=0.5 --set settle_s=0.1 "
+                    "--method random --budget 3 --out out"),
+        kSmall.substr(0, kSmall.find(" --no-plots")) + " --method random --out out",
+        std::string(
+            "falsify --system closed-loop --objective spec --class piecewise-constant "
+            "--set bound=0.2 --set pieces=2 --set horizon_s=1 --set 'spec=max_tilt_deg<=1' --set "
+            "channels=force.y,torque.roll --method random --budget 2 --out out")}) {
+    const int status = run(args);
+    EXPECT_TRUE(status == 0 || status == 1) << args << "\n" << read("stderr.txt");
+    const std::string err = read("stderr.txt");
+    if (err.find("gnuplot cannot be run") != std::string::npos) continue;
+    EXPECT_EQ(err.find("not rendered"), std::string::npos) << args << "\n" << err;
+    EXPECT_TRUE(fs::exists(dir_ / "out" / "disturbance.png")) << args;
+  }
+}
+
 /// A fast closed-loop problem: paper-sim for 1 s, force x and roll torque, an initial offset.
 const std::string kClosed =
     "falsify --system closed-loop --objective spec --class piecewise-constant --set bound=0.2 "
