@@ -37,9 +37,11 @@ constexpr long kInterruptPollSamples = 1024;
 void check_samples(double horizon_s, double step_s, const std::string& key) {
   const double n = horizon_s / step_s;
   require(n <= kMaxFalsifySamples, key, step_s,
-          "at most " + format_number(kMaxFalsifySamples) + " samples per evaluation (horizon_s / " +
-              key + " = " + format_significant(n, 3) +
-              "; response.csv keeps one row per sample, about 60 MB at the limit, and every "
+          ">= horizon_s / " + format_number(kMaxFalsifySamples) + " = " +
+              format_significant(horizon_s / kMaxFalsifySamples, 3) + " s: at most " +
+              format_number(kMaxFalsifySamples) + " samples per evaluation (horizon_s / " + key +
+              " = " + format_significant(n, 3) +
+              " here; response.csv keeps one row per sample, about 60 MB at the limit, and every "
               "evaluation simulates all of them)");
 }
 

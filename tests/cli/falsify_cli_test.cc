@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -133,6 +134,9 @@ TEST_F(FalsifyCliTest, SigtermStopsALongSearchWithinTwoSecondsExit143NothingWrit
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (::chdir(dir_.c_str()) != 0) _exit(99);
+    if (std::freopen("stderr.txt", "w", stderr) == nullptr ||
+        std::freopen("/dev/null", "w", stdout) == nullptr)
+      _exit(97);
     ::execl(QUADCERT_BINARY, QUADCERT_BINARY, "falsify", "--system", "error-system", "--axis", "x",
             "--objective", "peak-position-error", "--class", "piecewise-constant", "--method",
             "isres", "--budget", "200000", "--out", "out", "--no-plots",
@@ -151,6 +155,8 @@ TEST_F(FalsifyCliTest, SigtermStopsALongSearchWithinTwoSecondsExit143NothingWrit
   EXPECT_EQ(WEXITSTATUS(status), 143);
   EXPECT_LT(stop_s, 2.0);
   EXPECT_FALSE(fs::exists(dir_ / "out"));  // no file of the run was complete
+  EXPECT_NE(read("stderr.txt").find("interrupted by SIGTERM"), std::string::npos)
+      << read("stderr.txt");
 }
 
 TEST_F(FalsifyCliTest, V1dotWithARadiusNoSampleReachesIsVacuousWithoutANumber) {
