@@ -114,8 +114,8 @@ std::string gains_section(const Scenario& s) {
      << cell(s.vehicle.inertia_kg_m2[2])
      << " kg m^2) and t_r the rise time of the ADRC inner loop (Table 2 gains, exact-b0 plant) "
         "on an undisturbed 1 rad/s rate step ("
-     << cell(adrc_rise_s[kRoll]) << " s roll, " << cell(adrc_rise_s[kPitch])
-     << " s pitch, " << cell(adrc_rise_s[kYaw])
+     << cell(adrc_rise_s[kRoll]) << " s roll, " << cell(adrc_rise_s[kPitch]) << " s pitch, "
+     << cell(adrc_rise_s[kYaw])
      << " s yaw), so that the two inner loops are equally fast; the integral gain puts the PI "
         "corner "
      << cell(kPidIntegralCornerRatio) << " times below the loop bandwidth K/I (rate ki = kp·(kp/I)/"

@@ -6,9 +6,9 @@
 #include <array>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
-#include <sstream>
 
 #include "control/attitude.h"
 #include "core/error.h"
