@@ -151,13 +151,24 @@ class AdrcAxisControllerOf {
   }
   /// Inner loop only: command for a given rate reference v (bypasses (24)).
   AxisCommandOf<S> step_rate(const S& rate_ref_rad_s, const S& measured_rate_rad_s) {
+    const AxisCommandOf<S> c = rate_command(rate_ref_rad_s);
+    observe(measured_rate_rad_s, c.torque_Nm);
+    return c;
+  }
+  /// The first half of step_rate: the command (20) for rate reference v from the ESO state
+  /// z[k], without advancing the observer.
+  AxisCommandOf<S> rate_command(const S& rate_ref_rad_s) const {
     AxisCommandOf<S> c;
     c.rate_ref_rad_s = rate_ref_rad_s;
     c.z1 = eso_.z1();
     c.z2 = eso_.z2();
     c.torque_Nm = nlsef(params_.nlsef, params_.eso.b0, rate_ref_rad_s, c.z1, c.z2);  // (20)
-    eso_.update(measured_rate_rad_s, c.torque_Nm);  // (16)-(17), input = commanded torque
     return c;
+  }
+  /// The second half of step_rate: the ESO update (16)-(17) to z[k+1] with the measured rate
+  /// and the torque applied (the commanded one in the loop).
+  void observe(const S& measured_rate_rad_s, const S& torque_Nm) {
+    eso_.update(measured_rate_rad_s, torque_Nm);
   }
   const AdrcAxisParamsOf<S>& params() const { return params_; }
   const NonlinearEsoOf<S>& eso() const { return eso_; }

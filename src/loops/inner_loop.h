@@ -125,7 +125,18 @@ class InnerLoopStepperOf {
   /// Throws InvalidInput for invalid gains or period (the controller's checks).
   explicit InnerLoopStepperOf(const InnerLoopOptions& options)
       : options_(options),
-        controller_(options.params.template cast<S>(), S(options.sample_period_s), false) {
+        controller_(options.params.template cast<S>(), S(options.sample_period_s), false),
+        b_true_(options.b_true),
+        sample_period_s_(options.sample_period_s) {
+    controller_.reset();
+  }
+
+  /// The loop with gains, plant gain b and period T on scalar `S` (a certifier's boxes of
+  /// gains and periods); only advance() applies (it has no reference v(t) of its own).
+  InnerLoopStepperOf(const AdrcAxisParamsOf<S>& params, const S& b_true, const S& sample_period_s)
+      : controller_(params, sample_period_s, false),
+        b_true_(b_true),
+        sample_period_s_(sample_period_s) {
     controller_.reset();
   }
 
@@ -145,23 +156,43 @@ class InnerLoopStepperOf {
     s.v_dot = options_.reference.v_dot(s.t_s);
     s.x1 = x1_;
     s.f = forcing.f;
-    const AxisCommandOf<S> c = controller_.step_rate(S(s.v), x1_);  // (20), then (16)-(17)
+    const AxisCommandOf<S> c = advance(S(s.v), forcing);
     s.z1 = c.z1;
     s.z2 = c.z2;
     s.torque_Nm = c.torque_Nm;
-    x1_ = inner_loop_plant_zoh_step(x1_, forcing.f_integral, S(options_.b_true), c.torque_Nm, T);
     return s;
+  }
+
+  /// The loop's one sample for rate reference v[k] = `v`: the command (20) from z[k], the ESO
+  /// update (16)-(17) to z[k+1] with the measured x1[k], and the plant (14) to x1[k+1] with the
+  /// torque held (`forcing` as in step()). Returns the command (with the z[k] it used).
+  AxisCommandOf<S> advance(const S& v, const InnerLoopForcingOf<S>& forcing) {
+    const AxisCommandOf<S> c = command(v);
+    apply(c.torque_Nm, forcing);
+    return c;
+  }
+  /// The first half of advance(): the command (20) from z[k] for reference v (no state change).
+  AxisCommandOf<S> command(const S& v) const { return controller_.rate_command(v); }
+  /// The second half of advance(): the ESO update (16)-(17) with the measured x1[k] and the
+  /// torque u, and the plant (14) to x1[k+1] with u held. advance() applies the command it
+  /// computed; a set-valued analysis may apply a torque it re-seeded as its own variable (the
+  /// torque enters both the observer and the plant, and an interval derivative used twice
+  /// does not cancel).
+  void apply(const S& torque_Nm, const InnerLoopForcingOf<S>& forcing) {
+    controller_.observe(x1_, torque_Nm);  // (16)-(17), input = the torque
+    x1_ = inner_loop_plant_zoh_step(x1_, forcing.f_integral, b_true_, torque_Nm, sample_period_s_);
   }
 
   /// The state x1[k], z[k] before the next step.
   InnerLoopStateOf<S> state() const {
     return {x1_, controller_.eso().z1(), controller_.eso().z2()};
   }
-  const InnerLoopOptions& options() const { return options_; }
 
  private:
-  InnerLoopOptions options_;
+  InnerLoopOptions options_{};
   AdrcAxisControllerOf<S> controller_;
+  S b_true_;           ///< b of (14) [1/(kg·m²)]
+  S sample_period_s_;  ///< T [s]
   S x1_{0.0};
 };
 using InnerLoopStepper = InnerLoopStepperOf<double>;

@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// Certified positively invariant sets of the sampled-data inner loop of one attitude axis,
+/// the loop as it runs (issue 17): the forward-Euler fal-ESO (16)-(17), the NLSEF (20) on the
+/// sampled estimates, the torque held over the sample, b0 possibly different from b, under
+/// every disturbance with |f'| = |ω| <= W (and |f| <= D when b ≠ b0) and every rate reference
+/// with |v'| <= V'. The map is loops/inner_loop_error_map.h's x[k+1] = F(x[k], p[k]) of the
+/// errors x = (ζ, e1, e2); the certificate is about the exact real map (rounding of a double
+/// simulation is not part of the loop).
+///
+/// Method (a box in the eigen-coordinates of the linear part, iterated with interval
+/// enclosures of the image; proofs/invariant_sets.md has the long form):
+///  1. Linear part: A = ∂F/∂x at x = 0, p = 0 (fal's linear branches), by an interval jet
+///     (qc::IntervalJet) through the stepper. H = V^-1 with V the (real Jordan) eigenvectors
+///     of mid(A); a set S(R) = {x : |(H·x)_i| <= R_i}.
+///  2. Image enclosure: S(R) is cut into cells (a grid in y = H·x); on each cell the mean
+///     value form H·F(x̂) + (H·J(X)·H^-1)·(Y - ŷ) with J(X) the interval jet's Jacobian over
+///     the cell, plus the inputs: f and Δv as intervals, and (Δf, ΔI) = ∫_0^T (1, T - s)·ω(s) ds
+///     by the exact support function of that set, W·∫_0^T |a + b·τ| dτ (convex in (a, b):
+///     its maximum over the coefficients' enclosure is at a corner). The result R' bounds
+///     |(H·F(x, p))_i| over S(R) and all admissible inputs: F(S(R)) ⊆ S(R').
+///  3. Invariance: if R' <= R then S(R') is positively invariant (F(S(R')) ⊆ F(S(R)) ⊆ S(R')).
+///     The set is the intersection of that eigen-box with a box in the errors themselves,
+///     both iterated (the eigen-box contracts the linear part; the error box keeps ζ from
+///     inheriting the eigen-coordinates' cancellations as width).
+///  4. Basin: the iteration R_{k+1} = R'(R_k) from the basin box encloses F^k(basin), so the
+///     last nested step (at k = basin_samples) certifies S and that the basin is in it from
+///     that sample on. It stops when no radius shrinks by more than stop_relative.
+///  5. Ultimate bound: on S(R*) write F(x, p) = A_c·x + G_c·p + φ(x, p) with A_c, G_c the
+///     midpoints and φ enclosed over S(R*) by the same cells (φ = 0 where fal is linear, up to
+///     rounding). Every trajectory in S(R*) then has, after N samples,
+///     |x_i| <= Σ_{j<N} h_{G_c P ⊕ Φ}(A_c^jᵀ e_i) + h_{S(R*)}(A_c^Nᵀ e_i): in the linear
+///     case this is the minimal robust invariant set's support (the series Σ A^k W) up to
+///     the tail, which is the test that can fail (tests/invariant).
+///  6. Refutation: if A is not Schur stable (an eigenvalue of modulus > 1, shown by the sign of
+///     the characteristic polynomial at ±1 or by the enclosure of the real pair), a trajectory
+///     from a small error with p = 0 is followed until it leaves the given bound; it is then
+///     re-run in interval arithmetic, and the verdict is `falsified` only if the enclosure at
+///     that sample lies wholly outside the bound.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "control/attitude.h"
+#include "core/verdict.h"
+
+namespace qc {
+
+/// What the certifier assumes and how hard it works.
+struct InnerLoopInvariantOptions {
+  AdrcAxisParams params{};        ///< ESO and NLSEF gains (default: Table 2 roll)
+  double b_true = 500.0;          ///< the plant's 1/I [1/(kg·m²)] (params.eso.b0 is the ESO's)
+  double sample_period_s = 1e-3;  ///< T [s]
+  double omega_bound = 300.0;     ///< W: |ω| = |f'| <= W [rad/s³]
+  double v_dot_bound = 0.0;       ///< V': |v'| <= V' [rad/s²] (0: v constant)
+  /// D: |f| <= D [rad/s²]. With b = b0 F does not depend on f and D is not used; with b ≠ b0
+  /// it must be > 0 (the certificate then holds only while |f| <= D).
+  double f_bound = 0.0;
+  /// Half-widths of the basin box around 0 in (ζ [rad/s], e1 [rad/s], e2 [rad/s²]); also the
+  /// start of the invariant-set iteration.
+  std::array<double, 3> basin_half_widths{1.0, 0.01, 10.0};
+  /// Bound of the refutation: a trajectory whose error leaves this box is reported
+  /// (ζ, e1, e2, same units).
+  std::array<double, 3> divergence_bound{1e6, 1e6, 1e9};
+  int cells_per_axis = 4;             ///< grid of one image enclosure, per eigen-coordinate
+  int remainder_cells_per_axis = 16;  ///< grid of the remainder's enclosure, per error
+  int max_iterations = 3000;          ///< of the invariant-set and the basin iterations each
+  double stop_relative = 1e-3;        ///< stop when no radius shrinks by more than this share
+  /// A radius whose image is larger is set to its image times (1 + inflation), so that an
+  /// iteration that starts inside the invariant set overshoots it and can then nest.
+  double inflation = 0.05;
+  int basin_retries = 3;             ///< retries from a smaller basin when the iteration fails
+  double basin_retry_factor = 0.1;   ///< the basin's shrink factor per retry
+  int max_ultimate_samples = 20000;  ///< most terms N of one ultimate-bound series
+  int max_ultimate_rounds = 30;      ///< most rounds of the ultimate bound (step 5)
+  /// Throws InvalidInput naming the key and the allowed range.
+  void validate() const;
+};
+
+/// The certified set and what it implies.
+struct InnerLoopInvariantResult {
+  Verdict verdict = Verdict::kUndecided;  ///< certified, falsified (diverges) or undecided
+  std::string reason;                     ///< why (always set)
+  // The linear part at the origin.
+  std::array<std::array<double, 3>, 3> linear_map{};  ///< mid(A)
+  std::vector<double> eigenvalues_re, eigenvalues_im;
+  double spectral_radius = 0.0;  ///< of mid(A)
+  // The invariant set S = {x : |(H x)_i| <= radii_i, |x_i| <= half_widths_i}.
+  std::array<std::array<double, 3>, 3> coordinates{};  ///< H (rows)
+  std::array<double, 3> radii{};                       ///< R (eigen-coordinates)
+  std::array<double, 3> half_widths{};                 ///< B (ζ, e1, e2)
+  /// sup |ζ|, |e1|, |e2| over S (certified).
+  std::array<double, 3> invariant_bounds{};
+  /// Certified bounds of |ζ|, |e1|, |e2| from `ultimate_samples` samples on, for every
+  /// trajectory in S (step 5 of the file comment); never above invariant_bounds.
+  std::array<double, 3> ultimate_bounds{};
+  long ultimate_samples = 0;
+  int ultimate_rounds = 0;
+  /// Enclosure of the nonlinear remainder φ over S (0 where fal is linear).
+  std::array<double, 3> remainder_bounds{};
+  /// Every state of the basin box |x_i| <= basin_half_widths_i is in S from this sample on
+  /// (the index of the iteration that certified S). The box is the options' one, or smaller
+  /// after retries (InnerLoopInvariantOptions::basin_retries).
+  long basin_samples = -1;
+  std::array<double, 3> basin_half_widths{};
+  int iterations = 0;  ///< image enclosures computed (both iterations)
+  long cells = 0;      ///< cells evaluated
+  // Refutation (verdict falsified): the diverging trajectory.
+  std::array<double, 3> divergence_start{};       ///< x[0]
+  long divergence_samples = 0;                    ///< the sample where it leaves the bound
+  std::array<double, 3> divergence_reached_lo{};  ///< lower bounds of |x_i| there (interval)
+  double wall_time_s = 0.0;
+};
+
+/// Certifies (or refutes) an invariant set of the loop of `o`. Throws InvalidInput for bad
+/// options; stops at the next iteration on an interrupt (qc::interrupt_requested) with
+/// verdict undecided and reason "interrupted".
+InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOptions& o);
+
+/// ∫_0^T |a + b·τ| dτ as an enclosure (upper bound .hi()) for point a, b [same unit as a·T].
+/// The support function of {∫_0^T (1, T - s)·ω(s) ds : |ω| <= 1} in direction (a, b).
+double abs_linear_integral_upper(double a, double b, double T);
+
+}  // namespace qc

@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// fal (model/fal.h) on qc::IntervalJet: its range by the interval overload and the range of
+/// its derivative over the same interval, for the mean-value form of the invariant-set
+/// certifier. Include this header wherever a templated equation is instantiated on an
+/// IntervalJet (argument-dependent lookup then finds these overloads).
+///
+/// fal'(e) = δ^(α-1) on |e| < δ and α·|e|^(α-1) on |e| > δ; at |e| = δ fal has the two
+/// one-sided slopes, both inside the range below. fal is Lipschitz (for δ > 0), so the mean
+/// value identity F(x) - F(c) = ∫ F'(c + t(x - c)) dt · (x - c) holds with the almost-everywhere
+/// derivative, and the hull of the slopes over the segment encloses the averaged one.
+
+#include <cstddef>
+
+#include "core/error.h"
+#include "core/interval.h"
+#include "core/interval_jet.h"
+#include "model/fal.h"
+
+namespace qc {
+
+/// The range of ∂fal/∂e over e ∈ E and δ ∈ Δ (α in (0, 1], Δ >= 0): [α·M^(α-1), δ_lo^(α-1)]
+/// with M = max|E| where E reaches the outer branch, narrowed when E lies wholly in one
+/// branch. The upper bound is +∞ when e = 0 and δ = 0 can meet (fal is not Lipschitz there).
+inline Interval fal_slope_range(const Interval& e, double alpha, const Interval& delta) {
+  if (alpha == 1.0) return Interval(1.0);
+  const double m = e.lo() > 0.0 ? e.lo() : (e.hi() < 0.0 ? -e.hi() : 0.0);  // min |e|
+  const double M = e.mag();                                                 // max |e|
+  const Interval a(alpha);
+  const double hi = m <= delta.hi() ? pow(lower_point(delta), alpha - 1.0).hi()
+                                    : (a * pow(Interval(m), alpha - 1.0)).hi();
+  const double lo = M > delta.lo() ? (a * pow(Interval(M), alpha - 1.0)).lo()
+                                   : pow(upper_point(delta), alpha - 1.0).lo();
+  return Interval(lo, hi);
+}
+
+/// fal on a jet: value by the interval overload, derivatives by the chain rule with
+/// fal_slope_range. A breakpoint with a derivative of its own is not supported (gains are
+/// constants of the jet): qc::InvalidInput.
+template <std::size_t N>
+IntervalJet<N> fal(const IntervalJet<N>& e, double alpha, const Interval& delta) {
+  const Interval value = fal(e.value(), alpha, delta);
+  const Interval slope = fal_slope_range(e.value(), alpha, delta);
+  typename IntervalJet<N>::Derivatives d;
+  for (std::size_t i = 0; i < N; ++i) d[i] = slope * e.derivative(i);
+  return IntervalJet<N>(value, d);
+}
+template <std::size_t N>
+IntervalJet<N> fal(const IntervalJet<N>& e, double alpha, double delta) {
+  return fal(e, alpha, Interval(delta));
+}
+template <std::size_t N>
+IntervalJet<N> fal(const IntervalJet<N>& e, double alpha, const IntervalJet<N>& delta) {
+  if (!delta.is_constant()) {
+    throw InvalidInput("fal on an IntervalJet: the breakpoint delta must be a constant");
+  }
+  return fal(e, alpha, delta.value());
+}
+
+}  // namespace qc
