@@ -38,6 +38,13 @@ std::string wall_time_line(double computation_s);
 /// wrap "-1" to 2^64 - 1 and read "010" as octal). Throws InvalidInput naming the option.
 std::uint64_t parse_seed(const std::string& text, const std::string& option);
 
+/// check_output_folder (report/output_folder.h), then a probe of what the permission bits do
+/// not tell (root passes access() everywhere, and /proc or a read-only mount refuse mkdir
+/// whatever the bits say): creates and at once removes a folder where the run will create
+/// its first one, or inside `dir` when it exists. Throws InvalidInput ("<option> = '<dir>':
+/// cannot be created in '<ancestor>' (<reason>)") when that fails. Leaves nothing behind.
+void check_output_folder_writable(const std::string& dir, const std::string& option = "--out");
+
 /// A progress bar on stderr, "COMMAND: STAGE [####......]  40%", called with (stage, fraction);
 /// empty (no output) when stderr is not a terminal.
 std::function<void(const std::string&, double)> progress_printer(const std::string& command);

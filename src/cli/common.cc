@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: MIT
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.h"
@@ -41,6 +46,33 @@ std::uint64_t parse_seed(const std::string& text, const std::string& option) {
     throw InvalidInput(option + " = " + text + ": must be an integer in [0, 18446744073709551615]");
   }
   return value;
+}
+
+void check_output_folder_writable(const std::string& dir, const std::string& option) {
+  namespace fs = std::filesystem;
+  check_output_folder(dir, option);
+  // The folder the run creates first (the outermost missing one), or a probe inside `dir`.
+  std::error_code ec;
+  fs::path probe;
+  const bool exists = fs::exists(fs::status(dir, ec));
+  if (exists) {
+    probe = fs::path(dir) / (".quadcert-probe." + std::to_string(::getpid()));
+  } else {
+    probe = fs::path(dir);
+    while (probe.has_parent_path() && probe.parent_path() != probe &&
+           !fs::exists(fs::status(probe.parent_path(), ec))) {
+      probe = probe.parent_path();
+    }
+  }
+  if (::mkdir(probe.c_str(), S_IRWXU) != 0) {
+    if (errno == EEXIST) return;  // created meanwhile (another rank of gain-region's mpirun)
+    const std::string why = std::string(" (") + std::strerror(errno) + ")";
+    const fs::path parent = probe.has_parent_path() ? probe.parent_path() : fs::path(".");
+    throw InvalidInput(option + " = '" + dir + "': " +
+                       (exists ? "the folder cannot be written" + why
+                               : "cannot be created in '" + parent.string() + "'" + why));
+  }
+  ::rmdir(probe.c_str());
 }
 
 std::function<void(const std::string&, double)> progress_printer(const std::string& command) {

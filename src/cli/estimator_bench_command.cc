@@ -34,7 +34,7 @@ int run_estimator_bench_command(const EstimatorBenchArgs& a) {
       a.config.empty() ? EstimatorBenchOptions{} : load_bench_config(a.config);
   if (a.quick) options = quick_options(options);
   options.validate();
-  check_output_folder(a.out, "--out");
+  check_output_folder_writable(a.out, "--out");
   const auto bar = progress_printer("estimator-bench");
   if (bar) options.progress = [bar](double fraction) { bar("estimator jobs", fraction); };
   const EstimatorBenchResult result = run_estimator_bench(options);

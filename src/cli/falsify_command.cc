@@ -82,7 +82,7 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
     methods.push_back(m);
   }
   check_falsify_work(problem, options, methods);
-  check_output_folder(a.out, "--out");
+  check_output_folder_writable(a.out, "--out");
   const FalsifyResult result = run_falsify(problem, methods, options);
   FalsifyReportInput in{&problem, &options, spec.method,
                         replay_command(spec, options.budget, options.seed, a.out), ""};

@@ -122,7 +122,7 @@ int run_gain_region_command(const GainRegionArgs& a) {
   options.validate();
   require(std::isfinite(a.checkpoint_interval_s) && a.checkpoint_interval_s >= 0.0,
           "--checkpoint-interval-s", a.checkpoint_interval_s, ">= 0 (0: after every chunk)");
-  check_output_folder(a.out, "--out");
+  check_output_folder_writable(a.out, "--out");
   const std::string hash = gain_region_config_hash(options);
   // A checkpoint of another configuration is refused here, before anything is written.
   std::optional<GainRegionState> resume;

@@ -183,7 +183,7 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
     const Scenario scenario = load_scenario(cli->scenario, cli->sets);
     check_total_work(options, scenario);
     const fs::path dir(cli->out);
-    check_output_folder(dir, "--out");
+    check_output_folder_writable(cli->out, "--out");
     if (options.worst_case.enabled) {
       // Deterministic (seeded): a replay repeats the searches and finds the same trajectories.
       const auto found = find_worst_case_omegas(scenario, options);

@@ -90,7 +90,7 @@ void run_simulate(const SimulateArgs& args, int& exit_code) {
   }
   const DisturbanceSeries* added_ptr = added ? &*added : nullptr;
   const std::filesystem::path out(args.out_dir);
-  check_output_folder(out, "--out");
+  check_output_folder_writable(args.out_dir, "--out");
   double computation_s = 0.0;
   if (!args.compare) {
     const SimulationResult result = run_one(scenario, added_ptr, computation_s);

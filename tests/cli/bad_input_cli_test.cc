@@ -75,6 +75,28 @@ TEST_F(BadInputCliTest, OutInAFolderThatCannotBeWrittenIsRejected) {
   expect_bad("simulate --duration 0.01 --out ro", "cannot be written", 1);
 }
 
+TEST_F(BadInputCliTest, OutWherePermissionsAllowButMkdirFailsIsRejectedForEverySubcommand) {
+  // /proc refuses mkdir (ENOENT) whatever its permission bits say, and root passes access()
+  // there: only trying tells. Each subcommand exits 2 before computing, writes nothing.
+  if (!fs::is_directory("/proc/self")) GTEST_SKIP() << "no /proc here";
+  const std::string cannot = "--out = '/proc/qc-x': cannot be created in '/proc' (";
+  expect_bad("simulate --duration 0.01 --no-plots --out /proc/qc-x", cannot);
+  expect_bad("estimator-bench --quick --no-plots --out /proc/qc-x", cannot);
+  expect_bad("lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots --out /proc/qc-x",
+             cannot);
+  expect_bad(
+      "falsify --system error-system --objective peak-position-error --class "
+      "piecewise-constant --method random --budget 2 --no-plots --out /proc/qc-x",
+      cannot);
+  expect_bad("gain-region --preset eso-gains --no-maps --out /proc/qc-x", cannot);
+  expect_bad("simulate --duration 0.01 --no-plots --out /proc/qc-x/a/b",
+             "--out = '/proc/qc-x/a/b': cannot be created in '/proc' (");
+  // An existing folder that refuses new entries.
+  expect_bad("simulate --duration 0.01 --no-plots --out /proc",
+             "--out = '/proc': the folder cannot be written (");
+  EXPECT_FALSE(fs::exists("/proc/qc-x"));
+}
+
 TEST_F(BadInputCliTest, NegativeOrNonDecimalSeedIsRejected) {
   expect_bad("lyapunov-check --seed -1 --out run", "--seed = -1: must be an integer in [0, ");
   expect_bad("lyapunov-check --seed 0x10 --out run", "--seed = 0x10");
