@@ -38,6 +38,24 @@ std::string wall_time_line(double computation_s);
 /// wrap "-1" to 2^64 - 1 and read "010" as octal). Throws InvalidInput naming the option.
 std::uint64_t parse_seed(const std::string& text, const std::string& option);
 
+/// Most worker threads --threads accepts: more threads than cores only add overhead, and each
+/// thread reserves its own stack.
+inline constexpr int kMaxThreads = 1024;
+
+/// A --threads option: decimal digits only, in [0, kMaxThreads] (0: all cores). Throws
+/// InvalidInput naming the option, the value and the range.
+int parse_threads(const std::string& text, const std::string& option = "--threads");
+
+/// Adds `--threads N` to `sub`, read as text into `text` (parse it with parse_threads).
+void add_threads_option(CLI::App* sub, std::string& text);
+
+/// Throws InvalidInput when this process was started by an MPI launcher with more than one
+/// process (mpirun -n K with K > 1: OpenMPI's OMPI_COMM_WORLD_SIZE or Hydra's PMI_SIZE above
+/// 1, the test gain-region's build without MPI makes, certify/mpi_exchange.h): `command` does
+/// not share work between processes, so the K copies would each run the whole job and write
+/// the same files. Called before anything is read.
+void refuse_mpi_launch(const std::string& command);
+
 /// check_output_folder (report/output_folder.h), then a probe of what the permission bits do
 /// not tell (root passes access() everywhere, and /proc or a read-only mount refuse mkdir
 /// whatever the bits say): creates and at once removes a folder where the run will create

@@ -48,6 +48,50 @@ std::uint64_t parse_seed(const std::string& text, const std::string& option) {
   return value;
 }
 
+int parse_threads(const std::string& text, const std::string& option) {
+  int value = -1;
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, value);
+  const bool digits_only =
+      !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits_only || r.ec != std::errc() || r.ptr != end || value > kMaxThreads) {
+    throw InvalidInput(option + " = " + text + ": must be an integer in [0, " +
+                       std::to_string(kMaxThreads) +
+                       "] (0: all cores; more threads than cores only add overhead)");
+  }
+  return value;
+}
+
+void add_threads_option(CLI::App* sub, std::string& text) {
+  sub->add_option("--threads", text,
+                  "worker threads, 0 to " + std::to_string(kMaxThreads) + " (0: all cores)")
+      ->type_name("INT")
+      ->capture_default_str();
+}
+
+namespace {
+
+/// An MPI launcher's process count from `name`; 1 when unset or not a number.
+long launcher_size(const char* name) {
+  const char* v = std::getenv(name);
+  if (v == nullptr) return 1;
+  char* end = nullptr;
+  const long n = std::strtol(v, &end, 10);
+  return end != v && *end == '\0' ? n : 1;
+}
+
+}  // namespace
+
+void refuse_mpi_launch(const std::string& command) {
+  const long size = std::max(launcher_size("OMPI_COMM_WORLD_SIZE"), launcher_size("PMI_SIZE"));
+  if (size <= 1) return;
+  throw InvalidInput(command + ": started by mpirun with " + std::to_string(size) +
+                     " processes, but " + command +
+                     " does not share work between processes (only gain-region does), so each "
+                     "process would run the whole job and write the same files; run it without "
+                     "mpirun");
+}
+
 void check_output_folder_writable(const std::string& dir, const std::string& option) {
   namespace fs = std::filesystem;
   check_output_folder(dir, option);

@@ -30,6 +30,7 @@ struct EstimatorBenchArgs {
 };
 
 int run_estimator_bench_command(const EstimatorBenchArgs& a) {
+  refuse_mpi_launch("estimator-bench");
   EstimatorBenchOptions options =
       a.config.empty() ? EstimatorBenchOptions{} : load_bench_config(a.config);
   if (a.quick) options = quick_options(options);

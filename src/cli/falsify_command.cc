@@ -58,6 +58,7 @@ std::string method_best_text(const MethodResult& m) {
 }
 
 int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
+  refuse_mpi_launch("falsify");
   // Everything is parsed and validated before anything is written.
   FalsifySpec given = a.spec;
   for (const auto& s : a.sets) given.settings.push_back(split_falsify_setting(s));

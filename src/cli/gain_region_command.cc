@@ -39,7 +39,7 @@ struct GainRegionArgs {
   std::string preset;
   std::vector<std::string> sets;
   std::string out = "out/gain-region";
-  int threads = 0;
+  std::string threads = "0";  ///< --threads, parsed by parse_threads
   bool no_maps = false;
   bool recheck = false;
   double checkpoint_interval_s = 5.0;
@@ -117,7 +117,8 @@ int run_gain_region_command(const GainRegionArgs& a) {
   }
   GainRegionOptions options = a.config.empty() ? gain_region_preset(a.preset, a.sets)
                                                : load_gain_region_config(a.config, a.sets);
-  options.threads = a.threads;
+  const int threads = parse_threads(a.threads);
+  options.threads = threads;
   options.recheck = a.recheck;
   options.validate();
   require(std::isfinite(a.checkpoint_interval_s) && a.checkpoint_interval_s >= 0.0,
@@ -130,7 +131,7 @@ int run_gain_region_command(const GainRegionArgs& a) {
 
   const std::unique_ptr<MpiExchange> mpi = MpiExchange::start_if_launched();
   const bool writer = mpi == nullptr || mpi->rank() == 0;  // rank 0 writes and prints
-  if (mpi != nullptr && a.threads == 0) {
+  if (mpi != nullptr && threads == 0) {
     // Share this machine's cores between its ranks (the result does not depend on it).
     const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
     options.threads = std::max(1, cores / std::max(1, mpi->local_size()));
@@ -289,8 +290,7 @@ void register_gain_region(CLI::App& app, int& exit_code) {
                   "v1-ultimate-bound");
   sub->add_option("--set", args->sets, "override one config key: KEY=VALUE (repeatable)");
   sub->add_option("--out", args->out, "output folder")->capture_default_str();
-  sub->add_option("--threads", args->threads, "worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(sub, args->threads);
   sub->add_flag("--no-maps", args->no_maps, "skip the gnuplot maps");
   sub->add_flag("--recheck", args->recheck,
                 "re-evaluate every certified box with MPFI (113 bits); exit 3 on disagreement");

@@ -47,7 +47,7 @@ struct LyapunovCli {
   double zeta0 = kDefaultZeta0;
   double accel_perturbation = 0.0;
   double ideal_attitude_tolerance = kDefaultIdealAttitudeTolerance;
-  int threads = 0;
+  std::string threads = "0";  ///< --threads, parsed by parse_threads
   bool worst_case = false;
   std::string worst_case_method = "direct-l";
   long worst_case_budget = 200;
@@ -100,7 +100,7 @@ LyapunovCheckOptions to_options(const LyapunovCli& c) {
   o.zeta0 = c.zeta0;
   o.accel_perturbation = c.accel_perturbation;
   o.ideal_attitude_tolerance = c.ideal_attitude_tolerance;
-  o.threads = c.threads;
+  o.threads = parse_threads(c.threads);
   o.worst_case.enabled = c.worst_case;
   o.worst_case.method = c.worst_case_method;
   o.worst_case.budget = c.worst_case_budget;
@@ -161,8 +161,7 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
                   "thm1.ideal-attitude holds approximately while max |a - tau| <= this fraction "
                   "of the saturation bound (m+n)pi/2")
       ->capture_default_str();
-  sub->add_option("--threads", cli->threads, "worker threads (0: all cores)")
-      ->capture_default_str();
+  add_threads_option(sub, cli->threads);
   sub->add_flag("--worst-case", cli->worst_case,
                 "add, per attitude axis, the omega of the ideal inner loop's own class that a "
                 "search finds worst for M1 and for |zeta|/zeta0* (falsify, inner-loop, "
@@ -176,6 +175,7 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   sub->add_flag("--no-plots", cli->no_plots, "write no PNG plots");
   sub->callback([cli, sub, &exit_code] {
+    refuse_mpi_launch("lyapunov-check");
     cli->horizon_given = sub->count("--horizon") > 0;
     cli->replay_given = sub->count("--replay") > 0;
     // Validate everything before anything is written.

@@ -72,6 +72,7 @@ RunReport write_one(const Scenario& s, const SimulationResult& result,
 }
 
 void run_simulate(const SimulateArgs& args, int& exit_code) {
+  refuse_mpi_launch("simulate");
   // Everything is loaded and validated before anything is computed or written.
   Scenario scenario = load_scenario(args.scenario, args.overrides);
   if (args.duration_s) {

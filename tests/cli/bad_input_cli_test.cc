@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -95,6 +96,42 @@ TEST_F(BadInputCliTest, OutWherePermissionsAllowButMkdirFailsIsRejectedForEveryS
   expect_bad("simulate --duration 0.01 --no-plots --out /proc",
              "--out = '/proc': the folder cannot be written (");
   EXPECT_FALSE(fs::exists("/proc/qc-x"));
+}
+
+TEST_F(BadInputCliTest, ThreadsOutsideTheirRangeAreRejectedWithTheRangeReadable) {
+  const std::string range = ": must be an integer in [0, 1024] (0: all cores";
+  for (const std::string cmd : {"lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots",
+                                "gain-region --preset eso-gains --no-maps"}) {
+    expect_bad(cmd + " --threads -1 --out run", "--threads = -1" + range);
+    // The message is one short line: no 309-digit bound of a double.
+    EXPECT_LT(err().size(), 200u) << err();
+    expect_bad(cmd + " --threads 1025 --out run", "--threads = 1025" + range);
+    expect_bad(cmd + " --threads 99999999999 --out run", "--threads = 99999999999" + range);
+    expect_bad(cmd + " --threads 2.5 --out run", "--threads = 2.5" + range);
+  }
+}
+
+TEST_F(BadInputCliTest, SubcommandsWithoutMpiRefuseSeveralMpiProcesses) {
+  // What mpirun -n 2 sets in each process (OpenMPI; Hydra sets PMI_SIZE): every copy would
+  // run the whole job into the same folder. gain-region shares the work (or, built without
+  // MPI, refuses by its own test); the others refuse before reading anything.
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    ::setenv(var, "2", 1);
+    const std::string why = "started by mpirun with 2 processes, but ";
+    expect_bad("simulate --duration 0.01 --no-plots --out run", "simulate: " + why);
+    expect_bad("lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots --out run",
+               "lyapunov-check: " + why);
+    expect_bad("estimator-bench --quick --no-plots --out run", "estimator-bench: " + why);
+    expect_bad(
+        "falsify --system error-system --objective peak-position-error --class "
+        "piecewise-constant --method random --budget 2 --no-plots --out run",
+        "falsify: " + why);
+    ::unsetenv(var);
+  }
+  // One process under mpirun -n 1 is an ordinary run.
+  ::setenv("OMPI_COMM_WORLD_SIZE", "1", 1);
+  EXPECT_EQ(run("simulate --duration 0.01 --no-plots --out run"), 0) << err();
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
 }
 
 TEST_F(BadInputCliTest, NegativeOrNonDecimalSeedIsRejected) {
