@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "cli/commands.h"
 #include "core/error.h"
@@ -22,13 +23,30 @@ int main(int argc, char** argv) {
   qc::cli::register_estimator_bench(app, exit_code);
   qc::cli::register_falsify(app, exit_code);
   qc::cli::register_gain_region(app, exit_code);
+  if (argc > 1 && argv[1][0] != '-') {
+    // CLI11 would only say "A subcommand is required": name the word and the subcommands.
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+      found = found || sub->get_name() == argv[1];
+    }
+    if (!found) {
+      std::cerr << "quadcert: error: unknown subcommand '" << argv[1] << "' (subcommands: " << known
+                << ")\n";
+      return qc::cli::kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const qc::Interrupted& e) {
     return qc::cli::report_interrupt(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : qc::cli::kExitBadInput;
+    // --help and --version (exit code 0): CLI11 prints them. Every other parse error (unknown
+    // option, missing or unconvertible value, no subcommand) is bad input like any other.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "quadcert: error: " << e.what() << " (run with --help for the options)\n";
+    return qc::cli::kExitBadInput;
   } catch (const qc::InvalidInput& e) {
     std::cerr << "quadcert: error: " << e.what() << "\n";
     return qc::cli::kExitBadInput;

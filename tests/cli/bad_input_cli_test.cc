@@ -134,6 +134,25 @@ TEST_F(BadInputCliTest, SubcommandsWithoutMpiRefuseSeveralMpiProcesses) {
   ::unsetenv("OMPI_COMM_WORLD_SIZE");
 }
 
+TEST_F(BadInputCliTest, ParseErrorsOfCli11AreBadInputWithThePrefix) {
+  // Each of CLI11's own errors: stderr starts with the program's prefix, exit status 2.
+  const auto expect_parse_error = [this](const std::string& args, const std::string& needle) {
+    expect_bad(args, needle);
+    EXPECT_EQ(err().rfind("quadcert: error: ", 0), 0u) << args << "\n" << err();
+  };
+  expect_parse_error("simulate --bogus --out run", "--bogus");
+  expect_parse_error("simulate --duration", "--duration");
+  expect_parse_error("simulate --duration abc --out run", "abc");
+  expect_parse_error("lyapunov-check --samples many --out run", "many");
+  expect_parse_error("", "subcommand");
+  expect_parse_error("no-such-command", "no-such-command");
+  expect_parse_error("gain-region --preset eso-gains --out run extra", "extra");
+  // --help and --version are no errors.
+  EXPECT_EQ(run("--help"), 0) << err();
+  EXPECT_EQ(run("simulate --help"), 0) << err();
+  EXPECT_EQ(run("--version"), 0) << err();
+}
+
 TEST_F(BadInputCliTest, NegativeOrNonDecimalSeedIsRejected) {
   expect_bad("lyapunov-check --seed -1 --out run", "--seed = -1: must be an integer in [0, ");
   expect_bad("lyapunov-check --seed 0x10 --out run", "--seed = 0x10");
