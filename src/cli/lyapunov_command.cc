@@ -77,6 +77,24 @@ void check_total_work(const LyapunovCheckOptions& o, const Scenario& sc) {
               "samples x closed horizon) / T; about 10 minutes on 2 cores)");
 }
 
+/// The methods --worst-case-method accepts, "random | isres | ...": one search per axis and
+/// objective (falsify's "all" has no meaning here: find_worst_case_omegas runs one method).
+std::string worst_case_methods(const char* separator) {
+  std::string s;
+  for (FalsifyMethod m : all_falsify_methods())
+    s += (s.empty() ? "" : separator) + std::string(to_string(m));
+  return s;
+}
+
+/// Throws InvalidInput naming --worst-case-method, its value and the methods allowed.
+void check_worst_case_method(const std::string& method) {
+  for (FalsifyMethod m : all_falsify_methods()) {
+    if (method == to_string(m)) return;
+  }
+  throw InvalidInput("--worst-case-method = " + method + ": must be one of " +
+                     worst_case_methods(", ") + " (one method per search)");
+}
+
 LyapunovCheckOptions to_options(const LyapunovCli& c) {
   LyapunovCheckOptions o;
   o.samples = c.samples;
@@ -104,7 +122,7 @@ LyapunovCheckOptions to_options(const LyapunovCli& c) {
   o.worst_case.enabled = c.worst_case;
   o.worst_case.method = c.worst_case_method;
   o.worst_case.budget = c.worst_case_budget;
-  if (c.worst_case) parse_falsify_method(c.worst_case_method);  // bad input before any work
+  check_worst_case_method(c.worst_case_method);  // bad input before any work
   for (const auto& b : c.boxes) o.boxes.set_from_spec(b);
   o.validate();
   return o;
@@ -167,8 +185,7 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
                 "search finds worst for M1 and for |zeta|/zeta0* (falsify, inner-loop, "
                 "sinusoids) to the Theorem 2 entries");
   sub->add_option("--worst-case-method", cli->worst_case_method,
-                  "falsify method of --worst-case (random | isres | crs2 | direct-l | mlsl | "
-                  "multistart | ipopt)")
+                  "falsify method of --worst-case (" + worst_case_methods(" | ") + ")")
       ->capture_default_str();
   sub->add_option("--worst-case-budget", cli->worst_case_budget,
                   "simulations per axis and objective of --worst-case")

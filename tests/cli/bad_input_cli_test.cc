@@ -153,6 +153,25 @@ TEST_F(BadInputCliTest, ParseErrorsOfCli11AreBadInputWithThePrefix) {
   EXPECT_EQ(run("--version"), 0) << err();
 }
 
+TEST_F(BadInputCliTest, WorstCaseMethodMessageListsExactlyTheMethodsAccepted) {
+  // find_worst_case_omegas runs one method per search: falsify's "all" is not accepted, and
+  // the message must not offer it.
+  const std::string cmd = "lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots --out run";
+  expect_bad(cmd + " --worst-case --worst-case-method all",
+             "--worst-case-method = all: must be one of random, isres, crs2, direct-l, mlsl, "
+             "multistart, ipopt (one method per search)");
+  EXPECT_EQ(err().find("ipopt, all"), std::string::npos) << err();
+  expect_bad(cmd + " --worst-case --worst-case-method nelder", "--worst-case-method = nelder");
+  // Each method the message lists is accepted by the option (checked without running a
+  // search: a bad --out after it is what stops the run).
+  std::ofstream(dir_ / "file") << "x\n";
+  for (const std::string m :
+       {"random", "isres", "crs2", "direct-l", "mlsl", "multistart", "ipopt"}) {
+    expect_bad("lyapunov-check --worst-case --worst-case-method " + m + " --out file",
+               "exists and is not a folder", 1);
+  }
+}
+
 TEST_F(BadInputCliTest, NegativeOrNonDecimalSeedIsRejected) {
   expect_bad("lyapunov-check --seed -1 --out run", "--seed = -1: must be an integer in [0, ");
   expect_bad("lyapunov-check --seed 0x10 --out run", "--seed = 0x10");
