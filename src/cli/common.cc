@@ -153,6 +153,7 @@ int report_interrupt(const Interrupted& e) {
   if (cleaned.stopped_children > 0)
     std::cerr << "; stopped " << cleaned.stopped_children << " child process(es)";
   std::cerr << "; removed " << cleaned.removed_files.size() << " temporary file(s)";
+  for (const auto& f : cleaned.removed_files) std::cerr << " " << f.string();
   const auto kept = output_files_written();
   if (kept.empty()) {
     std::cerr << "; kept: no file of this run\n";

@@ -35,6 +35,14 @@ std::set<fs::path>& temporary_files() {
   return files;
 }
 
+/// Temporary files that a TemporaryFile destructor removed after a signal had arrived: the
+/// unwinding of qc::Interrupted removes them before clean_up_after_interrupt() runs, which
+/// reports them with the ones it removes itself.
+std::vector<fs::path>& removed_while_interrupted() {
+  static std::vector<fs::path> files;
+  return files;
+}
+
 /// Longest wait of test_hold() [s]: a test that forgets to send its signal still ends.
 constexpr double kTestHoldMaxS = 60.0;
 /// Poll period of test_hold() [ms].
@@ -127,6 +135,7 @@ CleanupReport clean_up_after_interrupt() {
   {
     std::lock_guard<std::mutex> lock(g_files_mutex);
     files.swap(temporary_files());
+    report.removed_files.swap(removed_while_interrupted());
   }
   for (const auto& f : files) {
     std::error_code ec;
@@ -147,11 +156,14 @@ TemporaryFile::TemporaryFile(const fs::path& target) : target_(target) {
 }
 
 TemporaryFile::~TemporaryFile() {
+  bool removed = false;
   if (!committed_) {
     std::error_code ec;
-    fs::remove(path_, ec);
+    removed = fs::remove(path_, ec);
   }
-  unregister_temporary_file(path_);
+  std::lock_guard<std::mutex> lock(g_files_mutex);
+  temporary_files().erase(path_);
+  if (removed && interrupt_requested()) removed_while_interrupted().push_back(path_);
 }
 
 void TemporaryFile::commit() {

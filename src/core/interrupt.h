@@ -59,8 +59,10 @@ void unregister_child_process(pid_t pid) noexcept;
 
 /// What clean_up_after_interrupt() did.
 struct CleanupReport {
-  std::vector<std::filesystem::path> removed_files;  ///< temporary files removed
-  int stopped_children = 0;                          ///< child processes stopped and reaped
+  /// Temporary files removed: by this call, and by the TemporaryFile destructors that ran
+  /// after the signal (while qc::Interrupted unwound the stack).
+  std::vector<std::filesystem::path> removed_files;
+  int stopped_children = 0;  ///< child processes stopped and reaped
 };
 /// Removes every registered temporary file and stops (SIGTERM, then reaps) every registered
 /// child. Called by main() on the way out of an interrupted run; never from the handler.

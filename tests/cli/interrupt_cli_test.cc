@@ -102,6 +102,13 @@ TEST_F(InterruptCliTest, SigintDuringTheCsvWriteExits130AndLeavesNoTemporaryFile
   EXPECT_FALSE(fs::exists(dir_ / "run/summary.json"));
   EXPECT_NE(o.stderr_text.find("interrupted by SIGINT"), std::string::npos) << o.stderr_text;
   EXPECT_NE(o.stderr_text.find("kept: no file of this run"), std::string::npos) << o.stderr_text;
+  // The one temporary file open at the hold, the CSV's, was removed, and is counted and named
+  // (its destructor removes it while the interrupt unwinds, before the clean-up reports).
+  const auto at = o.hold_line.find("run/.trajectory.csv.tmp.");
+  ASSERT_NE(at, std::string::npos) << o.hold_line;
+  const std::string tmp_name = o.hold_line.substr(at, o.hold_line.find(')', at) - at);
+  EXPECT_NE(o.stderr_text.find("removed 1 temporary file(s) " + tmp_name), std::string::npos)
+      << o.stderr_text;
 }
 
 TEST_F(InterruptCliTest, SigtermDuringTheCsvWriteExits143) {
