@@ -6,11 +6,14 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/format.h"
 #include "scenario/scenario_toml.h"
+#include "scenario/toml_reader.h"
 
 namespace qc {
 
@@ -189,17 +192,22 @@ FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
 }
 
 FalsifySpec load_falsify_problem_file(const std::string& path) {
-  toml::table tbl;
-  try {
-    tbl = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InvalidInput(path + ": " + std::string(e.description()));
-  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput(path + ": cannot open problem file");
+  std::ostringstream content;
+  content << in.rdbuf();
+  const toml::table tbl = parse_toml(content.str(), path);
+  // Every message starts with the file, line and column of the key or value it is about.
+  const auto at = [&path](const toml::node& n) { return toml_location(path, n.source()); };
+  const auto at_key = [&path](const toml::key& k) { return toml_location(path, k.source()); };
   FalsifySpec s;
   const auto str = [&](const char* key, std::string& out) {
     if (const auto* n = tbl.get(key)) {
-      const auto v = n->value<std::string>();
-      if (!v) throw InvalidInput(path + ": " + key + " must be a string");
+      const auto v = n->value_exact<std::string>();
+      if (!v) {
+        throw InvalidInput(at(*n) + ": " + key + ": expected a string, got " +
+                           describe_toml_type(*n));
+      }
       out = *v;
     }
   };
@@ -209,8 +217,8 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
     bool known = false;
     for (const char* kk : kKeys) known = known || k.str() == kk;
     if (!known) {
-      throw InvalidInput(path + ": unknown key " + std::string(k.str()) +
-                         " (allowed: system, axis, objective, class, method, budget, seed, "
+      throw InvalidInput(at_key(k) + ": unknown key '" + std::string(k.str()) +
+                         "' (allowed: system, axis, objective, class, method, budget, seed, "
                          "scenario, [set])");
     }
     (void)node;
@@ -222,38 +230,58 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
   str("method", s.method);
   str("scenario", s.scenario);
   if (const auto* n = tbl.get("budget")) {
-    const auto v = n->value<std::int64_t>();
-    if (!v) throw InvalidInput(path + ": budget must be an integer");
+    const auto v = n->value_exact<std::int64_t>();
+    if (!v) {
+      throw InvalidInput(at(*n) + ": budget: expected an integer, got " + describe_toml_type(*n));
+    }
     s.budget = long(*v);
   }
   if (const auto* n = tbl.get("seed")) {
-    const auto v = n->value<std::int64_t>();
-    if (!v || *v < 0) throw InvalidInput(path + ": seed must be a non-negative integer");
+    const auto v = n->value_exact<std::int64_t>();
+    if (!v || *v < 0) {
+      throw InvalidInput(at(*n) + ": seed: expected a non-negative integer, got " +
+                         (v ? std::to_string(*v) : describe_toml_type(*n)));
+    }
     s.seed = std::uint64_t(*v);
   }
   if (const auto* n = tbl.get("set")) {
     const auto* t = n->as_table();
-    if (t == nullptr) throw InvalidInput(path + ": set must be a table");
+    if (t == nullptr) {
+      throw InvalidInput(at(*n) + ": set: expected a table, got " + describe_toml_type(*n));
+    }
     for (const auto& [k, node] : *t) {
+      const std::string key(k.str());
       // channels, spec and search.NAME are text (search.NAME = "LO,HI"); the rest numbers.
-      if (const auto text = node.value_exact<std::string>()) {
-        s.settings.emplace_back(std::string(k.str()), *text);
-        continue;
-      }
-      if (const auto* sub = node.as_table(); sub != nullptr && k.str() == "search") {
+      if (const auto* sub = node.as_table(); sub != nullptr && key == "search") {
         for (const auto& [sk, sn] : *sub) {
           const auto text2 = sn.value_exact<std::string>();
           if (!text2) {
-            throw InvalidInput(path + ": set.search." + std::string(sk.str()) +
-                               " must be a string \"LO,HI\"");
+            throw InvalidInput(at(sn) + ": set.search." + std::string(sk.str()) +
+                               ": expected a string \"LO,HI\", got " + describe_toml_type(sn));
           }
-          s.settings.emplace_back("search." + std::string(sk.str()), *text2);
+          s.settings.emplace_back(kSearchPrefix + std::string(sk.str()), *text2);
         }
         continue;
       }
-      const auto v = node.value<double>();
-      if (!v) throw InvalidInput(path + ": set." + std::string(k.str()) + " must be a number");
-      s.settings.emplace_back(std::string(k.str()), format_number(*v));
+      const bool text_key = key == kChannelsKey || key == kSpecKey;
+      const auto& keys = setting_table();
+      const bool number_key = std::any_of(keys.begin(), keys.end(),
+                                          [&](const SettingKey& sk) { return key == sk.key; });
+      if (!text_key && !number_key && key.rfind(kSearchPrefix, 0) != 0) {
+        throw InvalidInput(at_key(k) + ": unknown key 'set." + key +
+                           "' (allowed: " + allowed_keys() + ")");
+      }
+      if (const auto text = node.value_exact<std::string>()) {  // a number as text is read later
+        s.settings.emplace_back(key, *text);
+        continue;
+      }
+      const auto v = toml_number(node);
+      if (!v || !number_key) {
+        throw InvalidInput(at(node) + ": set." + key + ": expected " +
+                           (number_key ? "a number" : "a string") + ", got " +
+                           describe_toml_type(node));
+      }
+      s.settings.emplace_back(key, format_number(*v));
     }
   }
   return s;

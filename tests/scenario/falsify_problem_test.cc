@@ -85,6 +85,44 @@ TEST(FalsifyProblemSpecTest, ProblemFileHasStrictKeysAndCommandLineOverridesIt) 
   std::filesystem::remove_all(dir);
 }
 
+/// The message of load_falsify_problem_file for a file holding `text`.
+std::string problem_file_error(const std::string& name, const std::string& text) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("qc_falsify_where_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  std::string message;
+  try {
+    load_falsify_problem_file(path);
+  } catch (const InvalidInput& e) {
+    message = e.what();
+  }
+  std::filesystem::remove_all(dir);
+  return message;
+}
+
+TEST(FalsifyProblemSpecTest, ProblemFileErrorsGiveFileLineAndColumn) {
+  // Line and column (1-based) of the key or value, as the scenario and gain-region readers
+  // give them: "bugdet" starts at line 2, column 3; "bonud" at line 3, column 1; the string
+  // budget's value at line 2, column 10.
+  const auto has = [](const std::string& message, const std::string& needle) {
+    return message.find(needle) != std::string::npos;
+  };
+  std::string m = problem_file_error("a.toml", "system = \"inner-loop\"\n  bugdet = 20\n");
+  EXPECT_TRUE(has(m, "a.toml:2:3: unknown key 'bugdet' (allowed: system, ")) << m;
+  m = problem_file_error("b.toml", "system = \"inner-loop\"\n[set]\nbonud = 2.0\n");
+  EXPECT_TRUE(has(m, "b.toml:3:1: unknown key 'set.bonud' (allowed: bound, ")) << m;
+  m = problem_file_error("c.toml", "system = 3\n");
+  EXPECT_TRUE(has(m, "c.toml:1:10: system: expected a string, got an integer")) << m;
+  m = problem_file_error("d.toml", "system = \"inner-loop\"\nbudget = \"20\"\n");
+  EXPECT_TRUE(has(m, "d.toml:2:10: budget: expected an integer, got a string")) << m;
+  m = problem_file_error("e.toml", "system = \"inner-loop\"\n[set]\nchannels = 1\n");
+  EXPECT_TRUE(has(m, "e.toml:3:12: set.channels: expected a string, got an integer")) << m;
+  m = problem_file_error("f.toml", "system = \"inner-loop\nbudget = 1\n");
+  EXPECT_TRUE(has(m, "f.toml:1:") && has(m, "malformed TOML")) << m;
+}
+
 TEST(FalsifyProblemSpecTest, ClosedLoopTextSettingsFromTheCommandLineAndTheProblemFile) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("qc_falsify_closed_" + std::to_string(::getpid()));
