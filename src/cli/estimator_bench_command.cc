@@ -66,6 +66,10 @@ void register_estimator_bench(CLI::App& app, int& exit_code) {
       "estimator-bench",
       "Benchmark the paper's nonlinear ESO and linear ESOs (convergence, peaking, noise, "
       "discrete stability at T = 1 ms and 2 ms)");
+  sub->footer(
+      "Exit status: 0 the paper's ESO with Table 2 gains is stable at every configured sample "
+      "period; 1 it is not (a finding); 2 bad input (nothing is written); 3 an I/O or internal "
+      "failure; 130 / 143 stopped by SIGINT / SIGTERM.");
   sub->add_option("--config", args->config,
                   "TOML configuration (every key: reports/estimator-bench/default-config.toml)");
   sub->add_option("--out", args->out,

@@ -127,6 +127,10 @@ void register_falsify(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<FalsifyArgs>();
   auto* sub = app.add_subcommand(
       "falsify", "Search for the worst disturbance of a class (NLopt, Ipopt, random sampling)");
+  sub->footer(
+      "Exit status: 0 no counterexample was found within the budget; 1 a counterexample was "
+      "found (a finding); 2 bad input (nothing is written); 3 no method produced a value (no "
+      "verdict) or an I/O or internal failure; 130 / 143 stopped by SIGINT / SIGTERM.");
   sub->add_option("--system", args->spec.system, "error-system | inner-loop | closed-loop");
   sub->add_option("--axis", args->spec.axis, "x|y|z (error-system), roll|pitch|yaw (inner-loop)");
   sub->add_option("--objective", args->spec.objective,

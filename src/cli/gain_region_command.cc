@@ -284,10 +284,16 @@ void register_gain_region(CLI::App& app, int& exit_code) {
       "gain-region",
       "Certified gain regions: decide conditions (ESO stability, saturation, V1 decrease, ...) "
       "over boxes of gains by interval branch and bound");
+  sub->footer(
+      "Exit status: 0 the reference point (the paper's unless overridden) is not falsified "
+      "under any condition; 1 it is falsified under some condition (a finding); 2 bad input "
+      "(nothing is written); 3 the MPFI recheck disagrees with a certificate, or an I/O or "
+      "internal failure; 130 / 143 stopped by SIGINT / SIGTERM (after writing the checkpoint "
+      "the same command resumes from).");
   sub->add_option("--config", args->config, "TOML configuration (scenario/gain_region_toml.h)");
-  sub->add_option("--preset", args->preset,
-                  "built-in configuration: eso-gains, eso-delta-T, position-gains, alpha1-m1, "
-                  "v1-ultimate-bound");
+  std::string presets;
+  for (const auto& n : gain_region_preset_names()) presets += (presets.empty() ? "" : ", ") + n;
+  sub->add_option("--preset", args->preset, "built-in configuration: " + presets);
   sub->add_option("--set", args->sets, "override one config key: KEY=VALUE (repeatable)");
   sub->add_option("--out", args->out, "output folder")->capture_default_str();
   add_threads_option(sub, args->threads);
