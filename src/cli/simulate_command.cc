@@ -84,6 +84,11 @@ void run_simulate(const SimulateArgs& args, int& exit_code) {
       throw InvalidInput("--duration " + format_number(*args.duration_s) + ": " + e.what());
     }
   }
+  // The PID baseline follows the vehicle's inertia per axis (an axis the scenario tuned itself
+  // keeps its gains).
+  if (args.compare || scenario.controller == AttitudeControllerKind::kPid) {
+    scenario.pid = pid_baseline_for(scenario);
+  }
   scenario.validate();
   std::optional<DisturbanceSeries> added;
   if (!args.disturbance_file.empty()) {

@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 #include <vector>
 
 #include "control/attitude.h"
+#include "control/rate_step_response.h"
 #include "core/format.h"
 #include "report/atomic_file.h"
 
@@ -16,6 +18,16 @@ namespace {
 
 /// Significant digits in the Markdown table: enough to tell 0.0199 from 0.0201.
 constexpr int kTableDigits = 4;
+/// Amplitude of the rate step of the Inner-loop speed table [rad/s] (that of the tuning).
+constexpr double kRateStepRadS = 1.0;
+/// Longest rate-step response simulated for a rise time [s]: the slowest default loop (yaw,
+/// about 0.4 s) ten times over.
+constexpr double kRiseHorizonS = 5.0;
+/// Two rise times within this fraction of each other are "equally fast", the tolerance of the
+/// tuning's own check (AttitudeTest.PidRiseTimeWithin20PercentOfAdrc): the PI zero (corner
+/// kPidIntegralCornerRatio below the loop bandwidth) shortens the PID's rise time by about
+/// 10 % (0.076 s against the 0.084 s of its proportional part on the paper's roll axis).
+constexpr double kEquallyFastTolerance = 0.2;
 
 struct Row {
   std::string name;
@@ -78,9 +90,72 @@ bool same_pid(const PidAxisParams& a, const PidAxisParams& b) {
          a.rate_kd == b.rate_kd;
 }
 
+/// A rate loop's measured speed: rise time on the rate-step plant of inertia I at period T.
+double rise_time_s(const std::function<double(double, double)>& controller, double inertia,
+                   double sample_period_s) {
+  RateStepOptions o;
+  o.inertia_kg_m2 = inertia;
+  o.sample_period_s = sample_period_s;
+  o.horizon_s = kRiseHorizonS;
+  o.step_rad_s = kRateStepRadS;
+  return rate_step_response(controller, o).rise_time_s;
+}
+
+/// "Inner-loop speed": both rate loops of the scenario, with the gains printed, on the same
+/// undisturbed plant, and the words that compare them derived from the two rise times.
+std::string speed_section(const Scenario& s) {
+  std::ostringstream md;
+  md << "## Inner-loop speed\n\n"
+     << "10-90 % rise time of each rate loop on an undisturbed " << cell(kRateStepRadS)
+     << " rad/s rate step of the single-axis plant I·ω' = M with the vehicle's nominal inertia "
+        "I, sampled at the scenario's T = "
+     << cell(s.sample_period_s) << " s (`qc::rate_step_response`, at most " << cell(kRiseHorizonS)
+     << " s), with the PID gains above and these ADRC inner-loop gains (`attitude.*`):\n\n"
+     << "| axis | I [kg m^2] | ADRC b0 | ADRC beta1 | ADRC beta2 | ADRC alpha1 | PID rate kp | "
+        "PID rate ki | ADRC rise [s] | PID rise [s] | PID/ADRC |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::ostringstream words;
+  for (int i = 0; i < 3; ++i) {
+    const double inertia = s.vehicle.inertia_kg_m2[std::size_t(i)];
+    AdrcAxisController adrc(s.adrc[std::size_t(i)], s.sample_period_s, i == kYaw);
+    PidAxisController pid(s.pid[std::size_t(i)], s.sample_period_s, i == kYaw);
+    const double ta =
+        rise_time_s([&adrc](double v, double w) { return adrc.step_rate(v, w).torque_Nm; }, inertia,
+                    s.sample_period_s);
+    const double tp =
+        rise_time_s([&pid](double v, double w) { return pid.step_rate(v, w).torque_Nm; }, inertia,
+                    s.sample_period_s);
+    const double r = tp / ta;
+    const auto& a = s.adrc[std::size_t(i)];
+    md << "| " << axis_name(i) << " | " << cell(inertia) << " | " << cell(a.eso.b0) << " | "
+       << cell(a.eso.beta1) << " | " << cell(a.eso.beta2) << " | " << cell(a.nlsef.alpha1) << " | "
+       << cell(s.pid[std::size_t(i)].rate_kp) << " | " << cell(s.pid[std::size_t(i)].rate_ki)
+       << " | " << cell(ta) << " | " << cell(tp) << " | "
+       << (std::isfinite(r) ? cell(r) : std::string("n/a")) << " |\n";
+    words << "- " << axis_name(i) << ": ";
+    if (!std::isfinite(ta) || !std::isfinite(tp)) {
+      words << "the " << (std::isfinite(ta) ? "PID" : "ADRC") << " rate loop does not reach 90 % "
+            << "of the step within " << cell(kRiseHorizonS) << " s";
+      if (!std::isfinite(ta) && !std::isfinite(tp)) words << " (neither does the PID's)";
+      words << "; no speed to compare.\n";
+    } else if (std::abs(r - 1.0) <= kEquallyFastTolerance) {
+      words << "the two inner loops are equally fast (rise times within "
+            << cell(100 * kEquallyFastTolerance) << " % of each other).\n";
+    } else if (r > 1.0) {
+      words << "the ADRC inner loop is faster: the PID's rise time is " << cell(r)
+            << " times the ADRC's.\n";
+    } else {
+      words << "the PID inner loop is faster: the ADRC's rise time is " << cell(1.0 / r)
+            << " times the PID's.\n";
+    }
+  }
+  md << "\n" << words.str();
+  return md.str();
+}
+
 std::string gains_section(const Scenario& s) {
   std::ostringstream md;
-  const auto defaults = default_pid_params();
+  const auto defaults = pid_tuning_for_inertia(s.vehicle);
   bool all_default = true;
   bool angle_identical = true;
   for (int i = 0; i < 3; ++i) {
@@ -99,8 +174,8 @@ std::string gains_section(const Scenario& s) {
   }
   md << "\n";
   if (all_default) {
-    md << "These are the project's defaults (`qc::default_pid_params()`); the paper gives no PID "
-          "gains. ";
+    md << "These are the project's defaults (`qc::default_pid_params()`'s tuning for the "
+          "scenario's inertia, `qc::pid_tuning_for_inertia`); the paper gives no PID gains. ";
   } else {
     md << "These come from the scenario's `pid` section and differ from the project's defaults "
           "(`qc::default_pid_params()`). ";
@@ -116,10 +191,12 @@ std::string gains_section(const Scenario& s) {
         "on an undisturbed 1 rad/s rate step ("
      << cell(adrc_rise_s[kRoll]) << " s roll, " << cell(adrc_rise_s[kPitch]) << " s pitch, "
      << cell(adrc_rise_s[kYaw])
-     << " s yaw), so that the two inner loops are equally fast; the integral gain puts the PI "
-        "corner "
+     << " s yaw), so that on that plant the PID rate loop rises as fast as the ADRC's (how "
+        "fast this scenario's two loops are: Inner-loop speed, below); the integral gain puts "
+        "the PI corner "
      << cell(kPidIntegralCornerRatio) << " times below the loop bandwidth K/I (rate ki = kp·(kp/I)/"
-     << cell(kPidIntegralCornerRatio) << "), and kd = 0.\n\n";
+     << cell(kPidIntegralCornerRatio) << "), and kd = 0.\n\n"
+     << speed_section(s) << "\n";
   if (angle_identical) {
     md << "The angle loops are identical: both controllers use the PD outer loop (24) with the "
           "Table 2 gains p and d of the scenario's `adrc` section; only the inner rate loop "
@@ -132,6 +209,30 @@ std::string gains_section(const Scenario& s) {
 }
 
 }  // namespace
+
+std::array<PidAxisParams, 3> pid_tuning_for_inertia(const VehicleParams& vehicle) {
+  // default_pid_params(vehicle) would measure t_r on the plant of `vehicle` (b0 mismatched
+  // when I != 1/b0); the rule of compare.md is t_r of the exact-b0 plant.
+  std::array<PidAxisParams, 3> p = default_pid_params();
+  const std::array<double, 3> rise_s = adrc_rate_rise_times_s();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double inertia = vehicle.inertia_kg_m2[i];
+    p[i].rate_kp = std::log(9.0) * inertia / rise_s[i];
+    p[i].rate_ki = p[i].rate_kp * (p[i].rate_kp / inertia) / kPidIntegralCornerRatio;
+    p[i].rate_kd = 0.0;
+  }
+  return p;
+}
+
+std::array<PidAxisParams, 3> pid_baseline_for(const Scenario& scenario) {
+  const auto nominal = default_pid_params();
+  const auto tuned = pid_tuning_for_inertia(scenario.vehicle);
+  std::array<PidAxisParams, 3> p = scenario.pid;
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (same_pid(p[i], nominal[i])) p[i] = tuned[i];
+  }
+  return p;
+}
 
 CompareReport make_compare_report(const Scenario& scenario, const SimulationResult& adrc,
                                   const SimulationResult& pid, const Json& adrc_summary,

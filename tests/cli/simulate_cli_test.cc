@@ -3,11 +3,14 @@
 // folder and read what it wrote.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "../support/cli_run.h"
+#include "control/attitude.h"
+#include "core/format.h"
 
 namespace {
 
@@ -73,6 +76,34 @@ TEST_F(SimulateCliTest, CompareWritesBothRunsAndTheTable) {
   EXPECT_EQ(j["pid"]["controller"], "pid");
   EXPECT_EQ(j["claim"]["id"], "compare.adrc-position-error-below-pid");
   EXPECT_EQ(j["claim"]["verdict"], "not-judged");  // 0.1 s: no RMS after 10 s
+}
+
+TEST_F(SimulateCliTest, ComparePidBaselineFollowsTheScenariosInertia) {
+  // inertia_x = 0.003 instead of 0.002: rate kp = ln(9)·I/t_r with the exact-b0 ADRC rise
+  // time t_r (independent of I), so 1.5 times the nominal roll gain, in compare.md and in the
+  // PID run itself (its scenario_toml).
+  ASSERT_EQ(run("simulate --duration 0.1 --compare --no-plots --set vehicle.inertia_x_kg_m2=0.003 "
+                "--out cmp"),
+            0)
+      << read("stderr.txt");
+  const double kp = std::log(9.0) * 0.003 / qc::adrc_rate_rise_times_s()[0];
+  const std::string md = read("cmp/compare.md");
+  EXPECT_NE(md.find("| roll | 1 | 0.1 | " + qc::format_significant(kp, 4) + " | "),
+            std::string::npos)
+      << md;
+  const std::string toml = json("cmp/pid/summary.json")["scenario_toml"];
+  const auto at = toml.find("[pid.roll]");
+  ASSERT_NE(at, std::string::npos);
+  const auto kp_at = toml.find("rate_kp = ", at);
+  EXPECT_NEAR(std::stod(toml.substr(kp_at + 10)), kp, 1e-12 * kp) << toml.substr(at, 120);
+  // alpha1 = 30 on roll: compare.md no longer says the loops are equally fast there.
+  ASSERT_EQ(run("simulate --duration 0.1 --compare --no-plots --set attitude.roll.alpha1=30 "
+                "--out fast"),
+            0)
+      << read("stderr.txt");
+  EXPECT_NE(read("fast/compare.md").find("- roll: the ADRC inner loop is faster"),
+            std::string::npos)
+      << read("fast/compare.md");
 }
 
 TEST_F(SimulateCliTest, DivergingRunExitsOneAndSaysWhy) {
