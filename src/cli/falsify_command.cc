@@ -72,15 +72,19 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
   SearchOptions options;
   if (spec.budget) options.budget = *spec.budget;
   if (spec.seed) options.seed = *spec.seed;
-  options.validate();
   std::vector<FalsifyMethod> methods;
-  if (spec.method == "all") {
-    for (FalsifyMethod m : all_falsify_methods())
-      if (method_applies(m, problem)) methods.push_back(m);
-  } else {
-    const FalsifyMethod m = parse_falsify_method(spec.method);
-    if (!method_applies(m, problem)) throw InvalidInput(method_unsupported_reason(m, problem));
-    methods.push_back(m);
+  try {
+    options.validate();
+    if (spec.method == "all") {
+      for (FalsifyMethod m : all_falsify_methods())
+        if (method_applies(m, problem)) methods.push_back(m);
+    } else {
+      const FalsifyMethod m = parse_falsify_method(spec.method);
+      if (!method_applies(m, problem)) throw InvalidInput(method_unsupported_reason(m, problem));
+      methods.push_back(m);
+    }
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(at_problem_origin(e, spec));  // budget, method: where the file set them
   }
   check_falsify_work(problem, options, methods);
   check_output_folder_writable(a.out, "--out");

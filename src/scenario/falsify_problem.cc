@@ -156,7 +156,28 @@ std::pair<std::string, std::string> split_falsify_setting(const std::string& tex
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
+std::string at_problem_origin(const InvalidInput& e, const FalsifySpec& spec) {
+  const std::string message = e.what();
+  const std::string set_prefix = "--set ";
+  if (message.rfind(set_prefix, 0) == 0) {
+    const auto eq = message.find('=');
+    const auto colon = message.find(": ", eq == std::string::npos ? 0 : eq);
+    if (eq == std::string::npos || colon == std::string::npos) return message;
+    const std::string key = message.substr(set_prefix.size(), eq - set_prefix.size());
+    const auto it = spec.origins.find(key);
+    if (it == spec.origins.end()) return message;
+    return it->second + ": set." + key + " = " + message.substr(eq + 1, colon - eq - 1) +
+           message.substr(colon);
+  }
+  const auto eq = message.find(" = ");
+  if (eq == std::string::npos) return message;
+  const auto it = spec.origins.find(message.substr(0, eq));
+  return it == spec.origins.end() ? message : it->second + ": " + message;
+}
+
+namespace {
+
+FalsifyProblem build_problem(const FalsifySpec& spec) {
   if (spec.system.empty())
     throw InvalidInput("system: missing (allowed: error-system, inner-loop, closed-loop)");
   if (spec.objective.empty()) throw InvalidInput("objective: missing");
@@ -191,6 +212,17 @@ FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
   return p;
 }
 
+}  // namespace
+
+FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
+  try {
+    return build_problem(spec);
+  } catch (const InvalidInput& e) {
+    if (spec.origins.empty()) throw;
+    throw InvalidInput(at_problem_origin(e, spec));
+  }
+}
+
 FalsifySpec load_falsify_problem_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput(path + ": cannot open problem file");
@@ -209,6 +241,7 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
                            describe_toml_type(*n));
       }
       out = *v;
+      s.origins[key] = at(*n);
     }
   };
   for (const auto& [k, node] : tbl) {
@@ -235,6 +268,7 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
       throw InvalidInput(at(*n) + ": budget: expected an integer, got " + describe_toml_type(*n));
     }
     s.budget = long(*v);
+    s.origins["budget"] = at(*n);
   }
   if (const auto* n = tbl.get("seed")) {
     const auto v = n->value_exact<std::int64_t>();
@@ -243,6 +277,7 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
                          (v ? std::to_string(*v) : describe_toml_type(*n)));
     }
     s.seed = std::uint64_t(*v);
+    s.origins["seed"] = at(*n);
   }
   if (const auto* n = tbl.get("set")) {
     const auto* t = n->as_table();
@@ -260,6 +295,7 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
                                ": expected a string \"LO,HI\", got " + describe_toml_type(sn));
           }
           s.settings.emplace_back(kSearchPrefix + std::string(sk.str()), *text2);
+          s.origins[s.settings.back().first] = at(sn);
         }
         continue;
       }
@@ -271,6 +307,7 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
         throw InvalidInput(at_key(k) + ": unknown key 'set." + key +
                            "' (allowed: " + allowed_keys() + ")");
       }
+      s.origins[key] = at(node);
       if (const auto text = node.value_exact<std::string>()) {  // a number as text is read later
         s.settings.emplace_back(key, *text);
         continue;
@@ -289,17 +326,27 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
 
 FalsifySpec merge_falsify_specs(const FalsifySpec& base, const FalsifySpec& over) {
   FalsifySpec m = base;
-  const auto pick = [](std::string& a, const std::string& b) {
-    if (!b.empty()) a = b;
+  // A value the command line gives is no longer the file's: its origin goes.
+  const auto pick = [&m](const char* key, std::string& a, const std::string& b) {
+    if (b.empty()) return;
+    a = b;
+    m.origins.erase(key);
   };
-  pick(m.system, over.system);
-  pick(m.axis, over.axis);
-  pick(m.objective, over.objective);
-  pick(m.disturbance_class, over.disturbance_class);
-  pick(m.method, over.method);
-  pick(m.scenario, over.scenario);
-  if (over.budget) m.budget = over.budget;
-  if (over.seed) m.seed = over.seed;
+  pick("system", m.system, over.system);
+  pick("axis", m.axis, over.axis);
+  pick("objective", m.objective, over.objective);
+  pick("class", m.disturbance_class, over.disturbance_class);
+  pick("method", m.method, over.method);
+  pick("scenario", m.scenario, over.scenario);
+  if (over.budget) {
+    m.budget = over.budget;
+    m.origins.erase("budget");
+  }
+  if (over.seed) {
+    m.seed = over.seed;
+    m.origins.erase("seed");
+  }
+  for (const auto& [key, value] : over.settings) m.origins.erase(key);
   m.settings.insert(m.settings.end(), over.settings.begin(), over.settings.end());
   return m;
 }

@@ -20,6 +20,7 @@
 /// Every error is a qc::InvalidInput naming the key, the value and what is allowed.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,6 +36,9 @@ struct FalsifySpec {
   std::optional<long> budget;
   std::optional<std::uint64_t> seed;
   std::vector<std::pair<std::string, std::string>> settings;  ///< KEY, VALUE in order
+  /// Problem file: "FILE:LINE:COLUMN" of the value of each key it set (system, budget, ... and
+  /// the [set] keys, bound, search.NAME, ...) that the command line did not override.
+  std::map<std::string, std::string> origins;
 };
 
 /// The keys `--set` and the problem file's [set] table accept, with what each sets.
@@ -44,10 +48,16 @@ std::vector<std::pair<std::string, std::string>> falsify_setting_keys();
 std::pair<std::string, std::string> split_falsify_setting(const std::string& text);
 
 /// Builds and validates the problem: the scenario (default "paper-sim") gives the axis's
-/// gains, T and b = 1/I; then the settings apply in order. Throws InvalidInput.
+/// gains, T and b = 1/I; then the settings apply in order. Throws InvalidInput (with the
+/// place in the problem file of the key at fault, at_problem_origin).
 FalsifyProblem build_falsify_problem(const FalsifySpec& spec);
 
-/// Reads a problem file (strict keys). Throws InvalidInput with the file name.
+/// The message of `e` with the place in the problem file that set the key it names: for
+/// "KEY = VALUE: why" and "--set KEY=VALUE: why" (then written "set.KEY = VALUE: why") when
+/// spec.origins has KEY; the message unchanged otherwise.
+std::string at_problem_origin(const InvalidInput& e, const FalsifySpec& spec);
+
+/// Reads a problem file (strict keys). Throws InvalidInput starting with FILE:LINE:COLUMN.
 FalsifySpec load_falsify_problem_file(const std::string& path);
 
 /// `base` with every field that `over` gives replaced (settings appended after base's).

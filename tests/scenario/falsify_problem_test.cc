@@ -123,6 +123,42 @@ TEST(FalsifyProblemSpecTest, ProblemFileErrorsGiveFileLineAndColumn) {
   EXPECT_TRUE(has(m, "f.toml:1:") && has(m, "malformed TOML")) << m;
 }
 
+/// The message of build_falsify_problem for the problem file holding `text`, merged with
+/// `over` (the command line).
+std::string problem_error(const std::string& text, const FalsifySpec& over = {}) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("qc_falsify_value_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "v.toml").string();
+  std::ofstream(path) << text;
+  std::string message;
+  try {
+    build_falsify_problem(merge_falsify_specs(load_falsify_problem_file(path), over));
+  } catch (const InvalidInput& e) {
+    message = e.what();
+  }
+  std::filesystem::remove_all(dir);
+  return message;
+}
+
+TEST(FalsifyProblemSpecTest, ValueErrorsOfTheProblemFileGiveWhereTheFileSetThem) {
+  const std::string head =
+      "system = \"inner-loop\"\nobjective = \"m1\"\nclass = \"sinusoids\"\n[set]\n";
+  // Line 5, column 9: the value of bound.
+  std::string m = problem_error(head + "bound = -2.0\n");
+  EXPECT_NE(m.find("v.toml:5:9: bound = -2: must be"), std::string::npos) << m;
+  m = problem_error(head + "pieces = \"x\"\n");
+  EXPECT_NE(m.find("v.toml:5:10: set.pieces = x: the value must be a number"), std::string::npos)
+      << m;
+  m = problem_error("system = \"inner-lop\"\nobjective = \"m1\"\nclass = \"sinusoids\"\n");
+  EXPECT_NE(m.find("v.toml:1:10: system = inner-lop: unknown system"), std::string::npos) << m;
+  // A value the command line overrides is not the file's: no place in the file.
+  FalsifySpec over;
+  over.settings = {{"bound", "-3"}};
+  m = problem_error(head + "bound = 2.0\n", over);
+  EXPECT_EQ(m.rfind("bound = -3: must be", 0), 0u) << m;
+}
+
 TEST(FalsifyProblemSpecTest, ClosedLoopTextSettingsFromTheCommandLineAndTheProblemFile) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("qc_falsify_closed_" + std::to_string(::getpid()));
