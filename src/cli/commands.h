@@ -51,16 +51,17 @@ void add_threads_option(CLI::App* sub, std::string& text);
 
 /// Throws InvalidInput when this process was started by an MPI launcher with more than one
 /// process (mpirun -n K with K > 1: OpenMPI's OMPI_COMM_WORLD_SIZE or Hydra's PMI_SIZE above
-/// 1, the test gain-region's build without MPI makes, certify/mpi_exchange.h): `command` does
-/// not share work between processes, so the K copies would each run the whole job and write
-/// the same files. Called before anything is read.
+/// 1, the variables gain-region's build without MPI checks, certify/mpi_exchange.cc):
+/// `command` does not share work between processes, so the K copies would each run the whole
+/// job and write the same files. Called before anything is read.
 void refuse_mpi_launch(const std::string& command);
 
 /// check_output_folder (report/output_folder.h), then a probe of what the permission bits do
 /// not tell (root passes access() everywhere, and /proc or a read-only mount refuse mkdir
 /// whatever the bits say): creates and at once removes a folder where the run will create
 /// its first one, or inside `dir` when it exists. Throws InvalidInput ("<option> = '<dir>':
-/// cannot be created in '<ancestor>' (<reason>)") when that fails. Leaves nothing behind.
+/// cannot be created in '<ancestor>' (<reason>)", or "...: the folder cannot be written
+/// (<reason>)" for an existing `dir`) when that fails. Leaves nothing behind.
 void check_output_folder_writable(const std::string& dir, const std::string& option = "--out");
 
 /// A progress bar on stderr, "COMMAND: STAGE [####......]  40%", called with (stage, fraction);
