@@ -58,6 +58,7 @@ std::string method_best_text(const MethodResult& m) {
 }
 
 int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
+  refuse_mpi_launch("falsify");
   // Everything is parsed and validated before anything is written.
   FalsifySpec given = a.spec;
   for (const auto& s : a.sets) given.settings.push_back(split_falsify_setting(s));
@@ -71,18 +72,22 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
   SearchOptions options;
   if (spec.budget) options.budget = *spec.budget;
   if (spec.seed) options.seed = *spec.seed;
-  options.validate();
   std::vector<FalsifyMethod> methods;
-  if (spec.method == "all") {
-    for (FalsifyMethod m : all_falsify_methods())
-      if (method_applies(m, problem)) methods.push_back(m);
-  } else {
-    const FalsifyMethod m = parse_falsify_method(spec.method);
-    if (!method_applies(m, problem)) throw InvalidInput(method_unsupported_reason(m, problem));
-    methods.push_back(m);
+  try {
+    options.validate();
+    if (spec.method == "all") {
+      for (FalsifyMethod m : all_falsify_methods())
+        if (method_applies(m, problem)) methods.push_back(m);
+    } else {
+      const FalsifyMethod m = parse_falsify_method(spec.method);
+      if (!method_applies(m, problem)) throw InvalidInput(method_unsupported_reason(m, problem));
+      methods.push_back(m);
+    }
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(at_problem_origin(e, spec));  // budget, method: where the file set them
   }
   check_falsify_work(problem, options, methods);
-  check_output_folder(a.out, "--out");
+  check_output_folder_writable(a.out, "--out");
   const FalsifyResult result = run_falsify(problem, methods, options);
   FalsifyReportInput in{&problem, &options, spec.method,
                         replay_command(spec, options.budget, options.seed, a.out), ""};
@@ -126,6 +131,10 @@ void register_falsify(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<FalsifyArgs>();
   auto* sub = app.add_subcommand(
       "falsify", "Search for the worst disturbance of a class (NLopt, Ipopt, random sampling)");
+  sub->footer(
+      "Exit status: 0 no counterexample was found within the budget; 1 a counterexample was "
+      "found (a finding); 2 bad input (nothing is written); 3 no method produced a value (no "
+      "verdict) or an I/O or internal failure; 130 / 143 stopped by SIGINT / SIGTERM.");
   sub->add_option("--system", args->spec.system, "error-system | inner-loop | closed-loop");
   sub->add_option("--axis", args->spec.axis, "x|y|z (error-system), roll|pitch|yaw (inner-loop)");
   sub->add_option("--objective", args->spec.objective,

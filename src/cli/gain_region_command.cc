@@ -39,7 +39,7 @@ struct GainRegionArgs {
   std::string preset;
   std::vector<std::string> sets;
   std::string out = "out/gain-region";
-  int threads = 0;
+  std::string threads = "0";  ///< --threads, parsed by parse_threads
   bool no_maps = false;
   bool recheck = false;
   double checkpoint_interval_s = 5.0;
@@ -117,12 +117,13 @@ int run_gain_region_command(const GainRegionArgs& a) {
   }
   GainRegionOptions options = a.config.empty() ? gain_region_preset(a.preset, a.sets)
                                                : load_gain_region_config(a.config, a.sets);
-  options.threads = a.threads;
+  const int threads = parse_threads(a.threads);
+  options.threads = threads;
   options.recheck = a.recheck;
   options.validate();
   require(std::isfinite(a.checkpoint_interval_s) && a.checkpoint_interval_s >= 0.0,
           "--checkpoint-interval-s", a.checkpoint_interval_s, ">= 0 (0: after every chunk)");
-  check_output_folder(a.out, "--out");
+  check_output_folder_writable(a.out, "--out");
   const std::string hash = gain_region_config_hash(options);
   // A checkpoint of another configuration is refused here, before anything is written.
   std::optional<GainRegionState> resume;
@@ -130,7 +131,7 @@ int run_gain_region_command(const GainRegionArgs& a) {
 
   const std::unique_ptr<MpiExchange> mpi = MpiExchange::start_if_launched();
   const bool writer = mpi == nullptr || mpi->rank() == 0;  // rank 0 writes and prints
-  if (mpi != nullptr && a.threads == 0) {
+  if (mpi != nullptr && threads == 0) {
     // Share this machine's cores between its ranks (the result does not depend on it).
     const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
     options.threads = std::max(1, cores / std::max(1, mpi->local_size()));
@@ -283,14 +284,19 @@ void register_gain_region(CLI::App& app, int& exit_code) {
       "gain-region",
       "Certified gain regions: decide conditions (ESO stability, saturation, V1 decrease, ...) "
       "over boxes of gains by interval branch and bound");
+  sub->footer(
+      "Exit status: 0 the reference point (the paper's unless overridden) is not falsified "
+      "under any condition; 1 it is falsified under some condition (a finding); 2 bad input "
+      "(nothing is written); 3 the MPFI recheck disagrees with a certificate, or an I/O or "
+      "internal failure; 130 / 143 stopped by SIGINT / SIGTERM (after writing the checkpoint "
+      "the same command resumes from).");
   sub->add_option("--config", args->config, "TOML configuration (scenario/gain_region_toml.h)");
-  sub->add_option("--preset", args->preset,
-                  "built-in configuration: eso-gains, eso-delta-T, position-gains, alpha1-m1, "
-                  "v1-ultimate-bound");
+  std::string presets;
+  for (const auto& n : gain_region_preset_names()) presets += (presets.empty() ? "" : ", ") + n;
+  sub->add_option("--preset", args->preset, "built-in configuration: " + presets);
   sub->add_option("--set", args->sets, "override one config key: KEY=VALUE (repeatable)");
   sub->add_option("--out", args->out, "output folder")->capture_default_str();
-  sub->add_option("--threads", args->threads, "worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(sub, args->threads);
   sub->add_flag("--no-maps", args->no_maps, "skip the gnuplot maps");
   sub->add_flag("--recheck", args->recheck,
                 "re-evaluate every certified box with MPFI (113 bits); exit 3 on disagreement");

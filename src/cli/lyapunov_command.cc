@@ -47,7 +47,7 @@ struct LyapunovCli {
   double zeta0 = kDefaultZeta0;
   double accel_perturbation = 0.0;
   double ideal_attitude_tolerance = kDefaultIdealAttitudeTolerance;
-  int threads = 0;
+  std::string threads = "0";  ///< --threads, parsed by parse_threads
   bool worst_case = false;
   std::string worst_case_method = "direct-l";
   long worst_case_budget = 200;
@@ -77,6 +77,24 @@ void check_total_work(const LyapunovCheckOptions& o, const Scenario& sc) {
               "samples x closed horizon) / T; about 10 minutes on 2 cores)");
 }
 
+/// The methods --worst-case-method accepts, "random | isres | ...": one search per axis and
+/// objective (falsify's "all" has no meaning here: find_worst_case_omegas runs one method).
+std::string worst_case_methods(const char* separator) {
+  std::string s;
+  for (FalsifyMethod m : all_falsify_methods())
+    s += (s.empty() ? "" : separator) + std::string(to_string(m));
+  return s;
+}
+
+/// Throws InvalidInput naming --worst-case-method, its value and the methods allowed.
+void check_worst_case_method(const std::string& method) {
+  for (FalsifyMethod m : all_falsify_methods()) {
+    if (method == to_string(m)) return;
+  }
+  throw InvalidInput("--worst-case-method = " + method + ": must be one of " +
+                     worst_case_methods(", ") + " (one method per search)");
+}
+
 LyapunovCheckOptions to_options(const LyapunovCli& c) {
   LyapunovCheckOptions o;
   o.samples = c.samples;
@@ -100,11 +118,11 @@ LyapunovCheckOptions to_options(const LyapunovCli& c) {
   o.zeta0 = c.zeta0;
   o.accel_perturbation = c.accel_perturbation;
   o.ideal_attitude_tolerance = c.ideal_attitude_tolerance;
-  o.threads = c.threads;
+  o.threads = parse_threads(c.threads);
   o.worst_case.enabled = c.worst_case;
   o.worst_case.method = c.worst_case_method;
   o.worst_case.budget = c.worst_case_budget;
-  if (c.worst_case) parse_falsify_method(c.worst_case_method);  // bad input before any work
+  check_worst_case_method(c.worst_case_method);  // bad input before any work
   for (const auto& b : c.boxes) o.boxes.set_from_spec(b);
   o.validate();
   return o;
@@ -161,21 +179,20 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
                   "thm1.ideal-attitude holds approximately while max |a - tau| <= this fraction "
                   "of the saturation bound (m+n)pi/2")
       ->capture_default_str();
-  sub->add_option("--threads", cli->threads, "worker threads (0: all cores)")
-      ->capture_default_str();
+  add_threads_option(sub, cli->threads);
   sub->add_flag("--worst-case", cli->worst_case,
                 "add, per attitude axis, the omega of the ideal inner loop's own class that a "
                 "search finds worst for M1 and for |zeta|/zeta0* (falsify, inner-loop, "
                 "sinusoids) to the Theorem 2 entries");
   sub->add_option("--worst-case-method", cli->worst_case_method,
-                  "falsify method of --worst-case (random | isres | crs2 | direct-l | mlsl | "
-                  "multistart | ipopt)")
+                  "falsify method of --worst-case (" + worst_case_methods(" | ") + ")")
       ->capture_default_str();
   sub->add_option("--worst-case-budget", cli->worst_case_budget,
                   "simulations per axis and objective of --worst-case")
       ->capture_default_str();
   sub->add_flag("--no-plots", cli->no_plots, "write no PNG plots");
   sub->callback([cli, sub, &exit_code] {
+    refuse_mpi_launch("lyapunov-check");
     cli->horizon_given = sub->count("--horizon") > 0;
     cli->replay_given = sub->count("--replay") > 0;
     // Validate everything before anything is written.
@@ -183,7 +200,7 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
     const Scenario scenario = load_scenario(cli->scenario, cli->sets);
     check_total_work(options, scenario);
     const fs::path dir(cli->out);
-    check_output_folder(dir, "--out");
+    check_output_folder_writable(cli->out, "--out");
     if (options.worst_case.enabled) {
       // Deterministic (seeded): a replay repeats the searches and finds the same trajectories.
       const auto found = find_worst_case_omegas(scenario, options);

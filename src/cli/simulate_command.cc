@@ -72,6 +72,7 @@ RunReport write_one(const Scenario& s, const SimulationResult& result,
 }
 
 void run_simulate(const SimulateArgs& args, int& exit_code) {
+  refuse_mpi_launch("simulate");
   // Everything is loaded and validated before anything is computed or written.
   Scenario scenario = load_scenario(args.scenario, args.overrides);
   if (args.duration_s) {
@@ -83,6 +84,11 @@ void run_simulate(const SimulateArgs& args, int& exit_code) {
       throw InvalidInput("--duration " + format_number(*args.duration_s) + ": " + e.what());
     }
   }
+  // The PID baseline follows the vehicle's inertia per axis (an axis the scenario tuned itself
+  // keeps its gains).
+  if (args.compare || scenario.controller == AttitudeControllerKind::kPid) {
+    scenario.pid = pid_baseline_for(scenario);
+  }
   scenario.validate();
   std::optional<DisturbanceSeries> added;
   if (!args.disturbance_file.empty()) {
@@ -90,7 +96,7 @@ void run_simulate(const SimulateArgs& args, int& exit_code) {
   }
   const DisturbanceSeries* added_ptr = added ? &*added : nullptr;
   const std::filesystem::path out(args.out_dir);
-  check_output_folder(out, "--out");
+  check_output_folder_writable(args.out_dir, "--out");
   double computation_s = 0.0;
   if (!args.compare) {
     const SimulationResult result = run_one(scenario, added_ptr, computation_s);

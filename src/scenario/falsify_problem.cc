@@ -6,11 +6,14 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/format.h"
 #include "scenario/scenario_toml.h"
+#include "scenario/toml_reader.h"
 
 namespace qc {
 
@@ -153,7 +156,28 @@ std::pair<std::string, std::string> split_falsify_setting(const std::string& tex
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
+std::string at_problem_origin(const InvalidInput& e, const FalsifySpec& spec) {
+  const std::string message = e.what();
+  const std::string set_prefix = "--set ";
+  if (message.rfind(set_prefix, 0) == 0) {
+    const auto eq = message.find('=');
+    const auto colon = message.find(": ", eq == std::string::npos ? 0 : eq);
+    if (eq == std::string::npos || colon == std::string::npos) return message;
+    const std::string key = message.substr(set_prefix.size(), eq - set_prefix.size());
+    const auto it = spec.origins.find(key);
+    if (it == spec.origins.end()) return message;
+    return it->second + ": set." + key + " = " + message.substr(eq + 1, colon - eq - 1) +
+           message.substr(colon);
+  }
+  const auto eq = message.find(" = ");
+  if (eq == std::string::npos) return message;
+  const auto it = spec.origins.find(message.substr(0, eq));
+  return it == spec.origins.end() ? message : it->second + ": " + message;
+}
+
+namespace {
+
+FalsifyProblem build_problem(const FalsifySpec& spec) {
   if (spec.system.empty())
     throw InvalidInput("system: missing (allowed: error-system, inner-loop, closed-loop)");
   if (spec.objective.empty()) throw InvalidInput("objective: missing");
@@ -188,19 +212,36 @@ FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
   return p;
 }
 
-FalsifySpec load_falsify_problem_file(const std::string& path) {
-  toml::table tbl;
+}  // namespace
+
+FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
   try {
-    tbl = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InvalidInput(path + ": " + std::string(e.description()));
+    return build_problem(spec);
+  } catch (const InvalidInput& e) {
+    if (spec.origins.empty()) throw;
+    throw InvalidInput(at_problem_origin(e, spec));
   }
+}
+
+FalsifySpec load_falsify_problem_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput(path + ": cannot open problem file");
+  std::ostringstream content;
+  content << in.rdbuf();
+  const toml::table tbl = parse_toml(content.str(), path);
+  // Every message starts with the file, line and column of the key or value it is about.
+  const auto at = [&path](const toml::node& n) { return toml_location(path, n.source()); };
+  const auto at_key = [&path](const toml::key& k) { return toml_location(path, k.source()); };
   FalsifySpec s;
   const auto str = [&](const char* key, std::string& out) {
     if (const auto* n = tbl.get(key)) {
-      const auto v = n->value<std::string>();
-      if (!v) throw InvalidInput(path + ": " + key + " must be a string");
+      const auto v = n->value_exact<std::string>();
+      if (!v) {
+        throw InvalidInput(at(*n) + ": " + key + ": expected a string, got " +
+                           describe_toml_type(*n));
+      }
       out = *v;
+      s.origins[key] = at(*n);
     }
   };
   for (const auto& [k, node] : tbl) {
@@ -209,8 +250,8 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
     bool known = false;
     for (const char* kk : kKeys) known = known || k.str() == kk;
     if (!known) {
-      throw InvalidInput(path + ": unknown key " + std::string(k.str()) +
-                         " (allowed: system, axis, objective, class, method, budget, seed, "
+      throw InvalidInput(at_key(k) + ": unknown key '" + std::string(k.str()) +
+                         "' (allowed: system, axis, objective, class, method, budget, seed, "
                          "scenario, [set])");
     }
     (void)node;
@@ -222,38 +263,62 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
   str("method", s.method);
   str("scenario", s.scenario);
   if (const auto* n = tbl.get("budget")) {
-    const auto v = n->value<std::int64_t>();
-    if (!v) throw InvalidInput(path + ": budget must be an integer");
+    const auto v = n->value_exact<std::int64_t>();
+    if (!v) {
+      throw InvalidInput(at(*n) + ": budget: expected an integer, got " + describe_toml_type(*n));
+    }
     s.budget = long(*v);
+    s.origins["budget"] = at(*n);
   }
   if (const auto* n = tbl.get("seed")) {
-    const auto v = n->value<std::int64_t>();
-    if (!v || *v < 0) throw InvalidInput(path + ": seed must be a non-negative integer");
+    const auto v = n->value_exact<std::int64_t>();
+    if (!v || *v < 0) {
+      throw InvalidInput(at(*n) + ": seed: expected a non-negative integer, got " +
+                         (v ? std::to_string(*v) : describe_toml_type(*n)));
+    }
     s.seed = std::uint64_t(*v);
+    s.origins["seed"] = at(*n);
   }
   if (const auto* n = tbl.get("set")) {
     const auto* t = n->as_table();
-    if (t == nullptr) throw InvalidInput(path + ": set must be a table");
+    if (t == nullptr) {
+      throw InvalidInput(at(*n) + ": set: expected a table, got " + describe_toml_type(*n));
+    }
     for (const auto& [k, node] : *t) {
+      const std::string key(k.str());
       // channels, spec and search.NAME are text (search.NAME = "LO,HI"); the rest numbers.
-      if (const auto text = node.value_exact<std::string>()) {
-        s.settings.emplace_back(std::string(k.str()), *text);
-        continue;
-      }
-      if (const auto* sub = node.as_table(); sub != nullptr && k.str() == "search") {
+      if (const auto* sub = node.as_table(); sub != nullptr && key == "search") {
         for (const auto& [sk, sn] : *sub) {
           const auto text2 = sn.value_exact<std::string>();
           if (!text2) {
-            throw InvalidInput(path + ": set.search." + std::string(sk.str()) +
-                               " must be a string \"LO,HI\"");
+            throw InvalidInput(at(sn) + ": set.search." + std::string(sk.str()) +
+                               ": expected a string \"LO,HI\", got " + describe_toml_type(sn));
           }
-          s.settings.emplace_back("search." + std::string(sk.str()), *text2);
+          s.settings.emplace_back(kSearchPrefix + std::string(sk.str()), *text2);
+          s.origins[s.settings.back().first] = at(sn);
         }
         continue;
       }
-      const auto v = node.value<double>();
-      if (!v) throw InvalidInput(path + ": set." + std::string(k.str()) + " must be a number");
-      s.settings.emplace_back(std::string(k.str()), format_number(*v));
+      const bool text_key = key == kChannelsKey || key == kSpecKey;
+      const auto& keys = setting_table();
+      const bool number_key = std::any_of(keys.begin(), keys.end(),
+                                          [&](const SettingKey& sk) { return key == sk.key; });
+      if (!text_key && !number_key && key.rfind(kSearchPrefix, 0) != 0) {
+        throw InvalidInput(at_key(k) + ": unknown key 'set." + key +
+                           "' (allowed: " + allowed_keys() + ")");
+      }
+      s.origins[key] = at(node);
+      if (const auto text = node.value_exact<std::string>()) {  // a number as text is read later
+        s.settings.emplace_back(key, *text);
+        continue;
+      }
+      const auto v = toml_number(node);
+      if (!v || !number_key) {
+        throw InvalidInput(at(node) + ": set." + key + ": expected " +
+                           (number_key ? "a number" : "a string") + ", got " +
+                           describe_toml_type(node));
+      }
+      s.settings.emplace_back(key, format_number(*v));
     }
   }
   return s;
@@ -261,17 +326,27 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
 
 FalsifySpec merge_falsify_specs(const FalsifySpec& base, const FalsifySpec& over) {
   FalsifySpec m = base;
-  const auto pick = [](std::string& a, const std::string& b) {
-    if (!b.empty()) a = b;
+  // A value the command line gives is no longer the file's: its origin goes.
+  const auto pick = [&m](const char* key, std::string& a, const std::string& b) {
+    if (b.empty()) return;
+    a = b;
+    m.origins.erase(key);
   };
-  pick(m.system, over.system);
-  pick(m.axis, over.axis);
-  pick(m.objective, over.objective);
-  pick(m.disturbance_class, over.disturbance_class);
-  pick(m.method, over.method);
-  pick(m.scenario, over.scenario);
-  if (over.budget) m.budget = over.budget;
-  if (over.seed) m.seed = over.seed;
+  pick("system", m.system, over.system);
+  pick("axis", m.axis, over.axis);
+  pick("objective", m.objective, over.objective);
+  pick("class", m.disturbance_class, over.disturbance_class);
+  pick("method", m.method, over.method);
+  pick("scenario", m.scenario, over.scenario);
+  if (over.budget) {
+    m.budget = over.budget;
+    m.origins.erase("budget");
+  }
+  if (over.seed) {
+    m.seed = over.seed;
+    m.origins.erase("seed");
+  }
+  for (const auto& [key, value] : over.settings) m.origins.erase(key);
   m.settings.insert(m.settings.end(), over.settings.begin(), over.settings.end());
   return m;
 }

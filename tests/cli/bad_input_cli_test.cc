@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -73,6 +74,102 @@ TEST_F(BadInputCliTest, OutInAFolderThatCannotBeWrittenIsRejected) {
   fs::permissions(dir_ / "ro", fs::perms::owner_read | fs::perms::owner_exec);
   expect_bad("simulate --duration 0.01 --out ro/run", "cannot be created in", 1);
   expect_bad("simulate --duration 0.01 --out ro", "cannot be written", 1);
+}
+
+TEST_F(BadInputCliTest, OutWherePermissionsAllowButMkdirFailsIsRejectedForEverySubcommand) {
+  // /proc refuses mkdir (ENOENT) whatever its permission bits say, and root passes access()
+  // there: only trying tells. Each subcommand exits 2 before computing, writes nothing.
+  if (!fs::is_directory("/proc/self")) GTEST_SKIP() << "no /proc here";
+  const std::string cannot = "--out = '/proc/qc-x': cannot be created in '/proc' (";
+  expect_bad("simulate --duration 0.01 --no-plots --out /proc/qc-x", cannot);
+  expect_bad("estimator-bench --quick --no-plots --out /proc/qc-x", cannot);
+  expect_bad("lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots --out /proc/qc-x",
+             cannot);
+  expect_bad(
+      "falsify --system error-system --objective peak-position-error --class "
+      "piecewise-constant --method random --budget 2 --no-plots --out /proc/qc-x",
+      cannot);
+  expect_bad("gain-region --preset eso-gains --no-maps --out /proc/qc-x", cannot);
+  expect_bad("simulate --duration 0.01 --no-plots --out /proc/qc-x/a/b",
+             "--out = '/proc/qc-x/a/b': cannot be created in '/proc' (");
+  // An existing folder that refuses new entries.
+  expect_bad("simulate --duration 0.01 --no-plots --out /proc",
+             "--out = '/proc': the folder cannot be written (");
+  EXPECT_FALSE(fs::exists("/proc/qc-x"));
+}
+
+TEST_F(BadInputCliTest, ThreadsOutsideTheirRangeAreRejectedWithTheRangeReadable) {
+  const std::string range = ": must be an integer in [0, 1024] (0: all cores";
+  for (const std::string cmd : {"lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots",
+                                "gain-region --preset eso-gains --no-maps"}) {
+    expect_bad(cmd + " --threads -1 --out run", "--threads = -1" + range);
+    // The message is one short line: no 309-digit bound of a double.
+    EXPECT_LT(err().size(), 200u) << err();
+    expect_bad(cmd + " --threads 1025 --out run", "--threads = 1025" + range);
+    expect_bad(cmd + " --threads 99999999999 --out run", "--threads = 99999999999" + range);
+    expect_bad(cmd + " --threads 2.5 --out run", "--threads = 2.5" + range);
+  }
+}
+
+TEST_F(BadInputCliTest, SubcommandsWithoutMpiRefuseSeveralMpiProcesses) {
+  // What mpirun -n 2 sets in each process (OpenMPI; Hydra sets PMI_SIZE): every copy would
+  // run the whole job into the same folder. gain-region shares the work (or, built without
+  // MPI, refuses by its own test); the others refuse before reading anything.
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    ::setenv(var, "2", 1);
+    const std::string why = "started by mpirun with 2 processes, but ";
+    expect_bad("simulate --duration 0.01 --no-plots --out run", "simulate: " + why);
+    expect_bad("lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots --out run",
+               "lyapunov-check: " + why);
+    expect_bad("estimator-bench --quick --no-plots --out run", "estimator-bench: " + why);
+    expect_bad(
+        "falsify --system error-system --objective peak-position-error --class "
+        "piecewise-constant --method random --budget 2 --no-plots --out run",
+        "falsify: " + why);
+    ::unsetenv(var);
+  }
+  // One process under mpirun -n 1 is an ordinary run.
+  ::setenv("OMPI_COMM_WORLD_SIZE", "1", 1);
+  EXPECT_EQ(run("simulate --duration 0.01 --no-plots --out run"), 0) << err();
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+}
+
+TEST_F(BadInputCliTest, ParseErrorsOfCli11AreBadInputWithThePrefix) {
+  // Each of CLI11's own errors: stderr starts with the program's prefix, exit status 2.
+  const auto expect_parse_error = [this](const std::string& args, const std::string& needle) {
+    expect_bad(args, needle);
+    EXPECT_EQ(err().rfind("quadcert: error: ", 0), 0u) << args << "\n" << err();
+  };
+  expect_parse_error("simulate --bogus --out run", "--bogus");
+  expect_parse_error("simulate --duration", "--duration");
+  expect_parse_error("simulate --duration abc --out run", "abc");
+  expect_parse_error("lyapunov-check --samples many --out run", "many");
+  expect_parse_error("", "subcommand");
+  expect_parse_error("no-such-command", "no-such-command");
+  expect_parse_error("gain-region --preset eso-gains --out run extra", "extra");
+  // --help and --version are no errors.
+  EXPECT_EQ(run("--help"), 0) << err();
+  EXPECT_EQ(run("simulate --help"), 0) << err();
+  EXPECT_EQ(run("--version"), 0) << err();
+}
+
+TEST_F(BadInputCliTest, WorstCaseMethodMessageListsExactlyTheMethodsAccepted) {
+  // find_worst_case_omegas runs one method per search: falsify's "all" is not accepted, and
+  // the message must not offer it.
+  const std::string cmd = "lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots --out run";
+  expect_bad(cmd + " --worst-case --worst-case-method all",
+             "--worst-case-method = all: must be one of random, isres, crs2, direct-l, mlsl, "
+             "multistart, ipopt (one method per search)");
+  EXPECT_EQ(err().find("ipopt, all"), std::string::npos) << err();
+  expect_bad(cmd + " --worst-case --worst-case-method nelder", "--worst-case-method = nelder");
+  // Each method the message lists is accepted by the option (checked without running a
+  // search: a bad --out after it is what stops the run).
+  std::ofstream(dir_ / "file") << "x\n";
+  for (const std::string m :
+       {"random", "isres", "crs2", "direct-l", "mlsl", "multistart", "ipopt"}) {
+    expect_bad("lyapunov-check --worst-case --worst-case-method " + m + " --out file",
+               "exists and is not a folder", 1);
+  }
 }
 
 TEST_F(BadInputCliTest, NegativeOrNonDecimalSeedIsRejected) {

@@ -85,6 +85,80 @@ TEST(FalsifyProblemSpecTest, ProblemFileHasStrictKeysAndCommandLineOverridesIt) 
   std::filesystem::remove_all(dir);
 }
 
+/// The message of load_falsify_problem_file for a file holding `text`.
+std::string problem_file_error(const std::string& name, const std::string& text) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("qc_falsify_where_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  std::string message;
+  try {
+    load_falsify_problem_file(path);
+  } catch (const InvalidInput& e) {
+    message = e.what();
+  }
+  std::filesystem::remove_all(dir);
+  return message;
+}
+
+TEST(FalsifyProblemSpecTest, ProblemFileErrorsGiveFileLineAndColumn) {
+  // Line and column (1-based) of the key or value, as the scenario and gain-region readers
+  // give them: "bugdet" starts at line 2, column 3; "bonud" at line 3, column 1; the string
+  // budget's value at line 2, column 10.
+  const auto has = [](const std::string& message, const std::string& needle) {
+    return message.find(needle) != std::string::npos;
+  };
+  std::string m = problem_file_error("a.toml", "system = \"inner-loop\"\n  bugdet = 20\n");
+  EXPECT_TRUE(has(m, "a.toml:2:3: unknown key 'bugdet' (allowed: system, ")) << m;
+  m = problem_file_error("b.toml", "system = \"inner-loop\"\n[set]\nbonud = 2.0\n");
+  EXPECT_TRUE(has(m, "b.toml:3:1: unknown key 'set.bonud' (allowed: bound, ")) << m;
+  m = problem_file_error("c.toml", "system = 3\n");
+  EXPECT_TRUE(has(m, "c.toml:1:10: system: expected a string, got an integer")) << m;
+  m = problem_file_error("d.toml", "system = \"inner-loop\"\nbudget = \"20\"\n");
+  EXPECT_TRUE(has(m, "d.toml:2:10: budget: expected an integer, got a string")) << m;
+  m = problem_file_error("e.toml", "system = \"inner-loop\"\n[set]\nchannels = 1\n");
+  EXPECT_TRUE(has(m, "e.toml:3:12: set.channels: expected a string, got an integer")) << m;
+  m = problem_file_error("f.toml", "system = \"inner-loop\nbudget = 1\n");
+  EXPECT_TRUE(has(m, "f.toml:1:") && has(m, "malformed TOML")) << m;
+}
+
+/// The message of build_falsify_problem for the problem file holding `text`, merged with
+/// `over` (the command line).
+std::string problem_error(const std::string& text, const FalsifySpec& over = {}) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("qc_falsify_value_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "v.toml").string();
+  std::ofstream(path) << text;
+  std::string message;
+  try {
+    build_falsify_problem(merge_falsify_specs(load_falsify_problem_file(path), over));
+  } catch (const InvalidInput& e) {
+    message = e.what();
+  }
+  std::filesystem::remove_all(dir);
+  return message;
+}
+
+TEST(FalsifyProblemSpecTest, ValueErrorsOfTheProblemFileGiveWhereTheFileSetThem) {
+  const std::string head =
+      "system = \"inner-loop\"\nobjective = \"m1\"\nclass = \"sinusoids\"\n[set]\n";
+  // Line 5, column 9: the value of bound.
+  std::string m = problem_error(head + "bound = -2.0\n");
+  EXPECT_NE(m.find("v.toml:5:9: bound = -2: must be"), std::string::npos) << m;
+  m = problem_error(head + "pieces = \"x\"\n");
+  EXPECT_NE(m.find("v.toml:5:10: set.pieces = x: the value must be a number"), std::string::npos)
+      << m;
+  m = problem_error("system = \"inner-lop\"\nobjective = \"m1\"\nclass = \"sinusoids\"\n");
+  EXPECT_NE(m.find("v.toml:1:10: system = inner-lop: unknown system"), std::string::npos) << m;
+  // A value the command line overrides is not the file's: no place in the file.
+  FalsifySpec over;
+  over.settings = {{"bound", "-3"}};
+  m = problem_error(head + "bound = 2.0\n", over);
+  EXPECT_EQ(m.rfind("bound = -3: must be", 0), 0u) << m;
+}
+
 TEST(FalsifyProblemSpecTest, ClosedLoopTextSettingsFromTheCommandLineAndTheProblemFile) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("qc_falsify_closed_" + std::to_string(::getpid()));
