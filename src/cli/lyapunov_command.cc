@@ -49,6 +49,7 @@ struct LyapunovCli {
   double ideal_attitude_tolerance = kDefaultIdealAttitudeTolerance;
   std::string threads = "0";  ///< --threads, parsed by parse_threads
   bool worst_case = false;
+  bool no_invariant = false;
   std::string worst_case_method = "direct-l";
   long worst_case_budget = 200;
 };
@@ -120,6 +121,7 @@ LyapunovCheckOptions to_options(const LyapunovCli& c) {
   o.ideal_attitude_tolerance = c.ideal_attitude_tolerance;
   o.threads = parse_threads(c.threads);
   o.worst_case.enabled = c.worst_case;
+  o.certify_invariant = !c.no_invariant;
   o.worst_case.method = c.worst_case_method;
   o.worst_case.budget = c.worst_case_budget;
   check_worst_case_method(c.worst_case_method);  // bad input before any work
@@ -190,6 +192,9 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
   sub->add_option("--worst-case-budget", cli->worst_case_budget,
                   "simulations per axis and objective of --worst-case")
       ->capture_default_str();
+  sub->add_flag("--no-invariant", cli->no_invariant,
+                "skip thm2.sampled-loop-bound (the certified invariant set of each axis's "
+                "sampled loop, a few seconds)");
   sub->add_flag("--no-plots", cli->no_plots, "write no PNG plots");
   sub->callback([cli, sub, &exit_code] {
     refuse_mpi_launch("lyapunov-check");

@@ -104,6 +104,7 @@ void InnerReduce::add(const InnerLoopStats& s) {
   v3dot_closed.merge(s.v3dot_closed_outside);
   e1.merge(s.e1_max);
   e2.merge(s.e2_max);
+  zeta.merge(s.zeta_max);
   finite = finite && s.finite;
   growing = growing || s.eso_growing;
 }
@@ -335,6 +336,94 @@ void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::
     c.plot_trajectory = r.e2.trajectory;
     out.push_back(c);
   }
+}
+
+ClaimEntry sampled_loop_bound_claim(const InnerLoopInvariantResult& cert,
+                                    const InnerLoopInvariantOptions& co, const InnerReduce& r,
+                                    const std::string& axis, const WorstCaseSummary* worst_case) {
+  ClaimEntry c =
+      entry("thm2.sampled-loop-bound", "ideal-inner-loop", axis, r.trajectories, r.samples);
+  c.kind = "certificate";
+  c.statement =
+      "Theorem 2's conclusion for the loop as it runs (forward-Euler ESO, NLSEF on the sampled "
+      "estimates, torque held over T = " +
+      format_number(co.sample_period_s) +
+      " s, b = b0): the errors are ultimately bounded for every "
+      "|omega| <= " +
+      format_number(co.omega_bound) +
+      " rad/s^3 and |v'| <= " + format_significant(co.v_dot_bound, 6) +
+      " rad/s^2 (a certified invariant set, invariant/inner_loop_invariant.h)";
+  const char* names[3] = {"zeta_rad_s", "e1_rad_s", "e2_rad_s2"};
+  nlohmann::json certified = nlohmann::json::object(), invariant = nlohmann::json::object(),
+                 basin = nlohmann::json::object();
+  for (int i = 0; i < 3; ++i) {
+    certified[names[i]] = cert.ultimate_bounds[i];
+    invariant[names[i]] = cert.invariant_bounds[i];
+    basin[names[i]] = cert.basin_half_widths[i];
+  }
+  c.values["omega_bound_rad_s3"] = co.omega_bound;
+  c.values["v_dot_bound_rad_s2"] = co.v_dot_bound;
+  c.values["sample_period_s"] = co.sample_period_s;
+  c.values["certificate_reason"] = cert.reason;
+  c.values["spectral_radius_of_linear_part"] = cert.spectral_radius;
+  if (cert.verdict == Verdict::kCertified) {
+    c.values["certified_ultimate_bounds"] = certified;
+    c.values["certified_after_samples"] = cert.ultimate_samples;
+    c.values["invariant_set_bounds"] = invariant;
+    c.values["basin_half_widths"] = basin;
+    c.values["basin_enters_set_after_samples"] = cert.basin_samples;
+  }
+  const auto observed = [&](const InnerReduce& red) {
+    nlohmann::json j = nlohmann::json::object();
+    j[names[0]] = red.zeta.has() ? red.zeta.key : kNaN;
+    j[names[1]] = red.e1.has() ? red.e1.key : kNaN;
+    j[names[2]] = red.e2.has() ? red.e2.key : kNaN;
+    return j;
+  };
+  c.values["largest_after_settle"] = observed(r);
+  if (worst_case != nullptr && worst_case->search != nullptr) {
+    c.values["largest_after_settle_searched"] = observed(*worst_case->search);
+  }
+  c.values["certificate_wall_time_s"] = cert.wall_time_s;
+  Judgement j;
+  j.verdict = cert.verdict;
+  if (cert.verdict == Verdict::kCertified) {
+    j.value = cert.ultimate_bounds[0];
+    if (r.zeta.has() && r.zeta.key > 0.0) {
+      c.values["certified_over_largest_zeta"] = cert.ultimate_bounds[0] / r.zeta.key;
+    }
+    j.reason = "";
+  } else if (cert.verdict == Verdict::kFalsified) {
+    Counterexample cx;
+    cx.state = {{"zeta_rad_s", cert.divergence_start[0]},
+                {"e1_rad_s", cert.divergence_start[1]},
+                {"e2_rad_s2", cert.divergence_start[2]}};
+    cx.t_s = double(cert.divergence_samples) * co.sample_period_s;
+    cx.value = cert.divergence_reached_lo[1];
+    j.counterexample = cx;
+    j.reason = cert.reason;
+  } else {
+    j.reason = cert.reason;
+  }
+  if (cert.verdict == Verdict::kCertified) {
+    const auto largest = [&](const MaxTracker& m) {
+      return m.has() ? format_significant(m.key, 4) : std::string("none");
+    };
+    c.note = "certified after " + std::to_string(cert.ultimate_samples) +
+             " samples in S: |zeta| <= " + format_significant(cert.ultimate_bounds[0], 4) +
+             " rad/s, |e1| <= " + format_significant(cert.ultimate_bounds[1], 4) +
+             " rad/s, |e2| <= " + format_significant(cert.ultimate_bounds[2], 4) +
+             " rad/s^2; largest after the settle time: " + largest(r.zeta) + ", " + largest(r.e1) +
+             ", " + largest(r.e2);
+    if (worst_case != nullptr && worst_case->search != nullptr) {
+      c.note += "; searched: " + largest(worst_case->search->zeta) + ", " +
+                largest(worst_case->search->e1) + ", " + largest(worst_case->search->e2);
+    }
+  } else {
+    c.note = cert.reason;
+  }
+  set_judgement(c, j);
+  return c;
 }
 
 ClaimEntry bounded_omega_claim(const InnerReduce& r, const std::string& system,

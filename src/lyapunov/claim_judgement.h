@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/judgement.h"
+#include "invariant/inner_loop_invariant.h"
 #include "lyapunov/closed_loop_run.h"
 #include "lyapunov/lyapunov_options.h"
 #include "lyapunov/subsystems.h"
@@ -51,7 +52,7 @@ struct InnerReduce {
   long trajectories = 0, samples = 0, outside = 0;
   double m1 = -1.0, m1_whole = 0.0, alpha1_min_sampled = 0.0, e_growth = 0.0, omega_max = 0.0,
          omega_rms_max = 0.0;
-  MaxTracker v3dot, v3dot_closed, e1, e2, m1_at;
+  MaxTracker v3dot, v3dot_closed, e1, e2, zeta, m1_at;
   bool finite = true, growing = false;
   /// ω against its a-priori bound (ideal inner loop only): the largest ratio
   /// max|f'| / (Σ|A_j| + allowance) over the trajectories, and where.
@@ -82,6 +83,17 @@ struct WorstCaseSummary {
 void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::string& system,
                  const std::string& axis, const AdrcAxisParams& p, const LyapunovCheckOptions& o,
                  double settle_s, const WorstCaseSummary* worst_case = nullptr);
+
+/// thm2.sampled-loop-bound: Theorem 2's conclusion for the loop as it runs, certified by
+/// invariant/inner_loop_invariant.h under the bounds `cert_options` states (|ω| <= W, |v'| <= V',
+/// b = b0, T), beside the largest |ζ|, |e1|, |e2| the sampled (and searched) trajectories had
+/// after the settle time. The verdict is the certificate's (certified, falsified: the loop
+/// diverges, undecided); the sampled values are reported, not judged (the certificate holds
+/// from its basin after its samples, the trajectories start where they start).
+ClaimEntry sampled_loop_bound_claim(const InnerLoopInvariantResult& cert,
+                                    const InnerLoopInvariantOptions& cert_options,
+                                    const InnerReduce& r, const std::string& axis,
+                                    const WorstCaseSummary* worst_case = nullptr);
 
 /// thm2.bounded-omega. With an a-priori bound (the ideal inner loop) it is judged against it
 /// (r.omega_bound_ratio <= 1); without one (the full closed loop) it is not judged.

@@ -9,6 +9,7 @@
 #include "core/format.h"
 #include "core/interrupt.h"
 #include "core/parallel.h"
+#include "invariant/inner_loop_invariant.h"
 #include "loops/inner_loop_lyapunov.h"
 #include "lyapunov/closed_loop_run.h"
 #include "lyapunov/error_system_block.h"
@@ -108,6 +109,37 @@ LyapunovCheckResult run_lyapunov_check(const ClosedLoopSetup& scenario,
       (ideal ? 6 * n + long(o.worst_case_runs.size()) : 0) + (closed ? o.closed_loop_samples : 0);
   const double h = o.error_step_s > 0.0 ? o.error_step_s : scenario.sample_period_s;
 
+  // Theorem 2 for the loop as it runs: one certificate per attitude axis under the boxes'
+  // bounds (thm2.sampled-loop-bound), computed on the pool.
+  std::array<InnerLoopInvariantOptions, 3> cert_options{};
+  std::array<InnerLoopInvariantResult, 3> certs{};
+  const bool exact_b0 = o.boxes.inner_b_scale.lo == 1.0 && o.boxes.inner_b_scale.hi == 1.0;
+  if (ideal && o.certify_invariant) {
+    const auto mag = [](const SampleRange& r) {
+      return std::fmax(std::fabs(r.lo), std::fabs(r.hi));
+    };
+    for (int a = 0; a < 3; ++a) {
+      InnerLoopInvariantOptions& co = cert_options[std::size_t(a)];
+      co.params = scenario.adrc[a];
+      co.b_true = co.params.eso.b0;
+      co.sample_period_s = scenario.sample_period_s;
+      co.omega_bound = double(o.omega_components) * mag(o.boxes.inner_omega_amplitude);
+      co.v_dot_bound = mag(o.boxes.inner_v_amplitude) * 2.0 * kPi * mag(o.boxes.inner_v_frequency);
+    }
+    if (exact_b0) {
+      ParallelOptions cpo;
+      cpo.threads = threads;
+      cpo.stop_requested = [] { return interrupt_requested(); };
+      parallel_for(
+          3,
+          [&](long a) {
+            certs[std::size_t(a)] = certify_inner_loop_invariant(cert_options[std::size_t(a)]);
+          },
+          cpo);
+      throw_if_interrupted();
+    }
+  }
+
   if (ideal) {
     for (int a = 0; a < 3; ++a) {
       ErrorSystemStats st;
@@ -147,6 +179,16 @@ LyapunovCheckResult run_lyapunov_check(const ClosedLoopSetup& scenario,
       const WorstCaseSummary wcs{m1_sampled, &search};
       thm2_claims(res.claims, r, "ideal-inner-loop", axis_name(a), scenario.adrc[a], o,
                   o.inner_settle_s, search.trajectories > 0 ? &wcs : nullptr);
+      if (o.certify_invariant) {
+        ClaimEntry c =
+            sampled_loop_bound_claim(certs[std::size_t(a)], cert_options[std::size_t(a)], r,
+                                     axis_name(a), search.trajectories > 0 ? &wcs : nullptr);
+        if (!exact_b0) {
+          c.verdict = Verdict::kNotJudged;
+          c.reason = "the inner_b_scale box is not {1}: the certificate is for b = b0 only";
+        }
+        res.claims.push_back(std::move(c));
+      }
       res.claims.push_back(bounded_omega_claim(r, "ideal-inner-loop", axis_name(a), true));
       res.claims.push_back(exact_b0_ideal_claim(axis_name(a), n, bmis));
     }

@@ -105,7 +105,10 @@ struct LyapunovCheckOptions {
   double inner_settle_s = 0.5;   ///< M1 and ESO errors after this (ideal inner loop) [s]
   double closed_settle_s = 1.0;  ///< the same in the closed loop [s]
   int omega_components = 3;      ///< sinusoids in ω(t)
-  int threads = 0;               ///< 0: std::thread::hardware_concurrency()
+  /// thm2.sampled-loop-bound: certify an invariant set of each axis's sampled loop under the
+  /// boxes' bounds (|ω| <= omega_components·max A_j, |v'| <= max A_v·2π·max F_v), b = b0.
+  bool certify_invariant = true;
+  int threads = 0;  ///< 0: std::thread::hardware_concurrency()
   /// Optional: called (serialised) with (trajectory jobs done, jobs) after each job.
   std::function<void(long, long)> progress{};
   long heat_map_stride = 200;  ///< every n-th sample of the x error system kept for the map

@@ -113,6 +113,7 @@ InnerLoopStats analyse_inner_series(std::vector<InnerSeriesRow>& rows, const Adr
     st.m1 = std::fmax(st.m1, drive);
     st.e1_max.offer(std::abs(r.e1), SamplePoint{r.t_s, p.x, r.e1}, trajectory);
     st.e2_max.offer(std::abs(r.e2), SamplePoint{r.t_s, p.x, r.e2}, trajectory);
+    st.zeta_max.offer(std::abs(r.zeta), SamplePoint{r.t_s, p.x, r.zeta}, trajectory);
     if (r.t_s < t_last_quarter) {
       e1_early = std::fmax(e1_early, std::abs(r.e1));
       e2_early = std::fmax(e2_early, std::abs(r.e2));

@@ -353,6 +353,7 @@ struct InnerLoopStats {
   MaxTracker v3dot_closed_outside;  ///< key = closed-form V3' at |ζ| > ζ0*
   MaxTracker m1_at;                 ///< where M1 is attained (key = |v' + β1 e1|)
   MaxTracker e1_max, e2_max;        ///< key = |e1|, |e2| after settle_s
+  MaxTracker zeta_max;              ///< key = |ζ| after settle_s
   double e_growth = 0.0;            ///< largest |e| of the last quarter / largest before it
   bool eso_growing = false;         ///< e_growth above the subsystems.cc growth factor
   double omega_max = 0.0;           ///< max |f'| (differenced f) after settle_s [rad/s³]

@@ -21,6 +21,7 @@ LyapunovCheckOptions small_options() {
   o.closed_horizon_s = 2.0;
   o.inner_settle_s = 0.5;
   o.closed_settle_s = 0.5;
+  o.certify_invariant = false;  // its own test below (a few seconds per run)
   return o;
 }
 
@@ -183,6 +184,49 @@ TEST(LyapunovCheckCliTest, ReplayWritesTheTrajectoryCsv) {
                          "/dev/null", "/dev/null"),
       0);
   EXPECT_TRUE(std::filesystem::exists(tmp.path() / "out/replay-5.csv"));
+}
+
+}  // namespace
+}  // namespace qc
+
+namespace qc {
+namespace {
+
+// thm2.sampled-loop-bound: with Table 2 at T = 1 ms and the default boxes (|ω| <= 3·100,
+// |v'| <= 1·2π·2) every attitude axis is certified, the certified |e1| bound is at least the
+// steady error of a constant ω = W, W·sqrt(δ1)/β2 (the ESO's fixed point in fal's linear
+// branch), and at least what the sampled trajectories reached after the settle time; at
+// T = 2 ms the loop is refuted (falsified) on every axis.
+TEST(LyapunovCheckTest, SampledLoopBoundIsCertifiedAt1msAndRefutedAt2ms) {
+  LyapunovCheckOptions o = small_options();
+  o.certify_invariant = true;
+  o.selection = TrajectorySelection::kIdeal;
+  const ClosedLoopSetup s{};
+  const auto r = run_lyapunov_check(s, o);
+  for (const char* axis : {"roll", "pitch", "yaw"}) {
+    const ClaimEntry& c = find(r, "thm2.sampled-loop-bound", "ideal-inner-loop", axis);
+    ASSERT_EQ(c.verdict, Verdict::kCertified) << axis << ": " << c.note;
+    const int a = std::string(axis) == "roll" ? 0 : (std::string(axis) == "pitch" ? 1 : 2);
+    const EsoGains& g = s.adrc[a].eso;
+    const double steady_e1 = 300.0 * std::sqrt(g.delta1) / g.beta2;
+    const auto& cert = c.values["certified_ultimate_bounds"];
+    EXPECT_GE(cert["e1_rad_s"].get<double>(), steady_e1 * (1.0 - 1e-9)) << axis;
+    EXPECT_LE(cert["e1_rad_s"].get<double>(), 1.5 * steady_e1) << axis;
+    EXPECT_GE(cert["zeta_rad_s"].get<double>(),
+              c.values["largest_after_settle"]["zeta_rad_s"].get<double>())
+        << axis;
+    EXPECT_GE(cert["e2_rad_s2"].get<double>(),
+              c.values["largest_after_settle"]["e2_rad_s2"].get<double>())
+        << axis;
+  }
+  ClosedLoopSetup slow{};
+  slow.sample_period_s = 2e-3;
+  const auto r2 = run_lyapunov_check(slow, o);
+  for (const char* axis : {"roll", "pitch", "yaw"}) {
+    EXPECT_EQ(find(r2, "thm2.sampled-loop-bound", "ideal-inner-loop", axis).verdict,
+              Verdict::kFalsified)
+        << axis;
+  }
 }
 
 }  // namespace
