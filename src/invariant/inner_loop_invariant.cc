@@ -442,12 +442,24 @@ Interval characteristic(const IMat3& A, double lambda) {
 /// Step 6: a trajectory from a small e1 with p = 0, validated in interval arithmetic.
 bool refute(const InnerLoopInvariantOptions& o, const Context& c, InnerLoopInvariantResult& r) {
   const Vec3 x0{0.0, 1e-2 * o.basin_half_widths[1], 0.0};
-  const AdrcAxisParams& g = o.params;
+  // The double run at the centre of the gain box finds the exit sample; the enclosure over
+  // the whole box decides.
+  const Loop& L = c.loop;
+  AdrcAxisParams g = o.params;
+  g.eso.beta1 = L.params.eso.beta1.mid();
+  g.eso.beta2 = L.params.eso.beta2.mid();
+  g.eso.b0 = L.params.eso.b0.mid();
+  g.eso.delta1 = L.params.eso.delta1.mid();
+  g.eso.alpha = L.params.eso.alpha.mid();
+  g.nlsef.alpha1 = L.params.nlsef.alpha1.mid();
+  g.nlsef.delta2 = L.params.nlsef.delta2.mid();
+  g.nlsef.sigma1 = L.params.nlsef.sigma1.mid();
+  const double b_mid = L.b_true.mid(), T_mid = L.period.mid();
   InnerLoopErrorsOf<double> x{x0[0], x0[1], x0[2]};
   long exit_k = -1;
   const long most = 200000;
   for (long k = 1; k <= most && exit_k < 0; ++k) {
-    x = inner_loop_error_map<double>(g, o.b_true, o.sample_period_s, x, {0.0, 0.0, 0.0, 0.0});
+    x = inner_loop_error_map<double>(g, b_mid, T_mid, x, {0.0, 0.0, 0.0, 0.0});
     for (int i = 0; i < 3; ++i) {
       if (!(std::fabs(x[i]) <= o.divergence_bound[i])) exit_k = k;
     }
@@ -560,6 +572,31 @@ void InnerLoopInvariantOptions::validate() const {
 
 InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOptions& o) {
   o.validate();
+  InnerLoopGainBox box;
+  box.params = o.params.cast<Interval>();
+  box.b_true = Interval(o.b_true);
+  box.sample_period_s = Interval(o.sample_period_s);
+  return certify_inner_loop_invariant(o, box);
+}
+
+InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOptions& o,
+                                                      const InnerLoopGainBox& box) {
+  o.validate();
+  if (!(box.sample_period_s.lo() > 0.0) || !(box.b_true.lo() > 0.0) ||
+      !(box.params.eso.b0.lo() > 0.0) || !(box.params.eso.delta1.lo() > 0.0) ||
+      !(box.params.nlsef.delta2.lo() > 0.0) || !box.params.eso.alpha.degenerate() ||
+      !box.params.nlsef.sigma1.degenerate()) {
+    throw InvalidInput(
+        "invariant: the gain box needs T, b, b0, delta1, delta2 > 0 and fixed exponents alpha, "
+        "sigma1");
+  }
+  const bool exact_b0 = box.b_true.degenerate() && box.params.eso.b0.degenerate() &&
+                        box.b_true.lo() == box.params.eso.b0.lo();
+  if (!exact_b0 && !(o.f_bound > 0.0)) {
+    throw InvalidInput("invariant.f_bound = " + format_number(o.f_bound) +
+                       ": must be > 0 unless b and b0 are one fixed value (the loop then depends "
+                       "on f itself)");
+  }
   const auto start = std::chrono::steady_clock::now();
   InnerLoopInvariantResult r;
   const auto finish = [&](Verdict v, std::string reason) {
@@ -570,13 +607,13 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
   };
 
   Context c;
-  c.loop.params = o.params.cast<Interval>();
-  c.loop.b_true = Interval(o.b_true);
-  c.loop.period = Interval(o.sample_period_s);
+  c.loop.params = box.params;
+  c.loop.b_true = box.b_true;
+  c.loop.period = box.sample_period_s;
   c.loop.omega_bound = o.omega_bound;
   c.loop.v_dot_bound = o.v_dot_bound;
-  // With b = b0, F does not depend on f: the point f = 0 stands for every f.
-  c.loop.f_bound = o.b_true == o.params.eso.b0 ? 0.0 : o.f_bound;
+  // With b = b0 (one fixed value), F does not depend on f: the point f = 0 stands for every f.
+  c.loop.f_bound = exact_b0 ? 0.0 : o.f_bound;
   c.cells_per_axis = o.cells_per_axis;
   c.remainder_cells_per_axis = o.remainder_cells_per_axis;
 

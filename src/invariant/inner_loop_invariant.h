@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "control/attitude.h"
+#include "core/interval.h"
 #include "core/verdict.h"
 
 namespace qc {
@@ -113,6 +114,21 @@ struct InnerLoopInvariantResult {
   std::array<double, 3> divergence_reached_lo{};  ///< lower bounds of |x_i| there (interval)
   double wall_time_s = 0.0;
 };
+
+/// A box of the loop's gains, plant gain and period (gain-region's boxes). The exponents α, σ1
+/// must be fixed values; with b and b0 not one fixed value the loop depends on f, and
+/// InnerLoopInvariantOptions::f_bound must be > 0.
+struct InnerLoopGainBox {
+  AdrcAxisParamsOf<Interval> params{};
+  Interval b_true{500.0};
+  Interval sample_period_s{1e-3};
+};
+
+/// Certifies an invariant set valid for every point of `box` (o.params, o.b_true and
+/// o.sample_period_s are not used; the verdict falsified needs the divergence enclosure over
+/// the whole box to leave the bound).
+InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOptions& o,
+                                                      const InnerLoopGainBox& box);
 
 /// Certifies (or refutes) an invariant set of the loop of `o`. Throws InvalidInput for bad
 /// options; stops at the next iteration on an interrupt (qc::interrupt_requested) with

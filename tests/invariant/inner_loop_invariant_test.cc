@@ -52,9 +52,9 @@ TEST(InnerLoopInvariantTest, SupportOfTheSampleDisturbanceMatchesQuadrature) {
 /// Its minimal robust invariant set has the support, in direction e_i,
 ///   h_i = W Σ_{m>=0} ∫_0^T |e_iᵀ A^m (g_F + g_I τ)| dτ,
 /// each integral in closed form (two triangles where the integrand changes sign).
-double exact_mrpi_support(int i, double W) {
-  const AdrcAxisParams p = table2_adrc_params()[kRoll];
-  const double T = 1e-3, s = 10.0;
+double exact_mrpi_support(int i, double W, const AdrcAxisParams& p = table2_adrc_params()[kRoll],
+                          double T = 1e-3) {
+  const double s = 10.0;  // δ^(α-1) = 0.01^-0.5 for both breakpoints
   Eigen::Matrix3d A;
   A << 1.0 - T * p.nlsef.alpha1 * s, T * p.eso.beta1, 0.0, 0.0, 1.0 - T * p.eso.beta1, T, 0.0,
       -T * p.eso.beta2 * s, 1.0;
@@ -319,6 +319,66 @@ TEST(InnerLoopInvariantTest, BadOptionsNameTheKey) {
   o = table2_roll(300.0);
   o.basin_half_widths[1] = 0.0;
   EXPECT_THROW(certify_inner_loop_invariant(o), InvalidInput);
+}
+
+/// A box of (β1, β2, α1) around Table 2 roll (±`rel`) with b = b0 fixed.
+InnerLoopGainBox roll_box(double rel, double T_lo = 1e-3, double T_hi = 1e-3) {
+  const AdrcAxisParams p = table2_adrc_params()[kRoll];
+  InnerLoopGainBox b;
+  b.params = p.cast<Interval>();
+  const auto around = [rel](double v) { return Interval(v * (1.0 - rel), v * (1.0 + rel)); };
+  b.params.eso.beta1 = around(p.eso.beta1);
+  b.params.eso.beta2 = around(p.eso.beta2);
+  b.params.nlsef.alpha1 = around(p.nlsef.alpha1);
+  b.b_true = Interval(p.eso.b0);
+  b.sample_period_s = Interval(T_lo, T_hi);
+  return b;
+}
+
+// GIVEN a box of gains (±0.5 % in β1, β2, α1 and T in [0.99, 1.01] ms) and W = 100, where the
+// loop is linear throughout, THEN the box's certificate bounds the exact minimal robust
+// invariant set's support at every corner and at random points of the box (each computed
+// independently by the series), and lies above the point certificate of the centre.
+TEST(InnerLoopInvariantTest, AGainBoxCertificateCoversEveryPointOfTheBox) {
+  const InnerLoopInvariantOptions o = table2_roll(100.0);
+  const InnerLoopGainBox box = roll_box(0.005, 0.99e-3, 1.01e-3);
+  const InnerLoopInvariantResult r = certify_inner_loop_invariant(o, box);
+  ASSERT_EQ(r.verdict, Verdict::kCertified) << r.reason;
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int q = 0; q < 24; ++q) {
+    const auto pick = [&](const Interval& iv, int bit) {
+      const double t = q < 16 ? double((q >> bit) & 1) : u(rng);
+      return iv.lo() + t * (iv.hi() - iv.lo());
+    };
+    AdrcAxisParams p = table2_adrc_params()[kRoll];
+    p.eso.beta1 = pick(box.params.eso.beta1, 0);
+    p.eso.beta2 = pick(box.params.eso.beta2, 1);
+    p.nlsef.alpha1 = pick(box.params.nlsef.alpha1, 2);
+    const double T = pick(box.sample_period_s, 3);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LE(exact_mrpi_support(i, 100.0, p, T), r.ultimate_bounds[i]) << q << " " << i;
+    }
+  }
+  const InnerLoopInvariantResult centre = certify_inner_loop_invariant(o);
+  for (int i = 0; i < 3; ++i) EXPECT_GE(r.ultimate_bounds[i], centre.ultimate_bounds[i]) << i;
+}
+
+// A box of periods around 2 ms, and one across the stability boundary of the linear part
+// (T from 1.2 to 1.6 ms: Jury fails at about 1.43 ms, 2a - b = 4), are not certified. (Over a
+// box the divergent trajectory's enclosure widens with the gains' widths, which plain interval
+// evaluation of the map at the centre does not cancel: the 2 ms box stays undecided where the
+// 2 ms point is falsified; proofs/invariant_sets.md.)
+TEST(InnerLoopInvariantTest, GainBoxesBeyondTheStabilityBoundaryAreNotCertified) {
+  InnerLoopInvariantOptions o = table2_roll(300.0);
+  const InnerLoopInvariantResult slow =
+      certify_inner_loop_invariant(o, roll_box(0.002, 1.98e-3, 2.02e-3));
+  EXPECT_NE(slow.verdict, Verdict::kCertified) << slow.reason;
+  EXPECT_NE(slow.reason.find("below -1"), std::string::npos) << slow.reason;
+  o.max_iterations = 300;
+  const InnerLoopInvariantResult across =
+      certify_inner_loop_invariant(o, roll_box(0.0, 1.2e-3, 1.6e-3));
+  EXPECT_NE(across.verdict, Verdict::kCertified) << across.reason;
 }
 
 }  // namespace
