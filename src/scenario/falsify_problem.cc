@@ -173,7 +173,10 @@ FalsifyProblem build_falsify_problem(const FalsifySpec& spec) {
   p.inner.b_true = 1.0 / sc.vehicle.inertia_kg_m2[std::size_t(p.axis)];
   p.closed.scenario = sc;
   p.closed.scenario_name = sc.name;
-  for (const auto& [key, value] : spec.settings) {
+  for (const auto& setting : spec.settings) {
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda.
+    const std::string& key = setting.first;
+    const std::string& value = setting.second;
     if (apply_text_setting(p, key, value)) continue;
     const auto& t = setting_table();
     const auto it =
