@@ -8,11 +8,13 @@
 # in CMake: a build without them runs gain-region in one process).
 # liblapack-dev, libblas-dev: Ipopt's pkg-config file links -llapack -lblas, but
 # coinor-libipopt-dev does not depend on their development packages.
+# clang-14, libclang-rt-14-dev: the fuzz stage (scripts/fuzz.sh): libFuzzer and the sanitizer
+# runtimes of clang are in libclang-rt-14-dev, which clang-14 only recommends.
 set -eu
 PACKAGES="build-essential cmake ninja-build pkg-config libeigen3-dev libboost-dev \
 libnlopt-cxx-dev coinor-libipopt-dev liblapack-dev libblas-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
 libtomlplusplus-dev nlohmann-json3-dev libginac-dev libmpfi-dev gnuplot-nox fonts-dejavu-core chromium \
-libopenmpi-dev openmpi-bin"
+libopenmpi-dev openmpi-bin clang-14 libclang-rt-14-dev"
 missing=""
 for p in $PACKAGES; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
