@@ -2,7 +2,9 @@
 # SPDX-License-Identifier: MIT
 # Installs what is missing, builds everything with warnings as errors, runs the whole test
 # suite with ctest, then builds again with AddressSanitizer + UndefinedBehaviorSanitizer and
-# runs the suite a second time. Set QUADCERT_SKIP_SANITIZERS=1 to skip the second pass.
+# runs the suite a second time, then fuzzes every reader of a user's input for a bounded time
+# (scripts/fuzz.sh, libFuzzer with clang-14). Set QUADCERT_SKIP_SANITIZERS=1 to skip the second
+# pass, QUADCERT_SKIP_FUZZ=1 to skip the fuzz stage (QUADCERT_FUZZ_SECONDS: seconds per harness).
 set -eu
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -21,5 +23,10 @@ if [ "${QUADCERT_SKIP_SANITIZERS:-0}" != "1" ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     LSAN_OPTIONS="suppressions=$(pwd)/scripts/lsan-suppressions.txt" \
     ctest --test-dir build-sanitize -j "$jobs" --output-on-failure
+fi
+
+if [ "${QUADCERT_SKIP_FUZZ:-0}" != "1" ]; then
+  # Six harnesses, two at a time on two cores, after the build: under 10 minutes in all.
+  ./scripts/fuzz.sh "${QUADCERT_FUZZ_SECONDS:-45}"
 fi
 echo "quadcert: all tests passed"
