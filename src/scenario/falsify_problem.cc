@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/format.h"
 #include "scenario/scenario_toml.h"
+#include "scenario/toml_reader.h"
 
 namespace qc {
 
@@ -225,12 +226,12 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
   str("method", s.method);
   str("scenario", s.scenario);
   if (const auto* n = tbl.get("budget")) {
-    const auto v = n->value<std::int64_t>();
+    const auto v = toml_integer(*n);
     if (!v) throw InvalidInput(path + ": budget must be an integer");
     s.budget = long(*v);
   }
   if (const auto* n = tbl.get("seed")) {
-    const auto v = n->value<std::int64_t>();
+    const auto v = toml_integer(*n);
     if (!v || *v < 0) throw InvalidInput(path + ": seed must be a non-negative integer");
     s.seed = std::uint64_t(*v);
   }

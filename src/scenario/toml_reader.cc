@@ -38,6 +38,15 @@ std::optional<double> toml_number(const toml::node& node) {
   return std::nullopt;
 }
 
+std::optional<std::int64_t> toml_integer(const toml::node& node) {
+  if (const auto* f = node.as_floating_point()) {
+    const double v = f->get();
+    // [-2^63, 2^63): the doubles whose conversion to int64_t is defined.
+    if (!(v >= -9223372036854775808.0 && v < 9223372036854775808.0)) return std::nullopt;
+  }
+  return node.value<std::int64_t>();
+}
+
 std::string at_origin(const InvalidInput& e, const TomlOrigins& origins,
                       const std::string& source) {
   const std::string message = e.what();

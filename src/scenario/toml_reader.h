@@ -8,6 +8,7 @@
 
 #include <toml++/toml.h>
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -24,6 +25,12 @@ std::string describe_toml_type(const toml::node& node);
 
 /// A TOML float or integer as a double; nothing for any other type.
 std::optional<double> toml_number(const toml::node& node);
+
+/// A TOML integer, or a float with an integral value, as a 64-bit integer (what toml++'s
+/// node::value<int64_t>() accepts); nothing for any other value. toml++ 3.3.0's value<int64_t>()
+/// converts a float before checking its range, undefined behaviour for |value| >= 2^63
+/// (`budget = 1e200`, found by fuzz/falsify_problem_fuzz.cc): such a float is refused first.
+std::optional<std::int64_t> toml_integer(const toml::node& node);
 
 /// Parses `text`; a syntax error throws `Error` ("<source>:<line>:<column>: malformed TOML:
 /// <description>").

@@ -114,5 +114,32 @@ TEST(FalsifyProblemSpecTest, ClosedLoopTextSettingsFromTheCommandLineAndTheProbl
   EXPECT_NE(message_of(other).find("closed-loop only"), std::string::npos);
 }
 
+// Found by fuzz/falsify_problem_fuzz.cc: toml++'s value<int64_t>() converted the float 1e200
+// before checking its range (undefined behaviour); budget and seed beyond 2^63 are now refused
+// as any other non-integer. An integral float within range is still read (budget = 30.0).
+TEST(FalsifyProblemSpecTest, FuzzRegressionsAFloatBudgetOrSeedBeyondInt64IsRefused) {
+  const std::string dir = std::string(QUADCERT_SOURCE_DIR) + "/tests/data/fuzz-regressions/";
+  const auto message = [](const std::string& path) {
+    try {
+      load_falsify_problem_file(path);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(dir + "falsify_problem/budget-1e200.toml").find("budget must be an integer"),
+            std::string::npos);
+  EXPECT_NE(
+      message(dir + "falsify_problem/seed-1e300.toml").find("seed must be a non-negative integer"),
+      std::string::npos);
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("qc_falsify_float_budget_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(file) << "system = \"error-system\"\nbudget = 30.0\nseed = 2.0\n";
+  const FalsifySpec f = load_falsify_problem_file(file.string());
+  std::filesystem::remove(file);
+  EXPECT_EQ(*f.budget, 30);
+  EXPECT_EQ(*f.seed, 2u);
+}
+
 }  // namespace
 }  // namespace qc
