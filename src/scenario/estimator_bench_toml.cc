@@ -50,9 +50,10 @@ class ConfigReader {
   }
   void get(const toml::table& t, const std::string& prefix, const std::string& k, int& out) const {
     if (const auto* n = found(t, prefix, k)) {
-      const auto v = n->value<int64_t>();
-      if (!n->is_integer() || !v || *v < std::numeric_limits<int>::min() ||
-          *v > std::numeric_limits<int>::max())
+      // value_exact: integers only (value<int64_t>() would convert a float, undefined
+      // behaviour for one beyond 2^63: toml_reader.h toml_integer).
+      const auto v = n->value_exact<int64_t>();
+      if (!v || *v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max())
         fail(*n, join(prefix, k), "expected an integer");
       out = static_cast<int>(*v);
     }
@@ -171,8 +172,8 @@ EstimatorBenchOptions read_bench_config(const ConfigReader& r, const toml::table
   r.get(root, "", "duration_s", o.duration_s);
   r.get(root, "", "sample_periods_s", o.sample_periods_s);
   if (const auto* n = root.get("seed")) {
-    auto v = n->value<int64_t>();
-    if (!n->is_integer() || !v || *v < 0)
+    const auto v = n->value_exact<int64_t>();  // integers only: see get(..., int&)
+    if (!v || *v < 0)
       throw InvalidInput(r.where(*n) + ": seed: expected an integer >= 0, got " +
                          (n->is_integer() ? std::to_string(*v) : describe_toml_type(*n)));
     o.seed = static_cast<std::uint64_t>(*v);

@@ -85,5 +85,27 @@ TEST(EstimatorBenchTomlTest, ConfigErrorsGiveTheFileLineAndColumn) {
       << error_of("[map]\npoints = [201, 3]\n");
 }
 
+// The falsify reader's fuzz finding, here found by reading the code (the estimator-bench harness
+// reproduces it on these inputs): the integer keys asked toml++'s value<int64_t>() for a float
+// before refusing it, undefined behaviour beyond 2^63. They are refused as any float is.
+TEST(EstimatorBenchTomlTest, FuzzRegressionsAFloatBeyondInt64ForAnIntegerKeyIsRefused) {
+  const std::string dir = std::string(QUADCERT_SOURCE_DIR) + "/tests/data/fuzz-regressions/";
+  const auto message = [](const std::string& path) {
+    try {
+      load_bench_config(path);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(dir + "estimator_bench_config/threads-1e200.toml")
+                .find("threads: expected an integer, got a floating-point number"),
+            std::string::npos);
+  EXPECT_NE(message(dir + "estimator_bench_config/seed-minus-1e300.toml")
+                .find("seed: expected an integer >= 0, got a floating-point number"),
+            std::string::npos);
+  EXPECT_NE(error_of("threads = 2.0\n").find("expected an integer"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace qc
