@@ -157,5 +157,24 @@ TEST(GainRegionTomlTest, EveryPresetReadsAndValidates) {
   EXPECT_THROW(gain_region_preset("no-such-preset"), GainRegionConfigError);
 }
 
+// Inputs on which fuzz/ found bugs of toml++ 3.3.0 (Debian 12's), seen only with the parser
+// compiled in and sanitized (QC_FUZZ_TOML_HEADER_ONLY=ON): a bare "γ" (U+03B3) reaches
+// TOML_UNREACHABLE in is_non_ascii_horizontal_whitespace (toml++ issue #295), and "[" followed
+// by a newline fails parse_key's assertion. Debian's library rejects both as malformed TOML,
+// which is what the reader must keep doing.
+TEST(GainRegionTomlTest, FuzzRegressionsInputsThatHitToml330BugsAreMalformedToml) {
+  for (const char* name :
+       {"scenario/toml-unreachable-u03b3.toml", "gain_region_config/toml-parse-key-assert.toml"}) {
+    const std::string path =
+        std::string(QUADCERT_SOURCE_DIR) + "/tests/data/fuzz-regressions/" + name;
+    try {
+      load_gain_region_config(path);
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const GainRegionConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("malformed TOML"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace qc

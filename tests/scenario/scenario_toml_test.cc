@@ -630,5 +630,24 @@ TEST(ScenarioFiles, EveryShippedScenarioLoadsAndRoundTrips) {
   EXPECT_GE(count, 3);
 }
 
+// Inputs on which fuzz/ found bugs of toml++ 3.3.0 (Debian 12's), seen only with the parser
+// compiled in and sanitized (QC_FUZZ_TOML_HEADER_ONLY=ON): a bare "γ" (U+03B3) reaches
+// TOML_UNREACHABLE in is_non_ascii_horizontal_whitespace (toml++ issue #295), and "[" followed
+// by a newline fails parse_key's assertion. Debian's library rejects both as malformed TOML,
+// which is what the reader must keep doing.
+TEST(ScenarioTomlTest, FuzzRegressionsInputsThatHitToml330BugsAreMalformedToml) {
+  for (const char* name :
+       {"scenario/toml-unreachable-u03b3.toml", "gain_region_config/toml-parse-key-assert.toml"}) {
+    const std::string path =
+        std::string(QUADCERT_SOURCE_DIR) + "/tests/data/fuzz-regressions/" + name;
+    try {
+      load_scenario(path);
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find("malformed TOML"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace qc
