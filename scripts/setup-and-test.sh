@@ -26,7 +26,8 @@ if [ "${QUADCERT_SKIP_SANITIZERS:-0}" != "1" ]; then
 fi
 
 if [ "${QUADCERT_SKIP_FUZZ:-0}" != "1" ]; then
-  # Six harnesses, two at a time on two cores, after the build: under 10 minutes in all.
-  ./scripts/fuzz.sh "${QUADCERT_FUZZ_SECONDS:-45}"
+  # Six harnesses, two at a time: 6 min 21 s from an empty build-fuzz on 2 cores (build 191 s)
+  # (README, Fuzzing), within the 10 minutes this stage may take.
+  ./scripts/fuzz.sh "${QUADCERT_FUZZ_SECONDS:-60}"
 fi
 echo "quadcert: all tests passed"
