@@ -197,7 +197,10 @@ FalsifyProblem build_problem(const FalsifySpec& spec) {
   p.inner.b_true = 1.0 / sc.vehicle.inertia_kg_m2[std::size_t(p.axis)];
   p.closed.scenario = sc;
   p.closed.scenario_name = sc.name;
-  for (const auto& [key, value] : spec.settings) {
+  for (const auto& setting : spec.settings) {
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda.
+    const std::string& key = setting.first;
+    const std::string& value = setting.second;
     if (apply_text_setting(p, key, value)) continue;
     const auto& t = setting_table();
     const auto it =
@@ -263,7 +266,7 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
   str("method", s.method);
   str("scenario", s.scenario);
   if (const auto* n = tbl.get("budget")) {
-    const auto v = n->value_exact<std::int64_t>();
+    const auto v = toml_integer(*n);
     if (!v) {
       throw InvalidInput(at(*n) + ": budget: expected an integer, got " + describe_toml_type(*n));
     }
@@ -271,7 +274,7 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
     s.origins["budget"] = at(*n);
   }
   if (const auto* n = tbl.get("seed")) {
-    const auto v = n->value_exact<std::int64_t>();
+    const auto v = toml_integer(*n);
     if (!v || *v < 0) {
       throw InvalidInput(at(*n) + ": seed: expected a non-negative integer, got " +
                          (v ? std::to_string(*v) : describe_toml_type(*n)));
