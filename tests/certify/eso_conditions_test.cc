@@ -160,6 +160,109 @@ TEST(EsoDiscreteRoaTest, AtTwoMillisecondsTheLinearPartIsUnstableAndNothingIsCer
   EXPECT_EQ(r.certified_fraction, 0.0);
 }
 
+/// The linear part at T = 2 ms, Table 2 roll (δ1 = 0.01, α = 1/2), by hand: a = Tβ1 = 2.8,
+/// b = T²β2·δ1^(-1/2) = 4e-6·2.9e4·10 = 1.16; A = [[1 - a, T], [-Tβ2·10, 1]], so
+/// tr = 2 - a = -0.8, det = 1 - a + b = -0.64, p(-1) = 1 + tr + det = 4 - 2a + b = -0.44 < 0,
+/// and the eigenvalues (tr ± sqrt(tr² - 4 det))/2 = (-0.8 ± sqrt(3.2))/2: 0.4944 and
+/// λ = -1.29443 (|λ| > 1). The other margins: 1 - det = 1.64, 1 + det = 0.36, p(1) = b = 1.16.
+TEST(EsoDiscreteRoaTest, AtTwoMillisecondsEveryBoxIsFalsifiedByTheUnstableEigenvalue) {
+  const auto c = make_condition("eso-discrete-roa", {});
+  const RegionOptions o = roa_box(2e-3);
+  const RegionResult r = certify_region(*c, o);
+  // The reason does not depend on the errors: the root box is falsified, not split.
+  EXPECT_EQ(r.falsified_fraction, 1.0);
+  ASSERT_EQ(r.leaves.size(), 1u);
+  const RegionLeaf& leaf = r.leaves[0];
+  ASSERT_EQ(leaf.decision.verdict, Verdict::kFalsified);
+  // The reason: the margins are minus_delta_v (no V: unknown) and the Jury margins of A.
+  const auto specs = c->margin_specs();
+  ASSERT_EQ(specs.size(), 5u);
+  EXPECT_EQ(specs[4].name, "p_at_minus_1_linear_part");
+  ASSERT_EQ(leaf.decision.margins.size(), 5u);
+  EXPECT_FALSE(std::isfinite(leaf.decision.margins[0].lo()));
+  EXPECT_LT(leaf.decision.margins[4].hi(), 0.0);
+  EXPECT_NEAR(leaf.decision.margins[4].mid(), -0.44, 1e-12);
+  EXPECT_NEAR(leaf.decision.margins[1].mid(), 1.64, 1e-12);
+  EXPECT_NEAR(leaf.decision.margins[2].mid(), 0.36, 1e-12);
+  EXPECT_NEAR(leaf.decision.margins[3].mid(), 1.16, 1e-12);
+  // The witness point (the box's midpoint, e = 0) is falsified too.
+  ASSERT_TRUE(leaf.witness.has_value());
+  EXPECT_EQ(point_verdict(*c, {2e-3, 1.4e3, 2.9e4, 0.5, 0.01, 0.0, 0.0}), Verdict::kFalsified);
+  // The summary: the eigenvalue and a validated trajectory that leaves the box.
+  EXPECT_EQ(r.summary.at("linear_part_unstable"), 1.0);
+  const double lambda = (-0.8 - std::sqrt(3.2)) / 2.0;
+  EXPECT_NEAR(r.summary.at("unstable_eigenvalue"), lambda, 1e-12);
+  EXPECT_EQ(r.summary.at("witness_validated"), 1.0);
+  // The start: δ1·2^-20 along the eigenvector (1, (λ - 1 + a)/T), scaled so that the larger
+  // entry has that size; e2/e1 = (λ - 1 + 2.8)/0.002 = 252.78.
+  const double e10 = r.summary.at("witness_e1_0"), e20 = r.summary.at("witness_e2_0");
+  EXPECT_NEAR(e20 / e10, (lambda + 1.8) / 2e-3, 1e-6);
+  EXPECT_NEAR(std::abs(e20), 0.01 / 1048576.0, 1e-18);
+  // The exit enclosure (MPFI) lies outside the box |e1| <= 2, |e2| <= 2000.
+  const double lo1 = r.summary.at("witness_exit_e1_lo"), hi1 = r.summary.at("witness_exit_e1_hi");
+  const double lo2 = r.summary.at("witness_exit_e2_lo"), hi2 = r.summary.at("witness_exit_e2_hi");
+  EXPECT_TRUE(lo1 > 2.0 || hi1 < -2.0 || lo2 > 2000.0 || hi2 < -2000.0);
+  // In the strip |e1| <= δ1 the map is A and x0 is on the eigenvector of λ, so e1 after k
+  // steps is λ^k·e1_0 there: the trajectory leaves the strip (and only then the box) after at
+  // least log(0.01 / |e1_0|) / log|λ| steps (about 75).
+  const double steps = r.summary.at("witness_steps");
+  EXPECT_GE(steps, std::floor(std::log(0.01 / std::abs(e10)) / std::log(-lambda)));
+  EXPECT_LT(steps, 1000.0);
+  // An independent replay of those steps in double from (18)-(19) written out by hand.
+  double e1 = e10, e2 = e20;
+  for (int k = 0; k < int(steps); ++k) {
+    const double f =
+        std::abs(e1) <= 0.01 ? e1 / std::sqrt(0.01) : std::copysign(std::sqrt(std::abs(e1)), e1);
+    const double n1 = e1 + 2e-3 * (e2 - 1.4e3 * e1);
+    e2 = e2 - 2e-3 * 2.9e4 * f;
+    e1 = n1;
+  }
+  EXPECT_NEAR(e1, r.summary.at("witness_exit_e1_rad_s"), 1e-6 * std::abs(e1));
+  EXPECT_TRUE(std::abs(e1) > 2.0 || std::abs(e2) > 2000.0);
+  // No sublevel set is claimed.
+  EXPECT_EQ(r.summary.count("certified_level"), 0u);
+}
+
+TEST(EsoDiscreteRoaTest, AtOneMillisecondTableTwoIsNotFalsified) {
+  // a = 1.4, b = 0.29 (F11): every Jury margin > 0, so no box is falsified by the linear part.
+  const auto c = make_condition("eso-discrete-roa", {});
+  RegionOptions o = roa_box(1e-3);
+  o.min_relative_width = 1.0 / 64.0;
+  const RegionResult r = certify_region(*c, o);
+  EXPECT_EQ(r.falsified_fraction, 0.0);
+  EXPECT_EQ(r.summary.at("linear_part_unstable"), 0.0);
+  EXPECT_EQ(point_verdict(*c, {1e-3, 1.4e3, 2.9e4, 0.5, 0.01, 0.0, 0.0}), Verdict::kCertified);
+  for (const auto& leaf : r.leaves) {
+    if (leaf.decision.verdict != Verdict::kCertified) continue;
+    for (std::size_t k = 1; k < 5; ++k) EXPECT_GT(leaf.decision.margins[k].lo(), 0.0);
+  }
+}
+
+TEST(EsoDiscreteRoaTest, OnTheStabilityBoundaryNothingIsFalsifiedOrCertified) {
+  // Gains exactly on 2a - b = 4 (p(-1) = 0, an eigenvalue -1): δ1 = 1/4, α = 1/2 so
+  // δ1^(α-1) = 2; T = 2^-9, β1 = 1280: a = 2.5; β2 = 2^17: b = T²·β2·2 = 1; 4 - 2a + b = 0.
+  // The enclosure of p(-1) straddles 0, so neither verdict is proved; just inside (β2 larger,
+  // b > 2a - 4) and just outside (β2 smaller) the verdicts are certified and falsified.
+  const auto c = make_condition("eso-discrete-roa", {});
+  const double t = 1.0 / 512.0;
+  EXPECT_EQ(point_verdict(*c, {t, 1280.0, 131072.0, 0.5, 0.25, 0.0, 0.0}), Verdict::kUndecided);
+  EXPECT_EQ(point_verdict(*c, {t, 1280.0, 131072.0, 0.5, 0.25, 1.0, 1.0}), Verdict::kUndecided);
+  EXPECT_EQ(point_verdict(*c, {t, 1280.0, 131072.0 * 0.99, 0.5, 0.25, 1.0, 1.0}),
+            Verdict::kFalsified);
+  EXPECT_EQ(point_verdict(*c, {t, 1280.0, 131072.0 * 1.01, 0.5, 0.25, 0.0, 0.0}),
+            Verdict::kCertified);
+  RegionOptions o = roa_box(t);
+  o.fixed = {{"scenario.sample_period_s", t},
+             {"attitude.roll.beta1", 1280.0},
+             {"attitude.roll.beta2", 131072.0},
+             {"attitude.roll.eso_alpha", 0.5},
+             {"attitude.roll.delta1", 0.25}};
+  o.max_depth = 6;
+  const RegionResult r = certify_region(*c, o);
+  EXPECT_EQ(r.undecided_fraction, 1.0);
+  EXPECT_EQ(r.summary.at("linear_part_unstable"), 0.0);
+}
+
 TEST(EsoConditionsTest, EachAxisReadsItsOwnNamedGains) {
   // Two axes: the inputs are T, then β1, β2, α, δ1 of each axis, and each axis's margins come
   // from its own gains (the pitch gains here are Table 2's at 2 ms: unstable).
