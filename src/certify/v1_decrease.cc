@@ -132,6 +132,59 @@ struct ByNormHi {
   }
 };
 
+/// An upper bound of sup (*) over the states of norm N in [part_lo, R] and every gain, for a
+/// certified part whose r starts at part_lo (> certified_above): every such state lies in one
+/// of the boxes `good` shown good with norm_hi >= part_lo (the search popped every box of
+/// larger norm_hi, best-first, before it stopped). Starts from the largest upper bound of (*)
+/// among those and splits the box holding it (largest sup_hi first, by the search's rule, no
+/// smaller than its smallest widths), dropping the parts whose norm lies below part_lo or above
+/// R, until the upper bound is within search.margin_relative_tolerance of a value of (*) at a
+/// box centre of that norm range, or after search.margin_refine_boxes boxes. The certified
+/// margin is minus this bound: a lower bound of -sup (*) over the part's annulus (for its
+/// smallest r, so for every r of the part), the distance of the certificate from (*) = 0.
+template <class I>
+double refine_certified_sup(const SearchGains<I>& sg, std::vector<Queued> good, double part_lo,
+                            double r_outer, double min_a, double min_xi,
+                            const V1DecreaseSearch& search) {
+  struct BySupHi {
+    bool operator()(const Queued& x, const Queued& y) const {
+      return x.bounds.sup_hi < y.bounds.sup_hi;
+    }
+  };
+  std::priority_queue<Queued, std::vector<Queued>, BySupHi> queue;
+  for (auto& q : good) {
+    if (q.bounds.norm_hi >= part_lo) queue.push(std::move(q));
+  }
+  if (queue.empty()) return kInf;  // nothing to refine: the caller keeps the search's bound
+  double lower = -kInf;            // a value of (*) in the part's annulus (lower bound)
+  long boxes = 0;
+  while (boxes < search.margin_refine_boxes) {
+    const Queued top = queue.top();
+    if (top.bounds.sup_hi - lower <= search.margin_relative_tolerance * -top.bounds.sup_hi) break;
+    const SearchBox& b = top.box;
+    const double wa = b.a_hi - b.a_lo, wx = b.xi_hi - b.xi_lo;
+    if (wa <= min_a && wx <= min_xi) break;  // the smallest boxes: the bound stays
+    queue.pop();
+    SearchBox lo = b, hi = b;
+    if (wa / min_a >= wx / min_xi) {
+      lo.a_hi = hi.a_lo = 0.5 * (b.a_lo + b.a_hi);
+    } else {
+      lo.xi_hi = hi.xi_lo = 0.5 * (b.xi_lo + b.xi_hi);
+    }
+    for (const SearchBox& c : {lo, hi}) {
+      ++boxes;
+      const SearchBounds sb = bound_box(sg, c);
+      if (sb.norm_lo > r_outer || sb.norm_hi < part_lo) continue;  // not in the part's annulus
+      const double ac = 0.5 * (c.a_lo + c.a_hi), xc = 0.5 * (c.xi_lo + c.xi_hi);
+      const SearchBounds pb = bound_box(sg, {ac, ac, xc, xc});
+      if (pb.norm_lo >= part_lo && pb.norm_hi <= r_outer) lower = std::max(lower, pb.sup_lo);
+      queue.push({c, sb});
+    }
+    if (queue.empty()) return kInf;
+  }
+  return queue.top().bounds.sup_hi;
+}
+
 template <class I>
 V1DecreaseThresholds search_thresholds(const PositionAxisGainsOf<I>& g, double r_lo, double r_hi,
                                        double r_outer, const I& d_bound,
@@ -176,6 +229,7 @@ V1DecreaseThresholds search_thresholds(const PositionAxisGainsOf<I>& g, double r
   };
   push({-a_max, a_max, 0.0, r_outer});
   bool certify_done = false;
+  std::vector<Queued> good;  // boxes shown good before the certification ended
   while (!queue.empty()) {
     const Queued top = queue.top();
     if (!certify_done && (t.boxes >= search.max_state_boxes || top.bounds.norm_hi < r_lo)) {
@@ -192,7 +246,10 @@ V1DecreaseThresholds search_thresholds(const PositionAxisGainsOf<I>& g, double r
     queue.pop();
     const SearchBounds& sb = top.bounds;
     if (sb.sup_hi < 0.0) {  // (*) < 0 on the box for every gain
-      if (!certify_done) t.certified_worst_sup = std::max(t.certified_worst_sup, sb.sup_hi);
+      if (!certify_done) {
+        t.certified_worst_sup = std::max(t.certified_worst_sup, sb.sup_hi);
+        good.push_back(top);
+      }
       continue;
     }
     witness(sb.norm_lo, sb.norm_hi, sb.sup_lo);
@@ -226,6 +283,15 @@ V1DecreaseThresholds search_thresholds(const PositionAxisGainsOf<I>& g, double r
   if (!certify_done) {
     // Stopped by a witness for the whole r range, or every state of the annulus shown good.
     t.certified_above = queue.empty() ? -kInf : queue.top().bounds.norm_hi;
+  }
+  if (t.certified_above < r_hi) {
+    const double part_lo = std::max(r_lo, std::nextafter(t.certified_above, kInf));
+    t.certified_margin_lo = -refine_certified_sup(sg, std::move(good), part_lo, r_outer,
+                                                  min_a / search.margin_width_divisor,
+                                                  min_xi / search.margin_width_divisor, search);
+    if (!(t.certified_margin_lo > -t.certified_worst_sup)) {
+      t.certified_margin_lo = -t.certified_worst_sup;
+    }
   }
   return t;
 }
@@ -355,10 +421,11 @@ class V1DecreaseCondition : public Condition {
     return search_thresholds(g, r.lo(), r.hi(), r_outer, in[disturbance_], search_);
   }
   static BoxDecision certified_decision(const V1DecreaseThresholds& t) {
-    // -sup (*) over the annulus lies in [-max hi, ...]; its upper end is not tracked.
+    // -sup (*) over the certified part's annulus lies in [certified_margin_lo, ...]; its
+    // upper end is not tracked.
     BoxDecision d;
     d.verdict = Verdict::kCertified;
-    d.margins = {Interval(-t.certified_worst_sup, kInf)};
+    d.margins = {Interval(t.certified_margin_lo, kInf)};
     d.worst_margin_lo = d.margins[0].lo();
     return d;
   }
@@ -467,21 +534,89 @@ bool v1_above_on_segment(const PositionAxisGainsOf<Interval>& g, Interval e1, In
   return true;
 }
 
-/// Lower bound of V1 over a segment (min over kLinePieces pieces of the interval lower bound).
-double v1_min_on_segment(const PositionAxisGainsOf<Interval>& g, const Interval& e1,
-                         const Interval& e2) {
-  const bool along_e1 = e1.width() > 0.0;
-  const Interval& span = along_e1 ? e1 : e2;
-  double lo_min = kInf;
-  for (int i = 0; i < kLinePieces; ++i) {
-    const double a = span.lo() + span.width() * i / kLinePieces;
-    const double b =
-        i + 1 == kLinePieces ? span.hi() : span.lo() + span.width() * (i + 1) / kLinePieces;
-    const Interval piece(std::min(a, b), std::max(a, b));
-    lo_min = std::min(lo_min, position_v1(g, along_e1 ? piece : e1, along_e1 ? e2 : piece).lo());
-  }
-  return lo_min;
+/// One box of the branch and bound of v1_min_on_square_boundary: a piece of an edge and a box
+/// of gains, with the interval lower bound of V1 over both.
+struct EdgeNode {
+  Interval e1, e2;
+  PositionAxisGainsOf<Interval> g;
+  double lo = 0.0;
+};
+struct ByLoAscending {
+  bool operator()(const EdgeNode& x, const EdgeNode& y) const { return x.lo > y.lo; }
+};
+
+/// The piece of a box of gains (m, n, k, l in that order).
+Interval& gain_at(PositionAxisGainsOf<Interval>& g, int i) {
+  return i == 0 ? g.m : i == 1 ? g.n : i == 2 ? g.k : g.l;
 }
+
+}  // namespace
+
+V1BoundaryMinimum v1_min_on_square_boundary(const PositionAxisGainsOf<Interval>& g, double r_outer,
+                                            double relative_tolerance, long max_boxes) {
+  // V1 is even, so the edges x̃1 = R and x̃2 = R (each over [-R, R]) hold the minimum over the
+  // whole boundary. Best-first on the lower bound: the popped box's lower bound is below every
+  // other box's, hence a lower bound of the minimum; V1 at the centre of a box (point state,
+  // point gains) is a value of V1 on the boundary at a gain of the box, hence an upper bound.
+  std::priority_queue<EdgeNode, std::vector<EdgeNode>, ByLoAscending> queue;
+  V1BoundaryMinimum out;
+  const auto centre_value = [&](const EdgeNode& n) {
+    PositionAxisGainsOf<Interval> gc = n.g;
+    for (int i = 0; i < 4; ++i) gain_at(gc, i) = Interval(gain_at(gc, i).mid());
+    return position_v1(gc, Interval(n.e1.mid()), Interval(n.e2.mid())).hi();
+  };
+  const auto push = [&](EdgeNode n) {
+    n.lo = position_v1(n.g, n.e1, n.e2).lo();
+    out.upper = std::min(out.upper, centre_value(n));
+    ++out.boxes;
+    queue.push(std::move(n));
+  };
+  const Interval edge(-r_outer, r_outer), side(r_outer);
+  push({side, edge, g, 0.0});
+  push({edge, side, g, 0.0});
+  while (true) {
+    const EdgeNode top = queue.top();
+    out.lower = top.lo;
+    if (out.upper - out.lower <= relative_tolerance * std::abs(out.upper)) {
+      out.converged = true;
+      break;
+    }
+    if (out.boxes >= max_boxes) break;
+    queue.pop();
+    // Split the relatively widest of the edge coordinate (relative to 2R) and the gains
+    // (relative to their midpoint).
+    int split = -1;  // -1: the edge coordinate
+    const bool along_e1 = top.e1.width() > 0.0;
+    double widest = (along_e1 ? top.e1 : top.e2).width() / (2.0 * r_outer);
+    PositionAxisGainsOf<Interval> gg = top.g;
+    for (int i = 0; i < 4; ++i) {
+      const Interval& x = gain_at(gg, i);
+      const double rel = x.width() / std::abs(x.mid());
+      if (rel > widest) {
+        widest = rel;
+        split = i;
+      }
+    }
+    EdgeNode a = top, b = top;
+    if (split < 0) {
+      const Interval& span = along_e1 ? top.e1 : top.e2;
+      const auto [lo, hi] = bisect(span);
+      if (!(lo.width() > 0.0 && hi.width() > 0.0)) break;  // nothing left to split
+      (along_e1 ? a.e1 : a.e2) = lo;
+      (along_e1 ? b.e1 : b.e2) = hi;
+    } else {
+      const auto [lo, hi] = bisect(gain_at(gg, split));
+      if (!(lo.width() > 0.0 && hi.width() > 0.0)) break;
+      gain_at(a.g, split) = lo;
+      gain_at(b.g, split) = hi;
+    }
+    push(std::move(a));
+    push(std::move(b));
+  }
+  return out;
+}
+
+namespace {
 
 /// The smallest X found by bisection with `outside(X)` true (outside is monotone: true for
 /// every X above the extent), starting from `start` > 0.
@@ -579,9 +714,9 @@ V1UltimateBound v1_ultimate_bound(const PositionAxisGainsOf<Interval>& g, double
   u.r = r;
   // c_r: V1 over the r-square (Φ's interval form reaches the corner value: tight).
   u.level_inner = position_v1(g, Interval(-r, r), Interval(-r, r)).hi();
-  // c_R: V1 on the R-square's boundary; V1 is even, so two of the four edges suffice.
-  const Interval edge(-r_outer, r_outer), big(r_outer);
-  u.level_outer = std::min(v1_min_on_segment(g, big, edge), v1_min_on_segment(g, edge, big));
+  // c_R: a certified lower bound of min V1 on the R-square's boundary, within
+  // kBoundaryRelativeTolerance of the minimum (when the branch and bound converges).
+  u.level_outer = v1_min_on_square_boundary(g, r_outer).lower;
   u.valid = u.level_inner < u.level_outer;
   if (!u.valid) return u;
   const double c = u.level_inner;

@@ -96,6 +96,13 @@ struct V1DecreaseSearch {
   /// Search boxes evaluated per box decided before stopping; the thresholds found so far stay
   /// sound (the certified radius is then the largest norm of a box not yet shown good).
   long max_state_boxes = 4000;
+  /// The certified margin (V1DecreaseThresholds::certified_margin_lo): boxes its refinement
+  /// may evaluate per certified part, and the relative gap between its upper bound of sup (*)
+  /// and a value of (*) at which it stops. Only the reported margin depends on these.
+  long margin_refine_boxes = 1024;
+  double margin_relative_tolerance = 0.01;
+  /// The refinement's smallest boxes: the search's, divided by this.
+  double margin_width_divisor = 16.0;
 };
 
 /// The two radii the search gives for a box of gains (see the file comment): for every gain of
@@ -107,6 +114,13 @@ struct V1DecreaseThresholds {
   double falsified_to = -std::numeric_limits<double>::infinity();         ///< -inf: no witness
   double certified_worst_sup = -std::numeric_limits<double>::infinity();  ///< max of (*)'s
                                                                           ///< upper bounds there
+  /// The certified margin of the part r >= part_lo = max(r_lo, next double above
+  /// certified_above) (when certified_above < r_hi): a lower bound of -sup (*) over the states
+  /// of norm in [part_lo, R] and every gain, i.e. how far the certified part is from a state
+  /// with (*) = 0 (the boundary of the claim), in the units of V1'. Unlike
+  /// -certified_worst_sup, whose boxes reach below part_lo into the set where (*) is about 0
+  /// (so that it is about 0 by construction), it bounds only states of the part's annulus.
+  double certified_margin_lo = -std::numeric_limits<double>::infinity();
   double witness_sup_lo = 0.0;  ///< lower bound of (*) at the witness
   long boxes = 0;               ///< search boxes evaluated
 };
@@ -146,10 +160,29 @@ struct V1UltimateBound {
   double r = 0.0;
   double level_inner = 0.0;     ///< upper bound of c_r = max V1 over the r-square
   double level_outer = 0.0;     ///< lower bound of c_R = min V1 on the R-square's boundary
+                                ///< (v1_min_on_square_boundary, within its tolerance)
   bool valid = false;           ///< level_inner < level_outer: the argument applies
   double max_abs_e1_m = 0.0;    ///< |x̃1| < this on {V1 <= c_r} (the position bound) [m]
   double max_abs_e2_m_s = 0.0;  ///< |x̃2| < this on {V1 <= c_r} [m/s]
 };
+
+/// min V1 over the boundary of the R-square max(|x̃1|, |x̃2|) = R and every gain of a box,
+/// bracketed by a best-first branch and bound over the pieces of the edges x̃1 = R and x̃2 = R
+/// (V1 is even, so these two hold the minimum) and the gains, with interval lower bounds of V1
+/// on each piece (rigorous) and V1 at the pieces' centres as upper bounds (values of V1 at a
+/// boundary point and a gain of the box). It stops when upper - lower <= relative_tolerance ·
+/// |upper| (converged) or after max_boxes evaluated boxes; lower is a certified lower bound
+/// either way, and when converged it is within relative_tolerance of the minimum.
+struct V1BoundaryMinimum {
+  double lower = -std::numeric_limits<double>::infinity();  ///< <= min (rigorous)
+  double upper = std::numeric_limits<double>::infinity();   ///< >= min (from point values)
+  bool converged = false;
+  long boxes = 0;  ///< boxes evaluated
+};
+inline constexpr double kBoundaryRelativeTolerance = 1e-5;
+V1BoundaryMinimum v1_min_on_square_boundary(const PositionAxisGainsOf<Interval>& g, double r_outer,
+                                            double relative_tolerance = kBoundaryRelativeTolerance,
+                                            long max_boxes = 200000);
 
 /// Computes V1UltimateBound for gains (intervals: every gain of the box), r and R.
 V1UltimateBound v1_ultimate_bound(const PositionAxisGainsOf<Interval>& g, double r, double r_outer);

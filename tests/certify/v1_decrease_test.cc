@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -302,6 +303,164 @@ TEST(V1DecreaseTest, TheReportedMarginLiesInsideTheRigorousBracket) {
   }
   EXPECT_LE(margin, -sampled + 1e-9);
   EXPECT_NEAR(margin, -sampled, 0.02);  // the samples are within 0.005 of every state
+}
+
+/// min V1 on the boundary of the R-square at a point of gains, derived for the test: V1 is even,
+/// so the edges x̃1 = R and x̃2 = R hold it. On each, V1 = m·Φ(k·x̃1 + l·x̃2) + n·Φ(l·x̃2) +
+/// ½·k·x̃2² (Φ(s) = s·atan s - ½·ln(1 + s²), convex) is convex in the free coordinate y, so
+/// with y0 the root of its derivative (by bisection, clipped to [-R, R]), f(y0) is an upper
+/// bound of the minimum and f(y0) + min over y in [-R, R] of f'(y0)·(y - y0) a lower bound
+/// (the tangent at y0 lies below a convex f). Derivatives: on x̃1 = R, f' = m·l·atan(kR + l·y) +
+/// n·l·atan(l·y) + k·y; on x̃2 = R, f' = m·k·atan(k·y + l·R).
+struct Bracket {
+  double lo, hi;
+};
+Bracket boundary_minimum_bracket(const PositionAxisGains& g, double r_outer) {
+  const auto phi = [](double s) { return s * std::atan(s) - 0.5 * std::log1p(s * s); };
+  const auto v1 = [&](double e1, double e2) {
+    return g.m * phi(g.k * e1 + g.l * e2) + g.n * phi(g.l * e2) + 0.5 * g.k * e2 * e2;
+  };
+  Bracket out{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  for (int edge = 0; edge < 2; ++edge) {
+    const auto f = [&](double y) { return edge == 0 ? v1(r_outer, y) : v1(y, r_outer); };
+    const auto df = [&](double y) {
+      return edge == 0 ? g.m * g.l * std::atan(g.k * r_outer + g.l * y) +
+                             g.n * g.l * std::atan(g.l * y) + g.k * y
+                       : g.m * g.k * std::atan(g.k * y + g.l * r_outer);
+    };
+    double a = -r_outer, b = r_outer;
+    if (df(a) >= 0.0) {
+      b = a;
+    } else if (df(b) <= 0.0) {
+      a = b;
+    } else {
+      for (int i = 0; i < 200; ++i) {
+        const double c = 0.5 * (a + b);
+        (df(c) < 0.0 ? a : b) = c;
+      }
+    }
+    const double y0 = 0.5 * (a + b), s = df(y0);
+    out.hi = std::min(out.hi, f(y0));
+    out.lo = std::min(out.lo, f(y0) + std::min(s * (-r_outer - y0), s * (r_outer - y0)));
+  }
+  return out;
+}
+
+TEST(V1DecreaseTest, TheOuterLevelIsACertifiedLowerBoundWithinOnePerMilleOfTheMinimum) {
+  // Table 1 x and y at R = 20 (the F14 table) and another point of gains.
+  for (const PositionAxisGains& g :
+       {kTable1X, PositionAxisGains{5.0, 0.5, 2.3, 7.6}, PositionAxisGains{4.0, 1.0, 3.5, 5.0}}) {
+    const Bracket b = boundary_minimum_bracket(g, 20.0);
+    ASSERT_LT(b.hi - b.lo, 1e-9 * b.hi);  // the derivation's bracket is tight
+    const V1BoundaryMinimum m = v1_min_on_square_boundary(g.cast<Interval>(), 20.0);
+    EXPECT_TRUE(m.converged);
+    EXPECT_LE(m.lower, b.hi * (1.0 + 1e-12)) << g.k << " " << g.l;  // a lower bound
+    EXPECT_GE(m.lower, b.lo * (1.0 - 1e-3)) << g.k << " " << g.l;   // within 1e-3
+    EXPECT_GE(m.upper, b.lo * (1.0 - 1e-12)) << g.k << " " << g.l;  // a value of V1
+    const V1UltimateBound u = v1_ultimate_bound(g.cast<Interval>(), 0.7, 20.0);
+    EXPECT_EQ(u.level_outer, m.lower);
+  }
+  // Table 1 x: the minimum is in [76.2404, 76.2422] (an independent Arb computation), not at
+  // the 73.34 that 256 interval pieces gave.
+  const Bracket x = boundary_minimum_bracket(kTable1X, 20.0);
+  EXPECT_GT(x.lo, 76.2404);
+  EXPECT_LT(x.hi, 76.2422);
+}
+
+TEST(V1DecreaseTest, TheOuterLevelOverABoxOfGainsIsBelowTheMinimumAtEveryCorner) {
+  // Over a box of gains (the v1-ultimate-bound leaf of the smallest certified r) the minimum
+  // is over the gains too, so it is at most the derivation's minimum at each corner: the lower
+  // bound must lie below each; the upper bound (a value of V1 at a gain of the box) is within
+  // the tolerance of the lower one once converged, so it is at most the smallest corner
+  // minimum / (1 - 1e-5), and the true minimum lies in [lower, upper], 1e-3 wide at most.
+  const PositionAxisGainsOf<Interval> g{Interval(5.0), Interval(0.5), Interval(3.09375, 3.1015625),
+                                        Interval(7.8125, 7.8515625)};
+  const V1BoundaryMinimum m = v1_min_on_square_boundary(g, 20.0);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const double k : {g.k.lo(), g.k.hi()}) {
+    for (const double l : {g.l.lo(), g.l.hi()}) {
+      const Bracket b = boundary_minimum_bracket(PositionAxisGains{5.0, 0.5, k, l}, 20.0);
+      EXPECT_LE(m.lower, b.hi * (1.0 + 1e-12));
+      smallest = std::min(smallest, b.hi);
+    }
+  }
+  EXPECT_TRUE(m.converged);
+  EXPECT_LE(m.upper, smallest / (1.0 - 1e-5) * (1.0 + 1e-12));
+  EXPECT_GE(m.lower, m.upper * (1.0 - 1e-3));
+}
+
+/// sup of (*) over the annulus r <= max(|x̃1|, |x̃2|) <= R at a point of gains, derived for the
+/// test (grid of lines x̃2 = ξ, exact on each): with x̃2 = ξ >= 0 fixed ((*) is even),
+/// q = m·atan(k·x̃1 + l·ξ) + n·atan(l·ξ) increases with x̃1, and (*) = max over σ = ±1 of
+/// l·(-q² + σ·D·q) + σ·D·k·ξ - k·n·ξ·atan(l·ξ), concave in q with its vertex at σD/2: its
+/// largest value over an x̃1-interval is at that vertex clipped to the interval's q-range.
+double sup_on_annulus(const PositionAxisGains& g, double r, double r_outer, double d, int lines) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= lines; ++i) {
+    const double xi = r_outer * i / lines, aw = std::atan(g.l * xi);
+    const auto q = [&](double e1) { return g.m * std::atan(g.k * e1 + g.l * xi) + g.n * aw; };
+    const auto on = [&](double e1_lo, double e1_hi) {
+      for (const double sigma : {1.0, -1.0}) {
+        const double qq = std::clamp(sigma * d / 2.0, q(e1_lo), q(e1_hi));
+        best = std::max(
+            best, g.l * (-qq * qq + sigma * d * qq) + sigma * d * g.k * xi - g.k * g.n * xi * aw);
+      }
+    };
+    if (xi >= r) {
+      on(-r_outer, r_outer);
+    } else {
+      on(-r_outer, -r);
+      on(r, r_outer);
+    }
+  }
+  return best;
+}
+
+TEST(V1DecreaseTest, TheCertifiedMarginMeasuresTheDistanceToVDotZeroOverThePartsAnnulus) {
+  // A certified part's margin is a lower bound of -sup (*) over its own annulus (r from its
+  // lower end), not of the search's boxes that reach into the set where (*) is about 0.
+  const auto c = make_v1_decrease_condition("x");
+  const double r_outer = 20.0, d = 0.25;
+  for (const double r : {0.71, 0.8, 1.0}) {
+    const BoxDecision dec = c->decide(box(kTable1X, Interval(r, 1.5), r_outer, d));
+    ASSERT_EQ(dec.verdict, Verdict::kCertified) << r;
+    // The lines' sup is at most the true sup (a subset of the states), so the true margin
+    // -sup is at most -lines; the certified lower bound must be below it, and near it: within
+    // the refinement's tolerance (1 %) and the spread of (*) over its smallest boxes (the
+    // search's, divided by 16), a few per cent at these radii.
+    const double lines = -sup_on_annulus(kTable1X, r, r_outer, d, 200000);
+    ASSERT_GT(lines, 0.0);
+    EXPECT_EQ(dec.worst_margin_lo, dec.margins[0].lo());
+    EXPECT_LE(dec.worst_margin_lo, lines) << r;
+    EXPECT_GE(dec.worst_margin_lo, 0.9 * lines) << r;
+  }
+  // The part certified by the cut at the threshold (r from just above certified_above): its
+  // margin is positive and small, about the value of -(*) just outside the sliver.
+  const MonotoneDecision md = c->decide_monotone(box(kTable1X, Interval(0.3, 1.2), r_outer, d));
+  ASSERT_LT(md.certified_from, 1.2);
+  const double at_cut = -sup_on_annulus(kTable1X, md.certified_from, r_outer, d, 200000);
+  EXPECT_GT(md.certified.worst_margin_lo, 0.0);
+  EXPECT_LE(md.certified.worst_margin_lo, at_cut);
+}
+
+TEST(V1DecreaseTest, TheTightestLeafOfTheUltimateBoundPresetHasItsRealMargin) {
+  // The leaf that the v1-ultimate-bound report named tightest with a margin of 5.8e-11 (the
+  // search's bound, reaching below its r): its margin over its own annulus, for every gain of
+  // it, is at most the derivation's -sup at each corner of its gains, and well above 0.
+  const auto c = make_v1_decrease_condition("x");
+  const Interval k(3.09375, 3.1015625), l(7.8125, 7.8515625);
+  const Interval r(0.4755839972398408, 0.47685555607120145);
+  const BoxDecision dec = c->decide({5.0, 0.5, k, l, r, 20.0, 0.25});
+  ASSERT_EQ(dec.verdict, Verdict::kCertified);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const double kk : {k.lo(), k.hi()}) {
+    for (const double ll : {l.lo(), l.hi()}) {
+      smallest = std::min(smallest, -sup_on_annulus(PositionAxisGains{5.0, 0.5, kk, ll}, r.lo(),
+                                                    20.0, 0.25, 20000));
+    }
+  }
+  EXPECT_LE(dec.worst_margin_lo, smallest);
+  EXPECT_GT(dec.worst_margin_lo, 1e-4);
 }
 
 TEST(V1DecreaseTest, BadRangesNameTheKeyAndTheAllowedRange) {
