@@ -300,11 +300,17 @@ class EsoDiscreteRoaCondition : public TemplatedCondition<EsoDiscreteRoaConditio
   /// MPFI at 113 bits (the re-check of the witness values: the fixed gains and T).
   template <IntervalScalar I>
   static bool linear_part_unstable(const EsoGainsOf<I>& g, const I& t) {
+    return linear_part_unstable(g, t, jury_margins(g, t));
+  }
+  /// The same with the Jury margins `jury` of (g, t) already computed in `I`.
+  template <IntervalScalar I>
+  static bool linear_part_unstable(const EsoGainsOf<I>& g, const I& t,
+                                   const std::array<I, 4>& jury) {
     const auto below = [](const auto& margins) {
       return std::any_of(margins.begin(), margins.end(),
                          [](const auto& m) { return m.hi() < 0.0; });
     };
-    if (!below(jury_margins(g, t))) return false;
+    if (!below(jury)) return false;
     const auto mp = [](const I& x) {
       if constexpr (std::is_same_v<I, MpfiInterval>) {
         return MpfiInterval(x.to_interval(), std::max(kJuryRecheckPrecisionBits, x.precision()));
@@ -418,7 +424,7 @@ class EsoDiscreteRoaCondition : public TemplatedCondition<EsoDiscreteRoaConditio
       d.worst_margin_lo = kInf;
       for (const auto& m : d.margins) d.worst_margin_lo = std::min(d.worst_margin_lo, m.lo());
     };
-    if (linear_part_unstable(g, in[period_])) {
+    if (linear_part_unstable(g, in[period_], jury)) {
       d.verdict = Verdict::kFalsified;  // no region of attraction at all (class comment)
       with_jury(Interval(-kInf, kInf));
       return d;
