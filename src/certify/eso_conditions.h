@@ -8,7 +8,9 @@
 ///  - eso-linear-discrete: the forward-Euler ESO error map at period T in fal's linear region
 ///    is Schur stable (Jury conditions), per attitude axis;
 ///  - eso-discrete-roa: a certified region of attraction of the nonlinear discrete error map
-///    (ω = 0) of one axis, a sublevel set of the quadratic Lyapunov function of its linear part.
+///    (ω = 0) of one axis, a sublevel set of the quadratic Lyapunov function of its linear part;
+///    falsified where the linear part has an eigenvalue of modulus > 1 (a Jury margin < 0 in
+///    Interval and MPFI): the map equals it near 0, so e = 0 is not stable (eso_conditions.cc).
 /// They read the scenario keys attitude.<axis>.{beta1, beta2, eso_alpha, delta1} and
 /// scenario.sample_period_s (certify/condition_inputs.h); eso-discrete-roa also its own keys
 /// below, the errors that are its box dimensions.

@@ -47,7 +47,13 @@
 /// V1 < c_R enters every {V1 <= c} with c > c_r in finite time and stays there; the ultimate
 /// bound is the sublevel set {V1 <= c_r}, whose extent in |x̃1| (the position error) is
 /// larger than r. Both numbers are reported; the annulus radius r is not itself a bound on the
-/// position error.
+/// position error. c_R is bracketed by a branch and bound (v1_min_on_square_boundary) and its
+/// certified lower bound is reported.
+///
+/// The margin of a certified part (BoxDecision::worst_margin_lo, the report's tightest
+/// certificate) is V1DecreaseThresholds::certified_margin_lo: a lower bound of -sup (*) over
+/// the part's own annulus (max-norm from the part's smallest r to R) and every gain of the
+/// part, i.e. how far the certified part is from a state where V1' = 0 under some |d| <= D.
 
 #include <array>
 #include <limits>
