@@ -284,7 +284,10 @@ V1DecreaseThresholds search_thresholds(const PositionAxisGainsOf<I>& g, double r
     // Stopped by a witness for the whole r range, or every state of the annulus shown good.
     t.certified_above = queue.empty() ? -kInf : queue.top().bounds.norm_hi;
   }
-  if (t.certified_above < r_hi) {
+  t.certified_margin_lo = -t.certified_worst_sup;
+  // The margin is refined in Interval only: the MPFI re-check (--recheck) compares verdicts,
+  // which the refinement never changes, and would take several times longer with it.
+  if (std::is_same_v<I, Interval> && t.certified_above < r_hi) {
     const double part_lo = std::max(r_lo, std::nextafter(t.certified_above, kInf));
     t.certified_margin_lo = -refine_certified_sup(sg, std::move(good), part_lo, r_outer,
                                                   min_a / search.margin_width_divisor,

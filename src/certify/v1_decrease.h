@@ -126,6 +126,8 @@ struct V1DecreaseThresholds {
   /// with (*) = 0 (the boundary of the claim), in the units of V1'. Unlike
   /// -certified_worst_sup, whose boxes reach below part_lo into the set where (*) is about 0
   /// (so that it is about 0 by construction), it bounds only states of the part's annulus.
+  /// Refined in qc::Interval only; the MPFI search (--recheck, which compares verdicts) reports
+  /// -certified_worst_sup here.
   double certified_margin_lo = -std::numeric_limits<double>::infinity();
   double witness_sup_lo = 0.0;  ///< lower bound of (*) at the witness
   long boxes = 0;               ///< search boxes evaluated
