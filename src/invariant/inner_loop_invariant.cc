@@ -485,13 +485,6 @@ bool refute(const InnerLoopInvariantOptions& o, const Context& c, InnerLoopInvar
   return outside;
 }
 
-void require_positive_finite(const std::string& key, double v) {
-  if (!(v > 0.0) || !std::isfinite(v)) {
-    throw InvalidInput("invariant." + key + " = " + format_number(v) +
-                       ": must be a finite number > 0");
-  }
-}
-
 }  // namespace
 
 double abs_linear_integral_upper(double a, double b, double T) {
@@ -511,63 +504,37 @@ double abs_linear_integral_upper(double a, double b, double T) {
 }
 
 void InnerLoopInvariantOptions::validate() const {
+  const std::string p = "invariant.";
   params.validate("invariant");
-  require_positive_finite("b_true", b_true);
-  require_positive_finite("sample_period_s", sample_period_s);
-  for (const auto& [key, v] :
-       {std::pair{"omega_bound", omega_bound}, std::pair{"v_dot_bound", v_dot_bound},
-        std::pair{"f_bound", f_bound}}) {
-    if (!(v >= 0.0) || !std::isfinite(v)) {
-      throw InvalidInput(std::string("invariant.") + key + " = " + format_number(v) +
-                         ": must be a finite number >= 0");
-    }
-  }
-  if (b_true != params.eso.b0 && !(f_bound > 0.0)) {
-    throw InvalidInput("invariant.f_bound = " + format_number(f_bound) +
-                       ": must be > 0 when b_true (" + format_number(b_true) +
-                       ") differs from b0 (" + format_number(params.eso.b0) +
-                       "): the loop then depends on f itself");
-  }
+  require_positive(p + "b_true", b_true);
+  require_positive(p + "sample_period_s", sample_period_s);
+  require_non_negative(p + "omega_bound", omega_bound);
+  require_non_negative(p + "v_dot_bound", v_dot_bound);
+  require_non_negative(p + "f_bound", f_bound);
+  require(b_true == params.eso.b0 || f_bound > 0.0, p + "f_bound", f_bound,
+          "> 0 when b_true (" + format_number(b_true) + ") differs from b0 (" +
+              format_number(params.eso.b0) + "): the loop then depends on f itself");
   for (int i = 0; i < 3; ++i) {
-    require_positive_finite("basin_half_widths[" + std::to_string(i) + "]", basin_half_widths[i]);
-    require_positive_finite("divergence_bound[" + std::to_string(i) + "]", divergence_bound[i]);
+    require_positive(p + "basin_half_widths[" + std::to_string(i) + "]", basin_half_widths[i]);
+    require_positive(p + "divergence_bound[" + std::to_string(i) + "]", divergence_bound[i]);
   }
-  if (cells_per_axis < 1 || cells_per_axis > 64) {
-    throw InvalidInput("invariant.cells_per_axis = " + std::to_string(cells_per_axis) +
-                       ": must be in [1, 64]");
-  }
-  if (remainder_cells_per_axis < 1 || remainder_cells_per_axis > 64) {
-    throw InvalidInput("invariant.remainder_cells_per_axis = " +
-                       std::to_string(remainder_cells_per_axis) + ": must be in [1, 64]");
-  }
-  if (max_iterations < 1 || max_iterations > 1000000) {
-    throw InvalidInput("invariant.max_iterations = " + std::to_string(max_iterations) +
-                       ": must be in [1, 1000000]");
-  }
-  if (!(stop_relative > 0.0 && stop_relative < 1.0)) {
-    throw InvalidInput("invariant.stop_relative = " + format_number(stop_relative) +
-                       ": must be in (0, 1)");
-  }
-  if (max_ultimate_rounds < 1 || max_ultimate_rounds > 1000) {
-    throw InvalidInput("invariant.max_ultimate_rounds = " + std::to_string(max_ultimate_rounds) +
-                       ": must be in [1, 1000]");
-  }
-  if (!(inflation >= 0.0 && inflation <= 10.0)) {
-    throw InvalidInput("invariant.inflation = " + format_number(inflation) +
-                       ": must be in [0, 10]");
-  }
-  if (basin_retries < 0 || basin_retries > 20) {
-    throw InvalidInput("invariant.basin_retries = " + std::to_string(basin_retries) +
-                       ": must be in [0, 20]");
-  }
-  if (!(basin_retry_factor > 0.0 && basin_retry_factor < 1.0)) {
-    throw InvalidInput("invariant.basin_retry_factor = " + format_number(basin_retry_factor) +
-                       ": must be in (0, 1)");
-  }
-  if (max_ultimate_samples < 1 || max_ultimate_samples > 10000000) {
-    throw InvalidInput("invariant.max_ultimate_samples = " + std::to_string(max_ultimate_samples) +
-                       ": must be in [1, 10000000]");
-  }
+  require(cells_per_axis >= 1 && cells_per_axis <= 64, p + "cells_per_axis", cells_per_axis,
+          "in [1, 64]");
+  require(remainder_cells_per_axis >= 1 && remainder_cells_per_axis <= 64,
+          p + "remainder_cells_per_axis", remainder_cells_per_axis, "in [1, 64]");
+  require(max_iterations >= 1 && max_iterations <= 1000000, p + "max_iterations", max_iterations,
+          "in [1, 1000000]");
+  require(stop_relative > 0.0 && stop_relative < 1.0, p + "stop_relative", stop_relative,
+          "in (0, 1)");
+  require(max_ultimate_rounds >= 1 && max_ultimate_rounds <= 1000, p + "max_ultimate_rounds",
+          max_ultimate_rounds, "in [1, 1000]");
+  require_in_range(p + "inflation", inflation, 0.0, 10.0);
+  require(basin_retries >= 0 && basin_retries <= 20, p + "basin_retries", basin_retries,
+          "in [0, 20]");
+  require(basin_retry_factor > 0.0 && basin_retry_factor < 1.0, p + "basin_retry_factor",
+          basin_retry_factor, "in (0, 1)");
+  require(max_ultimate_samples >= 1 && max_ultimate_samples <= 10000000, p + "max_ultimate_samples",
+          max_ultimate_samples, "in [1, 10000000]");
 }
 
 InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOptions& o) {
