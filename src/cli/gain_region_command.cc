@@ -150,8 +150,9 @@ int run_gain_region_command(const GainRegionArgs& a) {
   ctx.replay_base =
       "quadcert gain-region " + (a.config.empty() ? "--preset " + shell_quote(a.preset)
                                                   : "--config " + shell_quote(a.config));
-  for (const auto& s : a.sets) ctx.replay_base += " --set " + shell_quote(s);
+  ctx.replay_sets = a.sets;
   ctx.command_line = ctx.replay_base;
+  for (const auto& s : a.sets) ctx.command_line += " --set " + shell_quote(s);
   // The flags that change what the report holds (the recheck's counts, the maps); --threads,
   // --checkpoint-interval-s and --restart do not change it.
   if (a.recheck) ctx.command_line += " --recheck";

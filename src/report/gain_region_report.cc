@@ -64,6 +64,12 @@ std::string html_escape(const std::string& s) {
 std::string replay_command(const GainRegionReportContext& ctx, const RegionResult& r,
                            const std::vector<double>& point) {
   std::string cmd = ctx.replay_base;
+  for (const std::string& s : ctx.replay_sets) {
+    const std::string key = s.substr(0, s.find('='));
+    bool restated = false;
+    for (const auto& p : r.parameters) restated = restated || key == "reference." + p.key;
+    if (!restated) cmd += " --set " + shell_quote(s);
+  }
   for (std::size_t j = 0; j < r.parameters.size(); ++j) {
     cmd +=
         " --set " + shell_quote("reference." + r.parameters[j].key + "=" + format_number(point[j]));

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "certify/gain_region.h"
 
@@ -25,8 +26,12 @@ namespace qc {
 /// What the report needs beyond the result.
 struct GainRegionReportContext {
   std::string command_line;  ///< the command that made the run
-  std::string replay_base;   ///< "quadcert gain-region --preset X" (replay commands extend it)
-  bool render_maps = true;   ///< false: no gnuplot (JSON and HTML without images)
+  /// "quadcert gain-region --preset X". A replay line is the base, the run's replay_sets
+  /// except the reference.<key> ones it sets itself, then its own --set
+  /// reference.<key>=<value> for every parameter of the map.
+  std::string replay_base;
+  bool render_maps = true;                 ///< false: no gnuplot (JSON and HTML without images)
+  std::vector<std::string> replay_sets{};  ///< the run's --set KEY=VALUE, unquoted, in order
 };
 
 /// region.json's content (see the file comment).

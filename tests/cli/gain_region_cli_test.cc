@@ -75,6 +75,13 @@ TEST_F(GainRegionCliTest, TheReportStatesTheFixedInputsAndCallsOnlyThePapersPoin
   EXPECT_EQ(j["conditions"][0]["reference"]["is_papers"], false);
   EXPECT_EQ(j["conditions"][1]["reference"]["is_papers"], false);
   EXPECT_EQ(read("r/index.html").find("(paper's point)"), std::string::npos);
+  // Its replay line sets the reference beta1 once: the run's own --set is not repeated.
+  const std::string replay = j["conditions"][0]["reference"]["replay"].get<std::string>();
+  EXPECT_EQ(replay.find("reference.attitude.roll.beta1"),
+            replay.rfind("reference.attitude.roll.beta1"))
+      << replay;
+  EXPECT_NE(replay.find("--set reference.attitude.roll.beta1=1000"), std::string::npos) << replay;
+  EXPECT_NE(replay.find("--set max_depth=8"), std::string::npos) << replay;
   // The paper's gains at another delta1: not the paper's point for the condition reading
   // delta1, still the paper's for the one reading only beta1, beta2.
   EXPECT_EQ(run("gain-region --preset eso-gains --set max_depth=8 --no-maps --set "
