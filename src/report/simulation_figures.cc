@@ -144,11 +144,38 @@ std::string attitude(int axis, int figure_number, const FigureOptions& o) {
   return s.str();
 }
 
+/// Not a figure of the paper: the altitude against its reference with its error (errata F7's
+/// steady offset under a mass error shows here), and the four rotor speeds that realise it.
+std::string altitude_rotors(const FigureOptions& o) {
+  std::ostringstream s;
+  s << preamble(o) << "set multiplot layout 3,1 title 'Altitude and rotor speeds" << title_suffix(o)
+    << "' noenhanced\n"
+    << "set xlabel 't [s]'\n"
+    << "set title '(a) altitude z against its reference'\nset ylabel 'z [m]'\n"
+    << "plot data skip 1 using " << cols("t_s", "z_ref_m")
+    << " with lines lw 3 lc rgb '#999999' title 'z^d', \\\n"
+    << "     data skip 1 using " << cols("t_s", "z_m") << " with lines lc rgb '#0060c0' title 'z'\n"
+    << "set title '(b) altitude error'\nset ylabel 'z - z^d [m]'\n"
+    << "plot data skip 1 using " << cols("t_s", "z_err_m")
+    << " with lines lc rgb '#0060c0' title 'z - z^d', 0 with lines dt 2 lc rgb '#999999' notitle\n"
+    << "set title '(c) rotor speeds'\nset ylabel '{/Symbol w} [rad/s]'\n"
+    << "plot";
+  const char* colours[4] = {"#0060c0", "#c00000", "#008000", "#e07000"};
+  for (int i = 0; i < 4; ++i) {
+    const std::string c = "rotor" + std::to_string(i + 1) + "_rad_s";
+    s << (i == 0 ? " " : ", \\\n     ") << "data skip 1 using " << cols("t_s", c)
+      << " with lines lc rgb '" << colours[i] << "' title 'rotor " << i + 1 << "'";
+  }
+  s << "\nunset multiplot\n";
+  return s.str();
+}
+
 }  // namespace
 
 const std::vector<std::string>& simulation_figure_names() {
-  static const std::vector<std::string> kNames = {
-      "fig2_xy_path.png", "fig3_position.png", "fig4_roll.png", "fig5_pitch.png", "fig6_yaw.png"};
+  static const std::vector<std::string> kNames = {"fig2_xy_path.png", "fig3_position.png",
+                                                  "fig4_roll.png",    "fig5_pitch.png",
+                                                  "fig6_yaw.png",     "altitude_rotors.png"};
   return kNames;
 }
 
@@ -158,6 +185,7 @@ std::string simulation_figure_script(const std::string& name, const FigureOption
   if (name == "fig4_roll.png") return attitude(kRoll, 4, options);
   if (name == "fig5_pitch.png") return attitude(kPitch, 5, options);
   if (name == "fig6_yaw.png") return attitude(kYaw, 6, options);
+  if (name == "altitude_rotors.png") return altitude_rotors(options);
   throw InvalidInput("unknown figure " + name);
 }
 

@@ -8,7 +8,9 @@
 ///    ±0.02 m band of the §5.1 claim and a line at 3 s on the error panels (Figure 3);
 ///  - fig4_roll.png, fig5_pitch.png, fig6_yaw.png: per axis the angle against its target, the
 ///    rate with the ESO's z1 and the rate reference v of (24), z2 against the true total
-///    disturbance f, and the control torque u of (20) (Figures 4-6).
+///    disturbance f, and the control torque u of (20) (Figures 4-6);
+///  - altitude_rotors.png (not a figure of the paper): z against z^d, the altitude error and the
+///    four rotor speeds.
 /// A figure that cannot be rendered is reported, never fatal.
 
 #include <filesystem>
@@ -25,7 +27,8 @@ struct FigureOptions {
   std::string run_label;                    ///< added to every title, e.g. "paper-sim, adrc"
 };
 
-/// The file names of the figures, in order (fig2_xy_path.png ... fig6_yaw.png).
+/// The file names of the figures, in order (fig2_xy_path.png ... fig6_yaw.png, then
+/// altitude_rotors.png).
 const std::vector<std::string>& simulation_figure_names();
 
 /// The gnuplot script of figure `name` (output placeholder @OUTPUT@ as render_png expects).

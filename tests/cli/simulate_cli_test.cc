@@ -43,7 +43,7 @@ TEST_F(SimulateCliTest, ShortRunWritesEveryFileIntoTheDefaultFolder) {
   EXPECT_EQ(j["claims"][0]["verdict"], "not-judged");
   EXPECT_TRUE(j["claims"][0]["holds"].is_null());
   // Each figure is either rendered (then it exists) or says why not.
-  ASSERT_EQ(j["plots"].size(), 5u);
+  ASSERT_EQ(j["plots"].size(), 6u);  // Figures 2-6 and altitude_rotors.png
   for (const auto& [name, st] : j["plots"].items()) {
     if (st == "rendered") {
       EXPECT_TRUE(fs::exists(dir_ / out / name)) << name;

@@ -21,16 +21,19 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-TEST(SimulationFiguresTest, FiveFiguresNamedAfterThePaper) {
+TEST(SimulationFiguresTest, FiveFiguresNamedAfterThePaperThenAltitudeAndRotors) {
   const auto& names = simulation_figure_names();
-  ASSERT_EQ(names.size(), 5u);
+  ASSERT_EQ(names.size(), 6u);
   EXPECT_EQ(names[0], "fig2_xy_path.png");
   EXPECT_EQ(names[4], "fig6_yaw.png");
+  EXPECT_EQ(names[5], "altitude_rotors.png");
   for (const auto& n : names) {
     const std::string script = simulation_figure_script(n, {});
     EXPECT_TRUE(contains(script, "@OUTPUT@")) << n;
     EXPECT_TRUE(contains(script, "pngcairo size 1200,800")) << n;
-    EXPECT_TRUE(contains(script, "Figure " + std::string(1, n[3]))) << n;  // fig<N>_ -> Figure N
+    if (n.rfind("fig", 0) == 0) {
+      EXPECT_TRUE(contains(script, "Figure " + std::string(1, n[3]))) << n;  // fig<N>_ -> N
+    }
   }
   EXPECT_THROW(simulation_figure_script("fig7.png", {}), InvalidInput);
 }
@@ -42,6 +45,18 @@ TEST(SimulationFiguresTest, PositionFigureDrawsTheClaimBandAndTheThreeSecondLine
   // x error is column x_err_m of trajectory.csv.
   EXPECT_TRUE(contains(s, std::to_string(trajectory_csv_column("t_s")) + ":" +
                               std::to_string(trajectory_csv_column("x_err_m"))));
+}
+
+// The altitude figure plots z and z^d, the z error and the four rotor columns of trajectory.csv.
+TEST(SimulationFiguresTest, AltitudeFigurePlotsTheReferenceAndEveryRotor) {
+  const std::string s = simulation_figure_script("altitude_rotors.png", {});
+  const auto col = [](const char* c) { return std::to_string(trajectory_csv_column(c)); };
+  EXPECT_TRUE(contains(s, col("t_s") + ":" + col("z_ref_m")));
+  EXPECT_TRUE(contains(s, col("t_s") + ":" + col("z_m")));
+  EXPECT_TRUE(contains(s, col("t_s") + ":" + col("z_err_m")));
+  for (const char* r : {"rotor1_rad_s", "rotor2_rad_s", "rotor3_rad_s", "rotor4_rad_s"}) {
+    EXPECT_TRUE(contains(s, col("t_s") + ":" + col(r))) << r;
+  }
 }
 
 TEST(SimulationFiguresTest, PidFiguresHaveNoEsoCurves) {
@@ -68,7 +83,7 @@ TEST(SimulationFiguresTest, RendersEveryFigureFromATrajectory) {
   }
   write_file_atomic(dir / "trajectory.csv", trajectory_csv(log));
   const auto status = render_simulation_figures(dir, {});
-  ASSERT_EQ(status.size(), 5u);
+  ASSERT_EQ(status.size(), simulation_figure_names().size());
   for (const auto& [name, st] : status) {
     EXPECT_EQ(st, "rendered") << name;
     EXPECT_TRUE(fs::exists(dir / name)) << name;
@@ -81,7 +96,7 @@ TEST(SimulationFiguresTest, MissingDataIsReportedNotThrown) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const auto status = render_simulation_figures(dir, {});  // no trajectory.csv
-  ASSERT_EQ(status.size(), 5u);
+  ASSERT_EQ(status.size(), simulation_figure_names().size());
   for (const auto& [name, st] : status) {
     EXPECT_NE(st, "rendered") << name;
     EXPECT_FALSE(fs::exists(dir / name)) << name;

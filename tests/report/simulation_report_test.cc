@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "report/simulation_figures.h"
+
 namespace qc {
 namespace {
 
@@ -53,7 +55,7 @@ TEST(SimulationReportTest, WritesCsvAndSummaryAndReportsSkippedPlots) {
   const Json j = Json::parse(read(o.out_dir / "summary.json"));
   EXPECT_EQ(j, rep.summary);
   EXPECT_EQ(j["command_line"], "quadcert simulate --no-plots");
-  ASSERT_EQ(j["plots"].size(), 5u);
+  ASSERT_EQ(j["plots"].size(), simulation_figure_names().size());  // Figures 2-6, altitude
   for (const auto& [name, st] : j["plots"].items()) EXPECT_EQ(st, "skipped: --no-plots") << name;
   ASSERT_EQ(rep.claims.size(), 2u);
   EXPECT_EQ(rep.claims[0].verdict, Verdict::kViolated);
