@@ -51,6 +51,26 @@ IMat3 to_interval(const Mat3& m) {
 /// The smallest |x| over an interval.
 double mig(const Interval& x) { return x.lo() > 0.0 ? x.lo() : (x.hi() < 0.0 ? -x.hi() : 0.0); }
 
+/// Cell i of m of [-R, R]: [-R + 2iR/m, -R + 2(i+1)R/m], the first starting at -R and the last
+/// ending at R exactly, neighbours sharing a bound computed once: the cells cover [-R, R].
+Interval grid_cell(double R, int m, int i) {
+  const double lo = i == 0 ? -R : -R + 2.0 * R * i / m;
+  const double hi = i == m - 1 ? R : -R + 2.0 * R * (i + 1) / m;
+  return Interval(lo, hi);
+}
+
+/// Calls visit(cell) for every cell of the m³ grid of the box |y_j| <= h_j.
+template <class Visit>
+void for_each_grid_cell(const Vec3& h, int m, Visit visit) {
+  for (int i0 = 0; i0 < m; ++i0) {
+    for (int i1 = 0; i1 < m; ++i1) {
+      for (int i2 = 0; i2 < m; ++i2) {
+        visit(IVec3{grid_cell(h[0], m, i0), grid_cell(h[1], m, i1), grid_cell(h[2], m, i2)});
+      }
+    }
+  }
+}
+
 /// The loop with its gains as intervals (points here; boxes for a region certifier).
 struct Loop {
   AdrcAxisParamsOf<Interval> params;
@@ -224,58 +244,46 @@ Pass image_pass(const Context& c, const Radii& Q) {
   const double W = c.loop.omega_bound;
   const IVec3 Bbox{Interval(-Q[3], Q[3]), Interval(-Q[4], Q[4]), Interval(-Q[5], Q[5])};
   Pass out;
-  const auto cell_bound = [&](int axis, int i) {
-    // Cell i of m along `axis`: [-R + 2iR/m, -R + 2(i+1)R/m], the last ending at R exactly.
-    const double R = Q[axis];
-    const double lo = i == 0 ? -R : -R + 2.0 * R * i / m;
-    const double hi = i == m - 1 ? R : -R + 2.0 * R * (i + 1) / m;
-    return Interval(lo, hi);
-  };
   try {
-    for (int i0 = 0; i0 < m; ++i0) {
-      for (int i1 = 0; i1 < m; ++i1) {
-        for (int i2 = 0; i2 < m; ++i2) {
-          const IVec3 Y{cell_bound(0, i0), cell_bound(1, i1), cell_bound(2, i2)};
-          const IVec3 X = mul(c.coords.H_inv, Y);
-          // The cell's part of S: X ∩ B (empty: no state of S in this cell).
-          IVec3 Xb;
-          bool empty = false;
-          for (int i = 0; i < 3; ++i) {
-            const auto x = intersect(X[i], Bbox[i]);
-            if (!x) {
-              empty = true;
-              break;
-            }
-            Xb[i] = *x;
-          }
-          if (empty) continue;
-          ++out.cells;
-          // Eigen-coordinates: y' ∈ H F(x̂) + (H J(X) H^-1)(Y - ŷ) + inputs, x̂ = H^-1 ŷ.
-          const IVec3 yc{Interval(Y[0].mid()), Interval(Y[1].mid()), Interval(Y[2].mid())};
-          const IVec3 dY{Y[0] - yc[0], Y[1] - yc[1], Y[2] - yc[2]};
-          const Jacobian J = jacobian(c.loop, X, P);
-          const IVec3 HFc = mul(c.coords.H_i, image(c.loop, mul(c.coords.H_inv, yc), P0));
-          const IMat3 M = mul(mul(c.coords.H_i, J.x), c.coords.H_inv);
-          for (int i = 0; i < 3; ++i) {
-            std::array<Interval, 4> hp;
-            for (int k = 0; k < 4; ++k) {
-              hp[k] = c.coords.H_i[i][0] * J.p[0][k] + c.coords.H_i[i][1] * J.p[1][k] +
-                      c.coords.H_i[i][2] * J.p[2][k];
-            }
-            out.radii[i] = std::max(out.radii[i], row_bound(HFc[i], dot(M[i], dY), hp, P, T, W));
-          }
-          // The errors themselves: x' ∈ F(x̂b) + J(Xb)(Xb - x̂b) + inputs, x̂b the centre of Xb.
-          const IVec3 xcb{Interval(Xb[0].mid()), Interval(Xb[1].mid()), Interval(Xb[2].mid())};
-          const IVec3 dXb{Xb[0] - xcb[0], Xb[1] - xcb[1], Xb[2] - xcb[2]};
-          const Jacobian Jb = jacobian(c.loop, Xb, P);
-          const IVec3 Fb = image(c.loop, xcb, P0);
-          for (int i = 0; i < 3; ++i) {
-            out.radii[3 + i] =
-                std::max(out.radii[3 + i], row_bound(Fb[i], dot(Jb.x[i], dXb), Jb.p[i], P, T, W));
-          }
+    for_each_grid_cell({Q[0], Q[1], Q[2]}, m, [&](const IVec3& Y) {
+      const IVec3 X = mul(c.coords.H_inv, Y);
+      // The cell's part of S: X ∩ B (empty: no state of S in this cell).
+      IVec3 Xb;
+      bool empty = false;
+      for (int i = 0; i < 3; ++i) {
+        const auto x = intersect(X[i], Bbox[i]);
+        if (!x) {
+          empty = true;
+          break;
         }
+        Xb[i] = *x;
       }
-    }
+      if (empty) return;
+      ++out.cells;
+      // Eigen-coordinates: y' ∈ H F(x̂) + (H J(X) H^-1)(Y - ŷ) + inputs, x̂ = H^-1 ŷ.
+      const IVec3 yc{Interval(Y[0].mid()), Interval(Y[1].mid()), Interval(Y[2].mid())};
+      const IVec3 dY{Y[0] - yc[0], Y[1] - yc[1], Y[2] - yc[2]};
+      const Jacobian J = jacobian(c.loop, X, P);
+      const IVec3 HFc = mul(c.coords.H_i, image(c.loop, mul(c.coords.H_inv, yc), P0));
+      const IMat3 M = mul(mul(c.coords.H_i, J.x), c.coords.H_inv);
+      for (int i = 0; i < 3; ++i) {
+        std::array<Interval, 4> hp;
+        for (int k = 0; k < 4; ++k) {
+          hp[k] = c.coords.H_i[i][0] * J.p[0][k] + c.coords.H_i[i][1] * J.p[1][k] +
+                  c.coords.H_i[i][2] * J.p[2][k];
+        }
+        out.radii[i] = std::max(out.radii[i], row_bound(HFc[i], dot(M[i], dY), hp, P, T, W));
+      }
+      // The errors themselves: x' ∈ F(x̂b) + J(Xb)(Xb - x̂b) + inputs, x̂b the centre of Xb.
+      const IVec3 xcb{Interval(Xb[0].mid()), Interval(Xb[1].mid()), Interval(Xb[2].mid())};
+      const IVec3 dXb{Xb[0] - xcb[0], Xb[1] - xcb[1], Xb[2] - xcb[2]};
+      const Jacobian Jb = jacobian(c.loop, Xb, P);
+      const IVec3 Fb = image(c.loop, xcb, P0);
+      for (int i = 0; i < 3; ++i) {
+        out.radii[3 + i] =
+            std::max(out.radii[3 + i], row_bound(Fb[i], dot(Jb.x[i], dXb), Jb.p[i], P, T, W));
+      }
+    });
   } catch (const NumericalFailure&) {
     out.finite = false;  // a cell outside fal's or the interval operations' domain
   }
@@ -292,36 +300,25 @@ Pass remainder_pass(const Context& c, const Radii& Q) {
   const IInputs P0{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
   const IMat3 Ai = to_interval(c.A_mid);
   Pass out;
-  const auto cell_bound = [&](int axis, int i) {
-    const double B = Q[3 + axis];
-    const double lo = i == 0 ? -B : -B + 2.0 * B * i / m;
-    const double hi = i == m - 1 ? B : -B + 2.0 * B * (i + 1) / m;
-    return Interval(lo, hi);
-  };
   try {
-    for (int i0 = 0; i0 < m; ++i0) {
-      for (int i1 = 0; i1 < m; ++i1) {
-        for (int i2 = 0; i2 < m; ++i2) {
-          const IVec3 X{cell_bound(0, i0), cell_bound(1, i1), cell_bound(2, i2)};
-          const IVec3 Y = mul(c.coords.H_i, X);
-          bool outside = false;
-          for (int i = 0; i < 3; ++i) outside = outside || mig(Y[i]) > Q[i];
-          if (outside) continue;
-          ++out.cells;
-          const IVec3 xc{Interval(X[0].mid()), Interval(X[1].mid()), Interval(X[2].mid())};
-          const IVec3 dX{X[0] - xc[0], X[1] - xc[1], X[2] - xc[2]};
-          const Jacobian J = jacobian(c.loop, X, P);
-          const IVec3 Fc = image(c.loop, xc, P0);
-          const IVec3 AXc = mul(Ai, xc);
-          for (int i = 0; i < 3; ++i) {
-            Interval phi = Fc[i] - AXc[i];
-            for (int j = 0; j < 3; ++j) phi += (J.x[i][j] - Interval(c.A_mid[i][j])) * dX[j];
-            for (int k = 0; k < 4; ++k) phi += (J.p[i][k] - Interval(c.G_mid[i][k])) * P[k];
-            out.remainder[i] = std::max(out.remainder[i], phi.mag());
-          }
-        }
+    for_each_grid_cell({Q[3], Q[4], Q[5]}, m, [&](const IVec3& X) {
+      const IVec3 Y = mul(c.coords.H_i, X);
+      bool outside = false;
+      for (int i = 0; i < 3; ++i) outside = outside || mig(Y[i]) > Q[i];
+      if (outside) return;
+      ++out.cells;
+      const IVec3 xc{Interval(X[0].mid()), Interval(X[1].mid()), Interval(X[2].mid())};
+      const IVec3 dX{X[0] - xc[0], X[1] - xc[1], X[2] - xc[2]};
+      const Jacobian J = jacobian(c.loop, X, P);
+      const IVec3 Fc = image(c.loop, xc, P0);
+      const IVec3 AXc = mul(Ai, xc);
+      for (int i = 0; i < 3; ++i) {
+        Interval phi = Fc[i] - AXc[i];
+        for (int j = 0; j < 3; ++j) phi += (J.x[i][j] - Interval(c.A_mid[i][j])) * dX[j];
+        for (int k = 0; k < 4; ++k) phi += (J.p[i][k] - Interval(c.G_mid[i][k])) * P[k];
+        out.remainder[i] = std::max(out.remainder[i], phi.mag());
       }
-    }
+    });
   } catch (const NumericalFailure&) {
     out.finite = false;
   }
