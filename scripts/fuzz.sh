@@ -46,7 +46,10 @@ run_one() {
   mkdir -p "$work/findings/$r"
   [ -f "fuzz/$r.dict" ] && dict=("-dict=fuzz/$r.dict")
   # -timeout: an input that takes 10 s is a hang; -rss_limit_mb: one that needs 2 GB a finding.
-  "$build/fuzz/fuzz_$r" "$work/corpus/$r" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+  # -seed: the same mutations on every run (QUADCERT_FUZZ_SEED=0 lets libFuzzer pick), so that a
+  # CI run repeats what was run here; a longer local run explores with other seeds.
+  "$build/fuzz/fuzz_$r" "$work/corpus/$r" "${dict[@]}" -seed="${QUADCERT_FUZZ_SEED:-1}" \
+    -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len="$(max_len "$r")" -print_final_stats=1 \
     -artifact_prefix="$work/findings/$r/" > "$work/$r.log" 2>&1
 }
