@@ -482,6 +482,13 @@ bool refute(const InnerLoopInvariantOptions& o, const Context& c, InnerLoopInvar
   return outside;
 }
 
+/// The refutation's trajectory in words (the verdict's reason).
+std::string divergence_words(const InnerLoopInvariantResult& r) {
+  return "the trajectory from e1 = " + format_number(r.divergence_start[1]) +
+         " rad/s with no disturbance leaves the divergence bound at sample " +
+         std::to_string(r.divergence_samples) + " (interval-validated)";
+}
+
 }  // namespace
 
 double abs_linear_integral_upper(double a, double b, double T) {
@@ -603,12 +610,7 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
                       format_number(r.spectral_radius) + ")";
     if (p_minus.lo() > 0.0) why += "; det(-I - A) > 0 proves a real eigenvalue below -1";
     if (p_plus.hi() < 0.0) why += "; det(I - A) < 0 proves a real eigenvalue above 1";
-    if (refute(o, c, r)) {
-      return finish(Verdict::kFalsified,
-                    why + "; the trajectory from e1 = " + format_number(r.divergence_start[1]) +
-                        " rad/s with no disturbance leaves the divergence bound at sample " +
-                        std::to_string(r.divergence_samples) + " (interval-validated)");
-    }
+    if (refute(o, c, r)) return finish(Verdict::kFalsified, why + "; " + divergence_words(r));
     return finish(Verdict::kUndecided,
                   why + ", but no validated trajectory left the divergence bound");
   }
@@ -628,8 +630,7 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
       for (double& b : basin) b *= o.basin_retry_factor;
     }
     r.basin_half_widths = basin;
-    const Radii Q0 = radii_of_box(c.coords, basin);
-    Radii Q = Q0;
+    Radii Q = radii_of_box(c.coords, basin);
     for (int it = 0; it < o.max_iterations; ++it) {
       if (interrupt_requested()) return finish(Verdict::kUndecided, "interrupted");
       const Pass p = image_pass(c, Q);
@@ -661,11 +662,7 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
   }
   if (!have_certified) {
     if (refute(o, c, r)) {
-      return finish(
-          Verdict::kFalsified,
-          "no invariant set: the trajectory from e1 = " + format_number(r.divergence_start[1]) +
-              " rad/s with no disturbance leaves the divergence bound at sample " +
-              std::to_string(r.divergence_samples) + " (interval-validated)");
+      return finish(Verdict::kFalsified, "no invariant set: " + divergence_words(r));
     }
     return finish(Verdict::kUndecided,
                   "the image enclosure of the basin box never fell inside it (" +

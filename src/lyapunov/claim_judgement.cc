@@ -392,7 +392,6 @@ ClaimEntry sampled_loop_bound_claim(const InnerLoopInvariantResult& cert,
     if (r.zeta.has() && r.zeta.key > 0.0) {
       c.values["certified_over_largest_zeta"] = cert.ultimate_bounds[0] / r.zeta.key;
     }
-    j.reason = "";
   } else if (cert.verdict == Verdict::kFalsified) {
     Counterexample cx;
     cx.state = {{"zeta_rad_s", cert.divergence_start[0]},
