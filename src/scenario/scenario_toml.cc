@@ -645,9 +645,14 @@ std::string resolve_scenario_path(const std::string& name_or_file) {
       name_or_file.find('/') != std::string::npos ||
       (name_or_file.size() >= suffix.size() &&
        name_or_file.compare(name_or_file.size() - suffix.size(), suffix.size(), suffix) == 0);
+  // The error_code overloads: a name the file system refuses (too long, a component that is a
+  // file) is a name that is not found, never a filesystem_error escaping the reader.
+  std::error_code ec;
   if (is_path) {
-    if (!fs::is_regular_file(name_or_file)) {
-      throw ScenarioError(name_or_file + ": scenario file not found");
+    if (!fs::is_regular_file(fs::status(name_or_file, ec))) {
+      const bool plain_absence = !ec || ec == std::errc::no_such_file_or_directory;
+      throw ScenarioError(name_or_file + ": scenario file not found" +
+                          (plain_absence ? "" : " (" + ec.message() + ")"));
     }
     return name_or_file;
   }
@@ -656,11 +661,10 @@ std::string resolve_scenario_path(const std::string& name_or_file) {
                                          fs::path(".") / "scenarios"};
   for (const auto& folder : folders) {
     const fs::path candidate = folder / (name_or_file + suffix);
-    if (fs::is_regular_file(candidate)) return candidate.string();
+    if (fs::is_regular_file(fs::status(candidate, ec))) return candidate.string();
   }
   std::set<std::string> available;
   for (const auto& folder : folders) {
-    std::error_code ec;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
       if (it->path().extension() == suffix) available.insert(it->path().stem().string());
     }

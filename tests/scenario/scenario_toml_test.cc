@@ -612,6 +612,25 @@ TEST(ScenarioFiles, MissingFileIsRejectedNamingThePath) {
   EXPECT_THROW(load_scenario("nothing.toml"), ScenarioError);
 }
 
+// fuzz/ (falsify_problem, in CI) found a scenario name longer than the file system's NAME_MAX
+// escaping as std::filesystem::filesystem_error; such a name, as a path or as a name looked up
+// in scenarios/, is a scenario that is not found.
+TEST(ScenarioFiles, NameTheFileSystemRefusesIsNotFoundNotAFilesystemError) {
+  const std::string long_component(300, 's');  // NAME_MAX is 255 on Linux file systems
+  for (const std::string& name : {"scenarios/" + long_component + ".toml", long_component,
+                                  std::string("/etc/passwd/under-a-file.toml")}) {
+    try {
+      load_scenario(name);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const ScenarioError& e) {
+      const std::string what = e.what();
+      EXPECT_TRUE(what.find("not found") != std::string::npos ||
+                  what.find("unknown scenario") != std::string::npos)
+          << what;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace qc
 
