@@ -76,6 +76,13 @@ struct InnerLoopInvariantOptions {
   double basin_retry_factor = 0.1;   ///< the basin's shrink factor per retry
   int max_ultimate_samples = 20000;  ///< most terms N of one ultimate-bound series
   int max_ultimate_rounds = 30;      ///< most rounds of the ultimate bound (step 5)
+  /// Step 5 is computed; false skips it (ultimate_bounds = invariant_bounds, rounds 0).
+  bool ultimate_bound = true;
+  /// Stop the invariant-set iteration at its first nested step instead of refining S further
+  /// (stop_relative). The reach bound is final there: later steps shrink S, not the transient.
+  bool stop_at_first_invariant = false;
+  /// Most samples a refutation trajectory is followed (step 6).
+  long max_refutation_samples = 200000;
   /// Throws InvalidInput naming the key and the allowed range.
   void validate() const;
 };
@@ -101,6 +108,16 @@ struct InnerLoopInvariantResult {
   int ultimate_rounds = 0;
   /// Enclosure of the nonlinear remainder φ over S (0 where fal is linear).
   std::array<double, 3> remainder_bounds{};
+  /// sup over every sample k >= 0 of |ζ|, |e1|, |e2| over every trajectory from the basin box
+  /// under every admissible input (certified): the hull of the basin box, of the enclosures
+  /// S(Q_k) of F^k(basin) up to the nested step, and of S. The set ∪_k F^k(basin) is then a
+  /// positively invariant set that contains the basin and lies inside this box.
+  std::array<double, 3> reach_bounds{};
+  /// The radii Q_0, ..., Q_n of the iteration that certified S, in the order computed
+  /// (6 each: the eigen-coordinates' R, then the errors' B): F(S(Q_k)) ⊆ S(Q_{k+1}) for
+  /// k < n and Q_n the certified set's (with nesting steps, Q_{k+1} <= Q_k, in between). A
+  /// recheck re-verifies these inclusions (recheck_inner_loop_invariant).
+  std::vector<std::array<double, 6>> iterates;
   /// Every state of the basin box |x_i| <= basin_half_widths_i is in S from this sample on
   /// (the index of the iteration that certified S). The box is the options' one, or smaller
   /// after retries (InnerLoopInvariantOptions::basin_retries).
@@ -134,6 +151,28 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
 /// options; stops at the next iteration on an interrupt (qc::interrupt_requested) with
 /// verdict undecided and reason "interrupted".
 InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOptions& o);
+
+/// Step 6 alone, for a bound: validated trajectories from the basin box under admissible
+/// inputs, each followed for at most o.max_refutation_samples samples until it leaves
+/// o.divergence_bound:
+///  (a) from e1 = 1e-2·basin e1 with no disturbance (p = 0);
+///  (b) from 0 with ω = +W and v' = +V' held (and, with b ≠ b0, ω = 0 once one more sample
+///      would take |f| past D, so |f| <= D throughout).
+/// Each is found in double at the centre of the box and re-run in interval arithmetic over the
+/// whole box; the verdict is falsified when the enclosure at some sample lies wholly outside
+/// the bound in some error (then no invariant set containing the basin lies inside it, for
+/// any gain of the box), else undecided. divergence_* report the trajectory.
+InnerLoopInvariantResult refute_inner_loop_bound(const InnerLoopInvariantOptions& o,
+                                                 const InnerLoopGainBox& box);
+
+/// Re-verifies in MPFI at `precision_bits` the certificate `r` that
+/// certify_inner_loop_invariant(o, box) gave (verdict certified): every recorded inclusion
+/// F(S(Q_k)) ⊆ S(Q_{k+1}) (r.iterates), the nesting of the last, and r.reach_bounds and
+/// r.invariant_bounds as bounds of the sets, with the same templated map, the interval jet
+/// and the coordinates' inverse enclosed in MPFI. True when every one holds. Throws
+/// std::invalid_argument when r is not certified.
+bool recheck_inner_loop_invariant(const InnerLoopInvariantOptions& o, const InnerLoopGainBox& box,
+                                  const InnerLoopInvariantResult& r, long precision_bits = 113);
 
 /// ∫_0^T |a + b·τ| dτ as an enclosure (upper bound .hi()) for point a, b [same unit as a·T].
 /// The support function of {∫_0^T (1, T - s)·ω(s) ds : |ω| <= 1} in direction (a, b).
