@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// @file
-/// qc::IntervalJet<N>: forward-mode differentiation on intervals, an interval value and an
+/// qc::IntervalJet<N, I>: forward-mode differentiation on intervals of type I (qc::Interval by
+/// default; qc::MpfiInterval for the MPFI recheck), an interval value and an
 /// interval enclosure of each of N partial derivatives. Evaluated on a box (every input an
 /// interval, seeded with a unit derivative), one pass through a templated equation gives an
 /// enclosure of the function's range and of its Jacobian over the whole box: the two parts of
@@ -25,27 +26,27 @@
 
 namespace qc {
 
-template <std::size_t N>
+template <std::size_t N, class I = Interval>
 class IntervalJet {
  public:
-  using Derivatives = std::array<Interval, N>;
+  using Derivatives = std::array<I, N>;
 
-  IntervalJet(double v = 0.0) : v_(v) {}     // NOLINT: constants convert implicitly
-  IntervalJet(const Interval& v) : v_(v) {}  // NOLINT: a constant interval
-  IntervalJet(const Interval& v, const Derivatives& d) : v_(v), d_(d) {}
+  IntervalJet(double v = 0.0) : v_(v) {}  // NOLINT: constants convert implicitly
+  IntervalJet(const I& v) : v_(v) {}      // NOLINT: a constant interval
+  IntervalJet(const I& v, const Derivatives& d) : v_(v), d_(d) {}
   /// Variable number `i` of N over the interval `v`: derivative 1 in direction i.
-  static IntervalJet variable(const Interval& v, std::size_t i) {
+  static IntervalJet variable(const I& v, std::size_t i) {
     IntervalJet x(v);
-    x.d_.at(i) = Interval(1.0);
+    x.d_.at(i) = I(1.0);
     return x;
   }
 
-  const Interval& value() const { return v_; }
+  const I& value() const { return v_; }
   const Derivatives& derivatives() const { return d_; }
-  const Interval& derivative(std::size_t i) const { return d_.at(i); }
+  const I& derivative(std::size_t i) const { return d_.at(i); }
   /// Every derivative is exactly 0 (a constant).
   bool is_constant() const {
-    for (const Interval& d : d_) {
+    for (const I& d : d_) {
       if (!(d.lo() == 0.0 && d.hi() == 0.0)) return false;
     }
     return true;
@@ -85,31 +86,31 @@ class IntervalJet {
   IntervalJet& operator/=(const IntervalJet& b) { return *this = *this / b; }
 
  private:
-  Interval v_;
+  I v_;
   Derivatives d_{};
 };
 
 /// sqrt(x)' = x'/(2·sqrt x); throws qc::NumericalFailure when x's value contains 0.
-template <std::size_t N>
-IntervalJet<N> sqrt(const IntervalJet<N>& x) {
-  const Interval s = sqrt(x.value());
-  typename IntervalJet<N>::Derivatives d;
-  for (std::size_t i = 0; i < N; ++i) d[i] = x.derivative(i) / (Interval(2.0) * s);
-  return IntervalJet<N>(s, d);
+template <std::size_t N, class I>
+IntervalJet<N, I> sqrt(const IntervalJet<N, I>& x) {
+  const I s = sqrt(x.value());
+  typename IntervalJet<N, I>::Derivatives d;
+  for (std::size_t i = 0; i < N; ++i) d[i] = x.derivative(i) / (I(2.0) * s);
+  return IntervalJet<N, I>(s, d);
 }
 
 /// x² with the value by qc::square (no dependency problem) and derivative 2x·x'.
-template <std::size_t N>
-IntervalJet<N> square(const IntervalJet<N>& x) {
-  typename IntervalJet<N>::Derivatives d;
-  for (std::size_t i = 0; i < N; ++i) d[i] = Interval(2.0) * x.value() * x.derivative(i);
-  return IntervalJet<N>(square(x.value()), d);
+template <std::size_t N, class I>
+IntervalJet<N, I> square(const IntervalJet<N, I>& x) {
+  typename IntervalJet<N, I>::Derivatives d;
+  for (std::size_t i = 0; i < N; ++i) d[i] = I(2.0) * x.value() * x.derivative(i);
+  return IntervalJet<N, I>(square(x.value()), d);
 }
 
 /// The value of a point jet; throws for a non-degenerate one (as qc::Interval does).
-template <std::size_t N>
-struct ScalarTraits<IntervalJet<N>> {
-  static double value(const IntervalJet<N>& x) { return value_of(x.value()); }
+template <std::size_t N, class I>
+struct ScalarTraits<IntervalJet<N, I>> {
+  static double value(const IntervalJet<N, I>& x) { return value_of(x.value()); }
 };
 
 }  // namespace qc
