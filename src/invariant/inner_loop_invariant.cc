@@ -6,12 +6,16 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <optional>
+#include <stdexcept>
+#include <type_traits>
 
 #include "core/error.h"
 #include "core/format.h"
 #include "core/interrupt.h"
 #include "core/interval.h"
 #include "core/interval_jet.h"
+#include "core/mpfi_interval.h"
 #include "loops/inner_loop_error_map.h"
 #include "model/fal_jet.h"
 
@@ -21,81 +25,133 @@ namespace {
 
 constexpr std::size_t kJetSize = 8;  // 3 errors, 4 inputs and the re-seeded torque
 constexpr std::size_t kTorqueVariable = 7;
-using Jet = IntervalJet<kJetSize>;
-using IVec3 = std::array<Interval, 3>;
-using IMat3 = std::array<IVec3, 3>;
-using IInputs = std::array<Interval, 4>;
+// The image enclosures are templates of the interval type I: qc::Interval for the certifier,
+// qc::MpfiInterval for its recheck (recheck_inner_loop_invariant), one code for both.
+template <class I>
+using JetOf = IntervalJet<kJetSize, I>;
+template <class I>
+using Vec3Of = std::array<I, 3>;
+template <class I>
+using Mat3Of = std::array<Vec3Of<I>, 3>;
+template <class I>
+using InputsOf = std::array<I, 4>;
+using IVec3 = Vec3Of<Interval>;
+using IMat3 = Mat3Of<Interval>;
+using IInputs = InputsOf<Interval>;
 using Vec3 = std::array<double, 3>;
 using Mat3 = std::array<Vec3, 3>;
 
-Interval dot(const IVec3& a, const IVec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+/// [lo, hi] on interval type I; an MPFI interval at the computation's precision `bits` (the
+/// bounds are doubles, exact at any precision).
+template <class I>
+I make_interval(double lo, double hi, long bits) {
+  if constexpr (std::is_same_v<I, MpfiInterval>) {
+    return MpfiInterval(lo, hi, bits);
+  } else {
+    (void)bits;
+    return I(lo, hi);
+  }
+}
 
-IVec3 mul(const IMat3& m, const IVec3& x) { return {dot(m[0], x), dot(m[1], x), dot(m[2], x)}; }
+/// The largest and the smallest |x| over an interval (from its outward-rounded bounds).
+template <class I>
+double mag_of(const I& x) {
+  return std::max(-x.lo(), x.hi());
+}
+template <class I>
+double mig(const I& x) {
+  return x.lo() > 0.0 ? x.lo() : (x.hi() < 0.0 ? -x.hi() : 0.0);
+}
 
-IMat3 mul(const IMat3& a, const IMat3& b) {
-  IMat3 r;
+/// a ∩ b, or nothing when they are disjoint.
+template <class I>
+std::optional<I> intersect_of(const I& a, const I& b, long bits) {
+  const double lo = std::max(a.lo(), b.lo()), hi = std::min(a.hi(), b.hi());
+  if (!(lo <= hi)) return std::nullopt;
+  return make_interval<I>(lo, hi, bits);
+}
+
+template <class I>
+I dot(const Vec3Of<I>& a, const Vec3Of<I>& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+template <class I>
+Vec3Of<I> mul(const Mat3Of<I>& m, const Vec3Of<I>& x) {
+  return {dot(m[0], x), dot(m[1], x), dot(m[2], x)};
+}
+
+template <class I>
+Mat3Of<I> mul(const Mat3Of<I>& a, const Mat3Of<I>& b) {
+  Mat3Of<I> r;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) r[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
   }
   return r;
 }
 
-IMat3 to_interval(const Mat3& m) {
-  IMat3 r;
+template <class I>
+Mat3Of<I> to_interval(const Mat3& m) {
+  Mat3Of<I> r;
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) r[i][j] = Interval(m[i][j]);
+    for (int j = 0; j < 3; ++j) r[i][j] = I(m[i][j]);
   }
   return r;
 }
 
-/// The smallest |x| over an interval.
-double mig(const Interval& x) { return x.lo() > 0.0 ? x.lo() : (x.hi() < 0.0 ? -x.hi() : 0.0); }
-
 /// Cell i of m of [-R, R]: [-R + 2iR/m, -R + 2(i+1)R/m], the first starting at -R and the last
 /// ending at R exactly, neighbours sharing a bound computed once: the cells cover [-R, R].
-Interval grid_cell(double R, int m, int i) {
+template <class I>
+I grid_cell(double R, int m, int i, long bits) {
   const double lo = i == 0 ? -R : -R + 2.0 * R * i / m;
   const double hi = i == m - 1 ? R : -R + 2.0 * R * (i + 1) / m;
-  return Interval(lo, hi);
+  return make_interval<I>(lo, hi, bits);
 }
 
 /// Calls visit(cell) for every cell of the m³ grid of the box |y_j| <= h_j.
-template <class Visit>
-void for_each_grid_cell(const Vec3& h, int m, Visit visit) {
+template <class I, class Visit>
+void for_each_grid_cell(const Vec3& h, int m, long bits, Visit visit) {
   for (int i0 = 0; i0 < m; ++i0) {
     for (int i1 = 0; i1 < m; ++i1) {
       for (int i2 = 0; i2 < m; ++i2) {
-        visit(IVec3{grid_cell(h[0], m, i0), grid_cell(h[1], m, i1), grid_cell(h[2], m, i2)});
+        visit(Vec3Of<I>{grid_cell<I>(h[0], m, i0, bits), grid_cell<I>(h[1], m, i1, bits),
+                        grid_cell<I>(h[2], m, i2, bits)});
       }
     }
   }
 }
 
 /// The loop with its gains as intervals (points here; boxes for a region certifier).
+template <class I>
 struct Loop {
-  AdrcAxisParamsOf<Interval> params;
-  Interval b_true, period;
-  double omega_bound, v_dot_bound, f_bound;
+  AdrcAxisParamsOf<I> params;
+  I b_true, period;
+  double omega_bound = 0.0, v_dot_bound = 0.0, f_bound = 0.0;
+  long bits = MpfiInterval::kDoublePrecisionBits;  ///< precision of MPFI intervals made here
   double period_hi() const { return period.hi(); }
   /// The inputs' ranges: f, Δv, and the box of (Δf, ΔI) (the jet's variables need ranges;
   /// their contribution is bounded by the exact support function instead).
-  IInputs input_box() const {
+  InputsOf<I> input_box() const {
     const double T = period_hi();
-    const double dv = (Interval(v_dot_bound) * Interval(T)).hi();
-    const double df = (Interval(omega_bound) * Interval(T)).hi();
-    const double di = (Interval(omega_bound) * square(Interval(T)) / Interval(2.0)).hi();
-    return {Interval(-f_bound, f_bound), Interval(-dv, dv), Interval(-df, df), Interval(-di, di)};
+    const double dv = (I(v_dot_bound) * I(T)).hi();
+    const double df = (I(omega_bound) * I(T)).hi();
+    const double di = (I(omega_bound) * square(I(T)) / I(2.0)).hi();
+    return {make_interval<I>(-f_bound, f_bound, bits), make_interval<I>(-dv, dv, bits),
+            make_interval<I>(-df, df, bits), make_interval<I>(-di, di, bits)};
   }
 };
 
 /// The error map's Jacobian enclosure over X × P (rows: ζ', e1', e2'; columns: 3 errors,
 /// 4 inputs).
+template <class I>
 struct Jacobian {
-  IMat3 x;
-  std::array<std::array<Interval, 4>, 3> p;
+  Mat3Of<I> x;
+  std::array<std::array<I, 4>, 3> p;
 };
 
-Jacobian jacobian(const Loop& loop, const IVec3& X, const IInputs& P) {
+template <class I>
+Jacobian<I> jacobian(const Loop<I>& loop, const Vec3Of<I>& X, const InputsOf<I>& P) {
+  using Jet = JetOf<I>;
   const AdrcAxisParamsOf<Jet> g = loop.params.template cast<Jet>();
   const InnerLoopErrorsOf<Jet> x{Jet::variable(X[0], 0), Jet::variable(X[1], 1),
                                  Jet::variable(X[2], 2)};
@@ -106,36 +162,87 @@ Jacobian jacobian(const Loop& loop, const IVec3& X, const IInputs& P) {
   // dF/dx = ∂F/∂x + ∂F/∂u · du/dx, each factor an enclosure in which no interval is used twice.
   const Jet u = step.torque();
   const InnerLoopErrorsOf<Jet> y = step.finish(Jet::variable(u.value(), kTorqueVariable));
-  Jacobian J;
+  Jacobian<I> J;
   for (int i = 0; i < 3; ++i) {
-    const Interval dF_du = y[i].derivative(kTorqueVariable);
+    const I dF_du = y[i].derivative(kTorqueVariable);
     for (int j = 0; j < 3; ++j) J.x[i][j] = y[i].derivative(j) + dF_du * u.derivative(j);
     for (int j = 0; j < 4; ++j) J.p[i][j] = y[i].derivative(3 + j) + dF_du * u.derivative(3 + j);
   }
   return J;
 }
 
-IVec3 image(const Loop& loop, const IVec3& X, const IInputs& P) {
-  return inner_loop_error_map<Interval>(loop.params, loop.b_true, loop.period, X, P);
+template <class I>
+Vec3Of<I> image(const Loop<I>& loop, const Vec3Of<I>& X, const InputsOf<I>& P) {
+  return inner_loop_error_map<I>(loop.params, loop.b_true, loop.period, X, P);
+}
+
+/// ∫_0^T |a + b·τ| dτ (upper bound) in interval type I (abs_linear_integral_upper's body).
+template <class I>
+double abs_linear_integral_upper_of(double a, double b, double T) {
+  const I A(a), B(b), Ti(T);
+  const I e = A + B * Ti;  // the integrand at τ = T
+  const I same = abs(A * Ti + B * square(Ti) / I(2.0));
+  // |a + bτ| <= |a| + |b|τ: always an upper bound (and the value when b = 0).
+  const double triangle = (abs(A) * Ti + abs(B) * square(Ti) / I(2.0)).hi();
+  if (b == 0.0) return triangle;
+  const bool certainly_same = (a >= 0.0 && e.lo() >= 0.0) || (a <= 0.0 && e.hi() <= 0.0);
+  if (certainly_same) return std::min(triangle, same.hi());
+  // The integrand changes sign at τ0 = -a/b in (0, T): two triangles, (a² + (a + bT)²)/(2|b|).
+  const I opposite = (square(A) + square(e)) / (I(2.0) * abs(B));
+  const bool certainly_opposite = (a > 0.0 && e.hi() < 0.0) || (a < 0.0 && e.lo() > 0.0);
+  if (certainly_opposite) return std::min(triangle, opposite.hi());
+  return std::min(triangle, std::max(same.hi(), opposite.hi()));
 }
 
 /// W·max over the corners of (a, b) of ∫_0^T |a + b τ| dτ (convex in (a, b)).
-double omega_support(const Interval& a, const Interval& b, double T, double W) {
+template <class I>
+double omega_support(const I& a, const I& b, double T, double W) {
   double m = 0.0;
   for (double av : {a.lo(), a.hi()}) {
-    for (double bv : {b.lo(), b.hi()}) m = std::max(m, abs_linear_integral_upper(av, bv, T));
+    for (double bv : {b.lo(), b.hi()}) {
+      m = std::max(m, abs_linear_integral_upper_of<I>(av, bv, T));
+    }
   }
-  return (Interval(W) * Interval(m)).hi();
+  return (I(W) * I(m)).hi();
 }
 
 /// The coordinates y = H·x and an enclosure of the exact H^-1.
+template <class I>
 struct Coordinates {
   Mat3 H{};
-  IMat3 H_i{}, H_inv{};
+  Mat3Of<I> H_i{}, H_inv{};
 };
 
+/// The coordinates of H with the enclosure of H^-1 from V ≈ H^-1:
+/// H^-1 = V (I - E)^-1 with E = I - H·V: |H^-1 - V| <= ‖V‖·e/(1 - e), e = ‖E‖ (max norms).
+template <class I>
+Coordinates<I> coordinates_from(const Mat3& H, const Mat3& V, long bits) {
+  Coordinates<I> c;
+  c.H = H;
+  c.H_i = to_interval<I>(H);
+  const Mat3Of<I> Vi = to_interval<I>(V);
+  const Mat3Of<I> HV = mul(c.H_i, Vi);
+  I e(0.0), vn(0.0);
+  for (int i = 0; i < 3; ++i) {
+    I row(0.0), vrow(0.0);
+    for (int j = 0; j < 3; ++j) {
+      row += abs(I(i == j ? 1.0 : 0.0) - HV[i][j]);
+      vrow += abs(Vi[i][j]);
+    }
+    e = max(e, row);
+    vn = max(vn, vrow);
+  }
+  if (!(e.hi() < 0.5)) throw NumericalFailure("invariant set: eigenvectors too ill-conditioned");
+  const double pad = (vn * I(e.hi()) / (I(1.0) - I(e.hi()))).hi();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) c.H_inv[i][j] = Vi[i][j] + make_interval<I>(-pad, pad, bits);
+  }
+  return c;
+}
+
 /// Real (Jordan) eigenvectors of `a` as the columns of V, each scaled to max-norm 1; H = V^-1.
-Coordinates eigen_coordinates(const Mat3& a, std::vector<double>& re, std::vector<double>& im) {
+Coordinates<Interval> eigen_coordinates(const Mat3& a, std::vector<double>& re,
+                                        std::vector<double>& im) {
   Eigen::Matrix3d A;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) A(i, j) = a[i][j];
@@ -174,34 +281,14 @@ Coordinates eigen_coordinates(const Mat3& a, std::vector<double>& re, std::vecto
     throw NumericalFailure("invariant set: the linear part is not diagonalisable");
   }
   const Eigen::Matrix3d Hd = lu.inverse();
-  Coordinates c;
-  Mat3 Vm{};
+  Mat3 H{}, Vm{};
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      c.H[i][j] = Hd(i, j);
+      H[i][j] = Hd(i, j);
       Vm[i][j] = V(i, j);
     }
   }
-  c.H_i = to_interval(c.H);
-  // H^-1 = V (I - E)^-1 with E = I - H·V: |H^-1 - V| <= ‖V‖·e/(1 - e), e = ‖E‖ (max norms).
-  const IMat3 Vi = to_interval(Vm);
-  const IMat3 HV = mul(c.H_i, Vi);
-  Interval e(0.0), vn(0.0);
-  for (int i = 0; i < 3; ++i) {
-    Interval row(0.0), vrow(0.0);
-    for (int j = 0; j < 3; ++j) {
-      row += abs(Interval(i == j ? 1.0 : 0.0) - HV[i][j]);
-      vrow += abs(Vi[i][j]);
-    }
-    e = max(e, row);
-    vn = max(vn, vrow);
-  }
-  if (!(e.hi() < 0.5)) throw NumericalFailure("invariant set: eigenvectors too ill-conditioned");
-  const double pad = (vn * Interval(e.hi()) / (Interval(1.0) - Interval(e.hi()))).hi();
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) c.H_inv[i][j] = Vi[i][j] + Interval(-pad, pad);
-  }
-  return c;
+  return coordinates_from<Interval>(H, Vm, MpfiInterval::kDoublePrecisionBits);
 }
 
 /// The set S(Q) = {x : |(H x)_i| <= Q_i, |x_i| <= Q_{3+i}}: a box in the eigen-coordinates
@@ -218,56 +305,61 @@ struct Pass {
   bool finite = true;
 };
 
+template <class I>
 struct Context {
-  Loop loop;
-  Coordinates coords;
+  Loop<I> loop;
+  Coordinates<I> coords;
   Mat3 A_mid{};
   std::array<std::array<double, 4>, 3> G_mid{};
   int cells_per_axis = 4;
   int remainder_cells_per_axis = 16;
+  long bits() const { return loop.bits; }
 };
 
 /// The bound on |row · F(x, p)| from a mean-value form: `center` = row·F(x̂, 0), `lin` =
 /// row·J·(x - x̂) and the input coefficients row·∂F/∂p.
-double row_bound(const Interval& center, const Interval& lin, const std::array<Interval, 4>& hp,
-                 const IInputs& P, double T, double W) {
-  const Interval s = center + lin + hp[kInputF] * P[kInputF] + hp[kInputDeltaV] * P[kInputDeltaV];
-  return (Interval(s.mag()) + Interval(omega_support(hp[kInputDeltaF], hp[kInputDeltaI], T, W)))
-      .hi();
+template <class I>
+double row_bound(const I& center, const I& lin, const std::array<I, 4>& hp, const InputsOf<I>& P,
+                 double T, double W) {
+  const I s = center + lin + hp[kInputF] * P[kInputF] + hp[kInputDeltaV] * P[kInputDeltaV];
+  return (I(mag_of(s)) + I(omega_support(hp[kInputDeltaF], hp[kInputDeltaI], T, W))).hi();
 }
 
-Pass image_pass(const Context& c, const Radii& Q) {
+template <class I>
+Vec3Of<I> midpoints(const Vec3Of<I>& X) {
+  return {I(X[0].mid()), I(X[1].mid()), I(X[2].mid())};
+}
+
+template <class I>
+Pass image_pass(const Context<I>& c, const Radii& Q) {
   const int m = c.cells_per_axis;
-  const IInputs P = c.loop.input_box();
-  const IInputs P0{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
+  const long bits = c.bits();
+  const InputsOf<I> P = c.loop.input_box();
+  const InputsOf<I> P0{I(0.0), I(0.0), I(0.0), I(0.0)};
   const double T = c.loop.period_hi();
   const double W = c.loop.omega_bound;
-  const IVec3 Bbox{Interval(-Q[3], Q[3]), Interval(-Q[4], Q[4]), Interval(-Q[5], Q[5])};
+  const Vec3Of<I> Bbox{make_interval<I>(-Q[3], Q[3], bits), make_interval<I>(-Q[4], Q[4], bits),
+                       make_interval<I>(-Q[5], Q[5], bits)};
   Pass out;
   try {
-    for_each_grid_cell({Q[0], Q[1], Q[2]}, m, [&](const IVec3& Y) {
-      const IVec3 X = mul(c.coords.H_inv, Y);
+    for_each_grid_cell<I>({Q[0], Q[1], Q[2]}, m, bits, [&](const Vec3Of<I>& Y) {
+      const Vec3Of<I> X = mul(c.coords.H_inv, Y);
       // The cell's part of S: X ∩ B (empty: no state of S in this cell).
-      IVec3 Xb;
-      bool empty = false;
+      Vec3Of<I> Xb;
       for (int i = 0; i < 3; ++i) {
-        const auto x = intersect(X[i], Bbox[i]);
-        if (!x) {
-          empty = true;
-          break;
-        }
-        Xb[i] = *x;
+        auto x = intersect_of(X[i], Bbox[i], bits);
+        if (!x) return;
+        Xb[i] = std::move(*x);
       }
-      if (empty) return;
       ++out.cells;
       // Eigen-coordinates: y' ∈ H F(x̂) + (H J(X) H^-1)(Y - ŷ) + inputs, x̂ = H^-1 ŷ.
-      const IVec3 yc{Interval(Y[0].mid()), Interval(Y[1].mid()), Interval(Y[2].mid())};
-      const IVec3 dY{Y[0] - yc[0], Y[1] - yc[1], Y[2] - yc[2]};
-      const Jacobian J = jacobian(c.loop, X, P);
-      const IVec3 HFc = mul(c.coords.H_i, image(c.loop, mul(c.coords.H_inv, yc), P0));
-      const IMat3 M = mul(mul(c.coords.H_i, J.x), c.coords.H_inv);
+      const Vec3Of<I> yc = midpoints(Y);
+      const Vec3Of<I> dY{Y[0] - yc[0], Y[1] - yc[1], Y[2] - yc[2]};
+      const Jacobian<I> J = jacobian(c.loop, X, P);
+      const Vec3Of<I> HFc = mul(c.coords.H_i, image(c.loop, mul(c.coords.H_inv, yc), P0));
+      const Mat3Of<I> M = mul(mul(c.coords.H_i, J.x), c.coords.H_inv);
       for (int i = 0; i < 3; ++i) {
-        std::array<Interval, 4> hp;
+        std::array<I, 4> hp;
         for (int k = 0; k < 4; ++k) {
           hp[k] = c.coords.H_i[i][0] * J.p[0][k] + c.coords.H_i[i][1] * J.p[1][k] +
                   c.coords.H_i[i][2] * J.p[2][k];
@@ -275,10 +367,10 @@ Pass image_pass(const Context& c, const Radii& Q) {
         out.radii[i] = std::max(out.radii[i], row_bound(HFc[i], dot(M[i], dY), hp, P, T, W));
       }
       // The errors themselves: x' ∈ F(x̂b) + J(Xb)(Xb - x̂b) + inputs, x̂b the centre of Xb.
-      const IVec3 xcb{Interval(Xb[0].mid()), Interval(Xb[1].mid()), Interval(Xb[2].mid())};
-      const IVec3 dXb{Xb[0] - xcb[0], Xb[1] - xcb[1], Xb[2] - xcb[2]};
-      const Jacobian Jb = jacobian(c.loop, Xb, P);
-      const IVec3 Fb = image(c.loop, xcb, P0);
+      const Vec3Of<I> xcb = midpoints(Xb);
+      const Vec3Of<I> dXb{Xb[0] - xcb[0], Xb[1] - xcb[1], Xb[2] - xcb[2]};
+      const Jacobian<I> Jb = jacobian(c.loop, Xb, P);
+      const Vec3Of<I> Fb = image(c.loop, xcb, P0);
       for (int i = 0; i < 3; ++i) {
         out.radii[3 + i] =
             std::max(out.radii[3 + i], row_bound(Fb[i], dot(Jb.x[i], dXb), Jb.p[i], P, T, W));
@@ -294,22 +386,22 @@ Pass image_pass(const Context& c, const Radii& Q) {
 /// The remainder φ = F(x, p) - A_c x - G_c p over S(Q) × P, on a grid of the box
 /// |x_i| <= Q_{3+i} in the errors themselves (cells outside the eigen-box skipped): φ comes
 /// from fal's curvature, which a grid in ζ and e1 resolves.
-Pass remainder_pass(const Context& c, const Radii& Q) {
+Pass remainder_pass(const Context<Interval>& c, const Radii& Q) {
   const int m = c.remainder_cells_per_axis;
   const IInputs P = c.loop.input_box();
   const IInputs P0{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
-  const IMat3 Ai = to_interval(c.A_mid);
+  const IMat3 Ai = to_interval<Interval>(c.A_mid);
   Pass out;
   try {
-    for_each_grid_cell({Q[3], Q[4], Q[5]}, m, [&](const IVec3& X) {
+    for_each_grid_cell<Interval>({Q[3], Q[4], Q[5]}, m, c.bits(), [&](const IVec3& X) {
       const IVec3 Y = mul(c.coords.H_i, X);
       bool outside = false;
       for (int i = 0; i < 3; ++i) outside = outside || mig(Y[i]) > Q[i];
       if (outside) return;
       ++out.cells;
-      const IVec3 xc{Interval(X[0].mid()), Interval(X[1].mid()), Interval(X[2].mid())};
+      const IVec3 xc = midpoints(X);
       const IVec3 dX{X[0] - xc[0], X[1] - xc[1], X[2] - xc[2]};
-      const Jacobian J = jacobian(c.loop, X, P);
+      const Jacobian<Interval> J = jacobian(c.loop, X, P);
       const IVec3 Fc = image(c.loop, xc, P0);
       const IVec3 AXc = mul(Ai, xc);
       for (int i = 0; i < 3; ++i) {
@@ -326,14 +418,14 @@ Pass remainder_pass(const Context& c, const Radii& Q) {
   return out;
 }
 
-/// One sample of a box in the eigen-coordinates by the mean-value form (no inputs): the
-/// enclosure of a point trajectory grows like the trajectory, not like ρ(|A|)^k.
-IVec3 propagate_box(const Context& c, const IVec3& Y) {
-  const IInputs P0{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
-  const IVec3 yc{Interval(Y[0].mid()), Interval(Y[1].mid()), Interval(Y[2].mid())};
+/// One sample of a box in the eigen-coordinates by the mean-value form, with the inputs P
+/// (point values): the enclosure of a point trajectory grows like the trajectory, not like
+/// ρ(|A|)^k.
+IVec3 propagate_box(const Context<Interval>& c, const IVec3& Y, const IInputs& P) {
+  const IVec3 yc = midpoints(Y);
   const IVec3 dY{Y[0] - yc[0], Y[1] - yc[1], Y[2] - yc[2]};
-  const Jacobian J = jacobian(c.loop, mul(c.coords.H_inv, Y), P0);
-  const IVec3 HFc = mul(c.coords.H_i, image(c.loop, mul(c.coords.H_inv, yc), P0));
+  const Jacobian<Interval> J = jacobian(c.loop, mul(c.coords.H_inv, Y), P);
+  const IVec3 HFc = mul(c.coords.H_i, image(c.loop, mul(c.coords.H_inv, yc), P));
   const IMat3 M = mul(mul(c.coords.H_i, J.x), c.coords.H_inv);
   return {HFc[0] + dot(M[0], dY), HFc[1] + dot(M[1], dY), HFc[2] + dot(M[2], dY)};
 }
@@ -346,22 +438,24 @@ bool all_le(const Radii& a, const Radii& b) {
 }
 
 /// sup_{x in S(Q)} |x_i| <= min(Σ_j |H^-1_ij|·Q_j, Q_{3+i}).
-Vec3 set_bounds(const Coordinates& c, const Radii& Q) {
+template <class I>
+Vec3 set_bounds(const Coordinates<I>& c, const Radii& Q) {
   Vec3 b{};
   for (int i = 0; i < 3; ++i) {
-    Interval s(0.0);
-    for (int j = 0; j < 3; ++j) s += Interval(c.H_inv[i][j].mag()) * Interval(Q[j]);
+    I s(0.0);
+    for (int j = 0; j < 3; ++j) s += I(mag_of(c.H_inv[i][j])) * I(Q[j]);
     b[i] = std::min(s.hi(), Q[3 + i]);
   }
   return b;
 }
 
 /// Q covering the box |x_j| <= w_j: Q_i = Σ_j |H_ij|·w_j (upper bound), Q_{3+i} = w_i.
-Radii radii_of_box(const Coordinates& c, const Vec3& w) {
+template <class I>
+Radii radii_of_box(const Coordinates<I>& c, const Vec3& w) {
   Radii r{};
   for (int i = 0; i < 3; ++i) {
-    Interval s(0.0);
-    for (int j = 0; j < 3; ++j) s += Interval(std::fabs(c.H[i][j])) * Interval(w[j]);
+    I s(0.0);
+    for (int j = 0; j < 3; ++j) s += I(std::fabs(c.H[i][j])) * I(w[j]);
     r[i] = s.hi();
     r[3 + i] = w[i];
   }
@@ -374,8 +468,8 @@ Radii radii_of_box(const Coordinates& c, const Vec3& w) {
 /// an identity for any d_j, and r_j (the rounding of the product, enclosed) only costs
 /// h_S(r_j) per term. (Interval powers of A_c would widen by ρ(|A_c|) per power, which
 /// exceeds 1 for the ESO.)
-std::pair<double, long> ultimate_bound(const Context& c, const Radii& Q, const Vec3& phi, int i,
-                                       int max_samples) {
+std::pair<double, long> ultimate_bound(const Context<Interval>& c, const Radii& Q, const Vec3& phi,
+                                       int i, int max_samples) {
   const IInputs P = c.loop.input_box();
   const double T = c.loop.period_hi();
   // h_S(d) <= min(Σ_m Q_m·|(dᵀ H^-1)_m|, Σ_m |d_m|·Q_{3+m}) for an enclosed direction d.
@@ -436,75 +530,175 @@ Interval characteristic(const IMat3& A, double lambda) {
          m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
 }
 
-/// Step 6: a trajectory from a small e1 with p = 0, validated in interval arithmetic.
-bool refute(const InnerLoopInvariantOptions& o, const Context& c, InnerLoopInvariantResult& r) {
-  const Vec3 x0{0.0, 1e-2 * o.basin_half_widths[1], 0.0};
-  // The double run at the centre of the gain box finds the exit sample; the enclosure over
-  // the whole box decides.
-  const Loop& L = c.loop;
-  AdrcAxisParams g = o.params;
-  g.eso.beta1 = L.params.eso.beta1.mid();
-  g.eso.beta2 = L.params.eso.beta2.mid();
-  g.eso.b0 = L.params.eso.b0.mid();
-  g.eso.delta1 = L.params.eso.delta1.mid();
-  g.eso.alpha = L.params.eso.alpha.mid();
-  g.nlsef.alpha1 = L.params.nlsef.alpha1.mid();
-  g.nlsef.delta2 = L.params.nlsef.delta2.mid();
-  g.nlsef.sigma1 = L.params.nlsef.sigma1.mid();
+/// The gains at the centre of the box (the double runs that find a refutation's exit sample).
+AdrcAxisParams centre_params(const AdrcAxisParamsOf<Interval>& p) {
+  AdrcAxisParams g;
+  g.eso.beta1 = p.eso.beta1.mid();
+  g.eso.beta2 = p.eso.beta2.mid();
+  g.eso.b0 = p.eso.b0.mid();
+  g.eso.delta1 = p.eso.delta1.mid();
+  g.eso.alpha = p.eso.alpha.mid();
+  g.nlsef.alpha1 = p.nlsef.alpha1.mid();
+  g.nlsef.delta2 = p.nlsef.delta2.mid();
+  g.nlsef.sigma1 = p.nlsef.sigma1.mid();
+  g.outer.kp = p.outer.kp.mid();
+  g.outer.td = p.outer.td.mid();
+  return g;
+}
+
+/// The inputs of sample k of a refutation trajectory (refute_inner_loop_bound's header): none
+/// (kind 0), or ω = +W and v' = +V' held from 0 (kind 1) with ω = 0 from the first sample
+/// after which |f| would exceed D when f matters (b ≠ b0). `f` is f[k], updated here.
+std::array<double, 4> refutation_inputs(int kind, const Loop<Interval>& L, bool f_matters,
+                                        double& f) {
+  if (kind == 0) return {0.0, 0.0, 0.0, 0.0};
+  const double T = L.period.mid();
+  const double dv = L.v_dot_bound * T;
+  double df = L.omega_bound * T, di = 0.5 * L.omega_bound * T * T;
+  if (f_matters && !(f + df <= L.f_bound)) df = di = 0.0;
+  const std::array<double, 4> p{f, dv, df, di};
+  f += df;
+  return p;
+}
+
+/// Step 6: the refutation trajectories of refute_inner_loop_bound (kinds 0 and 1), each
+/// found in double at the centre of the box and validated over the whole box; fills the
+/// divergence_* fields of the first one whose enclosure leaves the bound, and returns true.
+bool refute(const InnerLoopInvariantOptions& o, const Context<Interval>& c,
+            InnerLoopInvariantResult& r) {
+  const Loop<Interval>& L = c.loop;
+  const AdrcAxisParams g = centre_params(L.params);
   const double b_mid = L.b_true.mid(), T_mid = L.period.mid();
-  InnerLoopErrorsOf<double> x{x0[0], x0[1], x0[2]};
-  long exit_k = -1;
-  const long most = 200000;
-  for (long k = 1; k <= most && exit_k < 0; ++k) {
-    x = inner_loop_error_map<double>(g, b_mid, T_mid, x, {0.0, 0.0, 0.0, 0.0});
-    for (int i = 0; i < 3; ++i) {
-      if (!(std::fabs(x[i]) <= o.divergence_bound[i])) exit_k = k;
+  const bool f_matters = L.f_bound > 0.0;
+  for (int kind = 0; kind < 2; ++kind) {
+    if (kind == 1 && o.omega_bound == 0.0 && o.v_dot_bound == 0.0) break;  // = kind 0 from 0
+    const Vec3 x0{0.0, kind == 0 ? 1e-2 * o.basin_half_widths[1] : 0.0, 0.0};
+    InnerLoopErrorsOf<double> x{x0[0], x0[1], x0[2]};
+    long exit_k = -1;
+    double f = 0.0;
+    for (long k = 1; k <= o.max_refutation_samples && exit_k < 0; ++k) {
+      const auto p = refutation_inputs(kind, L, f_matters, f);
+      x = inner_loop_error_map<double>(g, b_mid, T_mid, x, {p[0], p[1], p[2], p[3]});
+      for (int i = 0; i < 3; ++i) {
+        if (!(std::fabs(x[i]) <= o.divergence_bound[i])) exit_k = k;
+      }
+      if (!std::isfinite(x[0] + x[1] + x[2])) break;
     }
-    if (!std::isfinite(x[0] + x[1] + x[2])) break;
+    if (exit_k < 0) continue;
+    // The same trajectory enclosed over the box: the point x0 in eigen-coordinates,
+    // propagated by the mean-value form (plain interval evaluation would widen by the
+    // dependency problem each sample), with the same point inputs.
+    IVec3 Y = mul(c.coords.H_i, IVec3{Interval(x0[0]), Interval(x0[1]), Interval(x0[2])});
+    f = 0.0;
+    try {
+      for (long k = 1; k <= exit_k; ++k) {
+        const auto p = refutation_inputs(kind, L, f_matters, f);
+        Y = propagate_box(c, Y, {Interval(p[0]), Interval(p[1]), Interval(p[2]), Interval(p[3])});
+      }
+    } catch (const NumericalFailure&) {
+      continue;
+    }
+    const IVec3 X = mul(c.coords.H_inv, Y);
+    bool outside = false;
+    for (int i = 0; i < 3; ++i) outside = outside || mig(X[i]) > o.divergence_bound[i];
+    if (!outside) continue;
+    for (int i = 0; i < 3; ++i) r.divergence_reached_lo[i] = mig(X[i]);
+    r.divergence_start = x0;
+    r.divergence_samples = exit_k;
+    r.divergence_driven = kind == 1;
+    return true;
   }
-  if (exit_k < 0) return false;
-  // The same trajectory enclosed: the point x0 in eigen-coordinates, propagated by the mean
-  // value form (plain interval evaluation would widen by the dependency problem each sample).
-  IVec3 Y = mul(c.coords.H_i, IVec3{Interval(x0[0]), Interval(x0[1]), Interval(x0[2])});
-  try {
-    for (long k = 1; k <= exit_k; ++k) Y = propagate_box(c, Y);
-  } catch (const NumericalFailure&) {
-    return false;
-  }
-  const IVec3 X = mul(c.coords.H_inv, Y);
-  bool outside = false;
-  for (int i = 0; i < 3; ++i) {
-    r.divergence_reached_lo[i] = mig(X[i]);
-    outside = outside || mig(X[i]) > o.divergence_bound[i];
-  }
-  r.divergence_start = x0;
-  r.divergence_samples = exit_k;
-  return outside;
+  return false;
 }
 
 /// The refutation's trajectory in words (the verdict's reason).
 std::string divergence_words(const InnerLoopInvariantResult& r) {
-  return "the trajectory from e1 = " + format_number(r.divergence_start[1]) +
-         " rad/s with no disturbance leaves the divergence bound at sample " +
+  const std::string from = r.divergence_driven ? "0 with omega = +W and v' = +V' held"
+                                               : "e1 = " + format_number(r.divergence_start[1]) +
+                                                     " rad/s with no disturbance";
+  return "the trajectory from " + from + " leaves the bound at sample " +
          std::to_string(r.divergence_samples) + " (interval-validated)";
+}
+
+/// Throws InvalidInput unless the box is one the certifier is defined on; returns whether b
+/// and b0 are one fixed value (then F does not depend on f).
+bool check_gain_box(const InnerLoopInvariantOptions& o, const InnerLoopGainBox& box) {
+  if (!(box.sample_period_s.lo() > 0.0) || !(box.b_true.lo() > 0.0) ||
+      !(box.params.eso.b0.lo() > 0.0) || !(box.params.eso.delta1.lo() > 0.0) ||
+      !(box.params.nlsef.delta2.lo() > 0.0) || !box.params.eso.alpha.degenerate() ||
+      !box.params.nlsef.sigma1.degenerate()) {
+    throw InvalidInput(
+        "invariant: the gain box needs T, b, b0, delta1, delta2 > 0 and fixed exponents alpha, "
+        "sigma1");
+  }
+  const bool exact_b0 = box.b_true.degenerate() && box.params.eso.b0.degenerate() &&
+                        box.b_true.lo() == box.params.eso.b0.lo();
+  if (!exact_b0 && !(o.f_bound > 0.0)) {
+    throw InvalidInput("invariant.f_bound = " + format_number(o.f_bound) +
+                       ": must be > 0 unless b and b0 are one fixed value (the loop then depends "
+                       "on f itself)");
+  }
+  return exact_b0;
+}
+
+/// The loop of a box on interval type I (MPFI at `bits`).
+template <class I>
+Loop<I> loop_of(const InnerLoopInvariantOptions& o, const InnerLoopGainBox& box, bool exact_b0,
+                long bits) {
+  Loop<I> L;
+  const auto conv = [bits](const Interval& x) -> I {
+    if constexpr (std::is_same_v<I, MpfiInterval>) {
+      return MpfiInterval(x, bits);
+    } else {
+      return x;
+    }
+  };
+  const auto& p = box.params;
+  L.params = {
+      {conv(p.eso.beta1), conv(p.eso.beta2), conv(p.eso.b0), conv(p.eso.alpha), conv(p.eso.delta1)},
+      {conv(p.nlsef.alpha1), conv(p.nlsef.sigma1), conv(p.nlsef.delta2)},
+      {conv(p.outer.kp), conv(p.outer.td)}};
+  L.b_true = conv(box.b_true);
+  L.period = conv(box.sample_period_s);
+  L.omega_bound = o.omega_bound;
+  L.v_dot_bound = o.v_dot_bound;
+  // With b = b0 (one fixed value), F does not depend on f: the point f = 0 stands for every f.
+  L.f_bound = exact_b0 ? 0.0 : o.f_bound;
+  L.bits = bits;
+  return L;
+}
+
+/// The context of a box: the loop, its linear part at the origin (a point: every fal on its
+/// linear branch) and the eigen-coordinates of its midpoint; r's linear-part fields are set.
+Context<Interval> context_of(const InnerLoopInvariantOptions& o, const InnerLoopGainBox& box,
+                             bool exact_b0, InnerLoopInvariantResult& r, IMat3& A_enclosure) {
+  Context<Interval> c;
+  c.loop = loop_of<Interval>(o, box, exact_b0, MpfiInterval::kDoublePrecisionBits);
+  c.cells_per_axis = o.cells_per_axis;
+  c.remainder_cells_per_axis = o.remainder_cells_per_axis;
+  const IVec3 origin{Interval(0.0), Interval(0.0), Interval(0.0)};
+  const IInputs P0{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
+  const Jacobian<Interval> J0 = jacobian(c.loop, origin, P0);
+  A_enclosure = J0.x;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) c.A_mid[i][j] = J0.x[i][j].mid();
+    for (int k = 0; k < 4; ++k) c.G_mid[i][k] = J0.p[i][k].mid();
+  }
+  r.linear_map = c.A_mid;
+  c.coords = eigen_coordinates(c.A_mid, r.eigenvalues_re, r.eigenvalues_im);
+  r.spectral_radius = 0.0;
+  for (std::size_t k = 0; k < r.eigenvalues_re.size(); ++k) {
+    r.spectral_radius =
+        std::max(r.spectral_radius, std::hypot(r.eigenvalues_re[k], r.eigenvalues_im[k]));
+  }
+  r.coordinates = c.coords.H;
+  return c;
 }
 
 }  // namespace
 
 double abs_linear_integral_upper(double a, double b, double T) {
-  const Interval A(a), B(b), Ti(T);
-  const Interval e = A + B * Ti;  // the integrand at τ = T
-  const Interval same = abs(A * Ti + B * square(Ti) / Interval(2.0));
-  // |a + bτ| <= |a| + |b|τ: always an upper bound (and the value when b = 0).
-  const double triangle = (abs(A) * Ti + abs(B) * square(Ti) / Interval(2.0)).hi();
-  if (b == 0.0) return triangle;
-  const bool certainly_same = (a >= 0.0 && e.lo() >= 0.0) || (a <= 0.0 && e.hi() <= 0.0);
-  if (certainly_same) return std::min(triangle, same.hi());
-  // The integrand changes sign at τ0 = -a/b in (0, T): two triangles, (a² + (a + bT)²)/(2|b|).
-  const Interval opposite = (square(A) + square(e)) / (Interval(2.0) * abs(B));
-  const bool certainly_opposite = (a > 0.0 && e.hi() < 0.0) || (a < 0.0 && e.lo() > 0.0);
-  if (certainly_opposite) return std::min(triangle, opposite.hi());
-  return std::min(triangle, std::max(same.hi(), opposite.hi()));
+  return abs_linear_integral_upper_of<Interval>(a, b, T);
 }
 
 void InnerLoopInvariantOptions::validate() const {
@@ -537,6 +731,8 @@ void InnerLoopInvariantOptions::validate() const {
           "in [0, 20]");
   require(basin_retry_factor > 0.0 && basin_retry_factor < 1.0, p + "basin_retry_factor",
           basin_retry_factor, "in (0, 1)");
+  require(max_refutation_samples >= 1 && max_refutation_samples <= 100000000,
+          p + "max_refutation_samples", max_refutation_samples, "in [1, 100000000]");
   require(max_ultimate_samples >= 1 && max_ultimate_samples <= 10000000, p + "max_ultimate_samples",
           max_ultimate_samples, "in [1, 10000000]");
 }
@@ -553,21 +749,7 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
 InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOptions& o,
                                                       const InnerLoopGainBox& box) {
   o.validate();
-  if (!(box.sample_period_s.lo() > 0.0) || !(box.b_true.lo() > 0.0) ||
-      !(box.params.eso.b0.lo() > 0.0) || !(box.params.eso.delta1.lo() > 0.0) ||
-      !(box.params.nlsef.delta2.lo() > 0.0) || !box.params.eso.alpha.degenerate() ||
-      !box.params.nlsef.sigma1.degenerate()) {
-    throw InvalidInput(
-        "invariant: the gain box needs T, b, b0, delta1, delta2 > 0 and fixed exponents alpha, "
-        "sigma1");
-  }
-  const bool exact_b0 = box.b_true.degenerate() && box.params.eso.b0.degenerate() &&
-                        box.b_true.lo() == box.params.eso.b0.lo();
-  if (!exact_b0 && !(o.f_bound > 0.0)) {
-    throw InvalidInput("invariant.f_bound = " + format_number(o.f_bound) +
-                       ": must be > 0 unless b and b0 are one fixed value (the loop then depends "
-                       "on f itself)");
-  }
+  const bool exact_b0 = check_gain_box(o, box);
   const auto start = std::chrono::steady_clock::now();
   InnerLoopInvariantResult r;
   const auto finish = [&](Verdict v, std::string reason) {
@@ -577,35 +759,12 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
     return r;
   };
 
-  Context c;
-  c.loop.params = box.params;
-  c.loop.b_true = box.b_true;
-  c.loop.period = box.sample_period_s;
-  c.loop.omega_bound = o.omega_bound;
-  c.loop.v_dot_bound = o.v_dot_bound;
-  // With b = b0 (one fixed value), F does not depend on f: the point f = 0 stands for every f.
-  c.loop.f_bound = exact_b0 ? 0.0 : o.f_bound;
-  c.cells_per_axis = o.cells_per_axis;
-  c.remainder_cells_per_axis = o.remainder_cells_per_axis;
-
-  // 1. The linear part at the origin (a point: every fal on its linear branch).
-  const IVec3 origin{Interval(0.0), Interval(0.0), Interval(0.0)};
-  const IInputs P0{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
-  const Jacobian J0 = jacobian(c.loop, origin, P0);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) c.A_mid[i][j] = J0.x[i][j].mid();
-    for (int k = 0; k < 4; ++k) c.G_mid[i][k] = J0.p[i][k].mid();
-  }
-  r.linear_map = c.A_mid;
-  c.coords = eigen_coordinates(c.A_mid, r.eigenvalues_re, r.eigenvalues_im);
-  for (std::size_t k = 0; k < r.eigenvalues_re.size(); ++k) {
-    r.spectral_radius =
-        std::max(r.spectral_radius, std::hypot(r.eigenvalues_re[k], r.eigenvalues_im[k]));
-  }
-  r.coordinates = c.coords.H;
+  // 1. The linear part at the origin and its eigen-coordinates.
+  IMat3 A0;
+  const Context<Interval> c = context_of(o, box, exact_b0, r, A0);
 
   if (r.spectral_radius >= 1.0) {
-    const Interval p_minus = characteristic(J0.x, -1.0), p_plus = characteristic(J0.x, 1.0);
+    const Interval p_minus = characteristic(A0, -1.0), p_plus = characteristic(A0, 1.0);
     std::string why = "the linear part at the origin is not Schur stable (spectral radius " +
                       format_number(r.spectral_radius) + ")";
     if (p_minus.lo() > 0.0) why += "; det(-I - A) > 0 proves a real eigenvalue below -1";
@@ -617,8 +776,9 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
 
   // 2-4. The invariant set and the basin: the plain iteration Q_{k+1} = Q'(Q_k) from the
   // basin box encloses F^k(basin); each nested step Q_{k+1} <= Q_k certifies S(Q_{k+1}) and
-  // that the basin is inside it from sample k + 1 on. It stops when no radius shrinks by
-  // more than stop_relative (the ultimate bound below does the fine work).
+  // that the basin is inside it from sample k + 1 on. It stops at the first nested step
+  // (stop_at_first_invariant) or when no radius shrinks by more than stop_relative (the
+  // ultimate bound below does the fine work).
   // A basin too large for the eigen-coordinates (the Jacobian over it too far from A) makes
   // the enclosures grow; the iteration is then retried from the basin shrunk by
   // basin_retry_factor, up to basin_retries times, and the basin shown is reported.
@@ -631,6 +791,8 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
     }
     r.basin_half_widths = basin;
     Radii Q = radii_of_box(c.coords, basin);
+    std::vector<Radii> iterates{Q};
+    std::size_t certified_index = 0;
     for (int it = 0; it < o.max_iterations; ++it) {
       if (interrupt_requested()) return finish(Verdict::kUndecided, "interrupted");
       const Pass p = image_pass(c, Q);
@@ -643,21 +805,29 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
         certified = Qn;
         have_certified = true;
         r.basin_samples = it + 1;
+        iterates.push_back(Qn);
+        certified_index = iterates.size() - 1;
         double shrink = 0.0;
         for (int i = 0; i < 6; ++i) shrink = std::max(shrink, (Q[i] - Qn[i]) / Q[i]);
-        if (shrink < o.stop_relative) break;
+        if (o.stop_at_first_invariant || shrink < o.stop_relative) break;
+        Q = Qn;
+        continue;
       }
       // A radius that grew is inflated past its image (still an enclosure of F^k(basin)), so
       // that a sequence climbing to its fixed point from below overshoots it and then nests.
       Q = Qn;
-      if (!all_le(Qn, Q_before)) {
-        for (int i = 0; i < 6; ++i) {
-          if (Qn[i] > Q_before[i]) Q[i] = (Interval(Qn[i]) * Interval(1.0 + o.inflation)).hi();
-        }
+      for (int i = 0; i < 6; ++i) {
+        if (Qn[i] > Q_before[i]) Q[i] = (Interval(Qn[i]) * Interval(1.0 + o.inflation)).hi();
       }
+      iterates.push_back(Q);
       bool blown = false;
       for (int i = 0; i < 6; ++i) blown = blown || !(Q[i] < 1e30);
       if (blown) break;
+    }
+    if (have_certified) {
+      // The certificate: Q_0 ⊇ basin, F(S(Q_k)) ⊆ S(Q_{k+1}) up to the last nested step.
+      iterates.resize(certified_index + 1);
+      r.iterates = iterates;
     }
   }
   if (!have_certified) {
@@ -673,13 +843,19 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
     r.half_widths[i] = certified[3 + i];
   }
   r.invariant_bounds = set_bounds(c.coords, certified);
+  // The transient: F^k(basin) ⊆ S(Q_k) for every recorded k, and in S from then on.
+  r.reach_bounds = r.invariant_bounds;
+  for (const Radii& Q : r.iterates) {
+    const Vec3 b = set_bounds(c.coords, Q);
+    for (int i = 0; i < 3; ++i) r.reach_bounds[i] = std::max(r.reach_bounds[i], b[i]);
+  }
 
   // 5. The ultimate bound, in rounds: E_0 = S; on E_r (every trajectory from S is in it from
   // sample K_r on) the remainder φ and the series bound u_{r+1}; E_{r+1} = E_r ∩ {|x| <= u},
   // K_{r+1} = K_r + N. A smaller E has a smaller φ, down to 0 where fal is linear.
   Radii E = certified;
   r.ultimate_bounds = r.invariant_bounds;
-  for (int round = 0; round < o.max_ultimate_rounds; ++round) {
+  for (int round = 0; o.ultimate_bound && round < o.max_ultimate_rounds; ++round) {
     if (interrupt_requested()) return finish(Verdict::kUndecided, "interrupted");
     const Pass rem = remainder_pass(c, E);
     ++r.iterations;
@@ -709,6 +885,74 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
       "disturbance (interval-enclosed image, " +
       std::to_string(r.cells) + " cells)";
   return finish(Verdict::kCertified, why);
+}
+
+InnerLoopInvariantResult refute_inner_loop_bound(const InnerLoopInvariantOptions& o,
+                                                 const InnerLoopGainBox& box) {
+  o.validate();
+  const bool exact_b0 = check_gain_box(o, box);
+  const auto start = std::chrono::steady_clock::now();
+  InnerLoopInvariantResult r;
+  IMat3 A0;
+  const Context<Interval> c = context_of(o, box, exact_b0, r, A0);
+  if (refute(o, c, r)) {
+    r.verdict = Verdict::kFalsified;
+    r.reason = divergence_words(r);
+  } else {
+    r.verdict = Verdict::kUndecided;
+    r.reason = "no validated trajectory from the basin left the bound within " +
+               std::to_string(o.max_refutation_samples) + " samples";
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+bool recheck_inner_loop_invariant(const InnerLoopInvariantOptions& o, const InnerLoopGainBox& box,
+                                  const InnerLoopInvariantResult& r, long precision_bits) {
+  if (r.verdict != Verdict::kCertified || r.iterates.empty()) {
+    throw std::invalid_argument("recheck_inner_loop_invariant: the result is not a certificate");
+  }
+  o.validate();
+  const bool exact_b0 = check_gain_box(o, box);
+  // The certificate's coordinates H; V ≈ H^-1 in double (any approximation: the enclosure of
+  // H^-1 is computed from it in MPFI).
+  Eigen::Matrix3d Hd;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) Hd(i, j) = r.coordinates[i][j];
+  }
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(Hd);
+  if (!lu.isInvertible()) return false;
+  const Eigen::Matrix3d Vd = lu.inverse();
+  Mat3 V{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) V[i][j] = Vd(i, j);
+  }
+  Context<MpfiInterval> c;
+  c.loop = loop_of<MpfiInterval>(o, box, exact_b0, precision_bits);
+  c.cells_per_axis = o.cells_per_axis;
+  try {
+    c.coords = coordinates_from<MpfiInterval>(r.coordinates, V, precision_bits);
+  } catch (const NumericalFailure&) {
+    return false;
+  }
+  const auto le = [](const Vec3& a, const std::array<double, 3>& b) {
+    return a[0] <= b[0] && a[1] <= b[1] && a[2] <= b[2];
+  };
+  // Q_0 covers the basin box.
+  const Radii Q0 = radii_of_box(c.coords, r.basin_half_widths);
+  if (!all_le(Q0, r.iterates.front())) return false;
+  // Each recorded inclusion, and the reach bound over each set.
+  for (std::size_t k = 0; k < r.iterates.size(); ++k) {
+    if (!le(set_bounds(c.coords, r.iterates[k]), r.reach_bounds)) return false;
+    if (k + 1 == r.iterates.size()) break;
+    if (interrupt_requested()) return false;
+    const Pass p = image_pass(c, r.iterates[k]);
+    if (!p.finite || !all_le(p.radii, r.iterates[k + 1])) return false;
+  }
+  // The last step is nested, and the set's bounds.
+  const std::size_t n = r.iterates.size();
+  if (n < 2 || !all_le(r.iterates[n - 1], r.iterates[n - 2])) return false;
+  return le(set_bounds(c.coords, r.iterates.back()), r.invariant_bounds);
 }
 
 }  // namespace qc

@@ -126,7 +126,9 @@ struct InnerLoopInvariantResult {
   int iterations = 0;  ///< image enclosures computed (both iterations)
   long cells = 0;      ///< cells evaluated
   // Refutation (verdict falsified): the diverging trajectory.
-  std::array<double, 3> divergence_start{};       ///< x[0]
+  std::array<double, 3> divergence_start{};  ///< x[0]
+  /// The trajectory is refute_inner_loop_bound's (b), driven by ω = +W, v' = +V' (else (a)).
+  bool divergence_driven = false;
   long divergence_samples = 0;                    ///< the sample where it leaves the bound
   std::array<double, 3> divergence_reached_lo{};  ///< lower bounds of |x_i| there (interval)
   double wall_time_s = 0.0;

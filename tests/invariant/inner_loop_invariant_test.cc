@@ -383,3 +383,123 @@ TEST(InnerLoopInvariantTest, GainBoxesBeyondTheStabilityBoundaryAreNotCertified)
 
 }  // namespace
 }  // namespace qc
+
+namespace qc {
+namespace {
+
+// The reach bound is the certified sup of |x_i| over every sample of every trajectory from
+// the basin box: never below the basin box itself nor the set S, and never exceeded by
+// bang-bang, constant or random disturbances from the basin's corners and random points.
+TEST(InnerLoopInvariantTest, TrajectoriesFromTheBasinStayWithinTheReachBounds) {
+  InnerLoopInvariantOptions o = table2_roll(300.0);
+  o.basin_half_widths = {0.01, 1e-3, 1.0};
+  o.basin_retries = 0;
+  o.stop_at_first_invariant = true;
+  o.ultimate_bound = false;
+  const InnerLoopInvariantResult r = certify_inner_loop_invariant(o);
+  ASSERT_EQ(r.verdict, Verdict::kCertified) << r.reason;
+  ASSERT_GE(r.iterates.size(), 2u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(r.reach_bounds[i], o.basin_half_widths[i]);
+    EXPECT_GE(r.reach_bounds[i], r.invariant_bounds[i]);
+  }
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double seen_max[3] = {0.0, 0.0, 0.0};
+  for (int q = 0; q < 3000; ++q) {
+    Eigen::Vector3d x0;
+    for (int i = 0; i < 3; ++i) {
+      x0(i) = o.basin_half_widths[i] * (q < 8 ? ((q >> i) & 1 ? 1.0 : -1.0) : u(rng));
+    }
+    const int kind = q % 3;
+    const double c = 300.0 * u(rng);
+    std::mt19937_64 local(rng());
+    run(
+        o, x0, 0.0, 400,
+        [&](long) {
+          if (kind == 0) return c;
+          if (kind == 1) return (local() & 1) ? 300.0 : -300.0;
+          return 300.0 * u(local);
+        },
+        [&](long k, const Eigen::Vector3d& x) {
+          for (int i = 0; i < 3; ++i) {
+            seen_max[i] = std::max(seen_max[i], std::fabs(x(i)));
+            EXPECT_LE(std::fabs(x(i)), r.reach_bounds[i]) << q << " at " << k << " error " << i;
+          }
+          return true;
+        });
+  }
+  // Not vacuous: the simulations come within a factor 10 of each bound's transient part.
+  for (int i = 0; i < 3; ++i) EXPECT_GT(seen_max[i], 0.1 * r.reach_bounds[i]) << i;
+}
+
+// A stable loop whose bound is too small for the steady response to ω = W: refuted by the
+// driven trajectory (b), which a double simulation confirms leaves the bound at that sample.
+TEST(InnerLoopInvariantTest, ABoundBelowTheSteadyResponseIsRefutedByTheDrivenTrajectory) {
+  InnerLoopInvariantOptions o = table2_roll(300.0);
+  o.basin_half_widths = {0.01, 1e-3, 1.0};
+  const InnerLoopInvariantResult cert = certify_inner_loop_invariant(o);
+  ASSERT_EQ(cert.verdict, Verdict::kCertified) << cert.reason;
+  // Half the certified ultimate |e2| bound: the steady response to ω = W exceeds it (e2 → about
+  // W/β2·β1... a constant ω makes e2 settle near its worst value).
+  o.divergence_bound = {1e6, 1e6, 0.5 * cert.ultimate_bounds[2]};
+  const InnerLoopInvariantResult r = refute_inner_loop_bound(
+      o,
+      InnerLoopGainBox{o.params.cast<Interval>(), Interval(o.b_true), Interval(o.sample_period_s)});
+  ASSERT_EQ(r.verdict, Verdict::kFalsified) << r.reason;
+  EXPECT_TRUE(r.divergence_driven);
+  EXPECT_GT(r.divergence_reached_lo[2], o.divergence_bound[2]);
+  // The same trajectory in double: ω = W held from 0 (b = b0: f does not matter).
+  long exit = -1;
+  run(
+      o, Eigen::Vector3d::Zero(), 0.0, r.divergence_samples, [](long) { return 300.0; },
+      [&](long k, const Eigen::Vector3d& x) {
+        if (exit < 0 && std::fabs(x(2)) > o.divergence_bound[2]) exit = k + 1;
+        return true;
+      });
+  EXPECT_EQ(exit, r.divergence_samples);
+  // And the bound the certificate gives is not refuted.
+  o.divergence_bound = {1e6, 1e6, cert.ultimate_bounds[2] * 1.01};
+  EXPECT_EQ(
+      refute_inner_loop_bound(o, InnerLoopGainBox{o.params.cast<Interval>(), Interval(o.b_true),
+                                                  Interval(o.sample_period_s)})
+          .verdict,
+      Verdict::kUndecided);
+}
+
+// The MPFI recheck confirms a certificate of a gain box, and rejects the same certificate
+// with any of its claims tightened (the last set, the reach bound, a middle iterate): the
+// recheck evaluates the inclusions, it does not echo them.
+TEST(InnerLoopInvariantTest, MpfiRecheckConfirmsTheCertificateAndRejectsATightenedOne) {
+  InnerLoopInvariantOptions o = table2_roll(300.0);
+  o.basin_half_widths = {0.01, 1e-3, 1.0};
+  o.basin_retries = 0;
+  o.stop_at_first_invariant = true;
+  o.ultimate_bound = false;
+  InnerLoopGainBox box{o.params.cast<Interval>(), Interval(o.b_true), Interval(o.sample_period_s)};
+  box.params.eso.beta1 = Interval(o.params.eso.beta1 * 0.999, o.params.eso.beta1 * 1.001);
+  const InnerLoopInvariantResult r = certify_inner_loop_invariant(o, box);
+  ASSERT_EQ(r.verdict, Verdict::kCertified) << r.reason;
+  ASSERT_GE(r.iterates.size(), 3u);
+  EXPECT_TRUE(recheck_inner_loop_invariant(o, box, r, 113));
+
+  InnerLoopInvariantResult last = r;
+  for (int i = 0; i < 6; ++i) last.iterates.back()[i] *= 0.9;
+  EXPECT_FALSE(recheck_inner_loop_invariant(o, box, last, 113));
+  InnerLoopInvariantResult reach = r;
+  reach.reach_bounds[0] *= 0.5;
+  EXPECT_FALSE(recheck_inner_loop_invariant(o, box, reach, 113));
+  InnerLoopInvariantResult middle = r;
+  for (int i = 0; i < 6; ++i) middle.iterates[middle.iterates.size() / 2][i] *= 0.5;
+  EXPECT_FALSE(recheck_inner_loop_invariant(o, box, middle, 113));
+  // A wider gain box than the one certified: the inclusions fail somewhere.
+  InnerLoopGainBox wider = box;
+  wider.params.eso.beta1 = Interval(o.params.eso.beta1 * 0.5, o.params.eso.beta1 * 1.5);
+  EXPECT_FALSE(recheck_inner_loop_invariant(o, wider, r, 113));
+
+  InnerLoopInvariantResult none;
+  EXPECT_THROW(recheck_inner_loop_invariant(o, box, none, 113), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace qc
