@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: MIT
 # Checks that the layers of the library point down (the developer guide's rule):
-#   core -> model -> control -> sim -> loops -> invariant -> analyses -> scenario -> report -> cli
+#   core -> model -> control -> sim -> loops -> invariant, reach -> analyses -> scenario -> report -> cli
 # Every `#include "FOLDER/..."` in SRC_DIR/<folder>/* must name the same folder or one of a
 # lower layer. loops/ (layer 4) holds the closed-loop systems every analysis drives and their
 # observables (V1, V3, condition (23)). invariant/ (layer 5) certifies invariant sets of those
-# loops, for every analysis above it. The analyses are lyapunov and estimators (layer 6),
+# loops, for every analysis above it; reach/ (layer 5 too) computes validated flowpipes of
+# closed loops (quadcert reach). The analyses are lyapunov and estimators (layer 6),
 # then falsify and certify (layer 7: they run lyapunov's subsystems, never each other).
 # scenario/ (the TOML readers of the scenario and of the analyses' configuration files) sits
 # above the analyses it configures; report/ writes the scenario into summary.json, cli/ parses and dispatches.
@@ -21,6 +22,7 @@ set(layer_control 2)
 set(layer_sim 3)
 set(layer_loops 4)
 set(layer_invariant 5)
+set(layer_reach 5)
 set(layer_lyapunov 6)
 set(layer_estimators 6)
 set(layer_falsify 7)

@@ -24,6 +24,7 @@ void register_lyapunov_check(CLI::App& app, int& exit_code);   // cli/lyapunov_c
 void register_estimator_bench(CLI::App& app, int& exit_code);  // cli/estimator_bench_command.cc
 void register_falsify(CLI::App& app, int& exit_code);          // cli/falsify_command.cc
 void register_gain_region(CLI::App& app, int& exit_code);      // cli/gain_region_command.cc
+void register_reach(CLI::App& app, int& exit_code);            // cli/reach_command.cc
 
 /// True when stderr is a terminal: long runs show progress only then.
 bool show_progress();

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   qc::cli::register_estimator_bench(app, exit_code);
   qc::cli::register_falsify(app, exit_code);
   qc::cli::register_gain_region(app, exit_code);
+  qc::cli::register_reach(app, exit_code);
   if (argc > 1 && argv[1][0] != '-') {
     // CLI11 would only say "A subcommand is required": name the word and the subcommands.
     std::string known;

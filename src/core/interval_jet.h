@@ -99,6 +99,24 @@ IntervalJet<N, I> sqrt(const IntervalJet<N, I>& x) {
   return IntervalJet<N, I>(s, d);
 }
 
+/// sin(x)' = cos(x)·x'.
+template <std::size_t N, class I>
+IntervalJet<N, I> sin(const IntervalJet<N, I>& x) {
+  const I c = cos(x.value());
+  typename IntervalJet<N, I>::Derivatives d;
+  for (std::size_t i = 0; i < N; ++i) d[i] = c * x.derivative(i);
+  return IntervalJet<N, I>(sin(x.value()), d);
+}
+
+/// cos(x)' = -sin(x)·x'.
+template <std::size_t N, class I>
+IntervalJet<N, I> cos(const IntervalJet<N, I>& x) {
+  const I s = sin(x.value());
+  typename IntervalJet<N, I>::Derivatives d;
+  for (std::size_t i = 0; i < N; ++i) d[i] = -(s * x.derivative(i));
+  return IntervalJet<N, I>(cos(x.value()), d);
+}
+
 /// x² with the value by qc::square (no dependency problem) and derivative 2x·x'.
 template <std::size_t N, class I>
 IntervalJet<N, I> square(const IntervalJet<N, I>& x) {

@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// `quadcert reach --system arch-quad [--delta D]... [--step S] [--max-pieces N]
+/// [--simulations N] [--seed S] [--threads N] [--out DIR] [--no-plots]`: validated reachable
+/// sets (reach/arch_quad.h) of the ARCH-COMP NLN quadrotor benchmark for each Δ (default the
+/// benchmark's 0.1, 0.4 and 0.8). Writes DIR/reach.json, DIR/flowpipe-delta-D.csv and
+/// DIR/height-delta-D.png (report/reach_report.h). Exit status 0 when every requirement of
+/// every Δ is certified, 1 when one is falsified or undecided, 2 for bad input (nothing is
+/// written), 3 an I/O or internal failure, 130 / 143 stopped by SIGINT / SIGTERM.
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "core/format.h"
+#include "reach/arch_quad.h"
+#include "report/output_folder.h"
+#include "report/reach_report.h"
+
+namespace qc::cli {
+
+namespace {
+
+struct ReachArgs {
+  std::string system;
+  std::vector<double> deltas;
+  double step_s = 0.01;
+  int max_pieces = 4096;
+  int simulations = 1000;
+  std::string seed = "1";
+  std::string threads = "0";
+  std::string out = "out/reach";
+  bool no_plots = false;
+};
+
+std::string command_text(const ReachArgs& a, const std::vector<double>& deltas,
+                         std::uint64_t seed) {
+  std::string cmd = "quadcert reach --system " + shell_quote(a.system);
+  for (double d : deltas) cmd += " --delta " + format_number(d);
+  cmd += " --step " + format_number(a.step_s) + " --max-pieces " + std::to_string(a.max_pieces) +
+         " --simulations " + std::to_string(a.simulations) + " --seed " + std::to_string(seed) +
+         " --out " + shell_quote(a.out);
+  if (a.no_plots) cmd += " --no-plots";
+  return cmd;
+}
+
+int run_reach_command(const ReachArgs& a) {
+  refuse_mpi_launch("reach");
+  if (a.system != "arch-quad") {
+    throw InvalidInput("--system = '" + a.system +
+                       "': not a system quadcert reach knows (known: arch-quad; the paper's "
+                       "closed loop from a scenario is not supported yet)");
+  }
+  const std::vector<double> deltas =
+      a.deltas.empty() ? std::vector<double>(kArchQuadDeltas.begin(), kArchQuadDeltas.end())
+                       : a.deltas;
+  const std::uint64_t seed = parse_seed(a.seed, "--seed");
+  std::vector<ArchQuadRun> runs;
+  for (double d : deltas) {
+    ArchQuadRun run;
+    run.options.delta = d;
+    run.options.flowpipe.step_s = a.step_s;
+    run.options.max_pieces = a.max_pieces;
+    run.options.simulations = a.simulations;
+    run.options.seed = seed;
+    run.options.threads = parse_threads(a.threads);
+    try {
+      run.options.validate();
+    } catch (const InvalidInput& e) {
+      // Name the command-line option rather than the library key.
+      std::string what = e.what();
+      for (const auto& [key, option] : std::vector<std::pair<std::string, std::string>>{
+               {"reach.delta", "--delta"},
+               {"flowpipe.step_s", "--step"},
+               {"reach.max_pieces", "--max-pieces"},
+               {"reach.simulations", "--simulations"},
+               {"reach.simulation_step_s", "--step"}}) {
+        if (what.rfind(key, 0) == 0) what = option + what.substr(key.size());
+      }
+      throw InvalidInput(what);
+    }
+    runs.push_back(run);
+  }
+  check_output_folder_writable(a.out, "--out");
+  const auto bar = progress_printer("reach");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (bar)
+      bar("Delta = " + format_number(runs[i].options.delta), double(i) / double(runs.size()));
+    runs[i].result = reach_arch_quad(runs[i].options);
+    throw_if_interrupted();
+  }
+  if (bar) bar("done", 1.0);
+  const OutputFolder folder(a.out);
+  const ReachOutputs out =
+      write_reach_outputs(runs, command_text(a, deltas, seed), a.out, !a.no_plots);
+  for (const auto& e : out.plot_errors) std::cerr << "reach: plot not rendered: " << e << "\n";
+  bool all = true;
+  double total_s = 0.0;
+  for (const auto& run : runs) {
+    const ArchQuadReachResult& r = run.result;
+    all = all && r.verdict == Verdict::kCertified;
+    total_s += r.wall_time_s;
+    std::cout << "Delta = " << format_number(run.options.delta) << ": " << to_string(r.verdict)
+              << " (" << r.pieces.size() << " piece(s), " << format_significant(r.wall_time_s, 3)
+              << " s)\n";
+    for (const auto& q : r.requirements) {
+      std::cout << "  " << q.text << ": " << to_string(q.verdict);
+      if (q.verdict == Verdict::kFalsified) {
+        std::cout << " by " << format_significant(-q.margin_m, 4)
+                  << " m at t = " << format_significant(q.witness_time_s, 4) << " s"
+                  << (q.witness_validated ? " (validated by the flowpipe from the witness)"
+                                          : " (simulated; not validated)");
+      } else {
+        std::cout << ", enclosure slack " << format_significant(q.margin_m, 4)
+                  << " m, simulated slack " << format_significant(q.simulated_margin_m, 4) << " m";
+      }
+      std::cout << "\n";
+    }
+    if (!r.undecided_because.empty()) std::cout << "  undecided: " << r.undecided_because << "\n";
+    std::cout << "  height at 5 s: enclosure [" << format_significant(r.final_height_lo_m, 7)
+              << ", " << format_significant(r.final_height_hi_m, 7) << "] m, simulations ["
+              << format_significant(r.sim_final_height_lo_m, 7) << ", "
+              << format_significant(r.sim_final_height_hi_m, 7) << "] m\n";
+  }
+  std::cout << "Wrote " << out.files.size() << " files to " << a.out << "\n"
+            << wall_time_line(total_s) << "\n";
+  return all ? kExitOk : kExitClaimViolated;
+}
+
+}  // namespace
+
+void register_reach(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<ReachArgs>();
+  auto* sub = app.add_subcommand(
+      "reach",
+      "Validated reachable sets (interval Taylor flowpipes on zonotopes) and a verdict per "
+      "requirement: the ARCH-COMP NLN quadrotor benchmark");
+  sub->footer(
+      "Exit status: 0 every requirement of every Delta certified; 1 one falsified or undecided; "
+      "2 bad input (nothing is written); 3 an I/O or internal failure; 130 / 143 stopped by "
+      "SIGINT / SIGTERM.");
+  sub->add_option("--system", args->system, "the system: arch-quad (the ARCH-COMP QUAD benchmark)")
+      ->required();
+  sub->add_option("--delta", args->deltas,
+                  "initial box half-width Delta of x1..x6, repeatable (default: 0.1, 0.4, 0.8)");
+  sub->add_option("--step", args->step_s, "flowpipe step [s], in (0, 1]")->capture_default_str();
+  sub->add_option("--max-pieces", args->max_pieces,
+                  "most pieces the initial box is split into, in [1, 1000000]")
+      ->capture_default_str();
+  sub->add_option("--simulations", args->simulations,
+                  "random simulations from the box besides its 64 corners and centre")
+      ->capture_default_str();
+  sub->add_option("--seed", args->seed, "seed of the random simulations")->capture_default_str();
+  add_threads_option(sub, args->threads);
+  sub->add_option("--out", args->out,
+                  "output folder (created; checked before the run; the files an earlier quadcert "
+                  "run wrote there, listed in DIR/.quadcert-manifest, are removed first)")
+      ->capture_default_str();
+  sub->add_flag("--no-plots", args->no_plots, "skip the gnuplot PNGs");
+  sub->callback([args, &exit_code] { exit_code = run_reach_command(*args); });
+}
+
+}  // namespace qc::cli

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// @file
+/// The outputs of `quadcert reach` (reach/arch_quad.h): reach.json (the verdicts with their
+/// margins and witnesses, the pieces, the method and its settings, the height enclosure per
+/// flowpipe step beside the simulations' range, the command), flowpipe-delta-D.csv per Δ
+/// (the same band as a time series) and height-delta-D.png (the band, the simulations' range
+/// and the specification's limits).
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "reach/arch_quad.h"
+
+namespace qc {
+
+/// One reach run of the ARCH QUAD benchmark: the options and the result.
+struct ArchQuadRun {
+  ArchQuadReachOptions options;
+  ArchQuadReachResult result;
+};
+
+/// The files written (relative to the folder) and the plots gnuplot could not render.
+struct ReachOutputs {
+  std::vector<std::string> files;
+  std::vector<std::string> plot_errors;
+};
+
+/// Writes the outputs of `runs` into `dir` (created; each file atomically). `command` is the
+/// command line recorded in reach.json.
+ReachOutputs write_reach_outputs(const std::vector<ArchQuadRun>& runs, const std::string& command,
+                                 const std::filesystem::path& dir, bool plots);
+
+/// The JSON document of reach.json, as text.
+std::string reach_json_text(const std::vector<ArchQuadRun>& runs, const std::string& command);
+
+}  // namespace qc
