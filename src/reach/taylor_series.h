@@ -14,7 +14,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 namespace qc {
 
@@ -24,8 +26,13 @@ class TaylorSeries {
   static constexpr std::size_t kMaxCoefficients = P + 1;
 
   TaylorSeries() : n_(1) { c_[0] = S(0.0); }
-  TaylorSeries(double v) : n_(1) { c_[0] = S(v); }  // NOLINT: constants convert implicitly
-  TaylorSeries(const S& v) : n_(1) { c_[0] = v; }   // NOLINT: a constant series
+  /// A constant from a double (for S other than double, whose own constructor serves).
+  template <class D>
+  requires(std::is_same_v<D, double> && !std::is_same_v<S, double>) TaylorSeries(D v)
+      : n_(1) {  // NOLINT: constants convert implicitly
+    c_[0] = S(v);
+  }
+  TaylorSeries(const S& v) : n_(1) { c_[0] = v; }  // NOLINT: a constant series
 
   /// The series with coefficients c_0..c_{n-1}, n <= P + 1.
   static TaylorSeries with_coefficients(const std::array<S, P + 1>& c, std::size_t n) {
