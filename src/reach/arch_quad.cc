@@ -229,6 +229,8 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
   }
   r.height_lo_m.assign(steps, kInf);
   r.height_hi_m.assign(steps, -kInf);
+  std::vector<bool> band_started(static_cast<std::size_t>(steps), false);
+  r.states_over_step.assign(static_cast<std::size_t>(steps), std::array<Interval, 12>{});
   r.final_height_lo_m = kInf;
   r.final_height_hi_m = -kInf;
   long total = 1;
@@ -279,13 +281,19 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
         ++r.pieces_split;
         continue;
       }
-      for (long k = 0; k < static_cast<long>(fp.steps.size()); ++k) {
-        r.height_lo_m[k] = std::min(r.height_lo_m[k], fp.steps[k].over_step[kHeight].lo());
-        r.height_hi_m[k] = std::max(r.height_hi_m[k], fp.steps[k].over_step[kHeight].hi());
-      }
-      for (long k = static_cast<long>(fp.steps.size()); k < steps; ++k) {
-        r.height_lo_m[k] = -kInf;  // unknown past the stop
-        r.height_hi_m[k] = kInf;
+      for (long k = 0; k < steps; ++k) {
+        std::array<Interval, 12> b;
+        if (k < static_cast<long>(fp.steps.size())) {
+          b = fp.steps[k].over_step;
+        } else {
+          b.fill(Interval(-kInf, kInf));  // unknown past the stop
+        }
+        for (int q = 0; q < 12; ++q) {
+          r.states_over_step[k][q] = band_started[k] ? hull(r.states_over_step[k][q], b[q]) : b[q];
+        }
+        band_started[k] = true;
+        r.height_lo_m[k] = r.states_over_step[k][kHeight].lo();
+        r.height_hi_m[k] = r.states_over_step[k][kHeight].hi();
       }
       if (fp.complete) {
         r.final_height_lo_m = std::min(r.final_height_lo_m, fp.steps.back().at_end[kHeight].lo());

@@ -136,6 +136,9 @@ struct ArchQuadReachResult {
   std::string undecided_because;      ///< when some requirement is undecided
   // The enclosure of the height over each step (hull over the leaves), and the simulations'.
   std::vector<double> t0_s, t1_s, height_lo_m, height_hi_m, sim_height_lo_m, sim_height_hi_m;
+  /// The enclosure of all 12 states over each step (hull over the leaves; the whole line
+  /// past a leaf's stop).
+  std::vector<std::array<Interval, 12>> states_over_step;
   double final_height_lo_m = 0.0, final_height_hi_m = 0.0;          ///< enclosure at 5 s
   double sim_final_height_lo_m = 0.0, sim_final_height_hi_m = 0.0;  ///< simulated at 5 s
   long flowpipe_steps = 0;

@@ -108,10 +108,14 @@ Json settings_json(const ArchQuadReachOptions& o) {
 std::string band_csv(const ArchQuadReachResult& r) {
   std::ostringstream s;
   s.precision(17);
-  s << "t0_s,t1_s,height_lo_m,height_hi_m,sim_height_lo_m,sim_height_hi_m\n";
+  s << "t0_s,t1_s,height_lo_m,height_hi_m,sim_height_lo_m,sim_height_hi_m";
+  for (int i = 1; i <= 12; ++i) s << ",x" << i << "_lo,x" << i << "_hi";
+  s << '\n';
   for (std::size_t k = 0; k < r.t0_s.size(); ++k) {
     s << r.t0_s[k] << ',' << r.t1_s[k] << ',' << r.height_lo_m[k] << ',' << r.height_hi_m[k] << ','
-      << r.sim_height_lo_m[k] << ',' << r.sim_height_hi_m[k] << '\n';
+      << r.sim_height_lo_m[k] << ',' << r.sim_height_hi_m[k];
+    for (const Interval& x : r.states_over_step[k]) s << ',' << x.lo() << ',' << x.hi();
+    s << '\n';
   }
   return s.str();
 }

@@ -4,7 +4,8 @@
 /// The outputs of `quadcert reach` (reach/arch_quad.h): reach.json (the verdicts with their
 /// margins and witnesses, the pieces, the method and its settings, the height enclosure per
 /// flowpipe step beside the simulations' range, the command), flowpipe-delta-D.csv per Δ
-/// (the same band as a time series) and height-delta-D.png (the band, the simulations' range
+/// (the height band and the enclosure of every state x1..x12 over each step, as a time series)
+/// and height-delta-D.png (the band, the simulations' range
 /// and the specification's limits).
 
 #include <filesystem>
