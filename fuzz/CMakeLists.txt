@@ -18,7 +18,7 @@ set(QC_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefi
                        -fno-omit-frame-pointer)
 set(QC_FUZZ_UNUSED
     "/src/lyapunov/(claim_judgement|closed_loop_run|error_system_block|lyapunov_check|lyapunov_options|sampling|trajectory_sampling)\\.cc$"
-    "/src/report/(compare_report|estimator_bench_report|falsify_report|lyapunov_report|simulation_figures|simulation_report|summary_json|trajectory_csv|verdict_json)\\.cc$"
+    "/src/report/(compare_report|estimator_bench_report|falsify_report|lyapunov_report|reach_report|simulation_figures|simulation_report|summary_json|trajectory_csv|verdict_json)\\.cc$"
     "/src/sim/claims\\.cc$" "/src/certify/mpi_exchange\\.cc$" "/src/falsify/worst_case_omega\\.cc$")
 set(QC_FUZZ_LIB_SOURCES ${QC_LIB_SOURCES})
 foreach(unused IN LISTS QC_FUZZ_UNUSED)
@@ -48,7 +48,7 @@ if(QC_FUZZ_TOML_HEADER_ONLY)
 endif()
 
 set(QC_FUZZ_READERS scenario gain_region_config falsify_problem estimator_bench_config
-                    disturbance_csv checkpoint)
+                    disturbance_csv checkpoint reach_spec)
 add_custom_target(fuzz_all)
 foreach(reader IN LISTS QC_FUZZ_READERS)
   set(target fuzz_${reader})

@@ -3,14 +3,14 @@
 # Copies the committed inputs of each reader into DIR/<reader>/, the seed corpora of the
 # harnesses (scripts/fuzz.sh): the scenarios, the gain-region configs (reports/ and the
 # presets' texts in fuzz/seeds/), the estimator-bench config, the hand-written falsify problems,
-# disturbance CSVs and small checkpoints of fuzz/seeds/, and every regression input of
+# disturbance CSVs and small checkpoints of fuzz/seeds/, the reach specifications of scenarios/reach/, and every regression input of
 # tests/data/fuzz-regressions/<reader>/. With QUADCERT_BIN (default build/quadcert, when it
 # exists) it adds checkpoints of short gain-region runs stopped by SIGINT (README: long runs).
 # Usage: fuzz/seed-corpora.sh DIR
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:?usage: fuzz/seed-corpora.sh DIR}"
-readers="scenario gain_region_config falsify_problem estimator_bench_config disturbance_csv checkpoint"
+readers="scenario gain_region_config falsify_problem estimator_bench_config disturbance_csv checkpoint reach_spec"
 for r in $readers; do mkdir -p "$out/$r"; done
 copy() {  # copy READER FILE...
   local r="$1"
@@ -22,6 +22,7 @@ shopt -s nullglob
 copy scenario scenarios/*.toml
 copy gain_region_config reports/gain-region/configs/*.toml
 copy estimator_bench_config reports/estimator-bench/default-config.toml
+copy reach_spec scenarios/reach/*.toml
 for r in $readers; do
   copy "$r" fuzz/seeds/"$r"/* tests/data/fuzz-regressions/"$r"/*
 done

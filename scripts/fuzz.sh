@@ -14,7 +14,7 @@ seconds="${1:-60}"
 case "$seconds" in '' | *[!0-9]*) echo "fuzz.sh: SECONDS must be a whole number" >&2; exit 2 ;; esac
 jobs="${QUADCERT_FUZZ_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 build="build-fuzz"
-readers="scenario gain_region_config falsify_problem estimator_bench_config disturbance_csv checkpoint"
+readers="scenario gain_region_config falsify_problem estimator_bench_config disturbance_csv checkpoint reach_spec"
 
 start=$(date +%s)
 launcher=""

@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: MIT
 /// @file
-/// `quadcert reach --system arch-quad [--delta D]... [--step S] [--max-pieces N]
+/// `quadcert reach --system arch-quad [--spec FILE] [--delta D]... [--step S] [--max-pieces N]
 /// [--simulations N] [--seed S] [--threads N] [--out DIR] [--no-plots]`: validated reachable
 /// sets (reach/arch_quad.h) of the ARCH-COMP NLN quadrotor benchmark for each Δ (default the
-/// benchmark's 0.1, 0.4 and 0.8). Writes DIR/reach.json, DIR/flowpipe-delta-D.csv and
-/// DIR/height-delta-D.png (report/reach_report.h). Exit status 0 when every requirement of
+/// benchmark's 0.1, 0.4 and 0.8) against the benchmark's specification or a --spec file
+/// (scenario/reach_spec_toml.h). Writes DIR/reach.json, DIR/flowpipe-delta-D.csv and a PNG per
+/// bounded state (report/reach_report.h). Exit status 0 when every requirement of
 /// every Δ is certified, 1 when one is falsified or undecided, 2 for bad input (nothing is
 /// written), 3 an I/O or internal failure, 130 / 143 stopped by SIGINT / SIGTERM.
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +22,7 @@
 #include "reach/arch_quad.h"
 #include "report/output_folder.h"
 #include "report/reach_report.h"
+#include "scenario/reach_spec_toml.h"
 
 namespace qc::cli {
 
@@ -26,6 +30,7 @@ namespace {
 
 struct ReachArgs {
   std::string system;
+  std::string spec;
   std::vector<double> deltas;
   double step_s = 0.01;
   int max_pieces = 4096;
@@ -39,6 +44,7 @@ struct ReachArgs {
 std::string command_text(const ReachArgs& a, const std::vector<double>& deltas,
                          std::uint64_t seed) {
   std::string cmd = "quadcert reach --system " + shell_quote(a.system);
+  if (!a.spec.empty()) cmd += " --spec " + shell_quote(a.spec);
   for (double d : deltas) cmd += " --delta " + format_number(d);
   cmd += " --step " + format_number(a.step_s) + " --max-pieces " + std::to_string(a.max_pieces) +
          " --simulations " + std::to_string(a.simulations) + " --seed " + std::to_string(seed) +
@@ -58,6 +64,8 @@ int run_reach_command(const ReachArgs& a) {
       a.deltas.empty() ? std::vector<double>(kArchQuadDeltas.begin(), kArchQuadDeltas.end())
                        : a.deltas;
   const std::uint64_t seed = parse_seed(a.seed, "--seed");
+  std::optional<ReachSpecFile> spec;
+  if (!a.spec.empty()) spec = load_reach_spec(a.spec);
   std::vector<ArchQuadRun> runs;
   for (double d : deltas) {
     ArchQuadRun run;
@@ -67,9 +75,13 @@ int run_reach_command(const ReachArgs& a) {
     run.options.simulations = a.simulations;
     run.options.seed = seed;
     run.options.threads = parse_threads(a.threads);
+    if (spec) run.options.requirements = spec->requirements;
     try {
       run.options.validate();
     } catch (const InvalidInput& e) {
+      if (spec && std::string(e.what()).rfind("requirement[", 0) == 0) {
+        throw spec_range_error(e, *spec);
+      }
       // Name the command-line option rather than the library key.
       std::string what = e.what();
       for (const auto& [key, option] : std::vector<std::pair<std::string, std::string>>{
@@ -106,24 +118,36 @@ int run_reach_command(const ReachArgs& a) {
     std::cout << "Delta = " << format_number(run.options.delta) << ": " << to_string(r.verdict)
               << " (" << r.pieces.size() << " piece(s), " << format_significant(r.wall_time_s, 3)
               << " s)\n";
-    for (const auto& q : r.requirements) {
+    for (std::size_t k = 0; k < r.requirements.size(); ++k) {
+      const auto& q = r.requirements[k];
+      const std::size_t output = run.options.requirements[k].output;
+      const std::string unit = std::string(" ") + kArchQuadStateUnits[output];
       std::cout << "  " << q.text << ": " << to_string(q.verdict);
       if (q.verdict == Verdict::kFalsified) {
-        std::cout << " by " << format_significant(-q.margin_m, 4)
-                  << " m at t = " << format_significant(q.witness_time_s, 4) << " s"
+        std::cout << " by " << format_significant(-q.margin, 4) << unit
+                  << " at t = " << format_significant(q.witness_time_s, 4) << " s"
                   << (q.witness_validated ? " (validated by the flowpipe from the witness)"
                                           : " (simulated; not validated)");
       } else {
-        std::cout << ", enclosure slack " << format_significant(q.margin_m, 4)
-                  << " m, simulated slack " << format_significant(q.simulated_margin_m, 4) << " m";
+        std::cout << ", enclosure slack " << format_significant(q.margin, 4) << unit
+                  << ", simulated slack " << format_significant(q.simulated_margin, 4) << unit;
       }
       std::cout << "\n";
     }
     if (!r.undecided_because.empty()) std::cout << "  undecided: " << r.undecided_because << "\n";
-    std::cout << "  height at 5 s: enclosure [" << format_significant(r.final_height_lo_m, 7)
-              << ", " << format_significant(r.final_height_hi_m, 7) << "] m, simulations ["
-              << format_significant(r.sim_final_height_lo_m, 7) << ", "
-              << format_significant(r.sim_final_height_hi_m, 7) << "] m\n";
+    std::vector<std::size_t> shown;
+    for (const auto& q : run.options.requirements) {
+      if (std::find(shown.begin(), shown.end(), q.output) == shown.end()) shown.push_back(q.output);
+    }
+    for (std::size_t i : shown) {
+      std::cout << "  " << kArchQuadStateNames[i] << " (" << kArchQuadStateAliases[i]
+                << ") at the horizon: enclosure [" << format_significant(r.final_states[i].lo(), 7)
+                << ", " << format_significant(r.final_states[i].hi(), 7) << "] "
+                << kArchQuadStateUnits[i] << ", simulations ["
+                << format_significant(r.sim_final_lo[i], 7) << ", "
+                << format_significant(r.sim_final_hi[i], 7) << "] " << kArchQuadStateUnits[i]
+                << "\n";
+    }
   }
   std::cout << "Wrote " << out.files.size() << " files to " << a.out << "\n"
             << wall_time_line(total_s) << "\n";
@@ -144,6 +168,9 @@ void register_reach(CLI::App& app, int& exit_code) {
       "SIGINT / SIGTERM.");
   sub->add_option("--system", args->system, "the system: arch-quad (the ARCH-COMP QUAD benchmark)")
       ->required();
+  sub->add_option("--spec", args->spec,
+                  "specification file ([[requirement]] tables: output, above/below, from_s/to_s "
+                  "or at_s; default the benchmark's three requirements on the height)");
   sub->add_option("--delta", args->deltas,
                   "initial box half-width Delta of x1..x6, repeatable (default: 0.1, 0.4, 0.8)");
   sub->add_option("--step", args->step_s, "flowpipe step [s], in (0, 1]")->capture_default_str();

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -19,85 +20,110 @@ namespace qc {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr std::size_t kOrder = 4;  // P of the Taylor method (reach/flowpipe.h)
-constexpr double kHeightCeilingM = 1.4;
-constexpr double kHeightFloorM = 0.9;
-constexpr double kFloorFromS = 1.0;
-constexpr double kGoalLoM = 0.98, kGoalHiM = 1.02;
+constexpr std::size_t kOrder = 4;   // P of the Taylor method (reach/flowpipe.h)
 constexpr std::size_t kHeight = 2;  // x3
+/// Two times are the same instant when they differ by less than this share of a step.
+constexpr double kSameInstant = 1e-9;
+/// Simulations are reduced into this many partial bands in parallel (then merged).
+constexpr long kSimulationChunks = 16;
 
 using State = std::array<double, 12>;
 
-/// The three requirements' names and texts, in the order of margins_m.
-const std::array<std::pair<const char*, const char*>, 3> kRequirements{{
-    {"height-below-1.4", "x3 < 1.4 m on [0, 5] s"},
-    {"height-above-0.9-after-1s", "x3 > 0.9 m on [1, 5] s"},
-    {"height-at-5s", "x3(5 s) in [0.98, 1.02] m"},
-}};
+bool overlaps(const ReachRequirement& q, double t0, double t1) {
+  return t1 > q.from_s && t0 < q.to_s;
+}
 
-/// Slack of each requirement over a flowpipe (min over its steps; -inf where it has no
-/// step to judge, e.g. an incomplete flowpipe's final set).
-std::array<double, 3> flowpipe_margins(const Flowpipe<12>& fp, double horizon) {
-  std::array<double, 3> m{kInf, kInf, kInf};
-  for (const auto& s : fp.steps) {
-    const Interval& h = s.over_step[kHeight];
-    m[0] = std::min(m[0], kHeightCeilingM - h.hi());
-    if (s.t1 > kFloorFromS) m[1] = std::min(m[1], h.lo() - kHeightFloorM);
+/// Slack of an enclosure against a requirement's bounds (> 0: inside, strictly).
+double slack(const ReachRequirement& q, const Interval& x) {
+  return std::min(q.below - x.hi(), x.lo() - q.above);
+}
+double slack(const ReachRequirement& q, double x) { return std::min(q.below - x, x - q.above); }
+
+/// Slack of each requirement over a flowpipe (min over its steps); -inf when the flowpipe is
+/// incomplete (nothing is known past its stop).
+std::vector<double> flowpipe_margins(const Flowpipe<12>& fp,
+                                     const std::vector<ReachRequirement>& reqs, double step) {
+  std::vector<double> m(reqs.size(), kInf);
+  if (!fp.complete) {
+    std::fill(m.begin(), m.end(), -kInf);
+    return m;
   }
-  if (fp.complete) {
-    const Interval h = fp.steps.back().at_end[kHeight];
-    m[2] = std::min(kGoalHiM - h.hi(), h.lo() - kGoalLoM);
-  } else {
-    m[0] = m[1] = m[2] = -kInf;  // nothing is known past the stop
+  for (std::size_t r = 0; r < reqs.size(); ++r) {
+    const ReachRequirement& q = reqs[r];
+    for (const auto& s : fp.steps) {
+      if (q.at_s) {
+        if (std::fabs(s.t1 - *q.at_s) <= kSameInstant * step) {
+          m[r] = std::min(m[r], slack(q, s.at_end[q.output]));
+        }
+      } else if (overlaps(q, s.t0, s.t1)) {
+        m[r] = std::min(m[r], slack(q, s.over_step[q.output]));
+      }
+    }
   }
-  (void)horizon;
   return m;
 }
 
-/// A simulation's slack per requirement and its height range per flowpipe step.
+/// A simulation's slack per requirement (and when it is worst).
 struct Simulated {
-  std::array<double, 3> margins{kInf, kInf, kInf};
-  std::array<double, 3> when{};
-  std::vector<double> lo, hi;
-  double final_height = 0.0;
+  std::vector<double> margins, when;
 };
 
-Simulated simulate(const ArchQuadField& f, const State& x0, double step_s, long steps,
-                   double sim_step_s) {
+/// The simulations' range per step and state, for one chunk of them.
+struct SimulatedBand {
+  std::vector<State> lo, hi;
+  State final_lo{}, final_hi{};
+};
+
+/// One RK4 simulation from x0, judged against every requirement at every sub-step, and its
+/// range merged into `band`.
+Simulated simulate(const ArchQuadField& f, const State& x0, const ArchQuadReachOptions& o,
+                   long steps, SimulatedBand& band) {
   namespace odeint = boost::numeric::odeint;
   odeint::runge_kutta4<State> rk4;
   const auto rhs = [&f](const State& x, State& dx, double) { dx = f(x); };
-  const int sub = std::max(1, static_cast<int>(std::lround(step_s / sim_step_s)));
+  const double step_s = o.flowpipe.step_s;
+  const int sub = std::max(1, static_cast<int>(std::lround(step_s / o.simulation_step_s)));
   const double dt = step_s / sub;
+  const auto& reqs = o.requirements;
   Simulated s;
+  s.margins.assign(reqs.size(), kInf);
+  s.when.assign(reqs.size(), 0.0);
   State x = x0;
-  double t = 0.0;
-  const auto judge = [&](double time, double h) {
-    if (kHeightCeilingM - h < s.margins[0]) {
-      s.margins[0] = kHeightCeilingM - h;
-      s.when[0] = time;
-    }
-    if (time >= kFloorFromS && h - kHeightFloorM < s.margins[1]) {
-      s.margins[1] = h - kHeightFloorM;
-      s.when[1] = time;
+  const auto judge = [&](double time, const State& y, bool step_end) {
+    for (std::size_t r = 0; r < reqs.size(); ++r) {
+      const ReachRequirement& q = reqs[r];
+      const bool applies = q.at_s ? step_end && std::fabs(time - *q.at_s) <= kSameInstant * step_s
+                                  : time >= q.from_s && time <= q.to_s;
+      if (!applies) continue;
+      const double v = slack(q, y[q.output]);
+      if (v < s.margins[r]) {
+        s.margins[r] = v;
+        s.when[r] = time;
+      }
     }
   };
-  judge(0.0, x[kHeight]);
+  judge(0.0, x, false);
   for (long k = 0; k < steps; ++k) {
-    double lo = x[kHeight], hi = x[kHeight];
+    State lo = x, hi = x;
     for (int q = 0; q < sub; ++q) {
+      const double t = (static_cast<double>(k) * sub + q) * dt;
       rk4.do_step(rhs, x, t, dt);
-      t = static_cast<double>(k * sub + q + 1) * dt;
-      judge(t, x[kHeight]);
-      lo = std::min(lo, x[kHeight]);
-      hi = std::max(hi, x[kHeight]);
+      const double t_next = static_cast<double>(k * sub + q + 1) * dt;
+      judge(t_next, x, q + 1 == sub);
+      for (int i = 0; i < 12; ++i) {
+        lo[i] = std::min(lo[i], x[i]);
+        hi[i] = std::max(hi[i], x[i]);
+      }
     }
-    s.lo.push_back(lo);
-    s.hi.push_back(hi);
+    for (int i = 0; i < 12; ++i) {
+      band.lo[k][i] = std::min(band.lo[k][i], lo[i]);
+      band.hi[k][i] = std::max(band.hi[k][i], hi[i]);
+    }
   }
-  s.final_height = x[kHeight];
-  s.margins[2] = std::min(kGoalHiM - x[kHeight], x[kHeight] - kGoalLoM);
-  s.when[2] = t;
+  for (int i = 0; i < 12; ++i) {
+    band.final_lo[i] = std::min(band.final_lo[i], x[i]);
+    band.final_hi[i] = std::max(band.final_hi[i], x[i]);
+  }
   return s;
 }
 
@@ -108,7 +134,49 @@ std::array<Interval, 12> full_box(const std::array<Interval, 6>& piece) {
   return b;
 }
 
+/// A number for a requirement's text: "1.4", "-0.5".
+std::string num(double v) { return format_significant(v, 6); }
+
 }  // namespace
+
+std::optional<std::size_t> arch_quad_state_index(const std::string& name) {
+  for (std::size_t i = 0; i < 12; ++i) {
+    if (name == kArchQuadStateNames[i] || name == kArchQuadStateAliases[i]) return i;
+  }
+  return std::nullopt;
+}
+
+std::string ReachRequirement::text() const {
+  const std::string x = kArchQuadStateNames[output];
+  const std::string unit = std::string(" ") + kArchQuadStateUnits[output];
+  std::string bounds;
+  if (std::isfinite(above) && std::isfinite(below)) {
+    bounds = x + " in (" + num(above) + ", " + num(below) + ")" + unit;
+  } else if (std::isfinite(below)) {
+    bounds = x + " < " + num(below) + unit;
+  } else {
+    bounds = x + " > " + num(above) + unit;
+  }
+  if (at_s) return bounds + " at " + num(*at_s) + " s";
+  return bounds + " on [" + num(from_s) + ", " + (std::isfinite(to_s) ? num(to_s) : "end") + "] s";
+}
+
+std::vector<ReachRequirement> arch_quad_specification() {
+  ReachRequirement ceiling, floor, goal;
+  ceiling.name = "height-below-1.4";
+  ceiling.below = 1.4;
+  ceiling.to_s = 5.0;
+  floor.name = "height-above-0.9-after-1s";
+  floor.above = 0.9;
+  floor.from_s = 1.0;
+  floor.to_s = 5.0;
+  goal.name = "height-at-5s";
+  goal.above = 0.98;
+  goal.below = 1.02;
+  goal.at_s = 5.0;
+  for (ReachRequirement* q : {&ceiling, &floor, &goal}) q->output = kHeight;
+  return {ceiling, floor, goal};
+}
 
 void ArchQuadReachOptions::validate() const {
   require(delta > 0.0 && delta <= 2.0, "reach.delta", delta, "in (0, 2]");
@@ -121,14 +189,43 @@ void ArchQuadReachOptions::validate() const {
   require(simulation_step_s > 0.0 && simulation_step_s <= flowpipe.step_s,
           "reach.simulation_step_s", simulation_step_s, "in (0, flowpipe step]");
   require(threads >= 0 && threads <= 1024, "reach.threads", threads, "in [0, 1024]");
+  require(!requirements.empty() && requirements.size() <= 1000, "reach.requirements",
+          requirements.size(), "between 1 and 1000 requirements");
+  const double horizon = flowpipe.horizon_s;
+  for (std::size_t r = 0; r < requirements.size(); ++r) {
+    const ReachRequirement& q = requirements[r];
+    const std::string key = "requirement[" + std::to_string(r) + "]";
+    require(q.output < 12, key + ".output", q.output, "a state x1..x12");
+    require(std::isfinite(q.above) || std::isfinite(q.below), key + ".above", q.above,
+            "finite, or `below` finite (a requirement needs a bound)");
+    require(!(std::isnan(q.above) || std::isnan(q.below)) && q.above < q.below, key + ".above",
+            q.above, "below `below` (" + format_number(q.below) + ")");
+    if (q.at_s) {
+      const double at = *q.at_s;
+      const double steps_to = at / flowpipe.step_s;
+      require(at > 0.0 && at <= horizon * (1.0 + kSameInstant) &&
+                  std::fabs(steps_to - std::round(steps_to)) <= kSameInstant * steps_to + 1e-9,
+              key + ".at_s", at,
+              "in (0, " + format_number(horizon) + "] and a multiple of the step " +
+                  format_number(flowpipe.step_s) + " s (the end of a flowpipe step)");
+    } else {
+      require(q.from_s >= 0.0 && q.from_s < horizon, key + ".from_s", q.from_s,
+              "in [0, " + format_number(horizon) + ")");
+      require(q.to_s > q.from_s, key + ".to_s", q.to_s,
+              "above from_s (" + format_number(q.from_s) + ")");
+    }
+  }
 }
 
 ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
   o.validate();
   const auto start = std::chrono::steady_clock::now();
   const ArchQuadField field{o.params};
+  const auto& reqs = o.requirements;
+  const std::size_t nreq = reqs.size();
   ArchQuadReachResult r;
   const long steps = static_cast<long>(std::ceil(o.flowpipe.horizon_s / o.flowpipe.step_s - 1e-9));
+  const std::size_t nsteps = static_cast<std::size_t>(steps);
   r.flowpipe_steps = steps;
   ParallelOptions par;
   par.threads = o.threads;
@@ -151,68 +248,84 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
   }
   r.simulations_run = static_cast<long>(starts.size());
   std::vector<Simulated> sims(starts.size());
+  // Each chunk reduces its simulations' range into its own band (results do not depend on the
+  // thread count).
+  State inf_state, minus_inf_state;
+  inf_state.fill(kInf);
+  minus_inf_state.fill(-kInf);
+  std::vector<SimulatedBand> bands(kSimulationChunks);
+  for (auto& b : bands) {
+    b.lo.assign(nsteps, inf_state);
+    b.hi.assign(nsteps, minus_inf_state);
+    b.final_lo = inf_state;
+    b.final_hi = minus_inf_state;
+  }
   parallel_for(
-      static_cast<long>(starts.size()),
-      [&](long i) {
-        sims[i] = simulate(field, starts[i], o.flowpipe.step_s, steps, o.simulation_step_s);
+      kSimulationChunks,
+      [&](long c) {
+        for (std::size_t i = static_cast<std::size_t>(c); i < starts.size();
+             i += kSimulationChunks) {
+          if (interrupt_requested()) return;
+          sims[i] = simulate(field, starts[i], o, steps, bands[static_cast<std::size_t>(c)]);
+        }
       },
       par);
   if (interrupt_requested()) {
     r.undecided_because = "interrupted";
     return r;
   }
-  r.requirements.resize(3);
-  for (int q = 0; q < 3; ++q) {
+  r.sim_lo.assign(nsteps, inf_state);
+  r.sim_hi.assign(nsteps, minus_inf_state);
+  r.sim_final_lo = inf_state;
+  r.sim_final_hi = minus_inf_state;
+  for (const auto& b : bands) {
+    for (std::size_t k = 0; k < nsteps; ++k) {
+      for (int i = 0; i < 12; ++i) {
+        r.sim_lo[k][i] = std::min(r.sim_lo[k][i], b.lo[k][i]);
+        r.sim_hi[k][i] = std::max(r.sim_hi[k][i], b.hi[k][i]);
+      }
+    }
+    for (int i = 0; i < 12; ++i) {
+      r.sim_final_lo[i] = std::min(r.sim_final_lo[i], b.final_lo[i]);
+      r.sim_final_hi[i] = std::max(r.sim_final_hi[i], b.final_hi[i]);
+    }
+  }
+  r.requirements.resize(nreq);
+  for (std::size_t q = 0; q < nreq; ++q) {
     auto& req = r.requirements[q];
-    req.name = kRequirements[q].first;
-    req.text = kRequirements[q].second;
-    req.simulated_margin_m = kInf;
+    req.name = reqs[q].name;
+    req.text = reqs[q].text();
+    req.simulated_margin = kInf;
     for (std::size_t i = 0; i < sims.size(); ++i) {
-      if (sims[i].margins[q] < req.simulated_margin_m) {
-        req.simulated_margin_m = sims[i].margins[q];
+      if (sims[i].margins[q] < req.simulated_margin) {
+        req.simulated_margin = sims[i].margins[q];
         req.witness_x0 = starts[i];
         req.witness_time_s = sims[i].when[q];
       }
     }
   }
-  r.sim_height_lo_m.assign(steps, kInf);
-  r.sim_height_hi_m.assign(steps, -kInf);
-  r.sim_final_height_lo_m = kInf;
-  r.sim_final_height_hi_m = -kInf;
-  for (const auto& s : sims) {
-    for (long k = 0; k < steps; ++k) {
-      r.sim_height_lo_m[k] = std::min(r.sim_height_lo_m[k], s.lo[k]);
-      r.sim_height_hi_m[k] = std::max(r.sim_height_hi_m[k], s.hi[k]);
-    }
-    r.sim_final_height_lo_m = std::min(r.sim_final_height_lo_m, s.final_height);
-    r.sim_final_height_hi_m = std::max(r.sim_final_height_hi_m, s.final_height);
-  }
   // A requirement a simulation violates needs no enclosure; its witness is then validated by
   // the flowpipe from that one initial state.
-  std::array<bool, 3> falsified{};
-  for (int q = 0; q < 3; ++q) {
-    falsified[q] = r.requirements[q].simulated_margin_m < 0.0;
-    if (!falsified[q]) continue;
+  std::vector<bool> falsified(nreq, false);
+  for (std::size_t q = 0; q < nreq; ++q) {
     auto& req = r.requirements[q];
+    falsified[q] = req.simulated_margin < 0.0;
+    if (!falsified[q]) continue;
     std::array<Interval, 12> point;
     for (int i = 0; i < 12; ++i) point[i] = Interval(req.witness_x0[i]);
     const Flowpipe<12> fp =
         compute_flowpipe<12, kOrder>(field, Zonotope<12>::of_box(point), o.flowpipe);
+    const ReachRequirement& spec = reqs[q];
     for (const auto& s : fp.steps) {
-      const Interval& h = s.at_end[kHeight];
-      const bool beyond = (q == 0 && h.lo() > kHeightCeilingM) ||
-                          (q == 1 && s.t1 >= kFloorFromS && h.hi() < kHeightFloorM);
-      if (beyond) {
+      const bool judged = spec.at_s
+                              ? std::fabs(s.t1 - *spec.at_s) <= kSameInstant * o.flowpipe.step_s
+                              : s.t1 >= spec.from_s && s.t1 <= spec.to_s;
+      if (!judged) continue;
+      const Interval& x = s.at_end[spec.output];
+      if (x.lo() >= spec.below || x.hi() <= spec.above) {
         req.witness_validated = true;
         req.witness_validated_time_s = s.t1;
         break;
-      }
-    }
-    if (q == 2 && fp.complete) {
-      const Interval& h = fp.steps.back().at_end[kHeight];
-      if (h.lo() > kGoalHiM || h.hi() < kGoalLoM) {
-        req.witness_validated = true;
-        req.witness_validated_time_s = fp.steps.back().t1;
       }
     }
   }
@@ -221,18 +334,15 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
   std::array<Interval, 6> whole;
   for (auto& b : whole) b = Interval(-o.delta, o.delta);
   std::vector<ArchQuadPiece> todo{ArchQuadPiece{whole, 0, false, "", {}}};
-  r.t0_s.resize(steps);
-  r.t1_s.resize(steps);
-  for (long k = 0; k < steps; ++k) {
+  r.t0_s.resize(nsteps);
+  r.t1_s.resize(nsteps);
+  for (std::size_t k = 0; k < nsteps; ++k) {
     r.t0_s[k] = static_cast<double>(k) * o.flowpipe.step_s;
     r.t1_s[k] = static_cast<double>(k + 1) * o.flowpipe.step_s;
   }
-  r.height_lo_m.assign(steps, kInf);
-  r.height_hi_m.assign(steps, -kInf);
-  std::vector<bool> band_started(static_cast<std::size_t>(steps), false);
-  r.states_over_step.assign(static_cast<std::size_t>(steps), std::array<Interval, 12>{});
-  r.final_height_lo_m = kInf;
-  r.final_height_hi_m = -kInf;
+  std::vector<bool> band_started(nsteps, false);
+  bool final_started = false;
+  r.states_over_step.assign(nsteps, std::array<Interval, 12>{});
   long total = 1;
   bool stopped = false;
   while (!todo.empty() && !stopped) {
@@ -255,17 +365,19 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
       const Flowpipe<12>& fp = fps[i];
       piece.complete = fp.complete;
       piece.stopped_because = fp.stopped_because;
-      piece.margins_m = flowpipe_margins(fp, o.flowpipe.horizon_s);
-      bool needs_more = false;
-      for (int q = 0; q < 3; ++q)
-        needs_more = needs_more || (!falsified[q] && !(piece.margins_m[q] > 0.0));
-      if (needs_more && piece.depth < o.max_depth && total + 1 <= o.max_pieces) {
-        // Bisect the initial coordinate the height is most sensitive to.
+      piece.margins = flowpipe_margins(fp, reqs, o.flowpipe.step_s);
+      // The output of the first requirement this piece leaves undecided, if any.
+      std::optional<std::size_t> open_output;
+      for (std::size_t q = 0; q < nreq && !open_output; ++q) {
+        if (!falsified[q] && !(piece.margins[q] > 0.0)) open_output = reqs[q].output;
+      }
+      if (open_output && piece.depth < o.max_depth && total + 1 <= o.max_pieces) {
+        // Bisect the initial coordinate that output is most sensitive to.
         std::size_t dim = 0;
         double best = -1.0;
         for (std::size_t j = 0; j < fp.initial_generator_reach.size() && j < 6; ++j) {
-          if (fp.initial_generator_reach[j][kHeight] > best) {
-            best = fp.initial_generator_reach[j][kHeight];
+          if (fp.initial_generator_reach[j][*open_output] > best) {
+            best = fp.initial_generator_reach[j][*open_output];
             dim = j;
           }
         }
@@ -281,9 +393,9 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
         ++r.pieces_split;
         continue;
       }
-      for (long k = 0; k < steps; ++k) {
+      for (std::size_t k = 0; k < nsteps; ++k) {
         std::array<Interval, 12> b;
-        if (k < static_cast<long>(fp.steps.size())) {
+        if (k < fp.steps.size()) {
           b = fp.steps[k].over_step;
         } else {
           b.fill(Interval(-kInf, kInf));  // unknown past the stop
@@ -292,16 +404,17 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
           r.states_over_step[k][q] = band_started[k] ? hull(r.states_over_step[k][q], b[q]) : b[q];
         }
         band_started[k] = true;
-        r.height_lo_m[k] = r.states_over_step[k][kHeight].lo();
-        r.height_hi_m[k] = r.states_over_step[k][kHeight].hi();
       }
+      std::array<Interval, 12> fin;
       if (fp.complete) {
-        r.final_height_lo_m = std::min(r.final_height_lo_m, fp.steps.back().at_end[kHeight].lo());
-        r.final_height_hi_m = std::max(r.final_height_hi_m, fp.steps.back().at_end[kHeight].hi());
+        fin = fp.steps.back().at_end;
       } else {
-        r.final_height_lo_m = -kInf;
-        r.final_height_hi_m = kInf;
+        fin.fill(Interval(-kInf, kInf));
       }
+      for (int q = 0; q < 12; ++q) {
+        r.final_states[q] = final_started ? hull(r.final_states[q], fin[q]) : fin[q];
+      }
+      final_started = true;
       r.pieces.push_back(piece);
     }
     todo = std::move(next);
@@ -310,18 +423,18 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
   // Verdicts per requirement.
   bool all_certified = !stopped;
   bool any_falsified = false;
-  for (int q = 0; q < 3; ++q) {
+  for (std::size_t q = 0; q < nreq; ++q) {
     auto& req = r.requirements[q];
     if (falsified[q]) {
       req.verdict = Verdict::kFalsified;
-      req.margin_m = req.simulated_margin_m;
+      req.margin = req.simulated_margin;
       any_falsified = true;
       all_certified = false;
       continue;
     }
     double m = kInf;
-    for (const auto& p : r.pieces) m = std::min(m, p.margins_m[q]);
-    req.margin_m = m;
+    for (const auto& p : r.pieces) m = std::min(m, p.margins[q]);
+    req.margin = m;
     req.verdict = (!stopped && m > 0.0) ? Verdict::kCertified : Verdict::kUndecided;
     all_certified = all_certified && req.verdict == Verdict::kCertified;
     if (req.verdict == Verdict::kUndecided && r.undecided_because.empty()) {
@@ -333,10 +446,10 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
         }
       }
       if (why.empty()) {
-        why = "the enclosures do not separate the height from the limit (slack " +
-              format_number(m) + " m) with " + std::to_string(r.pieces.size()) +
-              " pieces (max_pieces " + std::to_string(o.max_pieces) + ", max_depth " +
-              std::to_string(o.max_depth) + ")";
+        why = "the enclosures do not separate " + std::string(kArchQuadStateNames[reqs[q].output]) +
+              " from its bound (slack " + format_number(m) + ") with " +
+              std::to_string(r.pieces.size()) + " pieces (max_pieces " +
+              std::to_string(o.max_pieces) + ", max_depth " + std::to_string(o.max_depth) + ")";
       }
       r.undecided_because = why;
     }

@@ -4,7 +4,8 @@
 /// The ARCH-COMP NLN quadrotor benchmark (QUAD; proofs/arch_quad.md has the model with its
 /// sources and their disagreements): a 12-state rigid-body quadrotor (Beard 2008, eqs. 16-19)
 /// under PD control of height, roll and pitch, from x1..x6 ∈ [-Δ, Δ], x7..x12 = 0, over 5 s.
-/// Specification: height x3 < 1.4 on [0, 5], x3 > 0.9 on [1, 5], x3(5) ∈ [0.98, 1.02].
+/// Specification: height x3 < 1.4 on [0, 5], x3 > 0.9 on [1, 5], x3(5) ∈ [0.98, 1.02]; any
+/// other list of bounds on the states over time windows (ReachRequirement) can be decided.
 ///
 /// quadcert's verdict for each Δ (reach_arch_quad): certified from validated flowpipes
 /// (reach/flowpipe.h) of pieces of the initial box, split where a piece is undecided;
@@ -13,6 +14,8 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,16 +87,45 @@ struct ArchQuadField {
   }
 };
 
+/// The names of the 12 states (x1..x12) and their aliases in a specification: north, east,
+/// height, u, v, w, roll, pitch, yaw, p, q, r.
+inline constexpr std::array<const char*, 12> kArchQuadStateNames{
+    "x1", "x2", "x3", "x4", "x5", "x6", "x7", "x8", "x9", "x10", "x11", "x12"};
+inline constexpr std::array<const char*, 12> kArchQuadStateAliases{
+    "north", "east", "height", "u", "v", "w", "roll", "pitch", "yaw", "p", "q", "r"};
+/// Their units (for reports).
+inline constexpr std::array<const char*, 12> kArchQuadStateUnits{
+    "m", "m", "m", "m/s", "m/s", "m/s", "rad", "rad", "rad", "rad/s", "rad/s", "rad/s"};
+/// The index of a state named by either name; nothing for an unknown name.
+std::optional<std::size_t> arch_quad_state_index(const std::string& name);
+
+/// One requirement: above < x_i < below over the window [from_s, to_s], or at the instant
+/// at_s (a step's end). Infinite bounds are absent.
+struct ReachRequirement {
+  std::string name;
+  std::size_t output = 2;  ///< the state's index (x1 = 0)
+  double above = -std::numeric_limits<double>::infinity();
+  double below = std::numeric_limits<double>::infinity();
+  double from_s = 0.0;
+  double to_s = std::numeric_limits<double>::infinity();  ///< clipped to the horizon
+  std::optional<double> at_s;                             ///< instead of the window
+  /// "x3 < 1.4 m on [0, 5] s", "x3 in (0.98, 1.02) m at 5 s".
+  std::string text() const;
+};
+
+/// The benchmark's specification: x3 < 1.4 on [0, 5]; x3 > 0.9 on [1, 5]; 0.98 < x3(5) < 1.02.
+std::vector<ReachRequirement> arch_quad_specification();
+
 /// One requirement of the specification, decided.
 struct RequirementVerdict {
   std::string name;  ///< "height-below-1.4", "height-above-0.9-after-1s", "height-at-5s"
-  std::string text;  ///< the requirement in words
+  std::string text;  ///< the requirement in words (ReachRequirement::text)
   Verdict verdict = Verdict::kUndecided;
-  /// Certified: the smallest slack of the enclosures (> 0) [m]. Falsified: the witness's
-  /// violation (< 0) [m]. Undecided: the enclosures' slack (<= 0) [m].
-  double margin_m = 0.0;
-  /// The simulated worst slack over the simulations (the other side of the gap) [m].
-  double simulated_margin_m = 0.0;
+  /// Certified: the smallest slack of the enclosures (> 0) [the output's unit]. Falsified: the
+  /// witness's violation (< 0). Undecided: the enclosures' slack (<= 0).
+  double margin = 0.0;
+  /// The worst slack over the simulations (the other side of the gap).
+  double simulated_margin = 0.0;
   std::array<double, 12> witness_x0{};  ///< falsified: the initial state
   double witness_time_s = 0.0;          ///< falsified: when it violates
   /// Falsified: the validated flowpipe from the witness's initial state (a point) proves the
@@ -107,7 +139,9 @@ struct RequirementVerdict {
 struct ArchQuadReachOptions {
   double delta = 0.4;  ///< Δ: x1..x6 ∈ [-Δ, Δ]
   ArchQuadParams params{};
-  FlowpipeOptions flowpipe{};       ///< step 0.01 s, horizon 5 s by default
+  FlowpipeOptions flowpipe{};  ///< step 0.01 s, horizon 5 s by default
+  /// What is decided (default the benchmark's; a --spec file replaces it).
+  std::vector<ReachRequirement> requirements = arch_quad_specification();
   int max_pieces = 4096;            ///< most pieces of the initial box (splitting stops there)
   int max_depth = 18;               ///< most bisections of one piece
   int simulations = 1000;           ///< random simulations from the box (besides its 64 corners)
@@ -124,7 +158,7 @@ struct ArchQuadPiece {
   int depth = 0;
   bool complete = false;
   std::string stopped_because;
-  std::array<double, 3> margins_m{};  ///< per requirement (specification order)
+  std::vector<double> margins;  ///< per requirement (specification order)
 };
 
 /// The verdicts, the pieces and the flowpipe's height band (the hull over the pieces).
@@ -134,13 +168,13 @@ struct ArchQuadReachResult {
   std::vector<ArchQuadPiece> pieces;  ///< the leaves (certified or not)
   int pieces_split = 0;               ///< pieces that were split
   std::string undecided_because;      ///< when some requirement is undecided
-  // The enclosure of the height over each step (hull over the leaves), and the simulations'.
-  std::vector<double> t0_s, t1_s, height_lo_m, height_hi_m, sim_height_lo_m, sim_height_hi_m;
-  /// The enclosure of all 12 states over each step (hull over the leaves; the whole line
-  /// past a leaf's stop).
+  // Per step [t0_s[k], t1_s[k]]: the enclosure of every state over the step (hull over the
+  // leaves; the whole line past a leaf's stop), and the simulations' range over it.
+  std::vector<double> t0_s, t1_s;
   std::vector<std::array<Interval, 12>> states_over_step;
-  double final_height_lo_m = 0.0, final_height_hi_m = 0.0;          ///< enclosure at 5 s
-  double sim_final_height_lo_m = 0.0, sim_final_height_hi_m = 0.0;  ///< simulated at 5 s
+  std::vector<std::array<double, 12>> sim_lo, sim_hi;
+  std::array<Interval, 12> final_states{};  ///< enclosure at the horizon (whole line if unknown)
+  std::array<double, 12> sim_final_lo{}, sim_final_hi{};
   long flowpipe_steps = 0;
   long simulations_run = 0;  ///< the corners, the centre and the random points
   double wall_time_s = 0.0;

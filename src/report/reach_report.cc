@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "report/reach_report.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -18,8 +20,25 @@ namespace fs = std::filesystem;
 /// "0.4" for Δ = 0.4: the suffix of the per-Δ files.
 std::string delta_tag(double delta) { return format_significant(delta, 6); }
 
+std::string num(double v) { return format_significant(v, 9); }
+
 Json interval_json(const Interval& x) {
   return Json::array({json_number(x.lo()), json_number(x.hi())});
+}
+
+/// The states a specification bounds, in index order.
+std::vector<std::size_t> bounded_outputs(const ArchQuadReachOptions& o) {
+  std::vector<std::size_t> out;
+  for (const auto& q : o.requirements) {
+    if (std::find(out.begin(), out.end(), q.output) == out.end()) out.push_back(q.output);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// "x3-height": the file-name stem of a state's plot.
+std::string output_stem(std::size_t i) {
+  return std::string(kArchQuadStateNames[i]) + "-" + kArchQuadStateAliases[i];
 }
 
 Json run_json(const ArchQuadRun& run) {
@@ -30,13 +49,15 @@ Json run_json(const ArchQuadRun& run) {
   j["verdict"] = to_string(r.verdict);
   if (!r.undecided_because.empty()) j["undecided_because"] = r.undecided_because;
   Json reqs = Json::array();
-  for (const auto& q : r.requirements) {
+  for (std::size_t k = 0; k < r.requirements.size(); ++k) {
+    const auto& q = r.requirements[k];
     Json e;
     e["name"] = q.name;
     e["requirement"] = q.text;
+    e["output"] = kArchQuadStateNames[o.requirements[k].output];
     e["verdict"] = to_string(q.verdict);
-    e["margin_m"] = json_number(q.margin_m);
-    e["simulated_margin_m"] = json_number(q.simulated_margin_m);
+    e["margin"] = json_number(q.margin);
+    e["simulated_margin"] = json_number(q.simulated_margin);
     if (q.verdict == Verdict::kFalsified) {
       Json w;
       w["x0"] = q.witness_x0;
@@ -59,8 +80,8 @@ Json run_json(const ArchQuadRun& run) {
     e["complete"] = p.complete;
     if (!p.stopped_because.empty()) e["stopped_because"] = p.stopped_because;
     Json m = Json::array();
-    for (double v : p.margins_m) m.push_back(json_number(v));
-    e["margins_m"] = m;
+    for (double v : p.margins) m.push_back(json_number(v));
+    e["margins"] = m;
     pieces.push_back(e);
     deepest = std::max(deepest, p.depth);
   }
@@ -68,30 +89,43 @@ Json run_json(const ArchQuadRun& run) {
                  {"split", r.pieces_split},
                  {"deepest", deepest},
                  {"list", pieces}};
-  j["final_height_m"] = {
-      {"enclosure", {json_number(r.final_height_lo_m), json_number(r.final_height_hi_m)}},
-      {"simulated", {json_number(r.sim_final_height_lo_m), json_number(r.sim_final_height_hi_m)}}};
+  Json fin = Json::object();
+  for (std::size_t i = 0; i < 12; ++i) {
+    fin[kArchQuadStateNames[i]] = {{"enclosure", interval_json(r.final_states[i])},
+                                   {"simulated", Json::array({json_number(r.sim_final_lo[i]),
+                                                              json_number(r.sim_final_hi[i])})}};
+  }
+  j["final_states"] = fin;
   Json band;
   band["t0_s"] = r.t0_s;
   band["t1_s"] = r.t1_s;
-  Json lo = Json::array(), hi = Json::array(), slo = Json::array(), shi = Json::array();
-  for (std::size_t k = 0; k < r.t0_s.size(); ++k) {
-    lo.push_back(json_number(r.height_lo_m[k]));
-    hi.push_back(json_number(r.height_hi_m[k]));
-    slo.push_back(json_number(r.sim_height_lo_m[k]));
-    shi.push_back(json_number(r.sim_height_hi_m[k]));
+  Json outputs = Json::object();
+  for (std::size_t i : bounded_outputs(o)) {
+    Json lo = Json::array(), hi = Json::array(), slo = Json::array(), shi = Json::array();
+    for (std::size_t k = 0; k < r.t0_s.size(); ++k) {
+      lo.push_back(json_number(r.states_over_step[k][i].lo()));
+      hi.push_back(json_number(r.states_over_step[k][i].hi()));
+      slo.push_back(json_number(r.sim_lo[k][i]));
+      shi.push_back(json_number(r.sim_hi[k][i]));
+    }
+    outputs[kArchQuadStateNames[i]] = {
+        {"lo", lo}, {"hi", hi}, {"simulated_lo", slo}, {"simulated_hi", shi}};
   }
-  band["height_lo_m"] = lo;
-  band["height_hi_m"] = hi;
-  band["simulated_height_lo_m"] = slo;
-  band["simulated_height_hi_m"] = shi;
-  j["height_per_step"] = band;
+  band["outputs"] = outputs;
+  j["per_step"] = band;
   j["simulations"] = r.simulations_run;
   j["wall_time_s"] = r.wall_time_s;
   return j;
 }
 
 Json settings_json(const ArchQuadReachOptions& o) {
+  Json spec = Json::array();
+  for (const auto& q : o.requirements) {
+    Json e;
+    e["name"] = q.name;
+    e["requirement"] = q.text();
+    spec.push_back(e);
+  }
   return {{"method",
            "Taylor method in mean-value (Lohner) form on zonotopes (Kuehn 1998; CAPD's C1 Lohner), "
            "interval arithmetic with outward rounding, a priori enclosures by Picard iteration"},
@@ -102,40 +136,61 @@ Json settings_json(const ArchQuadReachOptions& o) {
           {"max_pieces", o.max_pieces},
           {"max_depth", o.max_depth},
           {"simulation_step_s", o.simulation_step_s},
-          {"seed", o.seed}};
+          {"seed", o.seed},
+          {"specification", spec}};
 }
 
 std::string band_csv(const ArchQuadReachResult& r) {
   std::ostringstream s;
   s.precision(17);
-  s << "t0_s,t1_s,height_lo_m,height_hi_m,sim_height_lo_m,sim_height_hi_m";
-  for (int i = 1; i <= 12; ++i) s << ",x" << i << "_lo,x" << i << "_hi";
+  s << "t0_s,t1_s";
+  for (const char* x : kArchQuadStateNames) {
+    s << ',' << x << "_lo," << x << "_hi," << x << "_sim_lo," << x << "_sim_hi";
+  }
   s << '\n';
   for (std::size_t k = 0; k < r.t0_s.size(); ++k) {
-    s << r.t0_s[k] << ',' << r.t1_s[k] << ',' << r.height_lo_m[k] << ',' << r.height_hi_m[k] << ','
-      << r.sim_height_lo_m[k] << ',' << r.sim_height_hi_m[k];
-    for (const Interval& x : r.states_over_step[k]) s << ',' << x.lo() << ',' << x.hi();
+    s << r.t0_s[k] << ',' << r.t1_s[k];
+    for (std::size_t i = 0; i < 12; ++i) {
+      s << ',' << r.states_over_step[k][i].lo() << ',' << r.states_over_step[k][i].hi() << ','
+        << r.sim_lo[k][i] << ',' << r.sim_hi[k][i];
+    }
     s << '\n';
   }
   return s.str();
 }
 
-std::string band_plot(const ArchQuadRun& run, const std::string& csv) {
+/// The band of state `i` (columns 3 + 4i .. 6 + 4i of the CSV) with the bounds on it.
+std::string band_plot(const ArchQuadRun& run, const std::string& csv, std::size_t i) {
   const ArchQuadReachResult& r = run.result;
+  const double horizon = run.options.flowpipe.horizon_s;
+  const std::size_t c = 3 + 4 * i;
   std::ostringstream s;
   s << "set terminal pngcairo size 1000,600\nset output @OUTPUT@\n"
     << "set datafile separator ','\n"
-    << "set title 'ARCH QUAD, Delta = " << delta_tag(run.options.delta) << ": height enclosure ("
-    << to_string(r.verdict) << ", " << r.pieces.size() << " piece(s))' noenhanced\n"
-    << "set xlabel 'time [s]'\nset ylabel 'height x3 [m]'\nset key bottom right\n"
-    << "set arrow from 0,1.4 to 5,1.4 nohead lc rgb 'red' dt 2\n"
-    << "set arrow from 1,0.9 to 5,0.9 nohead lc rgb 'red' dt 2\n"
-    << "set object rectangle from 4.9,0.98 to 5,1.02 fs empty border lc rgb 'red'\n"
-    << "plot " << gnuplot_quote(csv)
-    << " using 1:3:4 with filledcurves lc rgb '#9ecae1' title 'validated enclosure', "
-    << gnuplot_quote(csv) << " using 1:5 with lines lc rgb 'black' title 'simulations (min)', "
-    << gnuplot_quote(csv)
-    << " using 1:6 with lines lc rgb 'black' dt 3 title 'simulations (max)'\n";
+    << "set title 'ARCH QUAD, Delta = " << delta_tag(run.options.delta) << ": "
+    << kArchQuadStateNames[i] << " (" << kArchQuadStateAliases[i] << ") enclosure, "
+    << to_string(r.verdict) << ", " << r.pieces.size() << " piece(s)' noenhanced\n"
+    << "set xlabel 'time [s]'\nset ylabel '" << kArchQuadStateNames[i] << " ("
+    << kArchQuadStateAliases[i] << ")' noenhanced\nset key bottom right\n";
+  int object = 1;
+  for (const auto& q : run.options.requirements) {
+    if (q.output != i) continue;
+    for (double bound : {q.above, q.below}) {
+      if (!std::isfinite(bound)) continue;
+      if (q.at_s) {
+        s << "set object " << object++ << " circle at " << num(*q.at_s) << "," << num(bound)
+          << " size " << num(horizon / 200.0) << " fc rgb 'red'\n";
+      } else {
+        s << "set arrow from " << num(q.from_s) << "," << num(bound) << " to "
+          << num(std::min(q.to_s, horizon)) << "," << num(bound) << " nohead lc rgb 'red' dt 2\n";
+      }
+    }
+  }
+  s << "plot " << gnuplot_quote(csv) << " using 1:" << c << ":" << c + 1
+    << " with filledcurves lc rgb '#9ecae1' title 'validated enclosure', " << gnuplot_quote(csv)
+    << " using 1:" << c + 2 << " with lines lc rgb 'black' title 'simulations (min)', "
+    << gnuplot_quote(csv) << " using 1:" << c + 3
+    << " with lines lc rgb 'black' dt 3 title 'simulations (max)'\n";
   return s.str();
 }
 
@@ -144,8 +199,6 @@ std::string band_plot(const ArchQuadRun& run, const std::string& csv) {
 std::string reach_json_text(const std::vector<ArchQuadRun>& runs, const std::string& command) {
   Json j;
   j["system"] = "arch-quad";
-  j["specification"] = {"x3 < 1.4 m on [0, 5] s", "x3 > 0.9 m on [1, 5] s",
-                        "x3(5 s) in [0.98, 1.02] m"};
   bool all = !runs.empty();
   for (const auto& run : runs) all = all && run.result.verdict == Verdict::kCertified;
   j["verdict"] = all ? "certified" : "not-all-certified";
@@ -169,12 +222,14 @@ ReachOutputs write_reach_outputs(const std::vector<ArchQuadRun>& runs, const std
     write_file_atomic(dir / csv, band_csv(run.result));
     out.files.push_back(csv);
     if (!plots) continue;
-    const std::string png = "height-delta-" + tag + ".png";
-    const PlotResult res = render_png(band_plot(run, csv), dir / png, dir);
-    if (res.rendered) {
-      out.files.push_back(png);
-    } else {
-      out.plot_errors.push_back(png + ": " + res.message);
+    for (std::size_t i : bounded_outputs(run.options)) {
+      const std::string png = output_stem(i) + "-delta-" + tag + ".png";
+      const PlotResult res = render_png(band_plot(run, csv, i), dir / png, dir);
+      if (res.rendered) {
+        out.files.push_back(png);
+      } else {
+        out.plot_errors.push_back(png + ": " + res.message);
+      }
     }
   }
   return out;

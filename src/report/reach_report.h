@@ -2,11 +2,11 @@
 #pragma once
 /// @file
 /// The outputs of `quadcert reach` (reach/arch_quad.h): reach.json (the verdicts with their
-/// margins and witnesses, the pieces, the method and its settings, the height enclosure per
-/// flowpipe step beside the simulations' range, the command), flowpipe-delta-D.csv per Δ
-/// (the height band and the enclosure of every state x1..x12 over each step, as a time series)
-/// and height-delta-D.png (the band, the simulations' range
-/// and the specification's limits).
+/// margins and witnesses, the pieces, the method, its settings and the specification, the
+/// final enclosure of every state, the enclosure of each bounded state per flowpipe step beside
+/// the simulations' range, the command), flowpipe-delta-D.csv per Δ (every state's enclosure
+/// over each step beside the simulations' range, as a time series) and, per bounded state,
+/// x3-height-delta-D.png (its band, the simulations' range and the bounds).
 
 #include <filesystem>
 #include <functional>

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -43,7 +44,8 @@ TEST_F(ReachCliTest, BadInputExitsTwoAndWritesNothing) {
            {"reach --system arch-quad --max-pieces 0 --out r", "--max-pieces = 0"},
            {"reach --system arch-quad --seed -1 --out r", "--seed"},
            {"reach --system arch-quad --out ''", "--out = ''"},
-           {"reach --out r", "--system"}}) {
+           {"reach --out r", "--system"},
+           {"reach --system arch-quad --spec nothing.toml --out r", "--spec = 'nothing.toml'"}}) {
     EXPECT_EQ(run(args), 2) << args << "\n" << err();
     EXPECT_NE(err().find(needle), std::string::npos) << args << "\n" << err();
     EXPECT_TRUE(empty_dir()) << args;
@@ -61,12 +63,24 @@ TEST_F(ReachCliTest, DeltaPointOneIsCertifiedAndReported) {
   ASSERT_EQ(run0["requirements"].size(), 3u);
   for (const auto& q : run0["requirements"]) {
     EXPECT_EQ(q["verdict"], "certified") << q.dump();
-    EXPECT_GT(q["margin_m"].get<double>(), 0.0);
+    EXPECT_GT(q["margin"].get<double>(), 0.0);
   }
-  EXPECT_EQ(run0["height_per_step"]["t1_s"].size(), 500u);
+  EXPECT_EQ(run0["per_step"]["t1_s"].size(), 500u);
+  EXPECT_EQ(run0["per_step"]["outputs"]["x3"]["lo"].size(), 500u);
   EXPECT_NE(j["command"].get<std::string>().find("--delta 0.1"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "r/flowpipe-delta-0.1.csv"));
   EXPECT_NE(out().find("Delta = 0.1: certified"), std::string::npos) << out();
+}
+
+// A specification file's mistake is reported at its line and column, before any work.
+TEST_F(ReachCliTest, SpecFileMistakesExitTwoWithLineAndColumn) {
+  {
+    std::ofstream(dir_ / "spec.toml") << "[[requirement]]\noutput = \"height\"\nbelow = 1.4\n"
+                                         "at_s = 4.995\n";
+  }
+  EXPECT_EQ(run("reach --system arch-quad --spec spec.toml --out r"), 2) << err();
+  EXPECT_NE(err().find("spec.toml:4:8: requirement[0].at_s = 4.995"), std::string::npos) << err();
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
 }
 
 TEST_F(ReachCliTest, SigintStopsWithinASecondWritingNothing) {

@@ -87,14 +87,16 @@ TEST(ArchQuadTest, DeltaPointOneIsCertified) {
   ASSERT_EQ(r.requirements.size(), 3u);
   for (const auto& q : r.requirements) {
     EXPECT_EQ(q.verdict, Verdict::kCertified) << q.name;
-    EXPECT_GT(q.margin_m, 0.0) << q.name;
-    EXPECT_LE(q.margin_m, q.simulated_margin_m) << q.name;
+    EXPECT_GT(q.margin, 0.0) << q.name;
+    EXPECT_LE(q.margin, q.simulated_margin) << q.name;
   }
-  EXPECT_LE(r.final_height_lo_m, r.sim_final_height_lo_m);
-  EXPECT_GE(r.final_height_hi_m, r.sim_final_height_hi_m);
-  for (std::size_t k = 0; k < r.t0_s.size(); ++k) {
-    EXPECT_LE(r.height_lo_m[k], r.sim_height_lo_m[k]) << k;
-    EXPECT_GE(r.height_hi_m[k], r.sim_height_hi_m[k]) << k;
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_LE(r.final_states[i].lo(), r.sim_final_lo[i]) << i;
+    EXPECT_GE(r.final_states[i].hi(), r.sim_final_hi[i]) << i;
+    for (std::size_t k = 0; k < r.t0_s.size(); ++k) {
+      ASSERT_LE(r.states_over_step[k][i].lo(), r.sim_lo[k][i]) << k << " " << i;
+      ASSERT_GE(r.states_over_step[k][i].hi(), r.sim_hi[k][i]) << k << " " << i;
+    }
   }
 }
 
@@ -112,7 +114,7 @@ TEST(ArchQuadTest, DeltaPointFourCertifiedAndPointEightFalsified) {
   ASSERT_EQ(f.verdict, Verdict::kFalsified);
   const RequirementVerdict& ceiling = f.requirements[0];
   EXPECT_EQ(ceiling.verdict, Verdict::kFalsified);
-  EXPECT_LT(ceiling.margin_m, 0.0);
+  EXPECT_LT(ceiling.margin, 0.0);
   EXPECT_TRUE(ceiling.witness_validated);
   for (int i = 0; i < 6; ++i) EXPECT_LE(std::fabs(ceiling.witness_x0[i]), 0.8);
   // The witness replayed: its simulation exceeds 1.4 m.
@@ -129,6 +131,45 @@ TEST(ArchQuadTest, DeltaPointFourCertifiedAndPointEightFalsified) {
 }
 #endif
 
+// A specification of one's own: the vertical speed w = x6 within ±0.1 m/s from 3 s on is
+// falsified at Δ = 0.4 with a validated witness, while |w| < 3 m/s over the whole run is
+// certified (the simulations reach 2.27 m/s).
+TEST(ArchQuadTest, UserRequirementsOnOtherStatesAreDecided) {
+  ArchQuadReachOptions o;
+  o.delta = 0.4;
+  o.simulations = kSimulations;
+  ReachRequirement settled, bounded;
+  settled.name = "settled";
+  settled.output = 5;
+  settled.above = -0.1;
+  settled.below = 0.1;
+  settled.from_s = 3.0;
+  bounded.name = "bounded";
+  bounded.output = *arch_quad_state_index("w");
+  bounded.above = -3.0;
+  bounded.below = 3.0;
+  o.requirements = {settled, bounded};
+  const ArchQuadReachResult r = reach_arch_quad(o);
+  ASSERT_EQ(r.requirements.size(), 2u);
+  EXPECT_EQ(r.requirements[0].verdict, Verdict::kFalsified);
+  EXPECT_TRUE(r.requirements[0].witness_validated);
+  EXPECT_GE(r.requirements[0].witness_time_s, 3.0);
+  EXPECT_EQ(r.requirements[1].verdict, Verdict::kCertified) << r.undecided_because;
+  EXPECT_EQ(r.verdict, Verdict::kFalsified);
+  EXPECT_EQ(r.requirements[1].text, "x6 in (-3, 3) m/s on [0, end] s");
+}
+
+TEST(ArchQuadTest, RequirementTextAndStateNames) {
+  const auto spec = arch_quad_specification();
+  ASSERT_EQ(spec.size(), 3u);
+  EXPECT_EQ(spec[0].text(), "x3 < 1.4 m on [0, 5] s");
+  EXPECT_EQ(spec[1].text(), "x3 > 0.9 m on [1, 5] s");
+  EXPECT_EQ(spec[2].text(), "x3 in (0.98, 1.02) m at 5 s");
+  EXPECT_EQ(arch_quad_state_index("height"), std::optional<std::size_t>(2));
+  EXPECT_EQ(arch_quad_state_index("x12"), std::optional<std::size_t>(11));
+  EXPECT_FALSE(arch_quad_state_index("altitude"));
+}
+
 TEST(ArchQuadTest, BadOptionsNameTheKey) {
   ArchQuadReachOptions o;
   o.delta = -1.0;
@@ -140,6 +181,19 @@ TEST(ArchQuadTest, BadOptionsNameTheKey) {
   }
   o = ArchQuadReachOptions{};
   o.simulation_step_s = 1.0;
+  EXPECT_THROW(o.validate(), InvalidInput);
+  o = ArchQuadReachOptions{};
+  o.requirements[2].at_s = 4.995;  // not the end of a 0.01 s step
+  try {
+    o.validate();
+    ADD_FAILURE();
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("requirement[2].at_s = 4.995", 0), 0u) << e.what();
+  }
+  o = ArchQuadReachOptions{};
+  o.requirements[0].above = 2.0;  // above >= below
+  EXPECT_THROW(o.validate(), InvalidInput);
+  o.requirements.clear();
   EXPECT_THROW(o.validate(), InvalidInput);
 }
 
