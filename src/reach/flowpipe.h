@@ -76,6 +76,14 @@ struct FlowpipeOptions {
   }
 };
 
+namespace flowpipe_detail {
+/// The smallest r (rounded up) with x ⊆ [c - r, c + r]: the differences are rounded upward,
+/// not to nearest, so that the zonotope with centre c covers x.
+inline double radius_about(const Interval& x, double c) {
+  return std::max((Interval(c) - Interval(x.lo())).hi(), (Interval(x.hi()) - Interval(c)).hi());
+}
+}  // namespace flowpipe_detail
+
 /// Z = center + Σ_k generators[k]·r_k, r ∈ [-1, 1]^m.
 template <std::size_t N>
 struct Zonotope {
@@ -96,7 +104,7 @@ struct Zonotope {
     Zonotope z;
     for (std::size_t i = 0; i < N; ++i) {
       z.center[i] = box[i].mid();
-      const double r = std::max(z.center[i] - box[i].lo(), box[i].hi() - z.center[i]);
+      const double r = flowpipe_detail::radius_about(box[i], z.center[i]);
       if (r > 0.0) {
         std::array<double, N> g{};
         g[i] = r;
@@ -318,7 +326,7 @@ Flowpipe<N> compute_flowpipe(const F& f, const Zonotope<N>& z0, const FlowpipeOp
       std::array<Interval, N> left;
       for (std::size_t i = 0; i < N; ++i) {
         next.center[i] = Phi[i].mid();
-        left[i] = Interval(std::max(next.center[i] - Phi[i].lo(), Phi[i].hi() - next.center[i]));
+        left[i] = Interval(radius_about(Phi[i], next.center[i]));
       }
       for (const auto& g : z.generators) {
         std::array<double, N> ng{};
@@ -330,7 +338,7 @@ Flowpipe<N> compute_flowpipe(const F& f, const Zonotope<N>& z0, const FlowpipeOp
             spread += Interval(D[i][q].rad()) * Interval(std::fabs(g[q]));
           }
           ng[i] = mg.mid();
-          left[i] += Interval(std::max(ng[i] - mg.lo(), mg.hi() - ng[i])) + spread;
+          left[i] += Interval(radius_about(mg, ng[i])) + spread;
         }
         next.generators.push_back(ng);
       }
