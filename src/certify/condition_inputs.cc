@@ -56,4 +56,20 @@ std::vector<InputSlot> PositionAxisSlots::all() const {
   return out;
 }
 
+std::string declared_scenario_key_unit(const std::string& key) {
+  InputList list;
+  for (const char* axis : {"roll", "pitch", "yaw"}) {
+    EsoGainSlots::declare(list, axis, EsoGainInputs::kAll);
+  }
+  for (const char* axis : {"x", "y", "z"}) {
+    PositionAxisSlots::declare(list, axis, PositionGainInputs::kAll);
+  }
+  list.scenario_key(kSamplePeriodKey, "s");
+  list.scenario_key(kGravityKey, "m/s^2");
+  for (const auto& in : list.inputs()) {
+    if (in.key == key) return in.unit;
+  }
+  return "";
+}
+
 }  // namespace qc

@@ -114,4 +114,9 @@ struct PositionAxisSlots {
   std::vector<InputSlot> all() const;
 };
 
+/// The unit of a scenario key as the declarations above give it (the ESO gains of every
+/// attitude axis, the gains of every position axis, T, g), or "" for any other key: the label of
+/// a key a condition reads without declaring its own unit (performance's box keys).
+std::string declared_scenario_key_unit(const std::string& key);
+
 }  // namespace qc

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "certify/condition_inputs.h"
 #include "core/error.h"
 #include "core/format.h"
 
@@ -23,7 +24,9 @@ class PerformanceCondition final : public Condition {
   }
   std::vector<ConditionInput> inputs() const override {
     std::vector<ConditionInput> in;
-    for (const auto& k : s_.keys) in.push_back({k, "", InputSource::kScenario});
+    for (const auto& k : s_.keys) {
+      in.push_back({k, declared_scenario_key_unit(k), InputSource::kScenario});
+    }
     return in;
   }
   ConditionKind kind() const override { return ConditionKind::kSimulated; }

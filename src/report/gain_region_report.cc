@@ -10,6 +10,7 @@
 
 #include "core/bytes.h"
 #include "core/format.h"
+#include "core/interrupt.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
 
@@ -24,6 +25,9 @@ namespace {
 constexpr const char* kCertifiedColour = "#1b3a6b";
 constexpr const char* kUndecidedColour = "#e08214";
 constexpr const char* kFalsifiedColour = "#fff3b0";
+/// holds-on-samples (a simulated condition, never certified): a light blue, between the
+/// certified and the falsified luminance.
+constexpr const char* kHoldsOnSamplesColour = "#8fb8e8";
 /// How many counterexamples region.json and index.html list per condition.
 constexpr std::size_t kListedCounterexamples = 5;
 /// Leaves listed per condition in region.json's leaf_list (in the branch and bound's order);
@@ -96,29 +100,66 @@ std::string axis_label(const ParameterRange& p) {
   return p.key + " [" + (p.unit.empty() ? "-" : p.unit) + "]";
 }
 
+/// `s` as a double-quoted gnuplot string; a newline becomes gnuplot's \n (a line break).
 std::string gp_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
   return out + "\"";
 }
 
-/// Renders the map of one condition to `png`; returns the gnuplot message when it fails.
-PlotResult render_map(const RegionResult& r, const std::string& reference_name, const fs::path& png,
+/// The colour of a leaf's verdict on the map.
+const char* verdict_colour(Verdict v) {
+  switch (v) {
+    case Verdict::kCertified:
+      return kCertifiedColour;
+    case Verdict::kHoldsOnSamples:
+      return kHoldsOnSamplesColour;
+    case Verdict::kFalsified:
+      return kFalsifiedColour;
+    default:
+      return kUndecidedColour;
+  }
+}
+
+/// `items` joined by ", " into lines of at most kTitleLineChars characters (an item longer
+/// than that gets a line of its own).
+constexpr std::size_t kTitleLineChars = 100;
+std::string wrapped(const std::string& head, const std::vector<std::string>& items) {
+  std::string out = head, line = head;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string piece = items[i] + (i + 1 < items.size() ? "," : "");
+    if (line.size() + 1 + piece.size() > kTitleLineChars && line.size() > head.size()) {
+      out += "\n" + piece;
+      line = piece;
+    } else {
+      out += " " + piece;
+      line += " " + piece;
+    }
+  }
+  return out;
+}
+
+/// Renders the map of one condition to `png`; returns the gnuplot message when it fails. The
+/// leaves of the slice are written to a temporary data file beside it (removed on every path
+/// out, an interrupt included, and counted with the other temporary files).
+PlotResult render_map(const GainRegionResult& result, std::size_t ci, const fs::path& png,
                       const fs::path& dir) {
+  const RegionResult& r = result.regions[ci];
   const std::vector<double> ref = slice_point(r);
   const bool two_d = r.parameters.size() >= 2;
-  const fs::path data = dir / ("." + png.stem().string() + ".dat");
+  TemporaryFile data(dir / (png.stem().string() + ".dat"));
   {
-    std::ofstream out(data);
+    std::ofstream out(data.path());
     for (const auto& leaf : r.leaves) {
       if (!in_slice(leaf, ref)) continue;
-      const char* colour = leaf.decision.verdict == Verdict::kCertified
-                               ? kCertifiedColour
-                               : (leaf.decision.verdict == Verdict::kFalsified ? kFalsifiedColour
-                                                                               : kUndecidedColour);
+      const char* colour = verdict_colour(leaf.decision.verdict);
       const double ylo = two_d ? leaf.box[1].lo() : 0.0;
       const double yhi = two_d ? leaf.box[1].hi() : 1.0;
       out << format_number(leaf.box[0].lo()) << ' ' << format_number(leaf.box[0].hi()) << ' '
@@ -126,47 +167,7 @@ PlotResult render_map(const RegionResult& r, const std::string& reference_name, 
           << std::stoul(colour + 1, nullptr, 16) << '\n';
     }
   }
-  std::ostringstream gp;
-  gp << "set terminal pngcairo noenhanced size 900,700 font 'DejaVu Sans,11'\nset output "
-        "@OUTPUT@\n";
-  gp << "set title " << gp_string(r.condition) << "\n";
-  gp << "set xlabel " << gp_string(axis_label(r.parameters[0])) << "\n";
-  if (two_d) {
-    gp << "set ylabel " << gp_string(axis_label(r.parameters[1])) << "\n";
-  } else {
-    gp << "unset ytics\n";
-  }
-  gp << "set xrange [" << format_number(r.parameters[0].lo) << ":"
-     << format_number(r.parameters[0].hi) << "]\n";
-  if (two_d) {
-    gp << "set yrange [" << format_number(r.parameters[1].lo) << ":"
-       << format_number(r.parameters[1].hi) << "]\n";
-  } else {
-    gp << "set yrange [0:1]\n";
-  }
-  gp << "set key outside below horizontal\n";
-  gp << "plot " << gnuplot_quote(data.filename())
-     << " using (($1+$2)/2):(($3+$4)/2):1:2:3:4:5 with boxxyerror fs solid 1.0 "
-        "noborder lc rgb variable notitle, \\\n";
-  gp << "  keyentry with boxes fs solid 1.0 lc rgb '" << kCertifiedColour
-     << "' title 'certified', \\\n";
-  gp << "  keyentry with boxes fs solid 1.0 lc rgb '" << kUndecidedColour
-     << "' title 'undecided', \\\n";
-  gp << "  keyentry with boxes fs solid 1.0 border lc rgb '#000000' lc rgb '" << kFalsifiedColour
-     << "' title 'falsified'";
-  if (r.reference) {
-    const double y = two_d ? ref[1] : 0.5;
-    gp << ", \\\n  '+' using (" << format_number(ref[0]) << "):(" << format_number(y)
-       << ") every ::0::0 with points pt 7 ps 2.2 lc rgb '#ffffff' notitle, \\\n";
-    gp << "  '+' using (" << format_number(ref[0]) << "):(" << format_number(y)
-       << ") every ::0::0 with points pt 7 ps 1.4 lc rgb '#000000' title "
-       << gp_string(reference_name);
-  }
-  gp << "\n";
-  PlotResult p = render_png(gp.str(), png, dir);
-  std::error_code ec;
-  fs::remove(data, ec);
-  return p;
+  return render_png(gain_region_map_script(result, ci, data.path().filename().string()), png, dir);
 }
 
 /// Whether condition `ci`'s reference point is the paper's (GainRegionResult).
@@ -378,6 +379,85 @@ std::string region_json_text(Json j) {  // a copy: its leaf lists are moved out
 
 }  // namespace
 
+std::string gain_region_map_script(const GainRegionResult& result, std::size_t ci,
+                                   const std::string& data_file) {
+  const RegionResult& r = result.regions.at(ci);
+  const std::vector<double> ref = slice_point(r);
+  const bool two_d = r.parameters.size() >= 2;
+  const bool sampled = r.kind != ConditionKind::kRigorous;
+  // The title: the condition, how it is judged, the slice of a box of more than two
+  // dimensions, and every fixed value the condition read (T, delta1, ...).
+  std::string title = r.condition;
+  if (sampled) title += " (judged by simulation at the cells' centres; never certified)";
+  std::vector<std::string> slice;
+  for (std::size_t j = 2; j < r.parameters.size() && j < ref.size(); ++j) {
+    slice.push_back(r.parameters[j].key + " = " + format_number(ref[j]) + " [" +
+                    (r.parameters[j].unit.empty() ? "-" : r.parameters[j].unit) + "]");
+  }
+  if (!slice.empty()) title += "\n" + wrapped("slice at", slice);
+  std::vector<std::string> fixed;
+  if (ci < result.fixed_inputs.size()) {
+    for (const auto& [k, v] : result.fixed_inputs[ci])
+      fixed.push_back(k + " = " + format_number(v));
+  }
+  if (!fixed.empty()) {
+    title += "\n" + wrapped("fixed values:", fixed);
+  } else if (sampled) {
+    // A simulated condition reads the whole scenario: every key but the box's is fixed there.
+    title += "\nfixed values: every other key of the scenario of " + result.options.source;
+  } else {
+    title += "\nfixed values: none (every input is a box dimension)";
+  }
+  std::ostringstream gp;
+  gp << "set terminal pngcairo noenhanced size 900,760 font 'DejaVu Sans,11'\nset output "
+        "@OUTPUT@\n";
+  gp << "set title " << gp_string(title) << "\n";
+  gp << "set xlabel " << gp_string(axis_label(r.parameters[0])) << "\n";
+  if (two_d) {
+    gp << "set ylabel " << gp_string(axis_label(r.parameters[1])) << "\n";
+  } else {
+    gp << "unset ytics\n";
+  }
+  gp << "set xrange [" << format_number(r.parameters[0].lo) << ":"
+     << format_number(r.parameters[0].hi) << "]\n";
+  if (two_d) {
+    gp << "set yrange [" << format_number(r.parameters[1].lo) << ":"
+       << format_number(r.parameters[1].hi) << "]\n";
+  } else {
+    gp << "set yrange [0:1]\n";
+  }
+  gp << "set key outside below horizontal\n";
+  gp << "plot " << gnuplot_quote(data_file)
+     << " using (($1+$2)/2):(($3+$4)/2):1:2:3:4:5 with boxxyerror fs solid 1.0 "
+        "noborder lc rgb variable notitle";
+  // The key: a simulated condition's cells hold on samples (never certified).
+  const std::vector<std::pair<const char*, const char*>> entries =
+      sampled ? std::vector<std::pair<const char*, const char*>>{{kHoldsOnSamplesColour,
+                                                                  "holds on samples"},
+                                                                 {kUndecidedColour, "undecided"},
+                                                                 {kFalsifiedColour, "falsified"}}
+              : std::vector<std::pair<const char*, const char*>>{{kCertifiedColour, "certified"},
+                                                                 {kUndecidedColour, "undecided"},
+                                                                 {kFalsifiedColour, "falsified"}};
+  for (const auto& [colour, name] : entries) {
+    gp << ", \\\n  keyentry with boxes fs solid 1.0 "
+       << (colour == kFalsifiedColour ? "border lc rgb '#000000' " : "") << "lc rgb '" << colour
+       << "' title '" << name << "'";
+  }
+  if (r.reference) {
+    const double y = two_d ? ref[1] : 0.5;
+    std::string coords = format_number(ref[0]);
+    if (two_d) coords += ", " + format_number(ref[1]);
+    gp << ", \\\n  '+' using (" << format_number(ref[0]) << "):(" << format_number(y)
+       << ") every ::0::0 with points pt 7 ps 2.2 lc rgb '#ffffff' notitle, \\\n";
+    gp << "  '+' using (" << format_number(ref[0]) << "):(" << format_number(y)
+       << ") every ::0::0 with points pt 7 ps 1.4 lc rgb '#000000' title "
+       << gp_string(reference_name(result, ci) + " (" + coords + ")");
+  }
+  gp << "\n";
+  return gp.str();
+}
+
 void write_gain_region_report(const GainRegionResult& result, const GainRegionReportContext& ctx,
                               const fs::path& dir) {
   fs::create_directories(dir);
@@ -426,7 +506,7 @@ void write_gain_region_report(const GainRegionResult& result, const GainRegionRe
       << "</p>\n";
     const fs::path png = dir / ("map-" + r.condition + ".png");
     if (ctx.render_maps) {
-      const PlotResult p = render_map(r, reference_name(result, ci), png, dir);
+      const PlotResult p = render_map(result, ci, png, dir);
       if (p.rendered) {
         std::ifstream in(png, std::ios::binary);
         std::ostringstream bytes;

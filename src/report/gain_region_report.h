@@ -11,8 +11,12 @@
 /// Maps show a 2-D slice (the first two parameters) through the reference point: the leaves
 /// whose other intervals contain the reference point's coordinates. One parameter gives a 1-D
 /// strip. Colours: certified dark blue, undecided mid orange, falsified pale yellow, whose
-/// luminances (about 0.2, 0.55 and 0.9) stay distinct in greyscale; the reference point is a
-/// black circle with a white ring.
+/// luminances (about 0.2, 0.55 and 0.9) stay distinct in greyscale, and for a condition judged
+/// by simulation (performance) holds-on-samples light blue (about 0.7), never drawn as
+/// certified or undecided; the reference point is a black circle with a white ring, named with
+/// its coordinates in the key. The title states what the map is at: the slice (the reference
+/// point's value of every parameter beyond the first two, e.g. r = 1 of v1-ultimate-bound) and
+/// every fixed value the condition read (T, delta1, ...: GainRegionResult::fixed_inputs).
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -47,6 +51,12 @@ std::string gain_region_config_hash(const GainRegionOptions& options);
 void write_gain_region_report(const GainRegionResult& result,
                               const GainRegionReportContext& context,
                               const std::filesystem::path& dir);
+
+/// The gnuplot script of condition `ci`'s map (see the file comment), reading the slice's
+/// leaves from `data_file` (one line per leaf: x lo, x hi, y lo, y hi, colour as 0xRRGGBB) and
+/// writing to @OUTPUT@ (report/gnuplot.h's render_png).
+std::string gain_region_map_script(const GainRegionResult& result, std::size_t ci,
+                                   const std::string& data_file);
 
 /// RFC 4648 base64 of `bytes`.
 std::string base64_encode(const std::string& bytes);

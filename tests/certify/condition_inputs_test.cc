@@ -61,5 +61,15 @@ TEST(ConditionInputsTest, PositionGainsAreDeclaredAndReadInOnePlace) {
   EXPECT_EQ(z.read(InputValues<double>(v)).n, 2.0);
 }
 
+TEST(ConditionInputsTest, DeclaredScenarioKeyUnitIsTheUnitTheGainsAreDeclaredWith) {
+  EXPECT_EQ(declared_scenario_key_unit("position.x.k"), "1/m");
+  EXPECT_EQ(declared_scenario_key_unit("position.z.l"), "s/m");
+  EXPECT_EQ(declared_scenario_key_unit("position.y.m"), "m/s^2");
+  EXPECT_EQ(declared_scenario_key_unit("attitude.yaw.beta1"), "1/s");
+  EXPECT_EQ(declared_scenario_key_unit("attitude.roll.delta1"), "rad/s");
+  EXPECT_EQ(declared_scenario_key_unit(kSamplePeriodKey), "s");
+  EXPECT_EQ(declared_scenario_key_unit("vehicle.mass_kg"), "");  // no condition declares it
+}
+
 }  // namespace
 }  // namespace qc

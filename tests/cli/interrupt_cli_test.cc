@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// SIGINT / SIGTERM stop `quadcert simulate` with 130 / 143, remove every temporary file and leave
-// no gnuplot behind. The run is held at the point under test by QUADCERT_TEST_HOLD
-// (core/interrupt.h), which prints "quadcert: test hold at POINT ..." on stderr; the test sends
-// the signal once it has read that line.
+// SIGINT / SIGTERM stop `quadcert simulate` (and gain-region while it plots) with 130 / 143,
+// remove every temporary file and leave no gnuplot behind. The run is held at the point under test
+// by QUADCERT_TEST_HOLD (core/interrupt.h), which prints "quadcert: test hold at POINT ..." on
+// stderr; the test sends the signal once it has read that line.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -141,6 +141,33 @@ TEST_F(InterruptCliTest, SigintWhileGnuplotRunsStopsItAndKeepsTheCompleteCsv) {
   std::stringstream ss;
   ss << manifest.rdbuf();
   EXPECT_NE(ss.str().find("trajectory.csv"), std::string::npos);
+}
+
+TEST_F(InterruptCliTest, SigintWhileAGainRegionMapIsPlottedRemovesAndCountsItsDataFile) {
+  // The map's leaves are written to a temporary data file for gnuplot: an interrupt while the
+  // map is rendered removes it with the script and gnuplot's error file, and counts each.
+  const Outcome o = run_and_signal(
+      {"gain-region", "--preset", "eso-gains", "--set", "max_depth=8", "--out", "run"}, "plot",
+      SIGINT);
+  if (o.hold_line.empty() && o.exit_status == 0) GTEST_SKIP() << "gnuplot cannot be run here";
+  ASSERT_FALSE(o.hold_line.empty()) << o.stderr_text;
+  EXPECT_EQ(o.exit_status, 130) << o.stderr_text;
+  EXPECT_TRUE(temporary_files().empty()) << temporary_files().front();
+  for (const auto& e : fs::directory_iterator(dir_ / "run")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "region.json" || name == ".quadcert-manifest") << name;
+  }
+  const auto at = o.stderr_text.find("; removed ");
+  ASSERT_NE(at, std::string::npos) << o.stderr_text;
+  const std::string removed = o.stderr_text.substr(at, o.stderr_text.find("; kept", at + 1) - at);
+  EXPECT_NE(removed.find("run/.map-eso-linear-discrete.dat.tmp."), std::string::npos) << removed;
+  // The count is the number of files named after it.
+  const long count = std::stol(removed.substr(std::string("; removed ").size()));
+  long named = 0;
+  for (auto p = removed.find(" run/"); p != std::string::npos; p = removed.find(" run/", p + 1))
+    ++named;
+  EXPECT_EQ(count, named) << removed;
+  EXPECT_GE(count, 3) << removed;  // data, script, gnuplot's error file
 }
 
 }  // namespace
