@@ -494,20 +494,32 @@ std::string sweep_plot(const EstimatorBenchResult& r, bool noise) {
   return gp.str();
 }
 
-std::string map_plot(const EstimatorBenchResult& r, int p) {
+}  // namespace
+
+std::string estimator_bench_map_script(const EstimatorBenchResult& r, int p) {
+  const auto& o = r.options;
   std::vector<const ConvergenceMap*> maps;
   for (const auto& m : r.maps)
     if (m.period == p) maps.push_back(&m);
   const int n = static_cast<int>(maps.size());
-  const int cols = std::min(3, n);
+  const int cols = std::max(1, std::min(3, n));
   const int rows = (n + cols - 1) / cols;
+  // The reference point: kappa = 1 (each estimator's default gains, around Table 2 roll) at
+  // the nominal delta1; the title states it and every value the map holds fixed.
+  const std::string ref_kappa = "1", ref_delta1 = data_num(o.nominal.delta1);
   std::ostringstream gp;
-  gp << "set terminal pngcairo size " << 420 * cols << "," << 360 * rows + 40
+  gp << "set terminal pngcairo size " << 420 * cols << "," << 360 * rows + 80
      << " noenhanced\nset output @OUTPUT@\n"
      << "set multiplot layout " << rows << "," << cols
-     << " title 'T = " << ms(r.options.sample_periods_s[p]) << ", step " << num(r.options.amplitude)
-     << " rad/s^2, no noise. green: converges, orange: bounded, red: diverges, x: rho >= 1'\n"
-     << "set logscale xy\nset xlabel 'gain scale kappa'\nset ylabel 'delta1 [rad/s]'\n"
+     << " title \"T = " << ms(o.sample_periods_s[p]) << ", step " << num(o.amplitude)
+     << " rad/s^2, no noise; fixed: b0 = " << num(o.nominal.b0)
+     << " 1/(kg m^2), alpha = " << num(o.nominal.alpha)
+     << "; kappa scales beta1* = " << num(o.nominal.beta1)
+     << " 1/s, beta2* = " << num(o.nominal.beta2) << " (Table 2 roll)\\n"
+     << "green: converges, orange: bounded, red: diverges, x: rho >= 1; circle: reference point "
+        "kappa = "
+     << ref_kappa << ", delta1 = " << num(o.nominal.delta1) << " rad/s\"\n"
+     << "set logscale xy\nset xlabel 'gain scale kappa [-]'\nset ylabel 'delta1 [rad/s]'\n"
      << "unset colorbox\nset cbrange [0:2]\n"
      << "set palette defined (0 '#d62728', 1 '#ff7f0e', 2 '#2ca02c')\nset key off\n";
   for (int i = 0; i < n; ++i) {
@@ -522,13 +534,13 @@ std::string map_plot(const EstimatorBenchResult& r, int p) {
     }
     gp << "EOD\nset title '" << r.variants[m.variant].label << "'\n"
        << "plot $m" << i << " using 1:2:3 with points pt 5 ps 2.2 lc palette, $m" << i
-       << " using 1:($4 > 0 ? $2 : NaN) with points pt 2 ps 1.2 lc rgb '#000000'\n";
+       << " using 1:($4 > 0 ? $2 : NaN) with points pt 2 ps 1.2 lc rgb '#000000', '+' using ("
+       << ref_kappa << "):(" << ref_delta1
+       << ") every ::0::0 with points pt 6 ps 3 lw 2.5 lc rgb '#000000'\n";
   }
   gp << "unset multiplot\n";
   return gp.str();
 }
-
-}  // namespace
 
 BenchOutputs write_bench_outputs(const EstimatorBenchResult& r, const fs::path& dir, bool plots,
                                  const std::function<void(double)>& progress) {
@@ -559,7 +571,7 @@ BenchOutputs write_bench_outputs(const EstimatorBenchResult& r, const fs::path& 
   for (int p = 0; p < static_cast<int>(r.options.sample_periods_s.size()); ++p) {
     std::ostringstream name;
     name << "map_T" << num(r.options.sample_periods_s[p] * 1e3) << "ms.png";
-    scripts.emplace_back(name.str(), map_plot(r, p));
+    scripts.emplace_back(name.str(), estimator_bench_map_script(r, p));
   }
   for (std::size_t k = 0; k < scripts.size(); ++k) {
     const auto& [name, script] = scripts[k];

@@ -7,7 +7,9 @@
 ///   signal_<name>.png        z2 against f for each signal at the default gains, per T;
 ///   convergence_vs_gain.png  convergence time (absolute band, step, no noise) against κ;
 ///   noise_gain_vs_gain.png   noise gain (step, largest noise level) against κ;
-///   map_T<ms>ms.png          where each estimator converges over (κ, δ1), per T.
+///   map_T<ms>ms.png          where each estimator converges over (κ, δ1), per T, with the
+///                            reference point (κ = 1, the nominal δ1) circled and the fixed
+///                            values (T, the step, b0, α, the gains κ scales) in the title.
 
 #include <filesystem>
 #include <functional>
@@ -30,6 +32,10 @@ struct BenchOutputs {
   std::vector<std::filesystem::path> files;  ///< written
   std::vector<std::string> plot_errors;      ///< plots that gnuplot could not render
 };
+
+/// The gnuplot script of map_T<ms>ms.png for sample period `period` (an index into
+/// options.sample_periods_s); its data inline, output to @OUTPUT@ (report/gnuplot.h).
+std::string estimator_bench_map_script(const EstimatorBenchResult& result, int period);
 
 /// Writes every output into `dir` (created), each file atomically. Plots only if `plots`;
 /// `progress` is called with the fraction of plots done. Throws qc::Interrupted after a signal.

@@ -53,6 +53,30 @@ TEST(BenchReportTest, JsonHasEveryRecordAndNullForUndefined) {
   fs::remove_all(dir);
 }
 
+TEST(BenchReportTest, MapScriptCirclesTheReferencePointAndStatesTheFixedValues) {
+  EstimatorBenchOptions o = quick_options(EstimatorBenchOptions{});
+  o.closed_loop_duration_s = 0.5;
+  const auto r = run_estimator_bench(o);
+  ASSERT_FALSE(r.maps.empty());
+  const std::string gp = estimator_bench_map_script(r, 0);
+  // kappa = 1 at the nominal delta1 (Table 2 roll: 0.01 rad/s), once in every panel.
+  const std::string marker = "'+' using (1):(0.01) every ::0::0 with points pt 6";
+  int panels = 0, markers = 0;
+  for (auto at = gp.find("\nplot "); at != std::string::npos; at = gp.find("\nplot ", at + 1))
+    ++panels;
+  for (auto at = gp.find(marker); at != std::string::npos; at = gp.find(marker, at + 1)) ++markers;
+  EXPECT_GT(panels, 0);
+  EXPECT_EQ(markers, panels) << gp;
+  // The fixed values in the title: T, the step, b0, alpha, the gains kappa scales, delta1.
+  const std::string title = gp.substr(
+      gp.find("set multiplot"), gp.find('\n', gp.find("set multiplot")) - gp.find("set multiplot"));
+  for (const char* part :
+       {"T = 1 ms", "step 10 rad/s^2", "b0 = 500", "alpha = 0.5", "beta1* = 1.4e+03 1/s",
+        "reference point kappa = 1, delta1 = 0.01 rad/s"}) {
+    EXPECT_NE(title.find(part), std::string::npos) << part << " in " << title;
+  }
+}
+
 TEST(BenchReportTest, BadConfigExitsTwoAndWritesNothing) {
   const fs::path dir = temp_dir("bad");
   const fs::path cfg = dir.string() + ".toml";
