@@ -213,7 +213,9 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
         const auto& r = found[i];
         std::cout << "worst case " << axis_name(int(i / 2)) << " "
                   << (i % 2 == 0 ? "m1" : "zeta-peak") << ": "
-                  << (r.produced_value ? format_significant(r.best_value, 6) : "no value")
+                  << (r.produced_value ? format_significant(r.best_value, 6) +
+                                             (i % 2 == 0 ? " rad/s^2" : " (|zeta|/zeta0*)")
+                                       : std::string("no value"))
                   << " after " << r.evaluations << " simulations (" << to_string(r.method) << "; "
                   << r.optimizer_status << (r.error.empty() ? "" : "; " + r.error) << ")\n";
       }

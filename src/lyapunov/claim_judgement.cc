@@ -37,6 +37,9 @@ Counterexample make_cx(const MaxTracker& m, const std::vector<std::string>& name
   return c;
 }
 
+/// The unit of the radius max(|x~1|, |x~2|) (a max-norm of a position and a velocity error).
+constexpr const char* kMaxNormUnit = "max(m, m/s)";
+
 /// Copies the verdict and what backs it into `c`, keeping c's counterexample when `j` has none.
 void set_judgement(ClaimEntry& c, Judgement j) {
   if (!j.counterexample) j.counterexample = c.counterexample;
@@ -130,6 +133,7 @@ void thm1_claims(std::vector<ClaimEntry>& out, const ErrorSystemStats& st,
   const std::string away = "no sample with max(|x~1|,|x~2|) > " + format_number(o.origin_radius);
   {
     ClaimEntry c = entry("thm1.V1-positive-definite", system, axis, trajectories, st.samples_away);
+    c.unit = "m/s^2";
     c.statement =
         "V1 > 0 at every sampled state with max(|x~1|,|x~2|) > " + format_number(o.origin_radius);
     const double min_v = st.v_nonpositive.has() ? -st.v_nonpositive.key : kNaN;
@@ -150,6 +154,7 @@ void thm1_claims(std::vector<ClaimEntry>& out, const ErrorSystemStats& st,
   {
     ClaimEntry c =
         entry("thm1.V1dot-closed-form-matches-differenced", system, axis, trajectories, st.samples);
+    c.unit = "-";
     const double scale = st.max_abs_closed > 0.0 ? st.max_abs_closed : 1.0;
     const double rel = st.disagreement.has() ? st.disagreement.key / scale : 0.0;
     const double tol = v1_agreement_tolerance(g, h);
@@ -187,6 +192,7 @@ void thm1_claims(std::vector<ClaimEntry>& out, const ErrorSystemStats& st,
   }
   {
     ClaimEntry c = entry("thm1.V1dot-negative", system, axis, trajectories, st.samples_away);
+    c.unit = "m/s^3";
     c.statement =
         closed_loop ? "V1' (central difference along the full loop) < 0 at every sample with "
                       "max(|x~1|,|x~2|) > " +
@@ -209,6 +215,7 @@ void thm1_claims(std::vector<ClaimEntry>& out, const ErrorSystemStats& st,
       }
       c.plot_trajectory = st.vdot_max.trajectory;
     } else if (closed_loop && radius <= o.closed_loop_radius) {
+      c.unit = kMaxNormUnit;
       set_judgement(c, judge_at_most(radius, o.closed_loop_radius,
                                      "the closed-loop radius (inside it attitude lag may make V1' "
                                      ">= 0): V1' < 0 outside the measured radius",
@@ -219,6 +226,7 @@ void thm1_claims(std::vector<ClaimEntry>& out, const ErrorSystemStats& st,
       // Ideal systems: the sample with the largest V'; full loop: the largest state with V' >= 0.
       const MaxTracker& w = closed_loop ? st.vdot_nonneg_norm : st.vdot_max;
       if (closed_loop) {
+        c.unit = kMaxNormUnit;
         set_judgement(c, judge_at_most(radius, o.closed_loop_radius,
                                        "the closed-loop radius (inside it attitude lag may make "
                                        "V1' >= 0)"));
@@ -242,6 +250,7 @@ void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::
       "no sample after the settle time of " + format_number(settle_s) + " s";
   {
     ClaimEntry c = entry("thm2.condition-23", system, axis, r.trajectories, r.samples);
+    c.unit = "(rad/s)^(1-sigma1)/s";
     c.statement = "alpha1 > M1/fal(zeta0) for zeta0 = " + format_number(o.zeta0) +
                   " rad/s, with M1 = max |v' + beta1 e1| measured after " +
                   format_number(settle_s) + " s on every trajectory (worst trajectory reported)";
@@ -282,6 +291,7 @@ void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::
   {
     ClaimEntry c =
         entry("thm2.V3dot-negative-outside-zeta0", system, axis, r.trajectories, r.outside);
+    c.unit = "rad^2/s^3";
     c.statement =
         "V3' (central difference of V3 = zeta^2/2 along the sampled loop) < 0 at every "
         "sample after " +
@@ -314,6 +324,7 @@ void thm2_claims(std::vector<ClaimEntry>& out, const InnerReduce& r, const std::
   }
   {
     ClaimEntry c = entry("eso.errors", system, axis, r.trajectories, r.samples);
+    c.unit = "-";
     c.statement = "the ESO errors e1 = z1 - x1, e2 = z2 - f stay finite and do not grow after " +
                   format_number(settle_s) +
                   " s (largest error of the last quarter <= 2x the largest before)";
@@ -412,11 +423,12 @@ ClaimEntry sampled_loop_bound_claim(const InnerLoopInvariantResult& cert,
              " samples in S: |zeta| <= " + format_significant(cert.ultimate_bounds[0], 4) +
              " rad/s, |e1| <= " + format_significant(cert.ultimate_bounds[1], 4) +
              " rad/s, |e2| <= " + format_significant(cert.ultimate_bounds[2], 4) +
-             " rad/s^2; largest after the settle time: " + largest(r.zeta) + ", " + largest(r.e1) +
-             ", " + largest(r.e2);
+             " rad/s^2; largest after the settle time: " + largest(r.zeta) + " rad/s, " +
+             largest(r.e1) + " rad/s, " + largest(r.e2) + " rad/s^2";
     if (worst_case != nullptr && worst_case->search != nullptr) {
-      c.note += "; searched: " + largest(worst_case->search->zeta) + ", " +
-                largest(worst_case->search->e1) + ", " + largest(worst_case->search->e2);
+      c.note += "; searched: " + largest(worst_case->search->zeta) + " rad/s, " +
+                largest(worst_case->search->e1) + " rad/s, " + largest(worst_case->search->e2) +
+                " rad/s^2";
     }
   } else {
     c.note = cert.reason;
@@ -428,6 +440,7 @@ ClaimEntry sampled_loop_bound_claim(const InnerLoopInvariantResult& cert,
 ClaimEntry bounded_omega_claim(const InnerReduce& r, const std::string& system,
                                const std::string& axis, bool has_a_priori_bound) {
   ClaimEntry c = entry("thm2.bounded-omega", system, axis, r.trajectories, r.samples);
+  c.unit = "-";
   c.kind = "assumption";
   c.statement = "omega = f' is bounded (Theorem 2, (15)): max |f'| by central difference of f";
   c.values["max_abs_omega_rad_s3"] = r.omega_max;
@@ -473,6 +486,7 @@ ClaimEntry ideal_attitude_claim(const std::vector<ClosedLoopRun>& runs, int axis
   }
   ClaimEntry c = entry("thm1.ideal-attitude", "closed-loop", kPositionAxis[axis], long(runs.size()),
                        st.samples);
+  c.unit = "m/s^2";
   c.kind = "assumption";
   c.statement =
       "the realised acceleration equals the virtual control tau (Theorem 1 assumes ideal "
@@ -506,6 +520,7 @@ ClaimEntry ideal_attitude_claim(const std::vector<ClosedLoopRun>& runs, int axis
 ClaimEntry exact_b0_ideal_claim(const std::string& axis, long trajectories,
                                 double max_relative_mismatch) {
   ClaimEntry c = entry("thm2.exact-b0", "ideal-inner-loop", axis, trajectories, 0);
+  c.unit = "-";
   c.kind = "assumption";
   c.statement = "the plant gain equals b0 (b_true = b0 * scale, scale from --box inner.b_scale)";
   c.values["max_relative_mismatch"] = max_relative_mismatch;
@@ -517,6 +532,7 @@ ClaimEntry exact_b0_ideal_claim(const std::string& axis, long trajectories,
 ClaimEntry exact_b0_closed_claim(const std::string& axis, long trajectories, double b0,
                                  double plant_inertia_kg_m2) {
   ClaimEntry c = entry("thm2.exact-b0", "closed-loop", axis, trajectories, 0);
+  c.unit = "-";
   c.kind = "assumption";
   const double inv_i = 1.0 / plant_inertia_kg_m2;
   const double rel = b0 / inv_i - 1.0;
@@ -533,6 +549,7 @@ ClaimEntry exact_b0_closed_claim(const std::string& axis, long trajectories, dou
 
 ClaimEntry eso_condition_claim(const std::string& axis, const EsoGains& g) {
   ClaimEntry c = entry("eso.condition", "gains", axis, 0, 0);
+  c.unit = "rad^0.5/s^2.5";
   c.statement =
       "beta2 > (3/4) beta1^2 on the configured ESO gains (the sufficient condition quoted from "
       "[30] after (19))";

@@ -29,6 +29,9 @@ namespace qc {
 /// One checked claim or assumption on one system and axis.
 struct ClaimEntry : Judgement {
   std::string id, system, axis, kind = "claim", statement, note;
+  /// The unit of value and threshold ("-": a ratio or a relative difference; empty: the entry
+  /// has no value, e.g. a certificate or a divergence check).
+  std::string unit;
   long trajectories = 0, samples = 0;
   nlohmann::json values = nlohmann::json::object();  ///< the measured values, by name
   long plot_trajectory = -1;  ///< trajectory worth plotting (worst), -1: none

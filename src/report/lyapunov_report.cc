@@ -55,7 +55,89 @@ PlotColumns plot_columns(const TrajectoryRef& ref, const ClaimEntry& c) {
   return {4, 5, 7, "V1", "V1' (actual accel)", "V1' (differenced)", 6};
 }
 
+/// `s` as a double-quoted gnuplot string (escapes interpreted: a newline becomes \n).
+std::string gp_double_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    if (ch == '\n') {
+      out += "\\n";
+      continue;
+    }
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+/// A number with its unit ("-" and "" print the number alone).
+std::string with_unit(double v, const std::string& unit) {
+  const std::string n = format_significant(v, 6);
+  return unit.empty() || unit == "-" ? n : n + " " + unit;
+}
+
+/// ", dimensionless" after the numbers of an entry whose unit is "-".
+std::string dimensionless(const std::string& unit) { return unit == "-" ? ", dimensionless" : ""; }
+
+/// Whether the judged value of `c` is the plotted V' (so its threshold is a line on that panel).
+bool judges_the_plotted_vdot(const ClaimEntry& c) {
+  return (c.id == "thm1.V1dot-negative" && c.unit == "m/s^3") ||
+         c.id == "thm2.V3dot-negative-outside-zeta0";
+}
+
 }  // namespace
+
+std::string lyapunov_trajectory_script(const ClaimEntry& c, const TrajectoryRef& ref,
+                                       const fs::path& csv) {
+  const PlotColumns pc = plot_columns(ref, c);
+  // The title: the entry, its verdict, value and threshold with their unit and the threshold's
+  // name; the counterexample (or worst sample) is a vertical line at its time on both panels.
+  std::string title = c.id + " / " + c.system + " / " + c.axis + " (trajectory " +
+                      std::to_string(c.plot_trajectory) + ")\n" + to_string(c.verdict);
+  if (std::isfinite(c.value)) title += ": value " + with_unit(c.value, c.unit);
+  if (std::isfinite(c.threshold)) {
+    title += ", threshold " + with_unit(c.threshold, c.unit) + dimensionless(c.unit);
+    if (!c.threshold_name.empty()) title += " (" + c.threshold_name + ")";
+  }
+  const bool at_time = c.counterexample && std::isfinite(c.counterexample->t_s);
+  const std::string what = c.verdict == Verdict::kViolated ? "counterexample" : "worst sample";
+  std::ostringstream gp;
+  gp << "set terminal pngcairo noenhanced size 1000,720\nset output @OUTPUT@\n"
+     << "set datafile separator ','\n"
+     << "set multiplot layout 2,1 title " << gp_double_quoted(title) << "\nset grid\n"
+     << "set xlabel 't [s]'\n";
+  if (at_time) {
+    const std::string t = format_significant(c.counterexample->t_s, 6);
+    gp << "set arrow 1 from " << t << ", graph 0 to " << t
+       << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#c00000' front\n"
+       << "set label 1 " << gnuplot_quote(what + " t = " + t + " s") << " at " << t
+       << ", graph 0.92 offset 0.5,0 tc rgb '#c00000' front\n";
+  }
+  // V1 = m Phi(s) + n Phi(w) + k x~2^2 / 2 [m/s^2]; V3 = zeta^2 / 2 [rad^2/s^2].
+  const bool v1 = pc.v_name == "V1";
+  gp << "set ylabel " << gnuplot_quote(pc.v_name + (v1 ? " [m/s^2]" : " [rad^2/s^2]")) << "\n"
+     << "plot " << gnuplot_quote(csv) << " every 5 using 1:" << pc.v << " with lines title "
+     << gnuplot_quote(pc.v_name) << "\n"
+     << "set ylabel " << gnuplot_quote("d" + pc.v_name + "/dt" + (v1 ? " [m/s^3]" : " [rad^2/s^3]"))
+     << "\n"
+     << "plot " << gnuplot_quote(csv) << " every 5 using 1:" << pc.vdot << " with lines title "
+     << gnuplot_quote(pc.vdot_name) << ", '' every 5 using 1:" << pc.vdot2 << " with lines title "
+     << gnuplot_quote(pc.vdot2_name);
+  if (pc.vdot_closed > 0 && pc.vdot_closed != pc.vdot) {
+    // The closed form of V1' (ideal attitude, Theorem 1's system), beside the realised one.
+    gp << ", '' every 5 using 1:" << pc.vdot_closed << " with lines dt 2 title "
+       << gnuplot_quote("V1' (closed form)");
+  }
+  if (judges_the_plotted_vdot(c) && std::isfinite(c.threshold)) {
+    gp << ", " << format_significant(c.threshold, 17) << " with lines dt 3 lw 2 lc rgb '#c00000' "
+       << "title " << gnuplot_quote("threshold " + with_unit(c.threshold, c.unit));
+  } else {
+    gp << ", 0 with lines lc 'black' notitle";
+  }
+  gp << "\nunset multiplot\n";
+  return gp.str();
+}
+
+namespace {}  // namespace
 
 std::vector<std::string> write_lyapunov_plots(const Scenario& sc, const LyapunovCheckOptions& o,
                                               const LyapunovCheckResult& res, const fs::path& dir) {
@@ -77,31 +159,11 @@ std::vector<std::string> write_lyapunov_plots(const Scenario& sc, const Lyapunov
       write_file_atomic(p, replay_trajectory_csv(sc, o, c.plot_trajectory));
       csv_of[c.plot_trajectory] = p;
     }
-    const PlotColumns pc = plot_columns(ref, c);
     const std::string name =
         "trajectory-" + std::to_string(c.plot_trajectory) + "-" + c.axis + ".png";
-    std::ostringstream gp;
-    gp << "set terminal pngcairo size 1000,700\nset output @OUTPUT@\nset datafile separator ','\n"
-       << "set multiplot layout 2,1 title "
-       << gnuplot_quote(c.id + " / " + c.system + " / " + c.axis + " (trajectory " +
-                        std::to_string(c.plot_trajectory) + ")")
-       << "\nset grid\nset xlabel 't [s]'\n"
-       << "set ylabel " << gnuplot_quote(pc.v_name) << " noenhanced\n"
-       << "plot " << gnuplot_quote(fs::absolute(csv_of[c.plot_trajectory]))
-       << " every 5 using 1:" << pc.v << " with lines title " << gnuplot_quote(pc.v_name) << "\n"
-       << "set ylabel " << gnuplot_quote("d" + pc.v_name + "/dt") << " noenhanced\n"
-       << "plot " << gnuplot_quote(fs::absolute(csv_of[c.plot_trajectory]))
-       << " every 5 using 1:" << pc.vdot << " with lines title " << gnuplot_quote(pc.vdot_name)
-       << ", '' every 5 using 1:" << pc.vdot2 << " with lines title "
-       << gnuplot_quote(pc.vdot2_name);
-    if (pc.vdot_closed > 0 && pc.vdot_closed != pc.vdot) {
-      // The closed form of V1' (ideal attitude, Theorem 1's system), beside the realised one.
-      gp << ", '' every 5 using 1:" << pc.vdot_closed << " with lines dt 2 title "
-         << gnuplot_quote("V1' (closed form)");
-    }
-    gp << ", 0 with lines lc 'black' notitle\n"
-       << "unset multiplot\n";
-    const PlotResult pr = render_png(gp.str(), dir / name, dir);
+    const std::string script =
+        lyapunov_trajectory_script(c, ref, fs::absolute(csv_of[c.plot_trajectory]));
+    const PlotResult pr = render_png(script, dir / name, dir);
     if (!pr.rendered) problems.push_back("plot " + name + " not rendered: " + pr.message);
   }
   if (!res.heat_points.empty()) {
@@ -136,6 +198,7 @@ Json claim_entry_to_json(const ClaimEntry& c) {
   e["system"] = c.system;
   e["axis"] = c.axis;
   e["statement"] = c.statement;
+  if (!c.unit.empty()) e["unit"] = c.unit;
   add_judgement(e, c, c.verdict == Verdict::kViolated ? "counterexample" : "worst");
   e["trajectories_checked"] = c.trajectories;
   e["samples_checked"] = c.samples;
@@ -219,12 +282,11 @@ std::string lyapunov_text(const LyapunovCheckResult& result) {
   for (const auto& c : result.claims) {
     os << to_string(c.verdict) << "  " << c.id << " [" << c.system << ", " << c.axis << "]";
     if (c.verdict == Verdict::kHoldsApproximately) {
-      os << " margin " << format_significant(c.margin, 6) << " (value "
-         << format_significant(c.value, 6) << " <= threshold " << format_significant(c.threshold, 6)
-         << ")";
+      os << " margin " << with_unit(c.margin, c.unit) << " (value " << with_unit(c.value, c.unit)
+         << " <= threshold " << with_unit(c.threshold, c.unit) << dimensionless(c.unit) << ")";
     } else if (c.verdict == Verdict::kViolated && !std::isnan(c.threshold)) {
-      os << " (value " << format_significant(c.value, 6) << ", threshold "
-         << format_significant(c.threshold, 6) << ")";
+      os << " (value " << with_unit(c.value, c.unit) << ", threshold "
+         << with_unit(c.threshold, c.unit) << dimensionless(c.unit) << ")";
     }
     if (!c.reason.empty()) os << "  (" << c.reason << ")";
     if (!c.note.empty()) os << "  (" << c.note << ")";

@@ -86,6 +86,66 @@ TEST(LyapunovReportTest, SummaryCountsVacuousApartAndStatesTheExitRule) {
       << text;
 }
 
+TEST(LyapunovReportTest, TextGivesTheUnitOfEveryValueThresholdAndMargin) {
+  LyapunovCheckResult r = sample_result();
+  r.claims[0].unit = "m/s^2";
+  r.claims[1].unit = "m/s^2";
+  ClaimEntry ratio = r.claims[1];
+  ratio.id = "thm2.exact-b0";
+  ratio.unit = "-";
+  r.claims.push_back(ratio);
+  const std::string text = lyapunov_text(r);
+  EXPECT_NE(text.find("[closed-loop, y] margin 3 m/s^2 (value 5 m/s^2 <= threshold 8 m/s^2)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("[closed-loop, x] (value 9.77 m/s^2, threshold 8.64 m/s^2)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("thm2.exact-b0 [closed-loop, x] (value 9.77, threshold 8.64, dimensionless)"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(claim_entry_to_json(r.claims[0])["unit"], "m/s^2");
+  EXPECT_FALSE(claim_entry_to_json(r.claims[2]).contains("unit"));  // no value: no unit
+}
+
+TEST(LyapunovReportTest, TrajectoryScriptMarksTheCounterexampleTimeAndTheThreshold) {
+  ClaimEntry c;
+  c.id = "thm1.V1dot-negative";
+  c.system = "ideal-error-system";
+  c.axis = "x";
+  c.unit = "m/s^3";
+  c.plot_trajectory = 7;
+  static_cast<Judgement&>(c) = judge_below(0.25, 0.0, "0 (V1' negative away from the origin)");
+  Counterexample x;
+  x.trajectory = 7;
+  x.t_s = 2.5;
+  c.counterexample = x;
+  const TrajectoryRef ref{TrajectoryRef::kErrorSystem, 0, 7};
+  const std::string gp = lyapunov_trajectory_script(c, ref, "/tmp/trajectory-7.csv");
+  EXPECT_NE(gp.find("set arrow 1 from 2.5, graph 0 to 2.5, graph 1 nohead"), std::string::npos)
+      << gp;
+  EXPECT_NE(gp.find("'counterexample t = 2.5 s'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("violated: value 0.25 m/s^3, threshold 0 m/s^3 (0 (V1' negative"),
+            std::string::npos)
+      << gp;
+  EXPECT_NE(gp.find("0 with lines dt 3 lw 2 lc rgb '#c00000' title 'threshold 0 m/s^3'"),
+            std::string::npos)
+      << gp;
+  EXPECT_NE(gp.find("noenhanced"), std::string::npos) << gp;
+  // A value that is not the plotted V' (condition (23): alpha1) gets its threshold in the title
+  // only, and a sample that is not a counterexample is called the worst one.
+  c.id = "thm2.condition-23";
+  c.unit = "(rad/s)^(1-sigma1)/s";
+  static_cast<Judgement&>(c) = judge_above(60.0, 56.9524, "M1/fal(zeta0), condition (23)");
+  c.counterexample = x;
+  const std::string g2 = lyapunov_trajectory_script(c, {TrajectoryRef::kInnerLoop, 0, 7}, "t.csv");
+  EXPECT_NE(g2.find("holds: value 60 (rad/s)^(1-sigma1)/s, threshold 56.9524 (rad/s)^(1-sigma1)/s"),
+            std::string::npos)
+      << g2;
+  EXPECT_NE(g2.find("'worst sample t = 2.5 s'"), std::string::npos) << g2;
+  EXPECT_EQ(g2.find("title 'threshold"), std::string::npos) << g2;
+}
+
 int run(const std::string& args) {
   return WEXITSTATUS(std::system((std::string(QUADCERT_BINARY) + " " + args).c_str()));
 }
@@ -114,6 +174,39 @@ TEST(LyapunovReportCliTest, NonFiniteEvaluationIsNotJudgedAndNotShown) {
         << c.dump();
   }
   EXPECT_TRUE(seen);
+  fs::remove_all(out);
+}
+
+// Every value and threshold lyapunov-check prints carries a unit (or says it is
+// dimensionless).
+TEST(LyapunovReportCliTest, EveryPrintedValueAndThresholdHasAUnit) {
+  namespace fs = std::filesystem;
+  const fs::path out =
+      fs::temp_directory_path() / ("qc_lyapunov_report_units_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  run("lyapunov-check --samples 16 --closed-loop-samples 2 --no-plots --no-invariant --out " +
+      (out / "run").string() + " > " + (out / "stdout.txt").string());
+  std::ifstream in(out / "stdout.txt");
+  int judged = 0;
+  for (std::string line; std::getline(in, line);) {
+    for (const std::string word : {"(value ", "threshold ", "margin "}) {
+      for (auto at = line.find(word); at != std::string::npos; at = line.find(word, at + 1)) {
+        std::size_t end = at + word.size();
+        while (end < line.size() &&
+               std::string("0123456789.e+-").find(line[end]) != std::string::npos)
+          ++end;
+        if (end == at + word.size()) continue;  // a word, not a number ("threshold 8 ...")
+        ++judged;
+        const std::string rest = line.substr(end);
+        const bool unit = rest.size() > 1 && rest[0] == ' ' && rest[1] != '(';
+        const bool unit_in_parens = rest.rfind(" (", 0) == 0 || rest.rfind(" (rad/s)", 0) == 0;
+        EXPECT_TRUE(unit || unit_in_parens || line.find(", dimensionless") != std::string::npos)
+            << line;
+      }
+    }
+  }
+  EXPECT_GT(judged, 0);
   fs::remove_all(out);
 }
 
