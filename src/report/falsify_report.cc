@@ -131,6 +131,20 @@ std::string padded_yrange(const std::vector<double>& values) {
 /// The unit of a channel of the closed loop ("N" for the forces, "N m" for the torques).
 const char* channel_unit(int channel) { return channel < 3 ? "N" : "N m"; }
 
+/// The disturbance columns of disturbance.csv and response.csv after t_s: `d_m_s2` (error
+/// system), `omega_rad_s3` (inner loop), or per searched closed-loop channel its column of
+/// kDisturbanceCsvHeader (force_x_N, ..., torque_yaw_Nm).
+std::vector<std::string> disturbance_column_names(const FalsifyProblem& p) {
+  if (p.system == FalsifySystem::kErrorSystem) return {"d_m_s2"};
+  if (p.system == FalsifySystem::kInnerLoop) return {"omega_rad_s3"};
+  std::vector<std::string> header;
+  std::stringstream ss(kDisturbanceCsvHeader);
+  for (std::string col; std::getline(ss, col, ',');) header.push_back(col);
+  std::vector<std::string> out;
+  for (int ch : p.closed.channels) out.push_back(header.at(std::size_t(1 + ch)));
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json method_json(const FalsifyProblem& problem, const MethodResult& r, long budget,
@@ -266,14 +280,6 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
   const MethodResult& best = result.methods[std::size_t(result.best_method)];
   const auto rows = response(p, best.best_parameters);
   const auto cols = response_columns(p);
-  std::ostringstream d, r;
-  d << "t_s,d\n";
-  r << "t_s,d," << cols[0] << "," << cols[1] << "\n";
-  for (const auto& row : rows) {
-    d << csv_number(row.t_s) << "," << csv_number(row.d) << "\n";
-    r << csv_number(row.t_s) << "," << csv_number(row.d) << "," << csv_number(row.y1) << ","
-      << csv_number(row.y2) << "\n";
-  }
   std::optional<ClosedLoopFalsifyRun> run;
   if (p.system == FalsifySystem::kClosedLoop) {
     // The exact added series and the effective scenario of the best run: the replay inputs.
@@ -285,9 +291,39 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
                      p.closed.spec.text() + "); replay with " + in.replay;
     write_file_atomic(dir / "disturbance.csv", disturbance_series_csv(run->series));
     write_file_atomic(dir / "scenario.toml", scenario_to_toml(sc));
-  } else {
-    write_file_atomic(dir / "disturbance.csv", d.str());
   }
+  // The disturbance columns of response.csv: the one signal of the error system or the inner
+  // loop, or every searched channel of the closed loop, each named with its unit as in
+  // disturbance.csv (force_y_N, torque_roll_Nm, ...).
+  const std::vector<std::string> channels = disturbance_column_names(p);
+  const auto channel_value = [&](const ResponseRow& row, std::size_t c) {
+    if (p.system != FalsifySystem::kClosedLoop) return row.d;
+    const int ch = p.closed.channels[c];
+    const auto k = std::size_t(std::lround(row.t_s / run->scenario.sample_period_s));
+    if (k >= run->series.force_N.size()) return 0.0;  // zero after the last row, as replayed
+    return ch < 3 ? run->series.force_N[k][std::size_t(ch)]
+                  : run->series.torque_Nm[k][std::size_t(ch - 3)];
+  };
+  std::ostringstream d, r;
+  d << "t_s";
+  r << "t_s";
+  for (const auto& name : channels) {
+    d << "," << name;
+    r << "," << name;
+  }
+  d << "\n";
+  r << "," << cols[0] << "," << cols[1] << "\n";
+  for (const auto& row : rows) {
+    d << csv_number(row.t_s);
+    r << csv_number(row.t_s);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      d << "," << csv_number(channel_value(row, c));
+      r << "," << csv_number(channel_value(row, c));
+    }
+    d << "\n";
+    r << "," << csv_number(row.y1) << "," << csv_number(row.y2) << "\n";
+  }
+  if (p.system != FalsifySystem::kClosedLoop) write_file_atomic(dir / "disturbance.csv", d.str());
   write_file_atomic(dir / "response.csv", r.str());
   if (!plots) return status;
   const std::string title = std::string(to_string(p.system)) + " / " + to_string(p.objective) +
@@ -335,11 +371,17 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
         series_script(title, label, padded_yrange(values),
                       "'disturbance.csv' skip 1 using 1:2 with lines title '" + label + "'");
   }
+  // The two responses on their own axes (left and right): their units differ (m and deg,
+  // m and m/s, rad/s and rad/s^2).
+  const std::string y1 = std::to_string(2 + channels.size()),
+                    y2 = std::to_string(3 + channels.size());
   scripts["response.png"] =
-      series_script("response to the best disturbance: " + std::string(cols[0]) + ", " + cols[1],
-                    std::string(cols[0]) + ", " + cols[1], "",
-                    "'response.csv' skip 1 using 1:3 with lines title '" + std::string(cols[0]) +
-                        "', 'response.csv' skip 1 using 1:4 with lines title '" + cols[1] + "'");
+      series_script("response to the best disturbance: " + std::string(cols[0]) + " (left), " +
+                        cols[1] + " (right)",
+                    cols[0], "set y2label '" + std::string(cols[1]) + "'\nset y2tics\n",
+                    "'response.csv' skip 1 using 1:" + y1 + " with lines axes x1y1 title '" +
+                        std::string(cols[0]) + "', 'response.csv' skip 1 using 1:" + y2 +
+                        " with lines axes x1y2 title '" + cols[1] + "'");
   scripts["history.png"] = hist.str();
   const bool available = gnuplot_available();
   for (const auto& [name, script] : scripts) {

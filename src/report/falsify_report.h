@@ -2,11 +2,14 @@
 #pragma once
 /// @file
 /// The outputs of `quadcert falsify` (falsify/search.h): DIR/falsify.json, DIR/disturbance.csv
-/// (the best disturbance as a time series on the system's grid), DIR/response.csv (the
-/// response it causes), DIR/history.csv (best value against evaluations, per method) and the
-/// gnuplot PNGs disturbance.png, response.png, history.png. For closed-loop, disturbance.csv is
-/// the added series of the best run (scenario/disturbance_csv.h, exact) and DIR/scenario.toml
-/// the effective scenario of that run (search variables applied), which `quadcert simulate
+/// (the best disturbance as a time series on the system's grid: t_s,d_m_s2 on the error
+/// system, t_s,omega_rad_s3 on the inner loop), DIR/response.csv (t_s, one column per
+/// disturbance channel named with its unit, closed-loop: per searched channel as named in
+/// disturbance.csv, then the two responses it causes), DIR/history.csv (best value against
+/// evaluations, per method) and the gnuplot PNGs disturbance.png, response.png, history.png. For
+/// closed-loop, disturbance.csv is the added series of the best run (scenario/disturbance_csv.h,
+/// exact) and DIR/scenario.toml the effective scenario of that run (search variables applied),
+/// which `quadcert simulate
 /// --scenario DIR/scenario.toml --disturbance-file DIR/disturbance.csv` replays bit for bit.
 
 #include <filesystem>

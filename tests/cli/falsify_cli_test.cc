@@ -12,9 +12,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "../support/cli_run.h"
 
@@ -222,6 +224,40 @@ const std::string kClosed =
     "--set pieces=2 --set horizon_s=1 --set channels=force.x,torque.roll "
     "--set search.initial.x=-0.1,0.1 --set 'spec=max_tilt_deg<=1' --budget 4 --method random "
     "--no-plots --out out";
+
+TEST_F(FalsifyCliTest, DisturbanceAndResponseCsvsHaveOneNamedColumnPerChannel) {
+  // The closed loop: disturbance.csv has every channel (the replay input), response.csv one
+  // column per searched channel, named with its unit, and both agree sample by sample.
+  ASSERT_EQ(run(kClosed), 1) << read("stderr.txt");
+  std::istringstream dist(read("out/disturbance.csv")), resp(read("out/response.csv"));
+  std::string dline, rline;
+  std::getline(dist, dline);
+  std::getline(resp, rline);
+  EXPECT_EQ(dline,
+            "t_s,force_x_N,force_y_N,force_z_N,torque_roll_Nm,torque_pitch_Nm,torque_yaw_Nm");
+  EXPECT_EQ(rline, "t_s,force_x_N,torque_roll_Nm,position_error_m,tilt_deg");
+  ASSERT_TRUE(std::getline(dist, dline));
+  ASSERT_TRUE(std::getline(resp, rline));
+  const auto fields = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+    return out;
+  };
+  const auto d = fields(dline), r = fields(rline);
+  ASSERT_EQ(d.size(), 7u);
+  ASSERT_EQ(r.size(), 5u);
+  // response.csv writes 10 significant digits, disturbance.csv the shortest exact form.
+  EXPECT_EQ(std::stod(r[0]), std::stod(d[0]));                                      // t = 0
+  EXPECT_NEAR(std::stod(r[1]), std::stod(d[1]), 1e-9 * std::abs(std::stod(d[1])));  // force x
+  EXPECT_NEAR(std::stod(r[2]), std::stod(d[4]), 1e-9 * std::abs(std::stod(d[4])));  // roll
+  EXPECT_NE(std::stod(r[2]), 0.0);  // the searched torque is there, not only force x
+  // The error system's one signal is named with its unit too.
+  ASSERT_EQ(run(kSmall), 0) << read("stderr.txt");
+  EXPECT_EQ(read("out/disturbance.csv").substr(0, 11), "t_s,d_m_s2\n");
+  EXPECT_EQ(read("out/response.csv").substr(0, read("out/response.csv").find('\n')),
+            "t_s,d_m_s2,e1_m,e2_m_s");
+}
 
 TEST_F(FalsifyCliTest, ClosedLoopReplayCommandReproducesTheSpecMetricBitForBit) {
   // paper-sim starts 5 m from the circle: the tilt exceeds 1 deg, so the spec is violated.

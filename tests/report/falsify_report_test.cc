@@ -60,7 +60,7 @@ TEST(FalsifyReportTest, WritesTheDisturbanceOfTheBestMethodOnTheSystemGrid) {
   std::string line;
   long rows = 0;
   std::getline(csv, line);
-  EXPECT_EQ(line, "t_s,d");
+  EXPECT_EQ(line, "t_s,d_m_s2");  // the acceleration disturbance, named with its unit
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 101);  // 2 s at 0.02 s, both ends
   const auto j = nlohmann::json::parse(std::ifstream(dir / "falsify.json"));
