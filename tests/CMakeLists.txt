@@ -42,14 +42,17 @@ set_tests_properties(layers.check_rejects_an_upward_include PROPERTIES
 # their quotes, so that a change that makes a quote stale fails here (about 40 s; the long ones,
 # lyapunov-check, the resume after SIGINT, mpirun and v1-ultimate-bound, run from the script
 # without --quick); the second test alters one quoted digit in a copy and requires the check
-# to fail.
-add_test(NAME readme.quick_examples_match_their_quotes
-         COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-readme-examples.sh --quick
-                 --quadcert $<TARGET_FILE:quadcert> --readme ${CMAKE_SOURCE_DIR}/README.md)
-add_test(NAME readme.check_detects_an_altered_quote
-         COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-readme-examples.sh --self-test
-                 --quadcert $<TARGET_FILE:quadcert> --readme ${CMAKE_SOURCE_DIR}/README.md)
-set_tests_properties(readme.quick_examples_match_their_quotes readme.check_detects_an_altered_quote
-                     PROPERTIES LABELS readme TIMEOUT 300)
-set_tests_properties(readme.check_detects_an_altered_quote PROPERTIES
-                     PASS_REGULAR_EXPRESSION "the altered quote of README line [0-9]+ was detected")
+# to fail. Not in the sanitized build: the same program, several times slower there, and the
+# quotes are the Release build's output.
+if(NOT QUADCERT_SANITIZE)
+  add_test(NAME readme.quick_examples_match_their_quotes
+           COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-readme-examples.sh --quick
+                   --quadcert $<TARGET_FILE:quadcert> --readme ${CMAKE_SOURCE_DIR}/README.md)
+  add_test(NAME readme.check_detects_an_altered_quote
+           COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-readme-examples.sh --self-test
+                   --quadcert $<TARGET_FILE:quadcert> --readme ${CMAKE_SOURCE_DIR}/README.md)
+  set_tests_properties(readme.quick_examples_match_their_quotes
+                       readme.check_detects_an_altered_quote PROPERTIES LABELS readme TIMEOUT 300)
+  set_tests_properties(readme.check_detects_an_altered_quote PROPERTIES
+                       PASS_REGULAR_EXPRESSION "the altered quote of README line [0-9]+ was detected")
+endif()
