@@ -13,6 +13,7 @@
 #include "core/interrupt.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
+#include "report/html.h"
 
 namespace qc {
 
@@ -41,29 +42,6 @@ const char* const kLeafListPlaceholder = "@@quadcert-leaf-list@@";
 Json interval_json(const Interval& x) { return Json::array({x.lo(), x.hi()}); }
 
 Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string replay_command(const GainRegionReportContext& ctx, const RegionResult& r,
                            const std::vector<double>& point) {

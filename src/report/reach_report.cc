@@ -9,6 +9,7 @@
 #include "core/format.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
+#include "report/html.h"
 #include "report/verdict_json.h"
 
 namespace qc {
@@ -194,6 +195,70 @@ std::string band_plot(const ArchQuadRun& run, const std::string& csv, std::size_
   return s.str();
 }
 
+/// index.html: the verdicts of every Δ with their slacks and witnesses, and the plots (embedded).
+std::string index_html(const std::vector<ArchQuadRun>& runs, const std::string& command,
+                       const fs::path& dir, bool plots) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+       "<title>quadcert reach</title>\n<style>body{font-family:sans-serif;max-width:"
+       "1000px;margin:2em auto;padding:0 1em}table{border-collapse:collapse}td,th{border:1px "
+       "solid #999;padding:3px 8px;text-align:left}code{background:#f2f2f2}"
+       "img{max-width:100%}.certified{color:#1a7f37}.falsified{color:#b42318}"
+       ".undecided{color:#9a6700}</style></head><body>\n";
+  h << "<h1>quadcert reach: the ARCH-COMP QUAD benchmark</h1>\n<p>Command: <code>"
+    << html_escape(command) << "</code></p>\n";
+  if (!runs.empty()) {
+    const ArchQuadReachOptions& o = runs.front().options;
+    h << "<p>Validated flowpipes: a Taylor method of order 4 in mean-value (Lohner) form on "
+         "zonotopes, interval arithmetic with outward rounding, step "
+      << num(o.flowpipe.step_s) << " s, horizon " << num(o.flowpipe.horizon_s)
+      << " s. A requirement is <em>certified</em> when the enclosures prove it (the slack is "
+         "their distance to the bound), <em>falsified</em> when a simulation from the box "
+         "violates it (validated when the flowpipe of that one trajectory proves the "
+         "violation), <em>undecided</em> otherwise.</p>\n";
+  }
+  for (const auto& run : runs) {
+    const ArchQuadReachResult& r = run.result;
+    const std::string v = to_string(r.verdict);
+    h << "<h2>&Delta; = " << html_escape(delta_tag(run.options.delta)) << ": <span class=\"" << v
+      << "\">" << v << "</span></h2>\n<p>" << r.pieces.size() << " piece(s), " << r.simulations_run
+      << " simulations, " << format_significant(r.wall_time_s, 3) << " s.";
+    if (!r.undecided_because.empty()) h << " Undecided: " << html_escape(r.undecided_because);
+    h << "</p>\n<table><tr><th>requirement</th><th>verdict</th><th>enclosure slack</th>"
+         "<th>simulated slack</th><th>witness</th></tr>\n";
+    for (std::size_t k = 0; k < r.requirements.size(); ++k) {
+      const auto& q = r.requirements[k];
+      const std::string unit = kArchQuadStateUnits[run.options.requirements[k].output];
+      const std::string qv = to_string(q.verdict);
+      h << "<tr><td>" << html_escape(q.name) << ": " << html_escape(q.text) << "</td><td class=\""
+        << qv << "\">" << qv << "</td><td>"
+        << (q.verdict == Verdict::kFalsified
+                ? std::string("&ndash;")
+                : html_escape(format_significant(q.margin, 4) + " " + unit))
+        << "</td><td>" << html_escape(format_significant(q.simulated_margin, 4) + " " + unit)
+        << "</td><td>";
+      if (q.verdict == Verdict::kFalsified) {
+        h << "violated by " << html_escape(format_significant(-q.margin, 4) + " " + unit)
+          << " at t = " << html_escape(format_significant(q.witness_time_s, 4)) << " s from x0 = (";
+        for (int i = 0; i < 6; ++i) h << (i ? ", " : "") << html_escape(num(q.witness_x0[i]));
+        h << ", 0, ...)" << (q.witness_validated ? ", validated" : ", simulated only");
+      } else {
+        h << "&ndash;";
+      }
+      h << "</td></tr>\n";
+    }
+    h << "</table>\n";
+    if (plots) {
+      for (std::size_t i : bounded_outputs(run.options)) {
+        const std::string png = output_stem(i) + "-delta-" + delta_tag(run.options.delta) + ".png";
+        h << html_png(dir / png, std::string(kArchQuadStateNames[i]) + " enclosure");
+      }
+    }
+  }
+  h << "</body></html>\n";
+  return h.str();
+}
+
 }  // namespace
 
 std::string reach_json_text(const std::vector<ArchQuadRun>& runs, const std::string& command) {
@@ -232,6 +297,8 @@ ReachOutputs write_reach_outputs(const std::vector<ArchQuadRun>& runs, const std
       }
     }
   }
+  write_file_atomic(dir / "index.html", index_html(runs, command, dir, plots));
+  out.files.push_back("index.html");
   return out;
 }
 

@@ -6,7 +6,8 @@
 /// final enclosure of every state, the enclosure of each bounded state per flowpipe step beside
 /// the simulations' range, the command), flowpipe-delta-D.csv per Δ (every state's enclosure
 /// over each step beside the simulations' range, as a time series) and, per bounded state,
-/// x3-height-delta-D.png (its band, the simulations' range and the bounds).
+/// x3-height-delta-D.png (its band, the simulations' range and the bounds); index.html shows
+/// the verdicts, slacks and witnesses with the plots embedded (self-contained).
 
 #include <filesystem>
 #include <functional>

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/html_check.h"
 #include "report/gnuplot.h"
 #include "scenario/gain_region_toml.h"
 
@@ -22,26 +23,6 @@ std::string read_file(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-/// Inverse of base64_encode (RFC 4648), for checking the embedded images.
-std::string base64_decode(const std::string& text) {
-  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  unsigned value = 0;
-  int bits = 0;
-  for (const char c : text) {
-    if (c == '=') break;
-    const auto pos = alphabet.find(c);
-    if (pos == std::string::npos) return "";
-    value = (value << 6) | unsigned(pos);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out += char((value >> bits) & 0xff);
-    }
-  }
-  return out;
 }
 
 class GainRegionReportTest : public ::testing::Test {
@@ -171,37 +152,13 @@ TEST_F(GainRegionReportTest, IndexHtmlEmbedsDecodablePngsAndRendersInHeadlessChr
       {"quadcert gain-region --preset eso-gains", "quadcert gain-region --preset eso-gains", true},
       dir_);
   const std::string html = read_file(dir_ / "index.html");
-  const std::string prefix = "src=\"data:image/png;base64,";
-  int images = 0;
-  for (auto pos = html.find(prefix); pos != std::string::npos; pos = html.find(prefix, pos + 1)) {
-    const auto begin = pos + prefix.size();
-    const std::string png = base64_decode(html.substr(begin, html.find('"', begin) - begin));
-    ASSERT_GE(png.size(), 8u);
-    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-    ++images;
-  }
-  EXPECT_EQ(images, 2);  // one map per condition
-  if (std::system("command -v chromium > /dev/null 2>&1") != 0) {
+  EXPECT_EQ(test::embedded_png_count(html), 2);  // one map per condition
+  if (!test::chromium_available()) {
     GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh installs it)";
   }
-  // A copy with a script that records, after load, how many images decoded with a size.
-  std::string probe = html;
-  probe.replace(probe.rfind("</body>"), 7,
-                "<script>window.addEventListener('load',()=>{const i=[...document.images];"
-                "document.title='loaded '+i.filter(x=>x.complete&&x.naturalWidth>0).length+' of '"
-                "+i.length;});</script></body>");
-  std::ofstream(dir_ / "probe.html") << probe;
-  const fs::path profile = dir_ / "chromium-profile";
-  const std::string flags =
-      "--headless --no-sandbox --disable-gpu --disable-background-networking "
-      "--disable-component-update --disable-sync --no-first-run "
-      "--user-data-dir='" +
-      profile.string() + "'";
-  const std::string dump = "timeout 60 chromium " + flags + " --dump-dom 'file://" +
-                           (dir_ / "probe.html").string() + "' > '" + (dir_ / "dom.html").string() +
-                           "' 2> /dev/null";
-  ASSERT_EQ(std::system(dump.c_str()), 0);
-  EXPECT_NE(read_file(dir_ / "dom.html").find("<title>loaded 2 of 2</title>"), std::string::npos);
+  EXPECT_NE(test::chromium_dom_after_load(html, dir_).find("<title>loaded 2 of 2</title>"),
+            std::string::npos);
+  const std::string flags = test::chromium_flags(dir_);
   const fs::path shot = dir_ / "screenshot.png";
   const std::string screenshot =
       "timeout 60 chromium " + flags + " --window-size=1000,1400 --screenshot='" + shot.string() +
