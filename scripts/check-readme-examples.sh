@@ -52,7 +52,7 @@ GetOptions('quick' => \$quick, 'list' => \$list, 'keep' => \$keep, 'self-test' =
 # Examples that --quick skips: long runs (v1-ultimate-bound with its MPFI recheck: about
 # 2 minutes; lyapunov-check: 10-20 s each with its plots), and those needing mpirun or a
 # signal at a given time (the resume example).
-my $LONG = qr/v1-ultimate-bound|timeout -s|mpirun|lyapunov-check/;
+my $LONG = qr/v1-ultimate-bound|\btimeout |mpirun|lyapunov-check/;
 # Inputs a quote names but the README does not show; the files here reproduce its message.
 my %fixtures = ('bad.toml' => "# a scenario with a misspelt key\n[vehicle]\ninertia_q = 0.002\n");
 
