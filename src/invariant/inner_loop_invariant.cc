@@ -727,6 +727,7 @@ void InnerLoopInvariantOptions::validate() const {
   require(max_ultimate_rounds >= 1 && max_ultimate_rounds <= 1000, p + "max_ultimate_rounds",
           max_ultimate_rounds, "in [1, 1000]");
   require_in_range(p + "inflation", inflation, 0.0, 10.0);
+  require_in_range(p + "certificate_slack", certificate_slack, 0.0, 1e-3);
   require(basin_retries >= 0 && basin_retries <= 20, p + "basin_retries", basin_retries,
           "in [0, 20]");
   require(basin_retry_factor > 0.0 && basin_retry_factor < 1.0, p + "basin_retry_factor",
@@ -801,23 +802,31 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
       if (!p.finite) break;
       const Radii Qn = p.radii;
       const Radii Q_before = Q;
+      // Every recorded radius is its image's times (1 + certificate_slack), capped at Q on a
+      // nested step (so it stays nested): still an enclosure, and one that a recheck in
+      // another interval arithmetic (MPFI) can confirm although its own rounding differs.
+      const auto with_slack = [&](double image) {
+        return (Interval(image) * Interval(1.0 + o.certificate_slack)).hi();
+      };
       if (all_le(Qn, Q)) {
-        certified = Qn;
+        Radii Qs;
+        for (int i = 0; i < 6; ++i) Qs[i] = std::min(Q[i], with_slack(Qn[i]));
+        certified = Qs;
         have_certified = true;
         r.basin_samples = it + 1;
-        iterates.push_back(Qn);
+        iterates.push_back(Qs);
         certified_index = iterates.size() - 1;
         double shrink = 0.0;
         for (int i = 0; i < 6; ++i) shrink = std::max(shrink, (Q[i] - Qn[i]) / Q[i]);
         if (o.stop_at_first_invariant || shrink < o.stop_relative) break;
-        Q = Qn;
+        Q = Qs;
         continue;
       }
       // A radius that grew is inflated past its image (still an enclosure of F^k(basin)), so
       // that a sequence climbing to its fixed point from below overshoots it and then nests.
-      Q = Qn;
       for (int i = 0; i < 6; ++i) {
-        if (Qn[i] > Q_before[i]) Q[i] = (Interval(Qn[i]) * Interval(1.0 + o.inflation)).hi();
+        Q[i] = Qn[i] > Q_before[i] ? (Interval(Qn[i]) * Interval(1.0 + o.inflation)).hi()
+                                   : with_slack(Qn[i]);
       }
       iterates.push_back(Q);
       bool blown = false;

@@ -72,6 +72,10 @@ struct InnerLoopInvariantOptions {
   /// A radius whose image is larger is set to its image times (1 + inflation), so that an
   /// iteration that starts inside the invariant set overshoots it and can then nest.
   double inflation = 0.05;
+  /// Every recorded radius of the iteration is its image's times (1 + this) (capped so that a
+  /// nested step stays nested): an enclosure with room for the rounding of another interval
+  /// arithmetic, so that the MPFI recheck (recheck_inner_loop_invariant) can confirm it.
+  double certificate_slack = 1e-9;
   int basin_retries = 3;             ///< retries from a smaller basin when the iteration fails
   double basin_retry_factor = 0.1;   ///< the basin's shrink factor per retry
   int max_ultimate_samples = 20000;  ///< most terms N of one ultimate-bound series
