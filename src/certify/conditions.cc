@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "certify/eso_conditions.h"
+#include "certify/inner_loop_invariant_condition.h"
 #include "certify/position_saturation.h"
 #include "certify/theorem2_23.h"
 #include "certify/v1_decrease.h"
@@ -37,7 +38,7 @@ const std::string& single_attitude_axis(const std::string& name, const Condition
 
 std::vector<std::string> condition_names() {
   return {"eso-linear-discrete", "eso-discrete-roa", "eso-condition", "theorem2-23",
-          "position-saturation", "v1-decrease",      "performance"};
+          "position-saturation", "v1-decrease",      "performance",   "inner-loop-invariant"};
 }
 
 std::unique_ptr<Condition> make_condition(const std::string& name, const ConditionSettings& s) {
@@ -56,6 +57,9 @@ std::unique_ptr<Condition> make_condition(const std::string& name, const Conditi
   if (name == "position-saturation") return make_position_saturation_condition();
   if (name == "v1-decrease") return make_v1_decrease_condition(s.position_axis);
   if (name == "performance") return make_performance_condition(s.performance);
+  if (name == "inner-loop-invariant") {
+    return make_inner_loop_invariant_condition(single_attitude_axis(name, s));
+  }
   std::string known;
   for (const auto& n : condition_names()) known += (known.empty() ? "" : ", ") + n;
   throw InvalidInput("condition \"" + name + "\": unknown (known: " + known + ")");
@@ -66,6 +70,7 @@ std::map<std::string, double> condition_defaults(const std::string& name) {
   if (name == "position-saturation") return position_saturation_defaults();
   if (name == "theorem2-23") return theorem2_23_defaults();
   if (name == "v1-decrease") return v1_decrease_defaults();
+  if (name == "inner-loop-invariant") return inner_loop_invariant_defaults();
   return {};
 }
 

@@ -8,7 +8,10 @@
 ///  - theorem2-23: certify/theorem2_23.h;
 ///  - position-saturation: certify/position_saturation.h;
 ///  - v1-decrease: certify/v1_decrease.h;
-///  - performance (judged by simulation, ConditionKind::kSimulated): certify/performance.h.
+///  - performance (judged by simulation, ConditionKind::kSimulated): certify/performance.h;
+///  - inner-loop-invariant (the sampled rate loop of one axis keeps its errors from a basin
+///    inside a bound, by the invariant-set engine invariant/inner_loop_invariant.h):
+///    certify/inner_loop_invariant_condition.h.
 ///
 /// The attitude conditions read `attitude.<axis>.<gain>` for the axes they are built for;
 /// condition-specific values (limits, bounds) are keys `<condition_with_underscores>.<name>`
