@@ -111,6 +111,36 @@ resolution = 256
 [reference]
 "v1_decrease.r" = 1.0
 )"},
+    {"inner-loop-invariant-betas",
+     R"(# beta1, beta2 of the sampled roll rate loop (Table 2: 1400, 29000) at T = 1 ms, W = 300:
+# the errors from the basin box stay inside the bound (certified) or a validated trajectory
+# leaves it (falsified); D = 100 because b = 1/I is not exactly b0 (certify/
+# inner_loop_invariant_condition.h)
+scenario = "paper-sim"
+conditions = ["inner-loop-invariant"]
+attitude_axes = ["roll"]
+max_depth = 24
+resolution = 64
+[parameters]
+"attitude.roll.beta1" = [700.0, 2800.0]
+"attitude.roll.beta2" = [10000.0, 60000.0]
+[values]
+"inner_loop_invariant.f_bound" = 100.0
+)"},
+    {"inner-loop-invariant-period",
+     R"(# T and delta1 of the sampled roll rate loop at Table 2's gains, W = 300 (the paper: T = 1 ms
+# in simulation, 2 ms in the experiment, where the linear part has an eigenvalue -1.294)
+scenario = "paper-sim"
+conditions = ["inner-loop-invariant"]
+attitude_axes = ["roll"]
+max_depth = 24
+resolution = 64
+[parameters]
+"scenario.sample_period_s" = [0.0005, 0.0025]
+"attitude.roll.delta1" = [0.002, 0.02]
+[values]
+"inner_loop_invariant.f_bound" = 100.0
+)"},
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -20,11 +20,22 @@ using GainRegionCliTest = qc::test::CliTest;
 TEST_F(GainRegionCliTest, RecheckWithMpfiAgreesOnEveryPreset) {
   for (const auto& preset : qc::gain_region_preset_names()) {
     // v1-decrease decides each box by a search over states: a small box around Table 1.
-    const std::string narrow = preset != "v1-ultimate-bound"
-                                   ? ""
-                                   : " --set 'parameters.position.x.k=[2.2,2.4]' --set "
-                                     "'parameters.position.x.l=[7,8]' --set "
-                                     "'parameters.v1_decrease.r=[0.5,2]' --set max_depth=4";
+    // inner-loop-invariant runs the invariant-set engine per box: a small box around Table 2
+    // (certified leaves to recheck) and beyond T = 1.43 ms (falsified ones).
+    std::string narrow;
+    if (preset == "v1-ultimate-bound") {
+      narrow =
+          " --set 'parameters.position.x.k=[2.2,2.4]' --set 'parameters.position.x.l=[7,8]' "
+          "--set 'parameters.v1_decrease.r=[0.5,2]' --set max_depth=4";
+    } else if (preset == "inner-loop-invariant-betas") {
+      narrow =
+          " --set 'parameters.attitude.roll.beta1=[1380,1420]' --set "
+          "'parameters.attitude.roll.beta2=[28500,29500]' --set max_depth=2";
+    } else if (preset == "inner-loop-invariant-period") {
+      narrow =
+          " --set 'parameters.scenario.sample_period_s=[0.0009,0.0011]' --set "
+          "'parameters.attitude.roll.delta1=[0.0098,0.0102]' --set max_depth=2";
+    }
     const int code =
         run("gain-region --preset " + preset +
             " --set max_depth=12 --set resolution=32 --no-maps --recheck --out r" + narrow);
