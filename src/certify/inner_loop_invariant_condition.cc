@@ -46,10 +46,13 @@ struct InnerLoopInvariantDefaults {
 /// Most samples a refutation trajectory is followed (the engine's default is 200000): a
 /// trajectory that has not left B by then leaves the box undecided.
 constexpr long kMaxRefutationSamples = 20000;
-/// Most image enclosures of the basin iteration (the engine's default is 3000). Certified
-/// boxes of the presets nest within about 10-60 (more near the stability boundary); a box
-/// whose enclosures never nest otherwise runs until they blow up.
-constexpr int kMaxIterations = 120;
+/// Most image enclosures of the basin iteration (the engine's default is 3000). A box whose
+/// enclosures never nest runs until this budget is spent, which dominated the run time; the
+/// certified boxes of the (β1, β2) preset nest within it: its map is the same leaf for leaf
+/// at 60 and at 120 (3935 boxes, 54.93 % certified; 94.5 s against 250 s), while 40 loses a
+/// few (54.74 %). Points near the stability boundary need more (52 at β1 = 2100), where the
+/// reach exceeds B anyway.
+constexpr int kMaxIterations = 60;
 
 std::string range_text(const Interval& x) {
   return x.degenerate() ? format_number(x.lo())
