@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/interrupt.h"
 #include "core/mpfi_interval.h"
 
 namespace qc {
@@ -234,6 +235,9 @@ BoxDecision InnerLoopInvariantCondition::decide_impl(const std::vector<Interval>
 
   try {
     const InnerLoopInvariantResult r = certify_inner_loop_invariant(p.options, p.box);
+    // The engine stops at an interrupt with verdict undecided: that is no decision of the box,
+    // and a checkpoint must not record it as one (the chunk is dropped instead).
+    throw_if_interrupted();
     if (r.verdict == Verdict::kCertified) {
       std::vector<Interval> m;
       bool all = true;
@@ -260,6 +264,7 @@ BoxDecision InnerLoopInvariantCondition::decide_impl(const std::vector<Interval>
   const auto refuted = [](const InnerLoopInvariantProblem& q, std::vector<Interval>* margins) {
     try {
       const InnerLoopInvariantResult r = refute_inner_loop_bound(q.options, q.box);
+      throw_if_interrupted();
       if (r.verdict != Verdict::kFalsified) return false;
       bool outside = false;
       for (std::size_t i = 0; i < 3; ++i) {
