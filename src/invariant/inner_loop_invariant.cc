@@ -851,12 +851,18 @@ InnerLoopInvariantResult certify_inner_loop_invariant(const InnerLoopInvariantOp
     r.radii[i] = certified[i];
     r.half_widths[i] = certified[3 + i];
   }
+  // Both bounds carry the certificate's slack (o.certificate_slack), so that a recheck whose
+  // enclosure of H^-1 rounds differently can confirm them.
+  const auto with_slack = [&](double bound) {
+    return (Interval(bound) * Interval(1.0 + o.certificate_slack)).hi();
+  };
   r.invariant_bounds = set_bounds(c.coords, certified);
+  for (double& b : r.invariant_bounds) b = with_slack(b);
   // The transient: F^k(basin) ⊆ S(Q_k) for every recorded k, and in S from then on.
   r.reach_bounds = r.invariant_bounds;
   for (const Radii& Q : r.iterates) {
     const Vec3 b = set_bounds(c.coords, Q);
-    for (int i = 0; i < 3; ++i) r.reach_bounds[i] = std::max(r.reach_bounds[i], b[i]);
+    for (int i = 0; i < 3; ++i) r.reach_bounds[i] = std::max(r.reach_bounds[i], with_slack(b[i]));
   }
 
   // 5. The ultimate bound, in rounds: E_0 = S; on E_r (every trajectory from S is in it from
