@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/html_check.h"
 #include "report/gnuplot.h"
 #include "scenario/gain_region_toml.h"
 
@@ -22,26 +23,6 @@ std::string read_file(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-/// Inverse of base64_encode (RFC 4648), for checking the embedded images.
-std::string base64_decode(const std::string& text) {
-  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  unsigned value = 0;
-  int bits = 0;
-  for (const char c : text) {
-    if (c == '=') break;
-    const auto pos = alphabet.find(c);
-    if (pos == std::string::npos) return "";
-    value = (value << 6) | unsigned(pos);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out += char((value >> bits) & 0xff);
-    }
-  }
-  return out;
 }
 
 class GainRegionReportTest : public ::testing::Test {
@@ -99,6 +80,70 @@ TEST_F(GainRegionReportTest, TheHashChangesWithTheConfigurationButNotTheThreads)
   EXPECT_NE(gain_region_config_hash(a), gain_region_config_hash(b));
 }
 
+TEST_F(GainRegionReportTest, MapScriptMarksTheReferencePointAndStatesTheFixedValues) {
+  const GainRegionResult r = small_run();
+  const std::string gp = gain_region_map_script(r, 0, "leaves.dat");  // eso-linear-discrete
+  // The marker at Table 2's roll gains, named with its coordinates in the key.
+  EXPECT_NE(gp.find("'+' using (1400):(29000) every ::0::0 with points pt 7"), std::string::npos)
+      << gp;
+  EXPECT_NE(gp.find("title \"paper's point (1400, 29000)\""), std::string::npos) << gp;
+  // The title states T, alpha and delta1, the values the condition read besides the box.
+  const std::string title =
+      gp.substr(gp.find("set title"), gp.find('\n', gp.find("set title")) - gp.find("set title"));
+  EXPECT_NE(title.find("fixed values: scenario.sample_period_s = 0.001"), std::string::npos)
+      << title;
+  EXPECT_NE(title.find("attitude.roll.delta1 = 0.01"), std::string::npos) << title;
+  EXPECT_NE(gp.find("set xlabel \"attitude.roll.beta1 [1/s]\""), std::string::npos) << gp;
+  EXPECT_NE(gp.find("'leaves.dat'"), std::string::npos) << gp;
+}
+
+TEST_F(GainRegionReportTest, MapScriptOfAThreeDimensionalBoxStatesItsSlice) {
+  // v1-ultimate-bound: k x l x r, mapped at the reference point's r = 1.
+  GainRegionOptions o = gain_region_preset("v1-ultimate-bound", {"max_depth=4"});
+  o.threads = 2;
+  const GainRegionResult r = run_gain_region(o);
+  const std::string gp = gain_region_map_script(r, 0, "leaves.dat");
+  EXPECT_NE(gp.find("slice at v1_decrease.r = 1 ["), std::string::npos) << gp;
+  EXPECT_NE(gp.find("v1_decrease.d_bound_m_s2 = 0.25"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("with points pt 7"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set ylabel \"position.x.l [s/m]\""), std::string::npos) << gp;
+}
+
+TEST_F(GainRegionReportTest, MapOfASimulatedConditionShowsHoldsOnSamplesNotUndecidedAndUnits) {
+  // performance over k, l (2 x 2 samples of 1 s runs): its keys get the units the gains are
+  // declared with, and its cells hold on samples or are falsified, never certified.
+  GainRegionOptions o = parse_gain_region_config(
+      "scenario = \"paper-sim\"\nscenario_set = [\"scenario.duration_s=1\"]\n"
+      "conditions = [\"performance\"]\n[parameters]\n\"position.x.k\" = [1.0, 17.0]\n"
+      "\"position.x.l\" = [1.0, 9.0]\n[performance]\nmetric = \"max_tilt_deg\"\n"
+      "bound = 30\nsamples_per_axis = 2\nmax_simulations = 4\n",
+      "perf.toml");
+  o.threads = 2;
+  const GainRegionResult r = run_gain_region(o);
+  ASSERT_EQ(r.regions.size(), 1u);
+  bool any_holds = false;
+  for (const auto& leaf : r.regions[0].leaves)
+    any_holds = any_holds || leaf.decision.verdict == Verdict::kHoldsOnSamples;
+  ASSERT_TRUE(any_holds);
+  const std::string gp = gain_region_map_script(r, 0, "leaves.dat");
+  EXPECT_NE(gp.find("set xlabel \"position.x.k [1/m]\""), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set ylabel \"position.x.l [s/m]\""), std::string::npos) << gp;
+  EXPECT_NE(gp.find("title 'holds on samples'"), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("title 'certified'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("fixed values: every other key of the scenario of perf.toml"),
+            std::string::npos)
+      << gp;
+  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  write_gain_region_report(r, {"quadcert gain-region --config perf.toml", "", true}, dir_);
+  EXPECT_TRUE(fs::exists(dir_ / "map-performance.png"));
+  // The leaves' data file was temporary: nothing but the reports is left.
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "region.json" || name == "index.html" || name == "map-performance.png")
+        << name;
+  }
+}
+
 TEST_F(GainRegionReportTest, IndexHtmlEmbedsDecodablePngsAndRendersInHeadlessChromium) {
   if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
   const GainRegionResult r = small_run();
@@ -107,37 +152,13 @@ TEST_F(GainRegionReportTest, IndexHtmlEmbedsDecodablePngsAndRendersInHeadlessChr
       {"quadcert gain-region --preset eso-gains", "quadcert gain-region --preset eso-gains", true},
       dir_);
   const std::string html = read_file(dir_ / "index.html");
-  const std::string prefix = "src=\"data:image/png;base64,";
-  int images = 0;
-  for (auto pos = html.find(prefix); pos != std::string::npos; pos = html.find(prefix, pos + 1)) {
-    const auto begin = pos + prefix.size();
-    const std::string png = base64_decode(html.substr(begin, html.find('"', begin) - begin));
-    ASSERT_GE(png.size(), 8u);
-    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-    ++images;
-  }
-  EXPECT_EQ(images, 2);  // one map per condition
-  if (std::system("command -v chromium > /dev/null 2>&1") != 0) {
+  EXPECT_EQ(test::embedded_png_count(html), 2);  // one map per condition
+  if (!test::chromium_available()) {
     GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh installs it)";
   }
-  // A copy with a script that records, after load, how many images decoded with a size.
-  std::string probe = html;
-  probe.replace(probe.rfind("</body>"), 7,
-                "<script>window.addEventListener('load',()=>{const i=[...document.images];"
-                "document.title='loaded '+i.filter(x=>x.complete&&x.naturalWidth>0).length+' of '"
-                "+i.length;});</script></body>");
-  std::ofstream(dir_ / "probe.html") << probe;
-  const fs::path profile = dir_ / "chromium-profile";
-  const std::string flags =
-      "--headless --no-sandbox --disable-gpu --disable-background-networking "
-      "--disable-component-update --disable-sync --no-first-run "
-      "--user-data-dir='" +
-      profile.string() + "'";
-  const std::string dump = "timeout 60 chromium " + flags + " --dump-dom 'file://" +
-                           (dir_ / "probe.html").string() + "' > '" + (dir_ / "dom.html").string() +
-                           "' 2> /dev/null";
-  ASSERT_EQ(std::system(dump.c_str()), 0);
-  EXPECT_NE(read_file(dir_ / "dom.html").find("<title>loaded 2 of 2</title>"), std::string::npos);
+  EXPECT_NE(test::chromium_dom_after_load(html, dir_).find("<title>loaded 2 of 2</title>"),
+            std::string::npos);
+  const std::string flags = test::chromium_flags(dir_);
   const fs::path shot = dir_ / "screenshot.png";
   const std::string screenshot =
       "timeout 60 chromium " + flags + " --window-size=1000,1400 --screenshot='" + shot.string() +
