@@ -22,7 +22,8 @@
 #
 # Usage: scripts/check-readme-examples.sh [--quick] [--quadcert PATH] [--readme FILE]
 #                                         [--only LINE|TEXT] [--list] [--keep] [--self-test]
-#   --quick      skip the long examples (about 2 minutes and more, or needing mpirun or a
+#   --quick      skip the long examples (about 2 minutes and more, inner-loop-invariant's
+#                maps of half a minute and more, or needing mpirun or a
 #                timed signal; listed by $LONG below); ctest runs this subset (label readme)
 #   --only X     only the blocks starting at README line X, or whose command contains X
 #   --list       print the examples found and whether --quick runs them, run nothing
@@ -52,7 +53,7 @@ GetOptions('quick' => \$quick, 'list' => \$list, 'keep' => \$keep, 'self-test' =
 # Examples that --quick skips: long runs (v1-ultimate-bound with its MPFI recheck: about
 # 2 minutes; lyapunov-check: 10-20 s each with its plots), and those needing mpirun or a
 # signal at a given time (the resume example).
-my $LONG = qr/v1-ultimate-bound|\btimeout |mpirun|lyapunov-check/;
+my $LONG = qr/v1-ultimate-bound|inner-loop-invariant|\btimeout |mpirun|lyapunov-check/;
 # Inputs a quote names but the README does not show; the files here reproduce its message.
 my %fixtures = ('bad.toml' => "# a scenario with a misspelt key\n[vehicle]\ninertia_q = 0.002\n");
 
