@@ -145,7 +145,8 @@ TEST_F(InterruptCliTest, SigintWhileGnuplotRunsStopsItAndKeepsTheCompleteCsv) {
 
 TEST_F(InterruptCliTest, SigintWhileAGainRegionMapIsPlottedRemovesAndCountsItsDataFile) {
   // The map's leaves are written to a temporary data file for gnuplot: an interrupt while the
-  // map is rendered removes it with the script and gnuplot's error file, and counts each.
+  // map is rendered removes it with the script (and gnuplot's error file when gnuplot has
+  // started), and counts each.
   const Outcome o = run_and_signal(
       {"gain-region", "--preset", "eso-gains", "--set", "max_depth=8", "--out", "run"}, "plot",
       SIGINT);
@@ -167,7 +168,10 @@ TEST_F(InterruptCliTest, SigintWhileAGainRegionMapIsPlottedRemovesAndCountsItsDa
   for (auto p = removed.find(" run/"); p != std::string::npos; p = removed.find(" run/", p + 1))
     ++named;
   EXPECT_EQ(count, named) << removed;
-  EXPECT_GE(count, 3) << removed;  // data, script, gnuplot's error file
+  // The data file and the script exist at the hold point; gnuplot's error file only once the
+  // child has been started, which the signal may precede (it did in 1 run of 3).
+  EXPECT_NE(removed.find("run/.map-eso-linear-discrete.gp.tmp."), std::string::npos) << removed;
+  EXPECT_GE(count, 2) << removed;
 }
 
 }  // namespace
