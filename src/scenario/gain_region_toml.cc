@@ -129,12 +129,14 @@ resolution = 64
 )"},
     {"inner-loop-invariant-period",
      R"(# T and delta1 of the sampled roll rate loop at Table 2's gains, W = 300 (the paper: T = 1 ms
-# in simulation, 2 ms in the experiment, where the linear part has an eigenvalue -1.294)
+# in simulation, 2 ms in the experiment, where the linear part has an eigenvalue -1.294).
+# Resolution 16 so that the run ends (about 30 s): the engine decides a box only when T is
+# within about 0.1 % (README), so at any map resolution this preset is undecided but at points.
 scenario = "paper-sim"
 conditions = ["inner-loop-invariant"]
 attitude_axes = ["roll"]
 max_depth = 24
-resolution = 64
+resolution = 16
 [parameters]
 "scenario.sample_period_s" = [0.0005, 0.0025]
 "attitude.roll.delta1" = [0.002, 0.02]

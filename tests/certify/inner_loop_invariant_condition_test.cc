@@ -330,7 +330,8 @@ TEST(InnerLoopInvariantConditionTest, PresetsParseAndAShrunkenRunSeparatesCertif
   for (const auto& [name, want] : keys) {
     const GainRegionOptions o = gain_region_preset(name);
     ASSERT_EQ(o.conditions, std::vector<std::string>{"inner-loop-invariant"}) << name;
-    EXPECT_EQ(o.resolution, 64) << name;
+    // The period preset stops at 16: its boxes are never decided at map resolution (README).
+    EXPECT_EQ(o.resolution, name == "inner-loop-invariant-period" ? 16 : 64) << name;
     ASSERT_EQ(o.parameters.size(), 2u) << name;
     std::vector<std::string> got;
     for (const auto& p : o.parameters) got.push_back(p.key);
