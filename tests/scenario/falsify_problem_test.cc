@@ -188,6 +188,22 @@ TEST(FalsifyProblemSpecTest, ClosedLoopTextSettingsFromTheCommandLineAndTheProbl
   EXPECT_NE(message_of(other).find("closed-loop only"), std::string::npos);
 }
 
+// Found by fuzz/falsify_problem_fuzz.cc in CI: a scenario name longer than NAME_MAX escaped as
+// std::filesystem::filesystem_error; it is an unknown scenario (InvalidInput, exit 2).
+TEST(FalsifyProblemSpecTest, FuzzRegressionsAScenarioNameTooLongForTheFileSystemIsUnknown) {
+  const std::string path =
+      std::string(QUADCERT_SOURCE_DIR) +
+      "/tests/data/fuzz-regressions/falsify_problem/scenario-name-too-long.toml";
+  try {
+    FalsifySpec spec = merge_falsify_specs(load_falsify_problem_file(path), FalsifySpec{});
+    if (spec.method.empty()) spec.method = "all";
+    (void)build_falsify_problem(spec);
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown scenario"), std::string::npos) << e.what();
+  }
+}
+
 // Found by fuzz/falsify_problem_fuzz.cc: toml++'s value<int64_t>() converted the float 1e200
 // before checking its range (undefined behaviour); budget and seed beyond 2^63 are now refused
 // as any other non-integer. An integral float within range is still read (budget = 30.0).
