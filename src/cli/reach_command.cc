@@ -173,9 +173,9 @@ void register_reach(CLI::App& app, int& exit_code) {
                   "or at_s; default the benchmark's three requirements on the height)");
   sub->add_option("--delta", args->deltas,
                   "initial box half-width Delta of x1..x6, repeatable (default: 0.1, 0.4, 0.8)");
-  sub->add_option("--step", args->step_s, "flowpipe step [s], in (0, 1]")->capture_default_str();
+  sub->add_option("--step", args->step_s, "flowpipe step [s], in [0.001, 0.1]")->capture_default_str();
   sub->add_option("--max-pieces", args->max_pieces,
-                  "most pieces the initial box is split into, in [1, 1000000]")
+                  "most pieces the initial box is split into, in [1, 65536]")
       ->capture_default_str();
   sub->add_option("--simulations", args->simulations,
                   "random simulations from the box besides its 64 corners and centre")

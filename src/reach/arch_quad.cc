@@ -26,6 +26,11 @@ constexpr std::size_t kHeight = 2;  // x3
 constexpr double kSameInstant = 1e-9;
 /// Simulations are reduced into this many partial bands in parallel (then merged).
 constexpr long kSimulationChunks = 16;
+/// Bounds of the options that multiply work or memory (validate).
+constexpr double kMinStepS = 1e-3, kMaxStepS = 0.1, kMinSimulationStepS = 1e-6;
+constexpr int kMaxPieces = 65536;
+/// Pieces whose flowpipes are held in memory at once.
+constexpr std::size_t kPiecesPerBatch = 64;
 
 using State = std::array<double, 12>;
 
@@ -181,13 +186,18 @@ std::vector<ReachRequirement> arch_quad_specification() {
 void ArchQuadReachOptions::validate() const {
   require(delta > 0.0 && delta <= 2.0, "reach.delta", delta, "in (0, 2]");
   flowpipe.validate();
-  require(max_pieces >= 1 && max_pieces <= 1000000, "reach.max_pieces", max_pieces,
-          "in [1, 1000000]");
+  // Memory: every flowpipe step and the simulations' band per step are kept (about 1 kB per
+  // step), so the step is bounded below; the pieces are bounded so that the leaves' list
+  // stays small.
+  require(flowpipe.step_s >= kMinStepS && flowpipe.step_s <= kMaxStepS, "flowpipe.step_s",
+          flowpipe.step_s, "in [0.001, 0.1]");
+  require(max_pieces >= 1 && max_pieces <= kMaxPieces, "reach.max_pieces", max_pieces,
+          "in [1, 65536]");
   require(max_depth >= 0 && max_depth <= 60, "reach.max_depth", max_depth, "in [0, 60]");
   require(simulations >= 0 && simulations <= 1000000, "reach.simulations", simulations,
           "in [0, 1000000]");
-  require(simulation_step_s > 0.0 && simulation_step_s <= flowpipe.step_s,
-          "reach.simulation_step_s", simulation_step_s, "in (0, flowpipe step]");
+  require(simulation_step_s >= kMinSimulationStepS && simulation_step_s <= flowpipe.step_s,
+          "reach.simulation_step_s", simulation_step_s, "in [1e-6, flowpipe step]");
   require(threads >= 0 && threads <= 1024, "reach.threads", threads, "in [0, 1024]");
   require(!requirements.empty() && requirements.size() <= 1000, "reach.requirements",
           requirements.size(), "between 1 and 1000 requirements");
@@ -346,76 +356,83 @@ ArchQuadReachResult reach_arch_quad(const ArchQuadReachOptions& o) {
   long total = 1;
   bool stopped = false;
   while (!todo.empty() && !stopped) {
-    std::vector<Flowpipe<12>> fps(todo.size());
-    const long done = parallel_for(
-        static_cast<long>(todo.size()),
-        [&](long i) {
-          fps[i] = compute_flowpipe<12, kOrder>(field, Zonotope<12>::of_box(full_box(todo[i].box)),
-                                                o.flowpipe);
-        },
-        par);
-    if (done < static_cast<long>(todo.size()) || interrupt_requested()) {
-      stopped = true;
-      r.undecided_because = "interrupted";
-      break;
-    }
+    // A round's pieces are computed kPiecesPerBatch at a time: memory grows with the batch
+    // (a flowpipe keeps every step), not with the number of pieces.
     std::vector<ArchQuadPiece> next;
-    for (std::size_t i = 0; i < todo.size(); ++i) {
-      ArchQuadPiece piece = todo[i];
-      const Flowpipe<12>& fp = fps[i];
-      piece.complete = fp.complete;
-      piece.stopped_because = fp.stopped_because;
-      piece.margins = flowpipe_margins(fp, reqs, o.flowpipe.step_s);
-      // The output of the first requirement this piece leaves undecided, if any.
-      std::optional<std::size_t> open_output;
-      for (std::size_t q = 0; q < nreq && !open_output; ++q) {
-        if (!falsified[q] && !(piece.margins[q] > 0.0)) open_output = reqs[q].output;
+    for (std::size_t first = 0; first < todo.size() && !stopped; first += kPiecesPerBatch) {
+      const std::size_t count = std::min(kPiecesPerBatch, todo.size() - first);
+      std::vector<Flowpipe<12>> fps(count);
+      const long done = parallel_for(
+          static_cast<long>(count),
+          [&](long i) {
+            fps[i] = compute_flowpipe<12, kOrder>(
+                field, Zonotope<12>::of_box(full_box(todo[first + i].box)), o.flowpipe);
+          },
+          par);
+      if (done < static_cast<long>(count) || interrupt_requested()) {
+        stopped = true;
+        r.undecided_because = "interrupted";
+        break;
       }
-      if (open_output && piece.depth < o.max_depth && total + 1 <= o.max_pieces) {
-        // Bisect the initial coordinate that output is most sensitive to.
-        std::size_t dim = 0;
-        double best = -1.0;
-        for (std::size_t j = 0; j < fp.initial_generator_reach.size() && j < 6; ++j) {
-          if (fp.initial_generator_reach[j][*open_output] > best) {
-            best = fp.initial_generator_reach[j][*open_output];
-            dim = j;
-          }
+      for (std::size_t in_batch = 0; in_batch < count; ++in_batch) {
+        const std::size_t i = first + in_batch;
+        ArchQuadPiece piece = todo[i];
+        const Flowpipe<12>& fp = fps[in_batch];
+        piece.complete = fp.complete;
+        piece.stopped_because = fp.stopped_because;
+        piece.margins = flowpipe_margins(fp, reqs, o.flowpipe.step_s);
+        // The output of the first requirement this piece leaves undecided, if any.
+        std::optional<std::size_t> open_output;
+        for (std::size_t q = 0; q < nreq && !open_output; ++q) {
+          if (!falsified[q] && !(piece.margins[q] > 0.0)) open_output = reqs[q].output;
         }
-        if (best <= 0.0) dim = static_cast<std::size_t>(piece.depth % 6);
-        ArchQuadPiece a = piece, b = piece;
-        const double mid = piece.box[dim].mid();
-        a.box[dim] = Interval(piece.box[dim].lo(), mid);
-        b.box[dim] = Interval(mid, piece.box[dim].hi());
-        a.depth = b.depth = piece.depth + 1;
-        next.push_back(a);
-        next.push_back(b);
-        ++total;
-        ++r.pieces_split;
-        continue;
-      }
-      for (std::size_t k = 0; k < nsteps; ++k) {
-        std::array<Interval, 12> b;
-        if (k < fp.steps.size()) {
-          b = fp.steps[k].over_step;
+        if (open_output && piece.depth < o.max_depth && total + 1 <= o.max_pieces) {
+          // Bisect the initial coordinate that output is most sensitive to.
+          std::size_t dim = 0;
+          double best = -1.0;
+          for (std::size_t j = 0; j < fp.initial_generator_reach.size() && j < 6; ++j) {
+            if (fp.initial_generator_reach[j][*open_output] > best) {
+              best = fp.initial_generator_reach[j][*open_output];
+              dim = j;
+            }
+          }
+          if (best <= 0.0) dim = static_cast<std::size_t>(piece.depth % 6);
+          ArchQuadPiece a = piece, b = piece;
+          const double mid = piece.box[dim].mid();
+          a.box[dim] = Interval(piece.box[dim].lo(), mid);
+          b.box[dim] = Interval(mid, piece.box[dim].hi());
+          a.depth = b.depth = piece.depth + 1;
+          next.push_back(a);
+          next.push_back(b);
+          ++total;
+          ++r.pieces_split;
+          continue;
+        }
+        for (std::size_t k = 0; k < nsteps; ++k) {
+          std::array<Interval, 12> b;
+          if (k < fp.steps.size()) {
+            b = fp.steps[k].over_step;
+          } else {
+            b.fill(Interval(-kInf, kInf));  // unknown past the stop
+          }
+          for (int q = 0; q < 12; ++q) {
+            r.states_over_step[k][q] =
+                band_started[k] ? hull(r.states_over_step[k][q], b[q]) : b[q];
+          }
+          band_started[k] = true;
+        }
+        std::array<Interval, 12> fin;
+        if (fp.complete) {
+          fin = fp.steps.back().at_end;
         } else {
-          b.fill(Interval(-kInf, kInf));  // unknown past the stop
+          fin.fill(Interval(-kInf, kInf));
         }
         for (int q = 0; q < 12; ++q) {
-          r.states_over_step[k][q] = band_started[k] ? hull(r.states_over_step[k][q], b[q]) : b[q];
+          r.final_states[q] = final_started ? hull(r.final_states[q], fin[q]) : fin[q];
         }
-        band_started[k] = true;
+        final_started = true;
+        r.pieces.push_back(piece);
       }
-      std::array<Interval, 12> fin;
-      if (fp.complete) {
-        fin = fp.steps.back().at_end;
-      } else {
-        fin.fill(Interval(-kInf, kInf));
-      }
-      for (int q = 0; q < 12; ++q) {
-        r.final_states[q] = final_started ? hull(r.final_states[q], fin[q]) : fin[q];
-      }
-      final_started = true;
-      r.pieces.push_back(piece);
     }
     todo = std::move(next);
   }

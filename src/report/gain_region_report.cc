@@ -160,33 +160,6 @@ std::string reference_name(const GainRegionResult& result, std::size_t ci) {
 
 }  // namespace
 
-std::string base64_encode(const std::string& bytes) {
-  static const char* const kAlphabet =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const std::uint32_t v = (std::uint32_t(std::uint8_t(bytes[i])) << 16) |
-                            (std::uint32_t(std::uint8_t(bytes[i + 1])) << 8) |
-                            std::uint32_t(std::uint8_t(bytes[i + 2]));
-    out += kAlphabet[(v >> 18) & 63];
-    out += kAlphabet[(v >> 12) & 63];
-    out += kAlphabet[(v >> 6) & 63];
-    out += kAlphabet[v & 63];
-  }
-  const std::size_t rest = bytes.size() - i;
-  if (rest > 0) {
-    std::uint32_t v = std::uint32_t(std::uint8_t(bytes[i])) << 16;
-    if (rest == 2) v |= std::uint32_t(std::uint8_t(bytes[i + 1])) << 8;
-    out += kAlphabet[(v >> 18) & 63];
-    out += kAlphabet[(v >> 12) & 63];
-    out += rest == 2 ? kAlphabet[(v >> 6) & 63] : '=';
-    out += '=';
-  }
-  return out;
-}
-
 std::string gain_region_config_hash(const GainRegionOptions& o) {
   Json c;
   c["conditions"] = o.conditions;
@@ -486,11 +459,7 @@ void write_gain_region_report(const GainRegionResult& result, const GainRegionRe
     if (ctx.render_maps) {
       const PlotResult p = render_map(result, ci, png, dir);
       if (p.rendered) {
-        std::ifstream in(png, std::ios::binary);
-        std::ostringstream bytes;
-        bytes << in.rdbuf();
-        h << "<img alt=\"region map of " << html_escape(r.condition)
-          << "\" src=\"data:image/png;base64," << base64_encode(bytes.str()) << "\">\n";
+        h << html_png(png, "region map of " + r.condition);
       } else {
         h << "<p>map not rendered: " << html_escape(p.message) << "</p>\n";
       }

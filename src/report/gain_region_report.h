@@ -58,7 +58,4 @@ void write_gain_region_report(const GainRegionResult& result,
 std::string gain_region_map_script(const GainRegionResult& result, std::size_t ci,
                                    const std::string& data_file);
 
-/// RFC 4648 base64 of `bytes`.
-std::string base64_encode(const std::string& bytes);
-
 }  // namespace qc

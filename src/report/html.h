@@ -9,6 +9,9 @@
 
 namespace qc {
 
+/// RFC 4648 base64 of `bytes`.
+std::string base64_encode(const std::string& bytes);
+
 /// `s` with &, <, > and " replaced by their entities.
 std::string html_escape(const std::string& s);
 

@@ -42,6 +42,8 @@ TEST_F(ReachCliTest, BadInputExitsTwoAndWritesNothing) {
            {"reach --system arch-quad --delta -1 --out r", "--delta = -1"},
            {"reach --system arch-quad --step 0 --out r", "--step = 0"},
            {"reach --system arch-quad --max-pieces 0 --out r", "--max-pieces = 0"},
+           {"reach --system arch-quad --max-pieces 70000 --out r", "--max-pieces = 70000"},
+           {"reach --system arch-quad --step 1e-5 --out r", "--step = 1e-05"},
            {"reach --system arch-quad --seed -1 --out r", "--seed"},
            {"reach --system arch-quad --out ''", "--out = ''"},
            {"reach --out r", "--system"},

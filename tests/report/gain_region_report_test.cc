@@ -42,14 +42,6 @@ class GainRegionReportTest : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST(Base64Test, EncodesTheRfc4648TestVectors) {
-  EXPECT_EQ(base64_encode(""), "");
-  EXPECT_EQ(base64_encode("f"), "Zg==");
-  EXPECT_EQ(base64_encode("fo"), "Zm8=");
-  EXPECT_EQ(base64_encode("foo"), "Zm9v");
-  EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
-}
-
 TEST_F(GainRegionReportTest, RegionJsonHasFractionsSummingToOneAndThePapersPoint) {
   const GainRegionResult r = small_run();
   write_gain_region_report(
