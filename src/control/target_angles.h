@@ -17,6 +17,8 @@
 #include <cmath>
 #include <string>
 
+#include "core/sincos.h"
+
 namespace qc {
 
 /// Which form of (12) to use.
@@ -41,16 +43,17 @@ TargetAttitude<S> target_attitude(const S& tau1, const S& tau2, const S& tau3, c
   using std::atan;
   using std::atan2;
   using std::cos;
-  using std::sin;
   using std::sqrt;
   TargetAttitude<S> out;
   const S vertical = tau3 + gravity_m_s2;
   out.thrust_accel = sqrt(tau1 * tau1 + tau2 * tau2 + vertical * vertical);
-  const S sy = sin(yaw_rad), cy = cos(yaw_rad);
+  const SinCosOf<S> yaw = sin_cos_of(yaw_rad);
+  const S &sy = yaw.sin, &cy = yaw.cos;
   out.roll_rad = asin((tau1 * sy - tau2 * cy) / out.thrust_accel);  // (11)
   const S horizontal = tau1 * cy + tau2 * sy;
   if (form == TargetAngleForm::kPrinted) {
-    out.pitch_rad = atan(horizontal / (out.thrust_accel * cos(out.roll_rad)));  // (12) printed
+    out.pitch_rad =
+        atan(horizontal / (out.thrust_accel * sin_cos_of(out.roll_rad).cos));  // (12) printed
   } else {
     out.pitch_rad = atan2(horizontal, vertical);  // exact inverse of (1)-(3)
   }

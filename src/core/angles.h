@@ -10,6 +10,9 @@ namespace qc {
 
 /// Wraps an angle to (-pi, pi]. [rad]
 inline double wrap_to_pi(double angle_rad) {
+  // Inside (-π, π] remainder(a, 2π) is a itself (|a| <= 2π/2, and a tie rounds to the even
+  // quotient 0), so the common case skips the call with the same result.
+  if (angle_rad > -kPi && angle_rad <= kPi) return angle_rad;
   double a = std::remainder(angle_rad, 2.0 * kPi);  // in [-pi, pi]
   if (a <= -kPi) a += 2.0 * kPi;
   return a;

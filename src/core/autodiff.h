@@ -21,6 +21,7 @@
 
 #include "core/error.h"
 #include "core/scalar.h"
+#include "core/sincos.h"
 
 // For AutoDiffN: atan and log1p are added in Eigen's namespace so that argument-dependent lookup
 // finds them from the templated equations; only code that includes this header sees them.
@@ -155,8 +156,15 @@ class AutoDiff {
     const double r = std::sqrt(x.v_);
     return {r, scaled(x.d_, 0.5 / r)};
   }
-  friend AutoDiff sin(const AutoDiff& x) { return {std::sin(x.v_), scaled(x.d_, std::cos(x.v_))}; }
-  friend AutoDiff cos(const AutoDiff& x) { return {std::cos(x.v_), scaled(x.d_, -std::sin(x.v_))}; }
+  // sin and cos take qc::sin_cos's values, those of the same equation on `double`.
+  friend AutoDiff sin(const AutoDiff& x) {
+    const SinCosValue v = sin_cos(x.v_);
+    return {v.sin, scaled(x.d_, v.cos)};
+  }
+  friend AutoDiff cos(const AutoDiff& x) {
+    const SinCosValue v = sin_cos(x.v_);
+    return {v.cos, scaled(x.d_, -v.sin)};
+  }
   friend AutoDiff tan(const AutoDiff& x) {
     const double c = std::cos(x.v_);
     return {std::tan(x.v_), scaled(x.d_, 1.0 / (c * c))};

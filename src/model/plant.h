@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 
+#include "core/sincos.h"
 #include "model/rotors.h"
 #include "model/vehicle.h"
 
@@ -69,23 +70,19 @@ std::array<S, 3> thrust_acceleration_from_trig(const S& sphi, const S& cphi, con
 /// of the position laws when the attitude is the target one (the round trip of (11)-(12)).
 template <class S>
 std::array<S, 3> thrust_acceleration(const S& roll, const S& pitch, const S& yaw, const S& u1) {
-  using std::cos;
-  using std::sin;
-  return thrust_acceleration_from_trig(S(sin(roll)), S(cos(roll)), S(sin(pitch)), S(cos(pitch)),
-                                       S(sin(yaw)), S(cos(yaw)), u1);
+  const SinCosOf<S> r = sin_cos_of(roll), p = sin_cos_of(pitch), y = sin_cos_of(yaw);
+  return thrust_acceleration_from_trig(r.sin, r.cos, p.sin, p.cos, y.sin, y.cos, u1);
 }
 
 /// Right-hand side of (1)-(6): writes dx/dt of state `s` under input `in` into `ds`.
 template <class S>
 void plant_rhs(const VehicleParams& p, const PlantState<S>& s, const PlantInput<S>& in,
                PlantState<S>& ds) {
-  using std::cos;
-  using std::sin;
   const S& phi = s[kPhi];
   const S& theta = s[kTheta];
   const S& psi = s[kPsi];
-  const S sphi = sin(phi), cphi = cos(phi), sth = sin(theta), cth = cos(theta);
-  const S spsi = sin(psi), cpsi = cos(psi);
+  const SinCosOf<S> a = sin_cos_of(phi), b = sin_cos_of(theta), c = sin_cos_of(psi);
+  const S &sphi = a.sin, &cphi = a.cos, &sth = b.sin, &cth = b.cos, &spsi = c.sin, &cpsi = c.cos;
   const S u1 = in.wrench.thrust_N / p.mass_kg;
   const double ix = p.inertia_kg_m2[0], iy = p.inertia_kg_m2[1], iz = p.inertia_kg_m2[2];
   const double ir = p.rotor_inertia_kg_m2;

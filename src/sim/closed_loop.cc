@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/format.h"
 #include "core/interrupt.h"
+#include "core/sincos.h"
 #include "model/plant.h"
 #include "sim/closed_loop_stepper.h"
 #include "sim/integrator.h"
@@ -31,8 +32,9 @@ class MetricsAccumulator {
   MetricsAccumulator(double sample_period_s, double gravity_m_s2)
       : period_s_(sample_period_s), gravity_m_s2_(gravity_m_s2) {}
 
-  /// One sample; `accel_m_s2` is the plant's translational acceleration at the sample.
-  void add(const SampleRecord& r, const std::array<double, 3>& accel_m_s2) {
+  /// One sample; `accel_m_s2` is the plant's translational acceleration at the sample and
+  /// `cos_tilt` = cos φ cos θ of its state (sample_cos_tilt).
+  void add(const SampleRecord& r, const std::array<double, 3>& accel_m_s2, double cos_tilt) {
     auto& m = metrics_;
     ++m.samples;
     double e2 = 0.0;
@@ -70,9 +72,9 @@ class MetricsAccumulator {
       ++n_after_10_;
     }
     // Tilt = acos(cosφ cosθ) is monotone in cosφ cosθ: track the minimum cosine, convert once.
-    min_cos_tilt_ = std::fmin(min_cos_tilt_, std::cos(r.state[kPhi]) * std::cos(r.state[kTheta]));
-    min_cos_target_tilt_ = std::fmin(
-        min_cos_target_tilt_, std::cos(r.target_angle_rad[0]) * std::cos(r.target_angle_rad[1]));
+    min_cos_tilt_ = std::fmin(min_cos_tilt_, cos_tilt);
+    min_cos_target_tilt_ = std::fmin(min_cos_target_tilt_, sin_cos(r.target_angle_rad[0]).cos *
+                                                               sin_cos(r.target_angle_rad[1]).cos);
     if (r.saturated) ++saturated_;
     for (int i = 0; i < 3; ++i) {
       m.max_abs_f[i] = std::fmax(m.max_abs_f[i], std::abs(r.f_true[i]));
@@ -122,9 +124,15 @@ class MetricsAccumulator {
 
 namespace {
 
+/// cos φ cos θ of the state of sample `r` (the tilt's cosine), with the plant's sin_cos.
+double sample_cos_tilt(const SampleRecord& r) {
+  return sin_cos(r.state[kPhi]).cos * sin_cos(r.state[kTheta]).cos;
+}
+
 /// True (and `d` filled) when sample `r` leaves the bounds; nothing is built on the fast path.
+/// `cos_tilt` is sample_cos_tilt(r).
 bool diverges(const DivergenceBounds& b, double cos_max_tilt, const SampleRecord& r, bool observer,
-              Divergence& d) {
+              double cos_tilt, Divergence& d) {
   const auto exceeds = [&d](const char* cause, int axis, double value, double bound,
                             const std::string& what, const char* unit, const char* key) {
     d.cause = cause;
@@ -162,7 +170,7 @@ bool diverges(const DivergenceBounds& b, double cos_max_tilt, const SampleRecord
     }
   }
   // tilt > bound  <=>  cosφ cosθ < cos(bound), for bounds in (0, 180] deg.
-  if (std::cos(x[kPhi]) * std::cos(x[kTheta]) < cos_max_tilt) {
+  if (cos_tilt < cos_max_tilt) {
     exceeds("tilt", -1, tilt_rad(x[kPhi], x[kTheta]) * kRadToDeg, b.max_tilt_deg, "tilt", "deg",
             "max_tilt_deg");
     return true;
@@ -275,12 +283,12 @@ void ClosedLoopSetup::validate() const {
 }
 
 double tilt_rad(double roll, double pitch) {
-  return std::acos(std::clamp(std::cos(roll) * std::cos(pitch), -1.0, 1.0));
+  return std::acos(std::clamp(sin_cos(roll).cos * sin_cos(pitch).cos, -1.0, 1.0));
 }
 
 Divergence check_divergence(const DivergenceBounds& b, const SampleRecord& r, bool observer) {
   Divergence d;
-  diverges(b, std::cos(b.max_tilt_deg / kRadToDeg), r, observer, d);
+  diverges(b, std::cos(b.max_tilt_deg / kRadToDeg), r, observer, sample_cos_tilt(r), d);
   return d;
 }
 
@@ -382,12 +390,13 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
 
     // Divergence: the plant state at the sample, then the observer state z[k] and command
     // u[k] the controller used (the first cause stops the run; the sample is logged).
-    if (Divergence d; diverges(scenario.bounds, cos_max_tilt, r, has_observer, d)) {
+    const double cos_tilt = sample_cos_tilt(r);
+    if (Divergence d; diverges(scenario.bounds, cos_max_tilt, r, has_observer, cos_tilt, d)) {
       stop(r, k, std::move(d), options.keep_log);
       break;
     }
     const PlantState<double>& dx = sample.state_rate;
-    metrics.add(r, {dx[kVx], dx[kVy], dx[kVz]});
+    metrics.add(r, {dx[kVx], dx[kVy], dx[kVz]}, cos_tilt);
     if (options.observer) options.observer(r);
     if (options.keep_log && k % scenario.output.decimation == 0) result.log.push_back(r);
     if (options.progress && k % progress_every == 0)

@@ -5,6 +5,7 @@
 
 #include "core/angles.h"
 #include "core/error.h"
+#include "core/sincos.h"
 
 namespace qc {
 
@@ -50,7 +51,8 @@ void ReferenceGenerator::reset() {
 FlightReference ReferenceGenerator::at(double t_s) {
   const auto& p = params_;
   const double w = p.angular_rate_rad_s;
-  const double s = std::sin(w * t_s), c = std::cos(w * t_s);
+  const SinCosValue phase = sin_cos(w * t_s);
+  const double s = phase.sin, c = phase.cos;
   FlightReference r;
   r.position_m = {p.x_center_m + p.x_amplitude_m * s, p.y_center_m + p.y_amplitude_m * c, p.z_m};
   r.velocity_m_s = {p.x_amplitude_m * w * c, -p.y_amplitude_m * w * s, 0.0};
