@@ -2,11 +2,11 @@
 /// @file
 /// `quadcert falsify --system NAME [--axis A] --objective NAME --class NAME [--set KEY=VALUE]...
 /// [--method NAME|all] [--budget N] [--seed S] [--scenario NAME|FILE] [--problem FILE]
-/// [--out DIR] [--no-plots]`: the worst-case search of falsify/search.h. Writes DIR/falsify.json,
-/// DIR/disturbance.csv, DIR/response.csv, DIR/history.csv and PNGs (report/falsify_report.h).
-/// Exit status 0 when no counterexample was found, 1 when one was (a finding), 2 for bad input
-/// (nothing written), 3 when no method produced a value (no verdict then), 130 / 143 when
-/// stopped by SIGINT / SIGTERM.
+/// [--threads N] [--out DIR] [--no-plots]`: the worst-case search of falsify/search.h. Writes
+/// DIR/falsify.json, DIR/disturbance.csv, DIR/response.csv, DIR/history.csv and PNGs
+/// (report/falsify_report.h). Exit status 0 when no counterexample was found, 1 when one was (a
+/// finding), 2 for bad input (nothing written), 3 when no method produced a value (no verdict
+/// then), 130 / 143 when stopped by SIGINT / SIGTERM.
 
 #include <cmath>
 #include <iostream>
@@ -32,6 +32,7 @@ struct FalsifyArgs {
   std::string out = "out/falsify";
   long budget = 0;
   std::string seed = "1";
+  std::string threads = "0";  ///< --threads, parsed by parse_threads
   bool no_plots = false;
 };
 
@@ -70,6 +71,8 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
   if (spec.method.empty()) spec.method = "all";
   const FalsifyProblem problem = build_falsify_problem(spec);
   SearchOptions options;
+  // The thread count changes no result (falsify/search.h): it is not part of the replay.
+  options.threads = parse_threads(a.threads);
   if (spec.budget) options.budget = *spec.budget;
   if (spec.seed) options.seed = *spec.seed;
   std::vector<FalsifyMethod> methods;
@@ -144,7 +147,8 @@ void register_falsify(CLI::App& app, int& exit_code) {
                   "piecewise-constant | piecewise-linear | sinusoids");
   sub->add_option("--set", args->sets,
                   "KEY=VALUE: a class bound or set-up value (repeatable); closed-loop also "
-                  "channels=force.x,torque.roll, 'spec=METRIC<=BOUND', search.NAME=LO,HI");
+                  "channels=force.x,torque.roll, 'spec=METRIC<=BOUND' or 'spec=STL formula', "
+                  "search.NAME=LO,HI");
   sub->add_option(
       "--method", args->spec.method,
       "random | isres | crs2 | direct-l | mlsl | multistart | ipopt | all (default all)");
@@ -161,6 +165,7 @@ void register_falsify(CLI::App& app, int& exit_code) {
                   "output folder (created; checked before the search; the files an earlier "
                   "quadcert run wrote there, listed in DIR/.quadcert-manifest, are removed first)")
       ->capture_default_str();
+  add_threads_option(sub, args->threads);
   sub->add_flag("--no-plots", args->no_plots, "skip the gnuplot PNGs");
   sub->callback([args, sub, &exit_code] { exit_code = run_falsify_command(*args, *sub); });
 }

@@ -2,17 +2,22 @@
 #include "falsify/closed_loop.h"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <functional>
 
 #include "core/error.h"
 #include "core/format.h"
+#include "model/plant.h"
 #include "sim/run_metrics.h"
 
 namespace qc {
 
 namespace {
+
+/// A formula's horizon may exceed duration_s by this share of a sample (rounding).
+constexpr double kSampleSlack = 1e-6;
 
 const char* const kChannelNames[kClosedLoopChannels] = {
     "force.x", "force.y", "force.z", "torque.roll", "torque.pitch", "torque.yaw"};
@@ -98,7 +103,157 @@ double parse_finite(const std::string& text, const std::string& key, const std::
   return v;
 }
 
+using SignalFn = std::function<double(const SampleRecord&)>;
+
+/// The STL signals: trajectory.csv's columns (report/trajectory_csv.cc, same order, names and
+/// values) but t_s, then the derived ones.
+const std::vector<std::pair<std::string, SignalFn>>& signal_table() {
+  static const std::vector<std::pair<std::string, SignalFn>> t = [] {
+    std::vector<std::pair<std::string, SignalFn>> c;
+    const char* const pos[3] = {"x_m", "y_m", "z_m"};
+    const char* const vel[3] = {"vx_m_s", "vy_m_s", "vz_m_s"};
+    const char* const ax[3] = {"roll", "pitch", "yaw"};
+    for (int i = 0; i < 3; ++i)
+      c.push_back({pos[i], [i](const SampleRecord& r) { return r.state[std::size_t(kX + i)]; }});
+    for (int i = 0; i < 3; ++i)
+      c.push_back({vel[i], [i](const SampleRecord& r) { return r.state[std::size_t(kVx + i)]; }});
+    for (int i = 0; i < 3; ++i)
+      c.push_back({std::string(ax[i]) + "_rad",
+                   [i](const SampleRecord& r) { return r.state[std::size_t(kPhi + i)]; }});
+    for (int i = 0; i < 3; ++i)
+      c.push_back({std::string(ax[i]) + "_rate_rad_s",
+                   [i](const SampleRecord& r) { return r.state[std::size_t(kPhiDot + i)]; }});
+    const char* const pos_ref[3] = {"x_ref_m", "y_ref_m", "z_ref_m"};
+    const char* const vel_ref[3] = {"vx_ref_m_s", "vy_ref_m_s", "vz_ref_m_s"};
+    const char* const acc_ref[3] = {"ax_ref_m_s2", "ay_ref_m_s2", "az_ref_m_s2"};
+    const char* const err[3] = {"x_err_m", "y_err_m", "z_err_m"};
+    for (std::size_t i = 0; i < 3; ++i)
+      c.push_back({pos_ref[i], [i](const SampleRecord& r) { return r.ref_position_m[i]; }});
+    for (std::size_t i = 0; i < 3; ++i)
+      c.push_back({vel_ref[i], [i](const SampleRecord& r) { return r.ref_velocity_m_s[i]; }});
+    for (std::size_t i = 0; i < 3; ++i)
+      c.push_back({acc_ref[i], [i](const SampleRecord& r) { return r.ref_accel_m_s2[i]; }});
+    for (std::size_t i = 0; i < 3; ++i) {
+      c.push_back({err[i], [i](const SampleRecord& r) {
+                     return r.state[std::size_t(kX) + i] - r.ref_position_m[i];
+                   }});
+    }
+    const auto err_norm = [](const SampleRecord& r, std::size_t axes) {
+      double e2 = 0.0;
+      for (std::size_t i = 0; i < axes; ++i) {
+        const double e = r.state[std::size_t(kX) + i] - r.ref_position_m[i];
+        e2 += e * e;
+      }
+      return std::sqrt(e2);
+    };
+    c.push_back({"position_error_m", [err_norm](const SampleRecord& r) { return err_norm(r, 3); }});
+    for (std::size_t i = 0; i < 3; ++i) {
+      c.push_back({"tau" + std::to_string(i + 1) + "_m_s2",
+                   [i](const SampleRecord& r) { return r.virtual_accel[i]; }});
+    }
+    c.push_back({"thrust_cmd_N", [](const SampleRecord& r) { return r.thrust_cmd_N; }});
+    c.push_back({"thrust_applied_N", [](const SampleRecord& r) { return r.thrust_applied_N; }});
+    for (std::size_t i = 0; i < 3; ++i) {
+      c.push_back({std::string(ax[i]) + "_target_rad",
+                   [i](const SampleRecord& r) { return r.target_angle_rad[i]; }});
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      const std::string a = ax[i];
+      c.push_back(
+          {a + "_rate_ref_rad_s", [i](const SampleRecord& r) { return r.rate_ref_rad_s[i]; }});
+      c.push_back({a + "_z1", [i](const SampleRecord& r) { return r.z1[i]; }});
+      c.push_back({a + "_z2", [i](const SampleRecord& r) { return r.z2[i]; }});
+      c.push_back({a + "_f_true", [i](const SampleRecord& r) { return r.f_true[i]; }});
+      c.push_back(
+          {a + "_torque_cmd_Nm", [i](const SampleRecord& r) { return r.torque_cmd_Nm[i]; }});
+      c.push_back({a + "_torque_applied_Nm",
+                   [i](const SampleRecord& r) { return r.torque_applied_Nm[i]; }});
+    }
+    for (std::size_t i = 0; i < 4; ++i) {
+      c.push_back({"rotor" + std::to_string(i + 1) + "_rad_s",
+                   [i](const SampleRecord& r) { return r.rotor_speed_rad_s[i]; }});
+    }
+    c.push_back({"saturated", [](const SampleRecord& r) { return r.saturated ? 1.0 : 0.0; }});
+    const char* const force[3] = {"ext_fx_N", "ext_fy_N", "ext_fz_N"};
+    for (std::size_t i = 0; i < 3; ++i)
+      c.push_back({force[i], [i](const SampleRecord& r) { return r.ext_force_N[i]; }});
+    for (std::size_t i = 0; i < 3; ++i) {
+      c.push_back({"ext_" + std::string(ax[i]) + "_torque_Nm",
+                   [i](const SampleRecord& r) { return r.ext_torque_Nm[i]; }});
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      c.push_back({std::string(ax[i]) + "_meas_rad",
+                   [i](const SampleRecord& r) { return r.measured_angle_rad[i]; }});
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      c.push_back({std::string(ax[i]) + "_rate_meas_rad_s",
+                   [i](const SampleRecord& r) { return r.measured_rate_rad_s[i]; }});
+    }
+    // Derived signals.
+    constexpr double kDegPerRad = 180.0 / kPi;
+    c.push_back({"tilt_rad", [](const SampleRecord& r) {
+                   return tilt_rad(r.state[std::size_t(kPhi)], r.state[std::size_t(kTheta)]);
+                 }});
+    c.push_back({"tilt_deg", [kDegPerRad](const SampleRecord& r) {
+                   return tilt_rad(r.state[std::size_t(kPhi)], r.state[std::size_t(kTheta)]) *
+                          kDegPerRad;
+                 }});
+    c.push_back(
+        {"horizontal_error_m", [err_norm](const SampleRecord& r) { return err_norm(r, 2); }});
+    c.push_back({"rotor_speed_min_rad_s", [](const SampleRecord& r) {
+                   return *std::min_element(r.rotor_speed_rad_s.begin(), r.rotor_speed_rad_s.end());
+                 }});
+    c.push_back({"rotor_speed_max_rad_s", [](const SampleRecord& r) {
+                   return *std::max_element(r.rotor_speed_rad_s.begin(), r.rotor_speed_rad_s.end());
+                 }});
+    return c;
+  }();
+  return t;
+}
+
+/// Whether `text` has the threshold form NAME<=REST / NAME>=REST with NAME a word that is
+/// no STL signal (so that every spec the threshold form read before is still read by it).
+bool is_threshold_form(const std::string& text) {
+  auto rel = text.find("<=");
+  if (rel == std::string::npos) rel = text.find(">=");
+  if (rel == std::string::npos || rel == 0) return false;
+  const std::string name = text.substr(0, rel);
+  for (char ch : name) {
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.')) return false;
+  }
+  const auto& names = stl_signal_names();
+  return std::find(names.begin(), names.end(), name) == names.end();
+}
+
 }  // namespace
+
+const std::vector<std::string>& stl_signal_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& [name, fn] : signal_table()) out.push_back(name);
+    return out;
+  }();
+  return names;
+}
+
+std::function<double(const SampleRecord&)> stl_signal(const std::string& name) {
+  for (const auto& [n, fn] : signal_table())
+    if (n == name) return fn;
+  throw InvalidInput("signal = " + name + ": not an STL signal (see stl_signal_names())");
+}
+
+void set_closed_loop_spec(ClosedLoopFalsifySetup& s, const std::string& text) {
+  if (is_threshold_form(text)) {
+    s.spec = parse_threshold_spec(text);
+    s.requirement.reset();
+    return;
+  }
+  s.requirement = parse_stl(text, stl_signal_names());
+}
+
+std::string ClosedLoopFalsifySetup::spec_text() const {
+  return requirement ? requirement->text : spec.text();
+}
 
 const char* closed_loop_channel_name(int channel) { return kChannelNames[channel]; }
 
@@ -199,6 +354,22 @@ SearchVariable parse_search_variable(const std::string& name, const std::string&
 
 void ClosedLoopFalsifySetup::validate() const {
   scenario.validate();
+  if (requirement) {
+    // A sample's worth of slack: the last sample is at duration_s up to rounding.
+    const double T = scenario.sample_period_s;
+    const double horizon = requirement->horizon_s();
+    // The trace holds the controller samples t_k = kT, k = 0 .. N - 1 (N = duration_s / T).
+    const double last_sample_s = double(sample_count(scenario) - 1) * T;
+    if (horizon > last_sample_s + kSampleSlack * T) {
+      throw InvalidInput(
+          "spec = " + requirement->text + ": the formula reads " + format_number(horizon) +
+          " s of trace (its horizon) but the trace's last sample is at t = " +
+          format_number(last_sample_s) + " s (duration_s = " + format_number(scenario.duration_s) +
+          " s less one sample period; " + "allowed: horizon <= " + format_number(last_sample_s) +
+          " s; raise horizon_s or shorten the intervals)");
+    }
+    requirement->check_sampling(T);
+  }
   if (channels.empty() && variables.empty()) {
     throw InvalidInput(
         "channels = none: nothing to search (select a channel or a search.* variable)");
@@ -280,8 +451,25 @@ ClosedLoopFalsifyRun run_closed_loop(const ClosedLoopFalsifySetup& s, const Dist
   SimulationOptions o;
   o.keep_log = keep_log;
   o.added_disturbance = &run.series;
+  std::vector<SignalFn> fns;  // the requirement's signals, read at every sample
+  if (s.requirement) {
+    for (const auto& name : s.requirement->signals) fns.push_back(stl_signal(name));
+    run.trace.sample_period_s = T;
+    run.trace.columns.assign(fns.size(), {});
+    for (auto& col : run.trace.columns) col.reserve(std::size_t(samples) + 1);
+    o.observer = [&run, &fns](const SampleRecord& r) {
+      for (std::size_t i = 0; i < fns.size(); ++i) run.trace.columns[i].push_back(fns[i](r));
+    };
+  }
   run.result = simulate(run.scenario, o);
   return run;
+}
+
+double requirement_robustness(const ClosedLoopFalsifySetup& s, const ClosedLoopFalsifyRun& run) {
+  if (!s.requirement) return s.spec.robustness(spec_metric(s.spec, run.result));
+  if (run.trace.columns.empty() || run.trace.columns[0].empty())
+    return std::numeric_limits<double>::quiet_NaN();
+  return stl_robustness(*s.requirement, run.trace);
 }
 
 double spec_metric(const ThresholdSpec& spec, const SimulationResult& result) {

@@ -25,12 +25,25 @@
 /// spec. The search maximises -ρ, so the objective's value is -ρ and a value > 0 is a
 /// counterexample. A run that diverges (sim/closed_loop.h Divergence) violates every spec: its
 /// value is kDivergedSpecValue.
+///
+/// Or a requirement in signal temporal logic (falsify/stl.h), for example
+/// "G[3,20] (position_error_m <= 0.05)": `spec` text that is not METRIC<=BOUND / METRIC>=BOUND
+/// with METRIC a name that is no STL signal is read as a formula over stl_signal_names()
+/// (every column of trajectory.csv but t_s, and derived ones). Its signals are sampled at
+/// every controller sample t_k = kT the simulation's metrics cover (SimulationOptions::observer:
+/// k = 0 .. N - 1 with N = duration_s / T, the instants at which the controller acts;
+/// trajectory.csv keeps every output.decimation-th of them), ρ is the formula's robustness at
+/// t = 0, and the formula's horizon must be at most the last sample's time (N - 1)·T, so that
+/// no window is cut by the trace end (G[0,20] needs horizon_s > 20, for example 20.01). The objective is -ρ as for the threshold form.
 
+#include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "falsify/disturbance_class.h"
+#include "falsify/stl.h"
 #include "sim/closed_loop.h"
 
 namespace qc {
@@ -63,6 +76,15 @@ ThresholdSpec parse_threshold_spec(const std::string& text);
 /// The metric names a spec accepts (run_metrics then axis_run_metrics order).
 std::vector<std::string> spec_metric_names();
 
+/// The signals an STL requirement may read: every column of trajectory.csv (report/
+/// trajectory_csv.h) but t_s, with the same names and values, then the derived tilt_rad and
+/// tilt_deg (the angle between body z and earth z), horizontal_error_m (the norm of x_err_m,
+/// y_err_m), rotor_speed_min_rad_s and rotor_speed_max_rad_s.
+const std::vector<std::string>& stl_signal_names();
+/// How to read signal `name` (one of stl_signal_names()) from a record. Throws InvalidInput
+/// for an unknown name.
+std::function<double(const SampleRecord&)> stl_signal(const std::string& name);
+
 /// A scenario parameter searched over [lo, hi].
 struct SearchVariable {
   std::string name;  ///< one of search_variable_names()
@@ -83,10 +105,20 @@ struct ClosedLoopFalsifySetup {
   std::vector<int> channels{0};  ///< default force.x
   std::vector<SearchVariable> variables{};
   ThresholdSpec spec{};
+  /// An STL requirement; when set it replaces `spec` (the threshold form).
+  std::optional<StlFormula> requirement{};
+  /// The requirement as given: the formula's text, or spec.text().
+  std::string spec_text() const;
   /// Throws InvalidInput for a bad scenario, an empty selection (no channel and no variable),
-  /// or a variable given twice.
+  /// a variable given twice, or a formula whose horizon exceeds duration_s or one of whose
+  /// intervals holds no sample instant.
   void validate() const;
 };
+
+/// Reads the `spec` setting into `s`: "METRIC<=BOUND" / "METRIC>=BOUND" (METRIC not an STL
+/// signal) as the threshold form, byte for byte as before, anything else as an STL formula.
+/// Throws InvalidInput "spec = TEXT: ..." (a formula's errors name the column).
+void set_closed_loop_spec(ClosedLoopFalsifySetup& s, const std::string& text);
 
 /// The run a parameter vector makes: the effective scenario (variables applied), the added
 /// series, and the simulation. `p` = one class block per channel, then one entry per variable.
@@ -94,6 +126,7 @@ struct ClosedLoopFalsifyRun {
   ClosedLoopSetup scenario;
   DisturbanceSeries series;
   SimulationResult result;
+  StlTrace trace;  ///< the requirement's signals at every sample (empty without a requirement)
 };
 /// Simulates the set-up at `p`. Throws InvalidInput if `p` is outside the box.
 ClosedLoopFalsifyRun run_closed_loop(const ClosedLoopFalsifySetup& s, const DisturbanceClass& c,
@@ -101,6 +134,9 @@ ClosedLoopFalsifyRun run_closed_loop(const ClosedLoopFalsifySetup& s, const Dist
 
 /// The spec's metric from a run (NaN if not defined).
 double spec_metric(const ThresholdSpec& spec, const SimulationResult& result);
+/// ρ of the set-up's requirement on a run (the STL robustness, or the threshold form's);
+/// NaN when not defined.
+double requirement_robustness(const ClosedLoopFalsifySetup& s, const ClosedLoopFalsifyRun& run);
 
 /// Bounds and names of the parameter vector.
 std::vector<double> closed_loop_lower(const ClosedLoopFalsifySetup& s, const DisturbanceClass& c);

@@ -242,7 +242,8 @@ std::string FalsifyProblem::claim() const {
     case FalsifyObjective::kZetaPeak:
       return "no sample reaches |zeta| > zeta0* (the V3' check is vacuous)";
     case FalsifyObjective::kSpec:
-      return "spec " + closed.spec.text() + " on scenario " + closed.scenario_name +
+      return std::string(closed.requirement ? "requirement " : "spec ") + closed.spec_text() +
+             " on scenario " + closed.scenario_name +
              " (value = -robustness; above 0: the run violates the spec)";
   }
   return "";
@@ -269,13 +270,13 @@ namespace {
 
 Evaluation evaluate_closed_loop(const FalsifyProblem& pr, const std::vector<double>& p) {
   const ClosedLoopFalsifyRun run = run_closed_loop(pr.closed, pr.disturbance, p, false);
-  const double metric = spec_metric(pr.closed.spec, run.result);
-  const double rho = pr.closed.spec.robustness(metric);
+  const double rho = requirement_robustness(pr.closed, run);
   Evaluation ev;
   ev.value = run.result.diverged ? kDivergedSpecValue : -rho;
   ev.finite = run.result.diverged || std::isfinite(rho);
   ev.peak_time_s = run.result.simulated_s;
-  ev.extras.push_back({"metric_value", metric});
+  if (!pr.closed.requirement)
+    ev.extras.push_back({"metric_value", spec_metric(pr.closed.spec, run.result)});
   ev.extras.push_back({"robustness", run.result.diverged ? -kDivergedSpecValue : rho});
   ev.extras.push_back({"diverged", run.result.diverged ? 1.0 : 0.0});
   ev.extras.push_back({"diverged_at_s", run.result.diverged_at_s});

@@ -13,6 +13,7 @@
 #include "core/format.h"
 #include "core/interrupt.h"
 #include "core/parallel.h"
+#include "falsify/cmaes.h"
 #include "falsify/transcription.h"
 
 namespace qc {
@@ -37,9 +38,13 @@ struct Recorder {
   std::string evaluation_error;          ///< an exception an evaluation threw inside NLopt
   std::vector<double>* trace = nullptr;  ///< optional: every evaluation's value, in order
   int interrupt_signal = 0;  ///< a signal that stopped an evaluation inside NLopt (0: none)
+  /// Stop at the first value above this (stop_at_counterexample; +infinity: never).
+  double stop_above = std::numeric_limits<double>::infinity();
+  bool reached = false;  ///< a value above stop_above was offered
 
   void offer(const std::vector<double>& p, const Evaluation& ev) {
     ++result->evaluations;
+    if (ev.finite && ev.value > stop_above) reached = true;
     if (!ev.finite) {  // an overflow or NaN in the simulation: counted, never a value
       ++result->nonfinite_evaluations;
       return;
@@ -109,7 +114,7 @@ nlopt::algorithm global_algorithm(FalsifyMethod m) {
 double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
   (void)grad;  // derivative-free methods only
   auto* rec = static_cast<Recorder*>(data);
-  if (rec->result->evaluations >= rec->limit) throw nlopt::forced_stop();
+  if (rec->result->evaluations >= rec->limit || rec->reached) throw nlopt::forced_stop();
   try {
     return rec->evaluate_and_offer(std::vector<double>(x, x + n));
   } catch (const Interrupted& e) {
@@ -161,6 +166,7 @@ std::string run_nlopt(nlopt::algorithm algorithm, Recorder& rec, std::vector<dou
       *error = rec.evaluation_error;
       return "NLOPT_FORCED_STOP (an evaluation threw)";
     }
+    if (rec.reached) return "NLOPT_FORCED_STOP (stopped at the first counterexample)";
     return "NLOPT_MAXEVAL_REACHED (forced stop at the budget)";
   } catch (const nlopt::roundoff_limited&) {
     return "NLOPT_ROUNDOFF_LIMITED";
@@ -184,17 +190,25 @@ MethodResult run_random(const FalsifyProblem& pr, const SearchOptions& o) {
   ParallelOptions po;
   po.threads = o.threads;
   po.stop_requested = [] { return interrupt_requested(); };
-  parallel_for(
-      o.budget,
-      [&](long i) {
-        const auto& x = samples[std::size_t(i)];
-        evals[std::size_t(i)] = o.objective ? o.objective(pr, x) : evaluate(pr, x);
-      },
-      po);
-  throw_if_interrupted();  // the pool stopped handing out samples: the result would be partial
   Recorder rec{&pr, &r, o.budget, -std::numeric_limits<double>::infinity(), {}};
-  for (std::size_t i = 0; i < samples.size(); ++i) rec.offer(samples[i], evals[i]);
-  r.optimizer_status = "budget exhausted";
+  if (o.stop_at_counterexample) rec.stop_above = pr.claim_threshold();
+  // Without a stop, one batch of the whole budget; with one, batches of random_batch samples
+  // (drawn above in one sequence, so the samples do not depend on the batch size).
+  const long batch = o.stop_at_counterexample ? o.random_batch : o.budget;
+  for (long first = 0; first < o.budget && !rec.reached; first += batch) {
+    const long count = std::min(batch, o.budget - first);
+    parallel_for(
+        count,
+        [&](long j) {
+          const auto& x = samples[std::size_t(first + j)];
+          evals[std::size_t(first + j)] = o.objective ? o.objective(pr, x) : evaluate(pr, x);
+        },
+        po);
+    throw_if_interrupted();  // the pool stopped handing out samples: the result would be partial
+    for (long i = first; i < first + count && !rec.reached; ++i)
+      rec.offer(samples[std::size_t(i)], evals[std::size_t(i)]);
+  }
+  r.optimizer_status = rec.reached ? "stopped at the first counterexample" : "budget exhausted";
   return r;
 }
 
@@ -205,6 +219,7 @@ MethodResult run_nlopt_method(const FalsifyProblem& pr, FalsifyMethod m, const S
   nlopt::srand(o.seed);  // NLopt's stochastic methods draw from its own (global) seeded RNG
   Recorder rec{&pr, &r, 0, -std::numeric_limits<double>::infinity(), {}};
   rec.objective = &o.objective;
+  if (o.stop_at_counterexample) rec.stop_above = pr.claim_threshold();
   const long polish = std::lround(double(o.budget) * o.polish_fraction);
   const long global = o.budget - polish;
   std::vector<double> x0(lo.size());
@@ -212,7 +227,7 @@ MethodResult run_nlopt_method(const FalsifyProblem& pr, FalsifyMethod m, const S
   std::string error;
   const std::string s1 = run_nlopt(global_algorithm(m), rec, x0, global, lo, hi, &error);
   std::string s2 = "skipped";
-  if (r.produced_value && error.empty()) {
+  if (r.produced_value && error.empty() && !rec.reached) {
     s2 = run_nlopt(nlopt::LN_BOBYQA, rec, r.best_parameters, o.budget - r.evaluations, lo, hi,
                    &error);
   }
@@ -286,6 +301,48 @@ MethodResult run_multistart(const FalsifyProblem& pr, const SearchOptions& o) {
   return r;
 }
 
+/// `cmaes`: CMA-ES (falsify/cmaes.h) minimising -value; each generation evaluated in
+/// parallel, offered in order.
+MethodResult run_cmaes_method(const FalsifyProblem& pr, const SearchOptions& o) {
+  MethodResult r;
+  r.method = FalsifyMethod::kCmaes;
+  const auto lo = pr.lower(), hi = pr.upper();
+  Recorder rec{&pr, &r, o.budget, -std::numeric_limits<double>::infinity(), {}};
+  if (o.stop_at_counterexample) rec.stop_above = pr.claim_threshold();
+  ParallelOptions po;
+  po.threads = o.threads;
+  po.stop_requested = [] { return interrupt_requested(); };
+  const CmaesBatchObjective batch = [&](const std::vector<std::vector<double>>& xs) {
+    std::vector<Evaluation> evals(xs.size());
+    parallel_for(
+        long(xs.size()),
+        [&](long k) {
+          const auto& x = xs[std::size_t(k)];
+          evals[std::size_t(k)] = o.objective ? o.objective(pr, x) : evaluate(pr, x);
+        },
+        po);
+    throw_if_interrupted();
+    std::vector<double> values;
+    for (std::size_t k = 0; k < xs.size() && !rec.reached; ++k) {
+      rec.offer(xs[k], evals[k]);
+      values.push_back(evals[k].finite ? -evals[k].value : kNotAValue);
+    }
+    return values;
+  };
+  CmaesOptions co;
+  co.max_evaluations = o.budget;
+  co.seed = o.seed;
+  co.initial_sigma = o.cmaes_initial_sigma;
+  co.population = o.cmaes_population;
+  const CmaesResult cr = cmaes_minimize(batch, lo, hi, co);
+  r.iterations = cr.generations;
+  r.optimizer_status =
+      (rec.reached ? std::string("stopped at the first counterexample") : cr.stop_reason) +
+      " after " + std::to_string(cr.generations) + " generations, " + std::to_string(cr.restarts) +
+      " restarts";
+  return r;
+}
+
 MethodResult run_ipopt_method(const FalsifyProblem& pr, const SearchOptions& o) {
   MethodResult r;
   r.method = FalsifyMethod::kIpopt;
@@ -330,6 +387,8 @@ const char* to_string(FalsifyMethod m) {
       return "multistart";
     case FalsifyMethod::kIpopt:
       return "ipopt";
+    case FalsifyMethod::kCmaes:
+      return "cmaes";
   }
   return "?";
 }
@@ -337,7 +396,7 @@ const char* to_string(FalsifyMethod m) {
 std::vector<FalsifyMethod> all_falsify_methods() {
   return {FalsifyMethod::kRandom,  FalsifyMethod::kIsres, FalsifyMethod::kCrs2,
           FalsifyMethod::kDirectL, FalsifyMethod::kMlsl,  FalsifyMethod::kMultistart,
-          FalsifyMethod::kIpopt};
+          FalsifyMethod::kIpopt,   FalsifyMethod::kCmaes};
 }
 
 FalsifyMethod parse_falsify_method(const std::string& w) {
@@ -346,7 +405,7 @@ FalsifyMethod parse_falsify_method(const std::string& w) {
   }
   throw InvalidInput("method = " + w +
                      ": unknown method (allowed: random, isres, crs2, direct-l, mlsl, multistart, "
-                     "ipopt, all)");
+                     "ipopt, cmaes, all)");
 }
 
 std::string method_unsupported_reason(FalsifyMethod m, const FalsifyProblem& pr) {
@@ -366,6 +425,12 @@ void SearchOptions::validate() const {
   require(threads >= 0, "threads", threads, ">= 0");
   require(multistart_starts > 0, "multistart_starts", multistart_starts, "> 0");
   require(ipopt_max_iterations > 0, "ipopt_max_iterations", ipopt_max_iterations, "> 0");
+  require(
+      std::isfinite(cmaes_initial_sigma) && cmaes_initial_sigma > 0.0 && cmaes_initial_sigma <= 1.0,
+      "cmaes_initial_sigma", cmaes_initial_sigma, "in (0, 1] (a share of the box's width)");
+  require(cmaes_population == 0 || cmaes_population >= 2, "cmaes_population", cmaes_population,
+          "0 (the default 4 + floor(3 ln n)) or >= 2");
+  require(random_batch > 0, "random_batch", random_batch, "> 0");
 }
 
 MethodResult run_method(const FalsifyProblem& problem, FalsifyMethod method,
@@ -383,6 +448,9 @@ MethodResult run_method(const FalsifyProblem& problem, FalsifyMethod method,
         break;
       case FalsifyMethod::kMultistart:
         r = run_multistart(problem, options);
+        break;
+      case FalsifyMethod::kCmaes:
+        r = run_cmaes_method(problem, options);
         break;
       default:
         r = run_nlopt_method(problem, method, options);

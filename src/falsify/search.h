@@ -17,6 +17,10 @@
 ///               GN_MLSL_LDS draw from NLopt's one global RNG (nlopt::srand), and NLopt calls
 ///               the objective serially, so neither they nor MLSL's local searches run in
 ///               parallel;
+///  - cmaes:     CMA-ES (falsify/cmaes.h, Hansen's 2016 tutorial) on the box normalised to
+///               [0, 1]^n, from a seeded uniform random mean, with restarts until the budget is
+///               spent; each generation is evaluated in parallel (results independent of the
+///               thread count);
 ///  - ipopt:     direct transcription (falsify/transcription.h, multiple shooting over the
 ///               pieces) of error-system / peak-position-error and inner-loop /
 ///               peak-eso-error, m1, zeta-peak, with piecewise-constant or piecewise-linear d;
@@ -37,7 +41,7 @@
 
 namespace qc {
 
-enum class FalsifyMethod { kRandom, kIsres, kCrs2, kDirectL, kMlsl, kMultistart, kIpopt };
+enum class FalsifyMethod { kRandom, kIsres, kCrs2, kDirectL, kMlsl, kMultistart, kIpopt, kCmaes };
 
 const char* to_string(FalsifyMethod m);                    ///< "random", "isres", ...
 FalsifyMethod parse_falsify_method(const std::string& w);  ///< throws InvalidInput
@@ -76,6 +80,13 @@ struct SearchOptions {
   /// multistart: independent LN_BOBYQA searches, the budget split evenly between them.
   long multistart_starts = 8;
   int ipopt_max_iterations = 200;
+  double cmaes_initial_sigma = 0.3;  ///< cmaes: σ0 as a share of the box's width
+  int cmaes_population = 0;          ///< cmaes: λ (0: 4 + ⌊3 ln n⌋)
+  /// Stop a method at its first evaluation above the claim's threshold (random: after the
+  /// batch holding it, counted up to it; multistart and ipopt run to the end). The history
+  /// then shows the simulations needed to falsify. Off by default.
+  bool stop_at_counterexample = false;
+  long random_batch = 64;  ///< random with stop_at_counterexample: samples evaluated at a time
   /// Replaces evaluate() for random, the NLopt methods and multistart when set (must be
   /// deterministic and safe to call from several threads). Ipopt always transcribes and
   /// re-simulates the problem's own equations.

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/format.h"
 #include "report/atomic_file.h"
 #include "report/gnuplot.h"
 #include "report/trajectory_csv.h"
@@ -54,6 +55,34 @@ nlohmann::json closed_loop_json(const FalsifyProblem& p, const MethodResult* bes
   for (const auto& v : p.closed.variables) vars[v.name] = {v.lo, v.hi};
   j["search_variables"] = vars;
   nlohmann::json sp;
+  if (p.closed.requirement) {
+    // An STL requirement: the formula, its horizon and signals, and the best run's ρ.
+    const StlFormula& f = *p.closed.requirement;
+    sp["kind"] = "stl";
+    sp["text"] = f.text;
+    sp["formula"] = f.canonical();
+    sp["horizon_s"] = f.horizon_s();
+    sp["signals"] = f.signals;
+    sp["sampling"] =
+        "every controller sample t_k = k*T the metrics cover (T = " +
+        format_number(p.closed.scenario.sample_period_s) +
+        " s); interval ends mapped to samples ceil(a/T) .. floor(b/T); robustness at t = 0";
+    sp["sign"] =
+        "robustness: the STL space robustness (Fainekos-Pappas, Donze-Maler); negative: the run "
+        "violates the requirement. The search maximises -robustness, so best_value = "
+        "-robustness (> 0: counterexample). A diverged run violates every requirement "
+        "(robustness null, diverged true).";
+    if (best != nullptr && best->produced_value) {
+      double diverged = 0.0;
+      for (const auto& [k, v] : best->best.extras)
+        if (k == "diverged") diverged = v;
+      sp["diverged"] = diverged != 0.0;
+      sp["robustness"] =
+          diverged != 0.0 ? nlohmann::json(nullptr) : nlohmann::json(-best->best_value);
+    }
+    j["spec"] = sp;
+    return j;
+  }
   sp["text"] = p.closed.spec.text();
   sp["metric"] = p.closed.spec.metric;
   sp["relation"] = p.closed.spec.at_most ? "<=" : ">=";
@@ -288,7 +317,7 @@ std::map<std::string, std::string> write_falsify_outputs(const FalsifyReportInpu
     static_cast<ClosedLoopSetup&>(sc) = run->scenario;
     sc.name = p.closed.scenario_name;
     sc.description = "quadcert falsify best run on " + p.closed.scenario_name + " (" +
-                     p.closed.spec.text() + "); replay with " + in.replay;
+                     p.closed.spec_text() + "); replay with " + in.replay;
     write_file_atomic(dir / "disturbance.csv", disturbance_series_csv(run->series));
     write_file_atomic(dir / "scenario.toml", scenario_to_toml(sc));
   }

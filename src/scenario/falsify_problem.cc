@@ -113,7 +113,7 @@ bool apply_text_setting(FalsifyProblem& p, const std::string& key, const std::st
   if (key == kChannelsKey) {
     p.closed.channels = parse_closed_loop_channels(value);
   } else if (key == kSpecKey) {
-    p.closed.spec = parse_threshold_spec(value);
+    set_closed_loop_spec(p.closed, value);
   } else {
     const std::string name = key.substr(std::string(kSearchPrefix).size());
     SearchVariable v = parse_search_variable(name, value, "--set " + key);
@@ -248,14 +248,14 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
     }
   };
   for (const auto& [k, node] : tbl) {
-    static const char* const kKeys[] = {"system", "axis", "objective", "class", "method",
-                                        "budget", "seed", "scenario",  "set"};
+    static const char* const kKeys[] = {"system", "axis", "objective", "class",       "method",
+                                        "budget", "seed", "scenario",  "requirement", "set"};
     bool known = false;
     for (const char* kk : kKeys) known = known || k.str() == kk;
     if (!known) {
       throw InvalidInput(at_key(k) + ": unknown key '" + std::string(k.str()) +
                          "' (allowed: system, axis, objective, class, method, budget, seed, "
-                         "scenario, [set])");
+                         "scenario, [requirement], [set])");
     }
     (void)node;
   }
@@ -281,6 +281,38 @@ FalsifySpec load_falsify_problem_file(const std::string& path) {
     }
     s.seed = std::uint64_t(*v);
     s.origins["seed"] = at(*n);
+  }
+  if (const auto* n = tbl.get("requirement")) {
+    // [requirement] formula = "STL": the spec setting (closed-loop), placed before [set].
+    const auto* t = n->as_table();
+    if (t == nullptr) {
+      throw InvalidInput(at(*n) + ": requirement: expected a table with formula = \"...\", got " +
+                         describe_toml_type(*n));
+    }
+    for (const auto& [k, node] : *t) {
+      if (k.str() != "formula" && k.str() != "name") {
+        throw InvalidInput(at_key(k) + ": unknown key 'requirement." + std::string(k.str()) +
+                           "' (allowed: formula, name)");
+      }
+      if (!node.value_exact<std::string>()) {
+        throw InvalidInput(at(node) + ": requirement." + std::string(k.str()) +
+                           ": expected a string, got " + describe_toml_type(node));
+      }
+    }
+    const auto* formula = t->get("formula");
+    if (formula == nullptr) {
+      throw InvalidInput(at(*n) +
+                         ": requirement: missing formula (an STL formula, for example "
+                         "formula = \"G[3,20] (position_error_m <= 0.05)\")");
+    }
+    if (const auto* set = tbl.get("set");
+        set != nullptr && set->as_table() != nullptr && set->as_table()->get(kSpecKey) != nullptr) {
+      throw InvalidInput(at(*set->as_table()->get(kSpecKey)) +
+                         ": set.spec: given together with [requirement] (give one of them)");
+    }
+    s.settings.emplace_back(kSpecKey, *formula->value_exact<std::string>());
+    s.origins[kSpecKey] = at(*formula);
+    if (const auto* name = t->get("name")) s.requirement_name = *name->value_exact<std::string>();
   }
   if (const auto* n = tbl.get("set")) {
     const auto* t = n->as_table();

@@ -13,6 +13,9 @@
 ///   budget = 300                 # optional
 ///   seed = 1                     # optional
 ///   scenario = "paper-sim"       # optional
+///   [requirement]                # optional, closed-loop: an STL requirement (falsify/stl.h),
+///   formula = "G[3,20] (position_error_m <= 0.05)"   # the same as set.spec = "..."
+///   name = "tracking"            # optional, a label for reports
 ///   [set]                        # optional: the --set keys (falsify_setting_keys())
 ///   bound = 2.0
 ///   pieces = 5
@@ -36,6 +39,7 @@ struct FalsifySpec {
   std::optional<long> budget;
   std::optional<std::uint64_t> seed;
   std::vector<std::pair<std::string, std::string>> settings;  ///< KEY, VALUE in order
+  std::string requirement_name;  ///< the problem file's [requirement] name ("" if none)
   /// Problem file: "FILE:LINE:COLUMN" of the value of each key it set (system, budget, ... and
   /// the [set] keys, bound, search.NAME, ...) that the command line did not override.
   std::map<std::string, std::string> origins;

@@ -159,14 +159,14 @@ TEST_F(BadInputCliTest, WorstCaseMethodMessageListsExactlyTheMethodsAccepted) {
   const std::string cmd = "lyapunov-check --samples 1 --closed-loop-samples 1 --no-plots --out run";
   expect_bad(cmd + " --worst-case --worst-case-method all",
              "--worst-case-method = all: must be one of random, isres, crs2, direct-l, mlsl, "
-             "multistart, ipopt (one method per search)");
-  EXPECT_EQ(err().find("ipopt, all"), std::string::npos) << err();
+             "multistart, ipopt, cmaes (one method per search)");
+  EXPECT_EQ(err().find(", all"), std::string::npos) << err();
   expect_bad(cmd + " --worst-case --worst-case-method nelder", "--worst-case-method = nelder");
   // Each method the message lists is accepted by the option (checked without running a
   // search: a bad --out after it is what stops the run).
   std::ofstream(dir_ / "file") << "x\n";
   for (const std::string m :
-       {"random", "isres", "crs2", "direct-l", "mlsl", "multistart", "ipopt"}) {
+       {"random", "isres", "crs2", "direct-l", "mlsl", "multistart", "ipopt", "cmaes"}) {
     expect_bad("lyapunov-check --worst-case --worst-case-method " + m + " --out file",
                "exists and is not a folder", 1);
   }

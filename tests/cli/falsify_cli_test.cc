@@ -47,7 +47,8 @@ TEST_F(FalsifyCliTest, MethodAllWritesTheJsonWithEveryKeyAndOneEntryPerMethod) {
   EXPECT_NE(j["verdict"]["reason"].get<std::string>().find("no threshold set"), std::string::npos);
   EXPECT_EQ(j["axis"], "x");
   EXPECT_EQ(j["class"]["bound"], 2.0);
-  EXPECT_EQ(j["methods"].size(), 7u);  // random, isres, crs2, direct-l, mlsl, multistart, ipopt
+  // random, isres, crs2, direct-l, mlsl, multistart, ipopt, cmaes
+  EXPECT_EQ(j["methods"].size(), 8u);
   for (const auto& m : j["methods"]) EXPECT_LE(m["evaluations"].get<long>(), 30);
   // d ≡ D is in the class: the best is at least the constant-D response, and the supremum
   // tan(D/m)/k = 0.1838 is an upper bound.
@@ -284,16 +285,22 @@ TEST_F(FalsifyCliTest, ClosedLoopBadInputExitsTwoAndWritesNothing) {
       "falsify --out out --budget 2 --system closed-loop --objective spec --class "
       "piecewise-constant --set horizon_s=1 ";
   for (const std::string& args : {
-           base + "--set channels=force.w",           // unknown channel
-           base + "--set 'spec=tilt<=30'",            // unknown metric
-           base + "--set spec=max_tilt_deg",          // no relation
-           base + "--set search.initial.x=0.5,-0.5",  // inverted
-           base + "--set search.initial.x=0.5,0.5",   // empty
-           base + "--set search.mass=0,1",            // unknown variable
-           base + "--set channels=none",              // nothing to search
-           base + "--axis roll",                      // no axis
-           base + "--set bound=-1",                   // inverted class bound
-           base + "--method ipopt",                   // method does not fit
+           base + "--set channels=force.w",                          // unknown channel
+           base + "--set 'spec=tilt<=30'",                           // unknown metric
+           base + "--set spec=max_tilt_deg",                         // no relation
+           base + "--set search.initial.x=0.5,-0.5",                 // inverted
+           base + "--set search.initial.x=0.5,0.5",                  // empty
+           base + "--set search.mass=0,1",                           // unknown variable
+           base + "--set channels=none",                             // nothing to search
+           base + "--axis roll",                                     // no axis
+           base + "--set bound=-1",                                  // inverted class bound
+           base + "--method ipopt",                                  // method does not fit
+           base + "--set 'spec=G[0,1 (tilt_deg <= 30)'",             // STL: a missing ']'
+           base + "--set 'spec=G[0,5] (tilt_deg <= 30)'",            // STL: horizon beyond 1 s
+           base + "--set 'spec=G[0,1] (tilt <= 30)'",                // STL: unknown signal
+           base + "--set 'spec=G[0.0001,0.0002] (tilt_deg <= 30)'",  // no sample instant
+           base + "--threads x",                                     // not a thread count
+           base + "--threads 100000",                                // too many
            std::string("falsify --out out --system closed-loop --objective m1 --class "
                        "sinusoids"),  // objective does not fit
            std::string("falsify --out out --system error-system --objective spec --class "
@@ -348,6 +355,36 @@ TEST_F(FalsifyCliTest, MultistartSearchesTheVariablesOfAClosedLoopProblemWithout
   EXPECT_TRUE(j["error"].is_null()) << j["error"];
   EXPECT_EQ(j["best_parameters"].size(), 2u);
   EXPECT_NE(read("stdout.txt").find("Verdict: counterexample"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(FalsifyCliTest, StlRequirementIsTheObjectiveAndTheJsonStatesFormulaAndRobustness) {
+  // A constant force.x of at most 1 N on the paper's loop for 2.01 s; the requirement bounds
+  // the disturbance itself: G[0,2] (ext_fx_N <= 0.5) is violated by any piece above 0.5 N, so
+  // the best run's robustness is 0.5 - (the largest force the search tried) < 0.
+  const std::string args =
+      "falsify --out out --budget 6 --system closed-loop --objective spec --class "
+      "piecewise-constant --set pieces=1 --set bound=1 --set horizon_s=2.01 --method random "
+      "--set 'spec=G[0,2] (ext_fx_N <= 0.5)' --no-plots";
+  ASSERT_EQ(run(args + " --threads 1"), 1) << read("stderr.txt");
+  const auto j = nlohmann::json::parse(read("out/falsify.json"));
+  const auto& sp = j["closed_loop"]["spec"];
+  EXPECT_EQ(sp["kind"], "stl");
+  EXPECT_EQ(sp["text"], "G[0,2] (ext_fx_N <= 0.5)");
+  EXPECT_EQ(sp["formula"], "G[0, 2] (ext_fx_N <= 0.5)");
+  EXPECT_EQ(sp["horizon_s"], 2.0);
+  const double best = j["best_value"].get<double>();
+  EXPECT_EQ(sp["robustness"].get<double>(), -best);
+  // The single piece is the force: -ρ = d - 0.5, so d = best + 0.5 is the best parameter.
+  ASSERT_EQ(j["best_parameters"].size(), 1u);
+  EXPECT_NEAR(j["best_parameters"].begin().value().get<double>(), best + 0.5, 1e-12);
+  // The thread count changes nothing.
+  ASSERT_EQ(run(args + " --threads 2"), 1) << read("stderr.txt");
+  const auto j2 = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_EQ(j2["best_value"], j["best_value"]);
 }
 
 }  // namespace

@@ -6,12 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "core/error.h"
 #include "falsify/problem.h"
 #include "falsify/search.h"
 #include "model/plant.h"
+#include "report/trajectory_csv.h"
 #include "sim/run_metrics.h"
 
 namespace qc {
@@ -198,6 +201,112 @@ TEST(ClosedLoopFalsifyTest, BadWordsAreRejectedWithTheirName) {
             std::string::npos);
   EXPECT_NE(message([] { parse_search_variable("mass", "0,1", "k"); }).find("unknown"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace qc
+
+namespace qc {
+namespace {
+
+TEST(ClosedLoopFalsifyTest, StlSignalsAreTrajectoryCsvColumnsWithTheirValuesPlusDerivedOnes) {
+  // Every column of trajectory.csv but t_s is a signal of the same name; its value on each
+  // logged record equals the CSV's (10 significant digits) up to that rounding.
+  ClosedLoopSetup s;
+  s.duration_s = 0.5;
+  const SimulationResult run = simulate(s);
+  const std::string csv = trajectory_csv(run.log);
+  std::istringstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  const auto& cols = trajectory_csv_columns();
+  const auto& names = stl_signal_names();
+  for (std::size_t c = 1; c < cols.size(); ++c)
+    EXPECT_NE(std::find(names.begin(), names.end(), cols[c]), names.end()) << cols[c];
+  for (const SampleRecord& r : run.log) {
+    ASSERT_TRUE(std::getline(in, line));
+    std::istringstream row(line);
+    std::string field;
+    for (std::size_t c = 0; c < cols.size() && std::getline(row, field, ','); ++c) {
+      if (c == 0) continue;
+      const double csv_value = std::stod(field);
+      const double v = stl_signal(cols[c])(r);
+      if (std::isnan(csv_value)) {
+        EXPECT_TRUE(std::isnan(v)) << cols[c];
+      } else {
+        EXPECT_NEAR(v, csv_value, 1e-9 * std::max(1.0, std::abs(csv_value))) << cols[c];
+      }
+    }
+  }
+  // Derived: tilt in degrees is 180/pi times tilt in radians; horizontal error the norm of
+  // the x and y errors.
+  const SampleRecord& r = run.log.back();
+  EXPECT_DOUBLE_EQ(stl_signal("tilt_deg")(r), stl_signal("tilt_rad")(r) * 180.0 / kPi);
+  EXPECT_DOUBLE_EQ(stl_signal("horizontal_error_m")(r),
+                   std::hypot(stl_signal("x_err_m")(r), stl_signal("y_err_m")(r)));
+  EXPECT_THROW(stl_signal("t_s"), InvalidInput);
+}
+
+TEST(ClosedLoopFalsifyTest, StlRequirementOnTheAddedForceHasTheHandDerivedRobustness) {
+  // One piece of constant force.x d over 1 s on a hover with no scenario disturbance: the
+  // signal ext_fx_N is d at every sample, so
+  //   rho(G[0,0.999] (ext_fx_N <= 0.5)) = 0.5 - d  and  rho(F[0.2,0.4] (ext_fx_N >= 0.7)) = d -
+  //   0.7.
+  ClosedLoopFalsifySetup s;
+  set_hover(s.scenario, 1.0);
+  DisturbanceClass c;
+  c.pieces = 1;
+  c.bound = 1.0;
+  c.horizon_s = 1.0;
+  set_closed_loop_spec(s, "G[0,0.999] (ext_fx_N <= 0.5)");
+  s.validate();
+  const double d = 0.8125;  // exact in binary
+  const ClosedLoopFalsifyRun run = run_closed_loop(s, c, {d}, false);
+  ASSERT_EQ(run.trace.columns.size(), 1u);
+  // Samples t_k = kT for k = 0 .. duration / T - 1: 1000 at T = 1 ms.
+  EXPECT_EQ(run.trace.columns[0].size(), 1000u);
+  EXPECT_EQ(requirement_robustness(s, run), 0.5 - d);
+  set_closed_loop_spec(s, "F[0.2,0.4] (ext_fx_N >= 0.7)");
+  EXPECT_EQ(requirement_robustness(s, run_closed_loop(s, c, {d}, false)), d - 0.7);
+  // The objective of the problem is -rho.
+  FalsifyProblem p;
+  p.system = FalsifySystem::kClosedLoop;
+  p.objective = FalsifyObjective::kSpec;
+  p.disturbance = c;
+  p.closed = s;
+  p.validate();
+  EXPECT_EQ(evaluate(p, {d}).value, 0.7 - d);
+  // A horizon beyond the last sample (t = 0.999 s) is refused naming spec.
+  set_closed_loop_spec(s, "G[0,1] (ext_fx_N <= 0.5)");
+  try {
+    s.validate();
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  "spec = G[0,1] (ext_fx_N <= 0.5): the formula reads 1 s of trace (its horizon) "
+                  "but the trace's last sample is at t = 0.999 s",
+                  0),
+              0u)
+        << e.what();
+  }
+}
+
+TEST(ClosedLoopFalsifyTest, TheThresholdFormIsReadAndEvaluatedAsBefore) {
+  ClosedLoopFalsifySetup s;
+  set_closed_loop_spec(s, "max_tilt_deg<=30");
+  EXPECT_FALSE(s.requirement.has_value());
+  EXPECT_EQ(s.spec.metric, "max_tilt_deg");
+  EXPECT_TRUE(s.spec.at_most);
+  EXPECT_EQ(s.spec.bound, 30.0);
+  EXPECT_EQ(s.spec_text(), s.spec.text());
+  // A signal name before <= makes it a formula (evaluated at t = 0 only).
+  set_closed_loop_spec(s, "tilt_deg<=30");
+  ASSERT_TRUE(s.requirement.has_value());
+  EXPECT_EQ(s.requirement->canonical(), "tilt_deg <= 30");
+  // And back: the threshold form clears the formula.
+  set_closed_loop_spec(s, "max_tilt_deg>=1");
+  EXPECT_FALSE(s.requirement.has_value());
+  EXPECT_THROW(set_closed_loop_spec(s, "nosuch<=1"), InvalidInput);
 }
 
 }  // namespace

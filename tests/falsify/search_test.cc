@@ -53,7 +53,8 @@ TEST(FalsifySearchTest, EveryMethodButRandomComesWithinOnePercentOfAnalyticPeakA
   o.budget = 400;
   o.seed = 7;
   for (FalsifyMethod m : all_falsify_methods()) {
-    if (m == FalsifyMethod::kRandom) continue;
+    // cmaes has no local polish: CmaesSearch* below states what it reaches here.
+    if (m == FalsifyMethod::kRandom || m == FalsifyMethod::kCmaes) continue;
     ASSERT_TRUE(method_applies(m, p)) << to_string(m);
     const MethodResult r = run_method(p, m, o);
     SCOPED_TRACE(to_string(m));
@@ -61,6 +62,52 @@ TEST(FalsifySearchTest, EveryMethodButRandomComesWithinOnePercentOfAnalyticPeakA
     EXPECT_GE(r.best_value, 0.99 * sup) << r.optimizer_status;
     EXPECT_LE(r.best_value, sup * (1.0 + kIntegratorSlack));
     EXPECT_LE(r.evaluations, o.budget);
+  }
+}
+
+TEST(FalsifySearchTest, CmaesComesWithinFivePercentOfTheAnalyticPeakReproduciblyForASeed) {
+  // The problem above: the worst case is d = +-D on every piece, a vertex of the box. CMA-ES
+  // (no local polish, unlike the NLopt methods) ends near it; a seed gives the same run on any
+  // thread count, and another seed a different run.
+  const FalsifyProblem p = position_problem(5);
+  const double sup = analytic_peak(p);
+  SearchOptions o;
+  o.budget = 400;
+  o.seed = 7;
+  o.threads = 1;
+  const MethodResult a = run_method(p, FalsifyMethod::kCmaes, o);
+  ASSERT_TRUE(a.produced_value) << a.optimizer_status << " " << a.error;
+  EXPECT_GE(a.best_value, 0.95 * sup) << a.optimizer_status;
+  EXPECT_LE(a.best_value, sup * (1.0 + kIntegratorSlack));
+  EXPECT_EQ(a.evaluations, o.budget);
+  o.threads = 2;
+  const MethodResult b = run_method(p, FalsifyMethod::kCmaes, o);
+  EXPECT_EQ(a.best_parameters, b.best_parameters);
+  EXPECT_EQ(a.history.size(), b.history.size());
+  o.seed = 8;
+  const MethodResult c = run_method(p, FalsifyMethod::kCmaes, o);
+  EXPECT_NE(a.best_parameters, c.best_parameters);
+}
+
+TEST(FalsifySearchTest, StopAtCounterexampleEndsEachMethodAtItsFirstValueAboveTheThreshold) {
+  // A threshold half the analytic peak: every method passes it early; with the stop, the
+  // evaluations end at the first value above it (random: counted up to that sample).
+  FalsifyProblem p = position_problem(5);
+  p.threshold = 0.5 * analytic_peak(p);
+  SearchOptions o;
+  o.budget = 400;
+  o.stop_at_counterexample = true;
+  for (FalsifyMethod m : {FalsifyMethod::kRandom, FalsifyMethod::kIsres, FalsifyMethod::kCmaes}) {
+    SCOPED_TRACE(to_string(m));
+    const MethodResult r = run_method(p, m, o);
+    ASSERT_TRUE(r.produced_value);
+    EXPECT_GT(r.best_value, p.threshold);
+    EXPECT_LT(r.evaluations, o.budget);
+    ASSERT_FALSE(r.history.empty());
+    // The last improvement is the first counterexample and the last evaluation.
+    EXPECT_EQ(r.history.back().evaluations, r.evaluations);
+    for (std::size_t i = 0; i + 1 < r.history.size(); ++i)
+      EXPECT_LE(r.history[i].best_value, p.threshold);
   }
 }
 
@@ -336,7 +383,7 @@ TEST(FalsifySearchTest, EveryMethodButRandomFindsTheAnalyticWorstEsoErrorsOfTheI
       EXPECT_GE(r.best_value, 0.99 * sup) << r.optimizer_status;
       EXPECT_LE(r.best_value, sup * (1.0 + 1e-9));
     }
-    EXPECT_EQ(ran, 6);
+    EXPECT_EQ(ran, 7);  // isres, crs2, direct-l, mlsl, multistart, ipopt, cmaes
   }
 }
 

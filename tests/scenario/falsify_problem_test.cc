@@ -233,3 +233,60 @@ TEST(FalsifyProblemSpecTest, FuzzRegressionsAFloatBudgetOrSeedBeyondInt64IsRefus
 
 }  // namespace
 }  // namespace qc
+
+namespace qc {
+namespace {
+
+TEST(FalsifyProblemSpecTest, RequirementTableIsTheStlSpecAndItsErrorsGiveTheirPlace) {
+  const std::string head =
+      "system = \"closed-loop\"\nobjective = \"spec\"\nclass = \"piecewise-constant\"\n";
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("qc_falsify_req_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "req.toml";
+  std::ofstream(file) << head
+                      << "[requirement]\nname = \"hover\"\nformula = \"G[0,2] (tilt_deg <= "
+                         "30)\"\n[set]\nhorizon_s = 2.01\n";
+  const FalsifySpec f = load_falsify_problem_file(file.string());
+  EXPECT_EQ(f.requirement_name, "hover");
+  const FalsifyProblem p = build_falsify_problem(f);
+  ASSERT_TRUE(p.closed.requirement.has_value());
+  EXPECT_EQ(p.closed.requirement->canonical(), "G[0, 2] (tilt_deg <= 30)");
+  EXPECT_EQ(p.closed.spec_text(), "G[0,2] (tilt_deg <= 30)");
+  std::filesystem::remove_all(dir);
+  // A parse error names the file's place of the formula (line 5, column 11) and the column
+  // in the formula.
+  std::string m = problem_error(head + "[requirement]\nformula = \"G[0,2 (tilt_deg <= 30)\"\n");
+  EXPECT_NE(m.find("v.toml:5:11: spec = G[0,2 (tilt_deg <= 30): column 7: expected ']' after the "
+                   "interval's upper bound, found '('"),
+            std::string::npos)
+      << m;
+  m = problem_file_error("r1.toml", head + "[requirement]\nformul = \"x\"\n");
+  EXPECT_NE(m.find("r1.toml:5:1: unknown key 'requirement.formul' (allowed: formula, name)"),
+            std::string::npos)
+      << m;
+  m = problem_file_error("r2.toml", head + "[requirement]\nname = \"x\"\n");
+  EXPECT_NE(m.find("r2.toml:4:1: requirement: missing formula"), std::string::npos) << m;
+  m = problem_file_error("r3.toml", head + "[requirement]\nformula = 3\n");
+  EXPECT_NE(m.find("r3.toml:5:11: requirement.formula: expected a string, got an integer"),
+            std::string::npos)
+      << m;
+  m = problem_file_error("r4.toml", head +
+                                        "[requirement]\nformula = \"G[0,1] (tilt_deg <= 3)\"\n"
+                                        "[set]\nspec = \"max_tilt_deg<=30\"\n");
+  EXPECT_NE(m.find("r4.toml:7:8: set.spec: given together with [requirement]"), std::string::npos)
+      << m;
+  // The threshold form is read as before: no requirement.
+  FalsifySpec cl;
+  cl.system = "closed-loop";
+  cl.objective = "spec";
+  cl.disturbance_class = "piecewise-constant";
+  cl.settings = {{"horizon_s", "2"}, {"spec", "max_tilt_deg<=30"}};
+  const FalsifyProblem t = build_falsify_problem(cl);
+  EXPECT_FALSE(t.closed.requirement.has_value());
+  EXPECT_EQ(t.closed.spec.metric, "max_tilt_deg");
+  EXPECT_EQ(t.closed.spec.bound, 30.0);
+}
+
+}  // namespace
+}  // namespace qc
