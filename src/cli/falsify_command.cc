@@ -2,11 +2,11 @@
 /// @file
 /// `quadcert falsify --system NAME [--axis A] --objective NAME --class NAME [--set KEY=VALUE]...
 /// [--method NAME|all] [--budget N] [--seed S] [--scenario NAME|FILE] [--problem FILE]
-/// [--threads N] [--out DIR] [--no-plots]`: the worst-case search of falsify/search.h. Writes
-/// DIR/falsify.json, DIR/disturbance.csv, DIR/response.csv, DIR/history.csv and PNGs
-/// (report/falsify_report.h). Exit status 0 when no counterexample was found, 1 when one was (a
-/// finding), 2 for bad input (nothing written), 3 when no method produced a value (no verdict
-/// then), 130 / 143 when stopped by SIGINT / SIGTERM.
+/// [--threads N] [--stop-at-counterexample] [--out DIR] [--no-plots]`: the worst-case search of
+/// falsify/search.h. Writes DIR/falsify.json, DIR/disturbance.csv, DIR/response.csv,
+/// DIR/history.csv and PNGs (report/falsify_report.h). Exit status 0 when no counterexample was
+/// found, 1 when one was (a finding), 2 for bad input (nothing written), 3 when no method produced
+/// a value (no verdict then), 130 / 143 when stopped by SIGINT / SIGTERM.
 
 #include <cmath>
 #include <iostream>
@@ -33,11 +33,12 @@ struct FalsifyArgs {
   long budget = 0;
   std::string seed = "1";
   std::string threads = "0";  ///< --threads, parsed by parse_threads
+  bool stop_at_counterexample = false;
   bool no_plots = false;
 };
 
 std::string replay_command(const FalsifySpec& s, long budget, std::uint64_t seed,
-                           const std::string& out) {
+                           bool stop_at_counterexample, const std::string& out) {
   std::string cmd = "quadcert falsify --system " + shell_quote(s.system);
   if (!s.axis.empty()) cmd += " --axis " + shell_quote(s.axis);
   cmd +=
@@ -46,6 +47,7 @@ std::string replay_command(const FalsifySpec& s, long budget, std::uint64_t seed
   cmd += " --method " + shell_quote(s.method) + " --budget " + std::to_string(budget) + " --seed " +
          std::to_string(seed);
   if (!s.scenario.empty()) cmd += " --scenario " + shell_quote(s.scenario);
+  if (stop_at_counterexample) cmd += " --stop-at-counterexample";
   cmd += " --out " + shell_quote(out);
   return cmd;
 }
@@ -73,6 +75,7 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
   SearchOptions options;
   // The thread count changes no result (falsify/search.h): it is not part of the replay.
   options.threads = parse_threads(a.threads);
+  options.stop_at_counterexample = a.stop_at_counterexample;
   if (spec.budget) options.budget = *spec.budget;
   if (spec.seed) options.seed = *spec.seed;
   std::vector<FalsifyMethod> methods;
@@ -92,8 +95,10 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
   check_falsify_work(problem, options, methods);
   check_output_folder_writable(a.out, "--out");
   const FalsifyResult result = run_falsify(problem, methods, options);
-  FalsifyReportInput in{&problem, &options, spec.method,
-                        replay_command(spec, options.budget, options.seed, a.out), ""};
+  FalsifyReportInput in{
+      &problem, &options, spec.method,
+      replay_command(spec, options.budget, options.seed, options.stop_at_counterexample, a.out),
+      ""};
   if (problem.system == FalsifySystem::kClosedLoop) {
     // The replay of a closed-loop search is the simulate run of its best disturbance.
     in.rerun = in.replay;
@@ -166,6 +171,12 @@ void register_falsify(CLI::App& app, int& exit_code) {
                   "quadcert run wrote there, listed in DIR/.quadcert-manifest, are removed first)")
       ->capture_default_str();
   add_threads_option(sub, args->threads);
+  sub->add_flag("--stop-at-counterexample", args->stop_at_counterexample,
+                "stop each method at its first value above the claim's threshold (random: "
+                "counted up to it, evaluated in batches of " +
+                    std::to_string(SearchOptions{}.random_batch) +
+                    "; multistart and ipopt run to the end); the evaluations then count the "
+                    "simulations needed to falsify");
   sub->add_flag("--no-plots", args->no_plots, "skip the gnuplot PNGs");
   sub->callback([args, sub, &exit_code] { exit_code = run_falsify_command(*args, *sub); });
 }
