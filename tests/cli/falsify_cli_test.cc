@@ -388,3 +388,21 @@ TEST_F(FalsifyCliTest, StlRequirementIsTheObjectiveAndTheJsonStatesFormulaAndRob
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(FalsifyCliTest, StopAtCounterexampleEndsTheSearchAtTheFirstValueAboveTheThreshold) {
+  // kSmall with a threshold far below the reachable peak (0.18 m, the constant d = D): the
+  // first samples already exceed 0.001 m, so the search stops long before its 30 evaluations,
+  // and the replay command (the falsify command itself off closed-loop) keeps the option (it
+  // changes the result).
+  ASSERT_EQ(run(kSmall + " --method random --set threshold=0.001 --stop-at-counterexample"), 1)
+      << read("stderr.txt");
+  const auto j = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_LT(j["evaluations"].get<long>(), 30);
+  EXPECT_GT(j["best_value"].get<double>(), 0.001);
+  EXPECT_NE(j["replay"].get<std::string>().find("--stop-at-counterexample"), std::string::npos)
+      << j["replay"];
+}
+
+}  // namespace
