@@ -331,8 +331,13 @@ class Parser {
   StlFormula f_;
 };
 
-long lo_samples(double a, double T) { return long(std::ceil(a / T - kSampleTolerance)); }
-long hi_samples(double b, double T) { return long(std::floor(b / T + kSampleTolerance)); }
+/// Sample offsets beyond this are clamped to it (an interval of 10^15 samples is beyond every
+/// trace; the clamp keeps the conversion to long defined for any finite bound).
+constexpr double kMaxSampleOffset = 1e15;
+
+long to_offset(double k) { return long(std::min(k, kMaxSampleOffset)); }
+long lo_samples(double a, double T) { return to_offset(std::ceil(a / T - kSampleTolerance)); }
+long hi_samples(double b, double T) { return to_offset(std::floor(b / T + kSampleTolerance)); }
 
 std::string interval_text(const StlNode& n) {
   return "[" + format_number(n.lo_s) + ", " + format_number(n.hi_s) + "]";

@@ -445,6 +445,16 @@ TEST(Stl, DeepNestingAndLongFormulasAreRejectedNotOverflowed) {
   EXPECT_NE(parse_error(many).find("more than 256 operators and predicates"), std::string::npos);
 }
 
+TEST(Stl, HugeIntervalBoundsGiveEmptyWindowsNotOverflow) {
+  // [1e300, 1e301] lies beyond every trace: G is +inf, F -inf at every sample.
+  const auto g = rho("G[1e300,1e301] x <= 4", kX, kY);
+  const auto f = rho("F[1e300,1e301] x <= 4", kX, kY);
+  for (std::size_t k = 0; k < kX.size(); ++k) {
+    EXPECT_EQ(g[k], kInf);
+    EXPECT_EQ(f[k], -kInf);
+  }
+}
+
 TEST(Stl, ANanSampleMakesTheRobustnessNan) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(std::isnan(rho("G[0,2] x <= 1", {0.0, nan, 0.0}, {0.0, 0.0, 0.0})[0]));
