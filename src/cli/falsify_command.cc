@@ -138,7 +138,8 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
 void register_falsify(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<FalsifyArgs>();
   auto* sub = app.add_subcommand(
-      "falsify", "Search for the worst disturbance of a class (NLopt, Ipopt, random sampling)");
+      "falsify",
+      "Search for the worst disturbance of a class (NLopt, Ipopt, CMA-ES, random sampling)");
   sub->footer(
       "Exit status: 0 no counterexample was found within the budget; 1 a counterexample was "
       "found (a finding); 2 bad input (nothing is written); 3 no method produced a value (no "
@@ -156,7 +157,7 @@ void register_falsify(CLI::App& app, int& exit_code) {
                   "search.NAME=LO,HI");
   sub->add_option(
       "--method", args->spec.method,
-      "random | isres | crs2 | direct-l | mlsl | multistart | ipopt | all (default all)");
+      "random | isres | crs2 | direct-l | mlsl | multistart | ipopt | cmaes | all (default all)");
   sub->add_option("--budget", args->budget,
                   "simulations per method (default 500, at most " +
                       format_number(double(kMaxSearchBudget)) + ")");
