@@ -34,7 +34,8 @@
 /// k = 0 .. N - 1 with N = duration_s / T, the instants at which the controller acts;
 /// trajectory.csv keeps every output.decimation-th of them), ρ is the formula's robustness at
 /// t = 0, and the formula's horizon must be at most the last sample's time (N - 1)·T, so that
-/// no window is cut by the trace end (G[0,20] needs horizon_s > 20, for example 20.01). The objective is -ρ as for the threshold form.
+/// no window is cut by the trace end (G[0,20] needs horizon_s > 20, for example 20.01). The
+/// objective is -ρ as for the threshold form.
 
 #include <functional>
 #include <limits>
@@ -107,6 +108,7 @@ struct ClosedLoopFalsifySetup {
   ThresholdSpec spec{};
   /// An STL requirement; when set it replaces `spec` (the threshold form).
   std::optional<StlFormula> requirement{};
+  std::string requirement_name;  ///< a label for reports (a problem file's [requirement] name)
   /// The requirement as given: the formula's text, or spec.text().
   std::string spec_text() const;
   /// Throws InvalidInput for a bad scenario, an empty selection (no channel and no variable),

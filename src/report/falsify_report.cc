@@ -59,6 +59,7 @@ nlohmann::json closed_loop_json(const FalsifyProblem& p, const MethodResult* bes
     // An STL requirement: the formula, its horizon and signals, and the best run's ρ.
     const StlFormula& f = *p.closed.requirement;
     sp["kind"] = "stl";
+    if (!p.closed.requirement_name.empty()) sp["name"] = p.closed.requirement_name;
     sp["text"] = f.text;
     sp["formula"] = f.canonical();
     sp["horizon_s"] = f.horizon_s();

@@ -197,6 +197,7 @@ FalsifyProblem build_problem(const FalsifySpec& spec) {
   p.inner.b_true = 1.0 / sc.vehicle.inertia_kg_m2[std::size_t(p.axis)];
   p.closed.scenario = sc;
   p.closed.scenario_name = sc.name;
+  p.closed.requirement_name = spec.requirement_name;
   for (const auto& setting : spec.settings) {
     // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda.
     const std::string& key = setting.first;

@@ -406,3 +406,21 @@ TEST_F(FalsifyCliTest, StopAtCounterexampleEndsTheSearchAtTheFirstValueAboveTheT
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(FalsifyCliTest, ProblemFileRequirementNameAndFormulaReachTheJson) {
+  std::ofstream(dir_ / "req.toml")
+      << "system = \"closed-loop\"\nobjective = \"spec\"\nclass = \"piecewise-constant\"\n"
+         "[requirement]\nname = \"level\"\nformula = \"G[0,0.5] (tilt_deg <= 45)\"\n"
+         "[set]\nhorizon_s = 0.51\n";
+  // The take-off transient's tilt stays far below 45 deg within 0.5 s (paper-sim's peak is
+  // 17 deg): no counterexample, exit 0.
+  ASSERT_EQ(run("falsify --problem req.toml --method random --budget 2 --no-plots --out out"), 0)
+      << read("stderr.txt");
+  const auto j = nlohmann::json::parse(read("out/falsify.json"));
+  EXPECT_EQ(j["closed_loop"]["spec"]["name"], "level");
+  EXPECT_EQ(j["closed_loop"]["spec"]["formula"], "G[0, 0.5] (tilt_deg <= 45)");
+}
+
+}  // namespace
