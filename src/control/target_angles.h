@@ -17,7 +17,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/sincos.h"
+#include "quadcert/core/sincos.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/closed_loop.h"
+#include "quadcert/falsify/closed_loop.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,10 +7,10 @@
 #include <cmath>
 #include <functional>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "model/plant.h"
-#include "sim/run_metrics.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/sim/run_metrics.h"
 
 namespace qc {
 

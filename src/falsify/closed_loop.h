@@ -43,9 +43,9 @@
 #include <string>
 #include <vector>
 
-#include "falsify/disturbance_class.h"
-#include "falsify/stl.h"
-#include "sim/closed_loop.h"
+#include "quadcert/falsify/disturbance_class.h"
+#include "quadcert/falsify/stl.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

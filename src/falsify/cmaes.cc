@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/cmaes.h"
+#include "quadcert/falsify/cmaes.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <numeric>
 #include <random>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/stl.h"
+#include "quadcert/falsify/stl.h"
 
 #include <algorithm>
 #include <cctype>
@@ -8,8 +8,8 @@
 #include <deque>
 #include <limits>
 
-#include "core/error.h"
-#include "core/format.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
 
 namespace qc {
 

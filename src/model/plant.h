@@ -18,9 +18,9 @@
 #include <array>
 #include <cmath>
 
-#include "core/sincos.h"
-#include "model/rotors.h"
-#include "model/vehicle.h"
+#include "quadcert/core/sincos.h"
+#include "quadcert/model/rotors.h"
+#include "quadcert/model/vehicle.h"
 
 namespace qc {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "sim/reference.h"
+#include "quadcert/sim/reference.h"
 
 #include <cmath>
 
-#include "core/angles.h"
-#include "core/error.h"
-#include "core/sincos.h"
+#include "quadcert/core/angles.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/sincos.h"
 
 namespace qc {
 

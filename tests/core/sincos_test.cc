@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // qc::sin_cos against MPFR's correctly rounded sin and cos: below one unit in the last place on
 // its fast range, exact symmetries and special values, and the constants of its reduction.
-#include "core/sincos.h"
+#include "quadcert/core/sincos.h"
 
 #include <gtest/gtest.h>
 #include <mpfr.h>
@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-#include "core/scalar.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 namespace {

@@ -2,14 +2,14 @@
 // CMA-ES (Hansen's 2016 tutorial) on known functions: the sphere and Rosenbrock's valley reach
 // their minima inside a box, a minimum on the box's corner is reached by the repair, a seed
 // reproduces its run and another seed changes it, and the budget is kept.
-#include "falsify/cmaes.h"
+#include "quadcert/falsify/cmaes.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

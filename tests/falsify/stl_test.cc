@@ -4,7 +4,7 @@
 // (random formulas and signals, seeded), the Boolean semantics (ρ > 0 iff satisfied on traces
 // where ρ cannot be 0), the duality G φ = not F not φ, Lemire's sliding window against a
 // naive one, and the parser's errors naming the column.
-#include "falsify/stl.h"
+#include "quadcert/falsify/stl.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {
