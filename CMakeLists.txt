@@ -51,7 +51,12 @@ add_library(quadcert_lib STATIC ${QC_LIB_SOURCES})
 # The AVX2 block of the Lyapunov checker: see the comment at the top of the file.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/lyapunov/error_system_block.cc
                             PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
-target_include_directories(quadcert_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Headers are included as "quadcert/<folder>/<file>.h": in the build tree through
+# <build>/include/quadcert, a symbolic link to src/ (src/ keeps its layout).
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/include/quadcert SYMBOLIC)
+target_include_directories(quadcert_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+                                               $<INSTALL_INTERFACE:include>)
 target_compile_definitions(quadcert_lib PUBLIC
   QUADCERT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
   QUADCERT_VERSION="${PROJECT_VERSION}")

@@ -12,8 +12,8 @@
 #include <random>
 #include <vector>
 
-#include "control/flight_controller.h"
-#include "sim/reference.h"
+#include "quadcert/control/flight_controller.h"
+#include "quadcert/sim/reference.h"
 
 namespace {
 

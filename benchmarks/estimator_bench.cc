@@ -11,8 +11,8 @@
 #include <random>
 #include <vector>
 
-#include "control/eso.h"
-#include "estimators/estimator.h"
+#include "quadcert/control/eso.h"
+#include "quadcert/estimators/estimator.h"
 
 namespace {
 

@@ -12,8 +12,8 @@
 
 #include <cmath>
 
-#include "falsify/search.h"
-#include "falsify/transcription.h"
+#include "quadcert/falsify/search.h"
+#include "quadcert/falsify/transcription.h"
 
 namespace {
 

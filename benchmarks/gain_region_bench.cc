@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "certify/gain_region.h"
-#include "scenario/gain_region_toml.h"
+#include "quadcert/certify/gain_region.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "invariant/inner_loop_invariant.h"
+#include "quadcert/invariant/inner_loop_invariant.h"
 
 namespace {
 

@@ -11,9 +11,9 @@
 #include <thread>
 #include <vector>
 
-#include "lyapunov/error_system_block.h"
-#include "lyapunov/lyapunov_check.h"
-#include "scenario/scenario.h"
+#include "quadcert/lyapunov/error_system_block.h"
+#include "quadcert/lyapunov/lyapunov_check.h"
+#include "quadcert/scenario/scenario.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "reach/arch_quad.h"
+#include "quadcert/reach/arch_quad.h"
 
 namespace {
 

@@ -4,8 +4,8 @@
 //   ./build/simulate_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
-#include "scenario/scenario.h"
-#include "sim/closed_loop.h"
+#include "quadcert/scenario/scenario.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace {
 

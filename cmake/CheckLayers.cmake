@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Checks that the layers of the library point down (the developer guide's rule):
 #   core -> model -> control -> sim -> loops -> invariant, reach -> analyses -> scenario -> report -> cli
-# Every `#include "FOLDER/..."` in SRC_DIR/<folder>/* must name the same folder or one of a
+# Every `#include "quadcert/FOLDER/..."` in SRC_DIR/<folder>/* must name the same folder or one of a
 # lower layer. loops/ (layer 4) holds the closed-loop systems every analysis drives and their
 # observables (V1, V3, condition (23)). invariant/ (layer 5) certifies invariant sets of those
 # loops, for every analysis above it; reach/ (layer 5 too) computes validated flowpipes of
@@ -45,16 +45,16 @@ foreach(folder IN LISTS folders)
   endif()
   file(GLOB_RECURSE sources ${SRC_DIR}/${folder}/*.h ${SRC_DIR}/${folder}/*.cc)
   foreach(source IN LISTS sources)
-    file(STRINGS ${source} includes REGEX "^[ \t]*#[ \t]*include[ \t]*\"[A-Za-z0-9_]+/")
+    file(STRINGS ${source} includes REGEX "^[ \t]*#[ \t]*include[ \t]*\"quadcert/[A-Za-z0-9_]+/")
     file(RELATIVE_PATH rel ${SRC_DIR} ${source})
     foreach(line IN LISTS includes)
-      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([A-Za-z0-9_]+)/.*$" "\\1" target "${line}")
+      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"quadcert/([A-Za-z0-9_]+)/.*$" "\\1" target "${line}")
       math(EXPR checked "${checked} + 1")
       if(target STREQUAL folder)
         continue()
       endif()
       if(NOT DEFINED layer_${target})
-        string(APPEND violations "  src/${rel}: includes \"${target}/...\", not a folder of the library\n")
+        string(APPEND violations "  src/${rel}: includes \"quadcert/${target}/...\", not a folder of the library\n")
       elseif(NOT layer_${target} LESS layer_${folder})
         string(APPEND violations
                "  src/${rel}: ${folder} (layer ${layer_${folder}}) includes ${target} (layer ${layer_${target}})\n")

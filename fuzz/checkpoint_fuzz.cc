@@ -13,11 +13,11 @@
 #include <cstring>
 #include <vector>
 
-#include "core/bytes.h"
+#include "quadcert/core/bytes.h"
 #include "fuzz_support.h"
-#include "report/gain_region_checkpoint.h"
-#include "report/gain_region_report.h"
-#include "scenario/gain_region_toml.h"
+#include "quadcert/report/gain_region_checkpoint.h"
+#include "quadcert/report/gain_region_report.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 namespace {
 

@@ -4,7 +4,7 @@
 // the file) at the paper's T = 1 ms. An accepted series must also survive the documented exact
 // round trip: writing it and reading it back gives the same numbers.
 #include "fuzz_support.h"
-#include "scenario/disturbance_csv.h"
+#include "quadcert/scenario/disturbance_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   constexpr double kSamplePeriod = 0.001;  // paper-sim's T

@@ -3,7 +3,7 @@
 // text, read by parse_bench_config (what load_bench_config calls after reading the file) and
 // validated as the command does.
 #include "fuzz_support.h"
-#include "scenario/estimator_bench_toml.h"
+#include "quadcert/scenario/estimator_bench_toml.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = qc::fuzz::text_of(data, size);

@@ -19,7 +19,7 @@
 #include <string>
 #include <typeinfo>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc::fuzz {
 

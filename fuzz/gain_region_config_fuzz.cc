@@ -3,8 +3,8 @@
 // read by parse_gain_region_config (what load_gain_region_config calls after reading the file),
 // validated and hashed as the command does before any work.
 #include "fuzz_support.h"
-#include "report/gain_region_report.h"
-#include "scenario/gain_region_toml.h"
+#include "quadcert/report/gain_region_report.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = qc::fuzz::text_of(data, size);

@@ -3,7 +3,7 @@
 // parse_reach_spec (what load_reach_spec calls after reading the file) and validated with the
 // run's settings as the command does (ranges reported at the key's place).
 #include "fuzz_support.h"
-#include "scenario/reach_spec_toml.h"
+#include "quadcert/scenario/reach_spec_toml.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = qc::fuzz::text_of(data, size);

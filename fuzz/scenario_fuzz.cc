@@ -4,7 +4,7 @@
 // the file) and validated as simulate does. An accepted scenario must also survive the
 // documented round trip: parse_scenario(scenario_to_toml(s)) writes back the same text.
 #include "fuzz_support.h"
-#include "scenario/scenario_toml.h"
+#include "quadcert/scenario/scenario_toml.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = qc::fuzz::text_of(data, size);

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-#include "certify/box_exchange.h"
+#include "quadcert/certify/box_exchange.h"
 
 #include <cstdint>
 #include <exception>
 
-#include "certify/checkpoint_codec.h"
-#include "core/bytes.h"
-#include "core/error.h"
-#include "core/interrupt.h"
+#include "quadcert/certify/checkpoint_codec.h"
+#include "quadcert/core/bytes.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interrupt.h"
 
 namespace qc {
 

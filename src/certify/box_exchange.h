@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "certify/region.h"
+#include "quadcert/certify/region.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/checkpoint_codec.h"
+#include "quadcert/certify/checkpoint_codec.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "certify/gain_region.h"
-#include "certify/region.h"
-#include "core/bytes.h"
+#include "quadcert/certify/gain_region.h"
+#include "quadcert/certify/region.h"
+#include "quadcert/core/bytes.h"
 
 namespace qc {
 

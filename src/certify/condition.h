@@ -26,11 +26,11 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.h"
-#include "core/interval.h"
-#include "core/mpfi_interval.h"
-#include "core/scalar.h"
-#include "core/verdict.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/mpfi_interval.h"
+#include "quadcert/core/scalar.h"
+#include "quadcert/core/verdict.h"
 
 namespace qc {
 

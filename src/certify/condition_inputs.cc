@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/condition_inputs.h"
+#include "quadcert/certify/condition_inputs.h"
 
 #include <utility>
 

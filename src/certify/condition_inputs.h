@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "certify/condition.h"
-#include "control/eso.h"
-#include "control/position_law.h"
+#include "quadcert/certify/condition.h"
+#include "quadcert/control/eso.h"
+#include "quadcert/control/position_law.h"
 
 namespace qc {
 

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "certify/conditions.h"
+#include "quadcert/certify/conditions.h"
 
 #include <algorithm>
 
-#include "certify/eso_conditions.h"
-#include "certify/inner_loop_invariant_condition.h"
-#include "certify/position_saturation.h"
-#include "certify/theorem2_23.h"
-#include "certify/v1_decrease.h"
-#include "core/error.h"
+#include "quadcert/certify/eso_conditions.h"
+#include "quadcert/certify/inner_loop_invariant_condition.h"
+#include "quadcert/certify/position_saturation.h"
+#include "quadcert/certify/theorem2_23.h"
+#include "quadcert/certify/v1_decrease.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "certify/condition.h"
-#include "certify/performance.h"
+#include "quadcert/certify/condition.h"
+#include "quadcert/certify/performance.h"
 
 namespace qc {
 

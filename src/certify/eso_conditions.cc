@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/eso_conditions.h"
+#include "quadcert/certify/eso_conditions.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -12,10 +12,10 @@
 #include <utility>
 #include <vector>
 
-#include "certify/condition_inputs.h"
-#include "control/eso.h"
-#include "core/error.h"
-#include "core/mpfi_interval.h"
+#include "quadcert/certify/condition_inputs.h"
+#include "quadcert/control/eso.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/mpfi_interval.h"
 
 namespace qc {
 

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "certify/condition.h"
+#include "quadcert/certify/condition.h"
 
 namespace qc {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "certify/gain_region.h"
+#include "quadcert/certify/gain_region.h"
 
 #include <algorithm>
 #include <optional>
 
-#include "certify/sampled_region.h"
-#include "core/error.h"
+#include "quadcert/certify/sampled_region.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "certify/conditions.h"
-#include "certify/region.h"
+#include "quadcert/certify/conditions.h"
+#include "quadcert/certify/region.h"
 
 namespace qc {
 

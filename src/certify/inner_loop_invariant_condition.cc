@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
-#include "certify/inner_loop_invariant_condition.h"
+#include "quadcert/certify/inner_loop_invariant_condition.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "core/mpfi_interval.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/mpfi_interval.h"
 
 namespace qc {
 

@@ -63,9 +63,9 @@
 #include <string>
 #include <vector>
 
-#include "certify/condition.h"
-#include "certify/condition_inputs.h"
-#include "invariant/inner_loop_invariant.h"
+#include "quadcert/certify/condition.h"
+#include "quadcert/certify/condition_inputs.h"
+#include "quadcert/invariant/inner_loop_invariant.h"
 
 namespace qc {
 

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "certify/mpi_exchange.h"
+#include "quadcert/certify/mpi_exchange.h"
 
 #include <cstdlib>
 #include <limits>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 #ifdef QUADCERT_WITH_MPI
 // MPI is called through its profiling names (PMPI_*, the same functions by the MPI standard):

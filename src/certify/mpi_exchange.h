@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "certify/box_exchange.h"
+#include "quadcert/certify/box_exchange.h"
 
 namespace qc {
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "certify/performance.h"
+#include "quadcert/certify/performance.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "certify/condition_inputs.h"
-#include "core/error.h"
-#include "core/format.h"
+#include "quadcert/certify/condition_inputs.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
 
 namespace qc {
 

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "certify/condition.h"
+#include "quadcert/certify/condition.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/position_saturation.h"
+#include "quadcert/certify/position_saturation.h"
 
 #include <array>
 #include <limits>
@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "certify/condition_inputs.h"
-#include "control/position_law.h"
-#include "control/target_angles.h"
-#include "core/error.h"
-#include "core/format.h"
+#include "quadcert/certify/condition_inputs.h"
+#include "quadcert/control/position_law.h"
+#include "quadcert/control/target_angles.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
 
 namespace qc {
 

@@ -34,7 +34,7 @@
 
 #include <memory>
 
-#include "certify/condition.h"
+#include "quadcert/certify/condition.h"
 
 namespace qc {
 

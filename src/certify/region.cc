@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/region.h"
+#include "quadcert/certify/region.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,11 +9,11 @@
 #include <set>
 #include <stdexcept>
 
-#include "certify/box_exchange.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "core/parallel.h"
+#include "quadcert/certify/box_exchange.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/parallel.h"
 
 namespace qc {
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "certify/sampled_region.h"
+#include "quadcert/certify/sampled_region.h"
 
 #include <algorithm>
 #include <chrono>
 #include <limits>
 #include <stdexcept>
 
-#include "core/parallel.h"
+#include "quadcert/core/parallel.h"
 
 namespace qc {
 

@@ -9,8 +9,8 @@
 /// each into its own slot, so the result does not depend on the thread count. The branch and
 /// bound of the rigorous conditions is certify/region.h.
 
-#include "certify/condition.h"
-#include "certify/region.h"
+#include "quadcert/certify/condition.h"
+#include "quadcert/certify/region.h"
 
 namespace qc {
 

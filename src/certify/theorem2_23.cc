@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "certify/theorem2_23.h"
+#include "quadcert/certify/theorem2_23.h"
 
 #include <vector>
 
-#include "certify/condition_inputs.h"
-#include "control/nlsef.h"
-#include "loops/inner_loop_lyapunov.h"
+#include "quadcert/certify/condition_inputs.h"
+#include "quadcert/control/nlsef.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
 
 namespace qc {
 

@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-#include "certify/condition.h"
+#include "quadcert/certify/condition.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/v1_decrease.h"
+#include "quadcert/certify/v1_decrease.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,11 +8,11 @@
 #include <type_traits>
 #include <vector>
 
-#include "certify/condition_inputs.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "core/mpfi_interval.h"
-#include "loops/position_lyapunov.h"
+#include "quadcert/certify/condition_inputs.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/mpfi_interval.h"
+#include "quadcert/loops/position_lyapunov.h"
 
 namespace qc {
 

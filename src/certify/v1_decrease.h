@@ -62,8 +62,8 @@
 #include <string>
 #include <utility>
 
-#include "certify/condition.h"
-#include "control/position_law.h"
+#include "quadcert/certify/condition.h"
+#include "quadcert/control/position_law.h"
 
 namespace qc {
 

@@ -10,7 +10,7 @@
 #include <functional>
 #include <string>
 
-#include "core/interrupt.h"
+#include "quadcert/core/interrupt.h"
 
 namespace qc::cli {
 

@@ -12,11 +12,11 @@
 #include <filesystem>
 #include <iostream>
 
-#include "cli/commands.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "report/output_folder.h"
+#include "quadcert/cli/commands.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/report/output_folder.h"
 
 namespace qc::cli {
 

@@ -10,13 +10,13 @@
 #include <iostream>
 #include <string>
 
-#include "cli/commands.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "estimators/bench.h"
-#include "report/estimator_bench_report.h"
-#include "report/output_folder.h"
-#include "scenario/estimator_bench_toml.h"
+#include "quadcert/cli/commands.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/estimators/bench.h"
+#include "quadcert/report/estimator_bench_report.h"
+#include "quadcert/report/output_folder.h"
+#include "quadcert/scenario/estimator_bench_toml.h"
 
 namespace qc::cli {
 

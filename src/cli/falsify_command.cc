@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "cli/commands.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "report/falsify_report.h"
-#include "report/output_folder.h"
-#include "scenario/falsify_problem.h"
+#include "quadcert/cli/commands.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/report/falsify_report.h"
+#include "quadcert/report/output_folder.h"
+#include "quadcert/scenario/falsify_problem.h"
 
 namespace qc::cli {
 

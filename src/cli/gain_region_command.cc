@@ -21,14 +21,14 @@
 #include <thread>
 #include <vector>
 
-#include "certify/mpi_exchange.h"
-#include "cli/commands.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "report/gain_region_checkpoint.h"
-#include "report/gain_region_report.h"
-#include "report/output_folder.h"
-#include "scenario/gain_region_toml.h"
+#include "quadcert/certify/mpi_exchange.h"
+#include "quadcert/cli/commands.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/report/gain_region_checkpoint.h"
+#include "quadcert/report/gain_region_report.h"
+#include "quadcert/report/output_folder.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 namespace qc::cli {
 

@@ -12,16 +12,16 @@
 #include <filesystem>
 #include <iostream>
 
-#include "cli/commands.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "falsify/worst_case_omega.h"
-#include "lyapunov/lyapunov_check.h"
-#include "report/atomic_file.h"
-#include "report/gnuplot.h"
-#include "report/lyapunov_report.h"
-#include "report/output_folder.h"
-#include "scenario/scenario_toml.h"
+#include "quadcert/cli/commands.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/falsify/worst_case_omega.h"
+#include "quadcert/lyapunov/lyapunov_check.h"
+#include "quadcert/report/atomic_file.h"
+#include "quadcert/report/gnuplot.h"
+#include "quadcert/report/lyapunov_report.h"
+#include "quadcert/report/output_folder.h"
+#include "quadcert/scenario/scenario_toml.h"
 
 namespace qc::cli {
 

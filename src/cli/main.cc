@@ -9,8 +9,8 @@
 #include <iostream>
 #include <string>
 
-#include "cli/commands.h"
-#include "core/error.h"
+#include "quadcert/cli/commands.h"
+#include "quadcert/core/error.h"
 
 int main(int argc, char** argv) {
   qc::install_interrupt_handlers();

@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "cli/commands.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "reach/arch_quad.h"
-#include "report/output_folder.h"
-#include "report/reach_report.h"
-#include "scenario/reach_spec_toml.h"
+#include "quadcert/cli/commands.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/reach/arch_quad.h"
+#include "quadcert/report/output_folder.h"
+#include "quadcert/report/reach_report.h"
+#include "quadcert/scenario/reach_spec_toml.h"
 
 namespace qc::cli {
 

@@ -8,15 +8,15 @@
 #include <string>
 #include <vector>
 
-#include "cli/commands.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "report/compare_report.h"
-#include "report/output_folder.h"
-#include "report/simulation_report.h"
-#include "scenario/disturbance_csv.h"
-#include "scenario/scenario_toml.h"
-#include "sim/closed_loop.h"
+#include "quadcert/cli/commands.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/report/compare_report.h"
+#include "quadcert/report/output_folder.h"
+#include "quadcert/report/simulation_report.h"
+#include "quadcert/scenario/disturbance_csv.h"
+#include "quadcert/scenario/scenario_toml.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc::cli {
 

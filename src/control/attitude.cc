@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "control/attitude.h"
+#include "quadcert/control/attitude.h"
 
 #include <cmath>
 
-#include "control/rate_step_response.h"
-#include "core/error.h"
+#include "quadcert/control/rate_step_response.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -15,10 +15,10 @@
 #include <utility>
 #include <variant>
 
-#include "control/eso.h"
-#include "control/nlsef.h"
-#include "control/outer_loop.h"
-#include "model/vehicle.h"
+#include "quadcert/control/eso.h"
+#include "quadcert/control/nlsef.h"
+#include "quadcert/control/outer_loop.h"
+#include "quadcert/model/vehicle.h"
 
 namespace qc {
 

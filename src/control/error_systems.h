@@ -14,9 +14,9 @@
 
 #include <array>
 
-#include "control/eso.h"
-#include "control/gain_scalar.h"
-#include "control/position_law.h"
+#include "quadcert/control/eso.h"
+#include "quadcert/control/gain_scalar.h"
+#include "quadcert/control/position_law.h"
 
 namespace qc {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "control/eso.h"
+#include "quadcert/control/eso.h"
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

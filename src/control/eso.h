@@ -26,10 +26,10 @@
 #include <string>
 #include <type_traits>
 
-#include "control/gain_scalar.h"
-#include "core/error.h"
-#include "core/scalar.h"
-#include "model/fal.h"
+#include "quadcert/control/gain_scalar.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/scalar.h"
+#include "quadcert/model/fal.h"
 
 namespace qc {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "control/flight_controller.h"
+#include "quadcert/control/flight_controller.h"
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -16,10 +16,10 @@
 #include <string>
 #include <utility>
 
-#include "control/attitude.h"
-#include "control/position_law.h"
-#include "control/target_angles.h"
-#include "model/rotors.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/control/position_law.h"
+#include "quadcert/control/target_angles.h"
+#include "quadcert/model/rotors.h"
 
 namespace qc {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "control/nlsef.h"
+#include "quadcert/control/nlsef.h"
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

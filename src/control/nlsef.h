@@ -11,8 +11,8 @@
 
 #include <string>
 
-#include "control/gain_scalar.h"
-#include "model/fal.h"
+#include "quadcert/control/gain_scalar.h"
+#include "quadcert/model/fal.h"
 
 namespace qc {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "control/outer_loop.h"
+#include "quadcert/control/outer_loop.h"
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -11,12 +11,12 @@
 #include <string>
 #include <type_traits>
 
-#include "control/gain_scalar.h"
-#include "core/angles.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interval.h"
-#include "core/scalar.h"
+#include "quadcert/control/gain_scalar.h"
+#include "quadcert/core/angles.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "control/position_law.h"
+#include "quadcert/control/position_law.h"
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

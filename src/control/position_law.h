@@ -14,8 +14,8 @@
 #include <cmath>
 #include <string>
 
-#include "control/gain_scalar.h"
-#include "core/scalar.h"
+#include "quadcert/control/gain_scalar.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "control/rate_step_response.h"
+#include "quadcert/control/rate_step_response.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "control/error_systems.h"
-#include "core/error.h"
+#include "quadcert/control/error_systems.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "control/target_angles.h"
+#include "quadcert/control/target_angles.h"
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

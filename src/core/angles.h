@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/scalar.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -19,8 +19,8 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
 
-#include "core/error.h"
-#include "core/scalar.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/scalar.h"
 
 // For AutoDiffN: atan and log1p are added in Eigen's namespace so that argument-dependent lookup
 // finds them from the templated equations; only code that includes this header sees them.

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <type_traits>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <type_traits>
 
-#include "core/format.h"
+#include "quadcert/core/format.h"
 
 namespace qc {
 

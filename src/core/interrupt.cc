@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/interrupt.h"
+#include "quadcert/core/interrupt.h"
 
 #include <signal.h>
 #include <sys/wait.h>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/interval.h"
+#include "quadcert/core/interval.h"
 
 #include <string>
 

@@ -41,8 +41,8 @@
 #include <optional>
 #include <utility>
 
-#include "core/error.h"
-#include "core/scalar.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

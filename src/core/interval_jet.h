@@ -21,8 +21,8 @@
 #include <array>
 #include <cstddef>
 
-#include "core/interval.h"
-#include "core/scalar.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -17,7 +17,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/verdict.h"
+#include "quadcert/core/verdict.h"
 
 namespace qc {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "core/mpfi_interval.h"
+#include "quadcert/core/mpfi_interval.h"
 
 #include <algorithm>
 #include <limits>
 #include <string>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -16,8 +16,8 @@
 
 #include <utility>
 
-#include "core/interval.h"
-#include "core/scalar.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -29,7 +29,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "core/scalar.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "core/verdict.h"
+#include "quadcert/core/verdict.h"
 
 #include <array>
 #include <utility>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/bench.h"
+#include "quadcert/estimators/bench.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,12 +9,12 @@
 #include <set>
 #include <sstream>
 
-#include "control/attitude.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "core/parallel.h"
-#include "sim/closed_loop.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/parallel.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -30,12 +30,12 @@
 #include <string>
 #include <vector>
 
-#include "control/eso.h"
-#include "core/judgement.h"
-#include "estimators/discrete_stability.h"
-#include "estimators/estimator.h"
-#include "estimators/metrics.h"
-#include "estimators/test_signals.h"
+#include "quadcert/control/eso.h"
+#include "quadcert/core/judgement.h"
+#include "quadcert/estimators/discrete_stability.h"
+#include "quadcert/estimators/estimator.h"
+#include "quadcert/estimators/metrics.h"
+#include "quadcert/estimators/test_signals.h"
 
 namespace qc {
 

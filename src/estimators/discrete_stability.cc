@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/discrete_stability.h"
+#include "quadcert/estimators/discrete_stability.h"
 
 #include <cmath>
 
-#include "core/autodiff.h"
+#include "quadcert/core/autodiff.h"
 
 namespace qc {
 

@@ -21,7 +21,7 @@
 #include <array>
 #include <complex>
 
-#include "estimators/estimator.h"
+#include "quadcert/estimators/estimator.h"
 
 namespace qc {
 

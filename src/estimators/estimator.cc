@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/estimator.h"
+#include "quadcert/estimators/estimator.h"
 
 #include <cmath>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -28,7 +28,7 @@
 #include <memory>
 #include <string>
 
-#include "control/eso.h"
+#include "quadcert/control/eso.h"
 
 namespace qc {
 

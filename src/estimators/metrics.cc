@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/metrics.h"
+#include "quadcert/estimators/metrics.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/test_signals.h"
+#include "quadcert/estimators/test_signals.h"
 
 #include <cmath>
 #include <random>
 
-#include "control/error_systems.h"
-#include "core/error.h"
-#include "core/scalar.h"
+#include "quadcert/control/error_systems.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/closed_loop.h"
+#include "quadcert/falsify/closed_loop.h"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <functional>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "sim/run_metrics.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/sim/run_metrics.h"
 
 namespace qc {
 

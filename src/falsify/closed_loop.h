@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
-#include "falsify/disturbance_class.h"
-#include "sim/closed_loop.h"
+#include "quadcert/falsify/disturbance_class.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

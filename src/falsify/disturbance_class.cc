@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/disturbance_class.h"
+#include "quadcert/falsify/disturbance_class.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "core/scalar.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "lyapunov/subsystems.h"
+#include "quadcert/lyapunov/subsystems.h"
 
 namespace qc {
 

@@ -1,21 +1,21 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/problem.h"
+#include "quadcert/falsify/problem.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "control/error_systems.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "loops/error_system.h"
-#include "loops/inner_loop.h"
-#include "loops/inner_loop_lyapunov.h"
-#include "loops/position_lyapunov.h"
-#include "lyapunov/subsystems.h"
-#include "model/fal.h"
-#include "model/plant.h"
+#include "quadcert/control/error_systems.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/loops/error_system.h"
+#include "quadcert/loops/inner_loop.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
+#include "quadcert/loops/position_lyapunov.h"
+#include "quadcert/lyapunov/subsystems.h"
+#include "quadcert/model/fal.h"
+#include "quadcert/model/plant.h"
 
 namespace qc {
 

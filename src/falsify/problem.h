@@ -21,11 +21,11 @@
 #include <string>
 #include <vector>
 
-#include "control/attitude.h"
-#include "control/position_law.h"
-#include "falsify/closed_loop.h"
-#include "falsify/disturbance_class.h"
-#include "loops/inner_loop.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/control/position_law.h"
+#include "quadcert/falsify/closed_loop.h"
+#include "quadcert/falsify/disturbance_class.h"
+#include "quadcert/loops/inner_loop.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/search.h"
+#include "quadcert/falsify/search.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,11 +9,11 @@
 #include <nlopt.hpp>
 #include <random>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "core/parallel.h"
-#include "falsify/transcription.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/parallel.h"
+#include "quadcert/falsify/transcription.h"
 
 namespace qc {
 

@@ -32,8 +32,8 @@
 #include <string>
 #include <vector>
 
-#include "core/verdict.h"
-#include "falsify/problem.h"
+#include "quadcert/core/verdict.h"
+#include "quadcert/falsify/problem.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/transcription.h"
+#include "quadcert/falsify/transcription.h"
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
@@ -9,15 +9,15 @@
 #include <exception>
 #include <limits>
 
-#include "control/error_systems.h"
-#include "core/autodiff.h"
-#include "core/error.h"
-#include "core/interrupt.h"
-#include "core/scalar.h"
-#include "loops/error_system.h"
-#include "loops/inner_loop.h"
-#include "loops/inner_loop_lyapunov.h"
-#include "lyapunov/sinusoid.h"
+#include "quadcert/control/error_systems.h"
+#include "quadcert/core/autodiff.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/scalar.h"
+#include "quadcert/loops/error_system.h"
+#include "quadcert/loops/inner_loop.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
+#include "quadcert/lyapunov/sinusoid.h"
 
 namespace qc {
 

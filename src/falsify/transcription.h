@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "falsify/problem.h"
+#include "quadcert/falsify/problem.h"
 
 namespace qc {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/worst_case_omega.h"
+#include "quadcert/falsify/worst_case_omega.h"
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -14,9 +14,9 @@
 
 #include <vector>
 
-#include "falsify/search.h"
-#include "lyapunov/lyapunov_options.h"
-#include "sim/closed_loop.h"
+#include "quadcert/falsify/search.h"
+#include "quadcert/lyapunov/lyapunov_options.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

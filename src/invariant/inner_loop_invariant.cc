@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "invariant/inner_loop_invariant.h"
+#include "quadcert/invariant/inner_loop_invariant.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -10,14 +10,14 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "core/interval.h"
-#include "core/interval_jet.h"
-#include "core/mpfi_interval.h"
-#include "loops/inner_loop_error_map.h"
-#include "model/fal_jet.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/interval_jet.h"
+#include "quadcert/core/mpfi_interval.h"
+#include "quadcert/loops/inner_loop_error_map.h"
+#include "quadcert/model/fal_jet.h"
 
 namespace qc {
 

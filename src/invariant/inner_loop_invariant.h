@@ -43,9 +43,9 @@
 #include <string>
 #include <vector>
 
-#include "control/attitude.h"
-#include "core/interval.h"
-#include "core/verdict.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/verdict.h"
 
 namespace qc {
 

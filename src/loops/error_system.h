@@ -20,7 +20,7 @@
 #include <array>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
-#include "control/error_systems.h"
+#include "quadcert/control/error_systems.h"
 
 namespace qc {
 

@@ -22,10 +22,10 @@
 #include <array>
 #include <cmath>
 
-#include "control/attitude.h"
-#include "control/error_systems.h"
-#include "core/scalar.h"
-#include "loops/inner_loop_lyapunov.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/control/error_systems.h"
+#include "quadcert/core/scalar.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
 
 namespace qc {
 

@@ -22,8 +22,8 @@
 
 #include <array>
 
-#include "control/attitude.h"
-#include "loops/inner_loop.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/loops/inner_loop.h"
 
 namespace qc {
 

@@ -18,10 +18,10 @@
 
 #include <cmath>
 
-#include "control/eso.h"
-#include "control/gain_scalar.h"
-#include "control/nlsef.h"
-#include "model/fal.h"
+#include "quadcert/control/eso.h"
+#include "quadcert/control/gain_scalar.h"
+#include "quadcert/control/nlsef.h"
+#include "quadcert/model/fal.h"
 
 namespace qc {
 

@@ -26,8 +26,8 @@
 #include <array>
 #include <cmath>
 
-#include "control/position_law.h"
-#include "core/scalar.h"
+#include "quadcert/control/position_law.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/claim_judgement.h"
+#include "quadcert/lyapunov/claim_judgement.h"
 
 #include <cmath>
 #include <limits>
 
-#include "core/format.h"
-#include "loops/inner_loop_lyapunov.h"
+#include "quadcert/core/format.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
 
 namespace qc {
 

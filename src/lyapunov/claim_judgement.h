@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "core/judgement.h"
-#include "invariant/inner_loop_invariant.h"
-#include "lyapunov/closed_loop_run.h"
-#include "lyapunov/lyapunov_options.h"
-#include "lyapunov/subsystems.h"
+#include "quadcert/core/judgement.h"
+#include "quadcert/invariant/inner_loop_invariant.h"
+#include "quadcert/lyapunov/closed_loop_run.h"
+#include "quadcert/lyapunov/lyapunov_options.h"
+#include "quadcert/lyapunov/subsystems.h"
 
 namespace qc {
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/closed_loop_run.h"
+#include "quadcert/lyapunov/closed_loop_run.h"
 
 #include <cmath>
 
-#include "loops/inner_loop_lyapunov.h"
-#include "lyapunov/trajectory_sampling.h"
-#include "model/plant.h"
-#include "sim/closed_loop.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
+#include "quadcert/lyapunov/trajectory_sampling.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "lyapunov/lyapunov_options.h"
-#include "lyapunov/subsystems.h"
-#include "sim/closed_loop.h"
+#include "quadcert/lyapunov/lyapunov_options.h"
+#include "quadcert/lyapunov/subsystems.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -3,7 +3,7 @@
 // instantiation would be passed differently without AVX. No such vector crosses a call: the
 // instantiation is `flatten`ed into run_block_avx2 (every call inlined; `nm` of this object
 // lists no function taking or returning one).
-#include "lyapunov/error_system_block.h"
+#include "quadcert/lyapunov/error_system_block.h"
 
 #include <stdexcept>
 

@@ -10,7 +10,7 @@
 #include <array>
 #include <vector>
 
-#include "lyapunov/subsystems.h"
+#include "quadcert/lyapunov/subsystems.h"
 
 namespace qc {
 

@@ -1,20 +1,20 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/lyapunov_check.h"
+#include "quadcert/lyapunov/lyapunov_check.h"
 
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "core/parallel.h"
-#include "invariant/inner_loop_invariant.h"
-#include "loops/inner_loop_lyapunov.h"
-#include "lyapunov/closed_loop_run.h"
-#include "lyapunov/error_system_block.h"
-#include "model/plant.h"
-#include "sim/closed_loop.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/parallel.h"
+#include "quadcert/invariant/inner_loop_invariant.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
+#include "quadcert/lyapunov/closed_loop_run.h"
+#include "quadcert/lyapunov/error_system_block.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

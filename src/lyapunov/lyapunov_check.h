@@ -21,11 +21,11 @@
 #include <array>
 #include <vector>
 
-#include "core/judgement.h"
-#include "lyapunov/claim_judgement.h"
-#include "lyapunov/lyapunov_options.h"
-#include "lyapunov/trajectory_sampling.h"
-#include "sim/closed_loop.h"
+#include "quadcert/core/judgement.h"
+#include "quadcert/lyapunov/claim_judgement.h"
+#include "quadcert/lyapunov/lyapunov_options.h"
+#include "quadcert/lyapunov/trajectory_sampling.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/lyapunov_options.h"
+#include "quadcert/lyapunov/lyapunov_options.h"
 
 #include <array>
 #include <cmath>
 
-#include "core/error.h"
-#include "core/format.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
 
 namespace qc {
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "lyapunov/sampling.h"
-#include "lyapunov/subsystems.h"
+#include "quadcert/lyapunov/sampling.h"
+#include "quadcert/lyapunov/subsystems.h"
 
 namespace qc {
 

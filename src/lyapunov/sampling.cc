@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/sampling.h"
+#include "quadcert/lyapunov/sampling.h"
 
 #include <cmath>
 #include <random>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

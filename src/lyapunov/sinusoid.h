@@ -13,7 +13,7 @@
 
 #include <cmath>
 
-#include "core/scalar.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/subsystems.h"
+#include "quadcert/lyapunov/subsystems.h"
 
 #include <cmath>
 #include <limits>
 
-#include "control/error_systems.h"
-#include "loops/inner_loop.h"
-#include "loops/inner_loop_lyapunov.h"
-#include "lyapunov/sinusoid.h"
+#include "quadcert/control/error_systems.h"
+#include "quadcert/loops/inner_loop.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
+#include "quadcert/lyapunov/sinusoid.h"
 
 namespace qc {
 

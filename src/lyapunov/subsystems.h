@@ -18,13 +18,13 @@
 #include <type_traits>
 #include <vector>
 
-#include "control/attitude.h"
-#include "control/error_systems.h"
-#include "core/simd_scalar.h"
-#include "loops/error_system.h"
-#include "loops/inner_loop.h"
-#include "loops/position_lyapunov.h"
-#include "sim/closed_loop.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/control/error_systems.h"
+#include "quadcert/core/simd_scalar.h"
+#include "quadcert/loops/error_system.h"
+#include "quadcert/loops/inner_loop.h"
+#include "quadcert/loops/position_lyapunov.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/trajectory_sampling.h"
+#include "quadcert/lyapunov/trajectory_sampling.h"
 
 #include <cmath>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

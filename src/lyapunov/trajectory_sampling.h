@@ -12,9 +12,9 @@
 ///   [6N + C, ...)  the inner-loop trajectories of the worst-case search (options.worst_case_runs)
 /// Each set-up is a pure function of (scenario, options, index).
 
-#include "lyapunov/lyapunov_options.h"
-#include "lyapunov/subsystems.h"
-#include "sim/closed_loop.h"
+#include "quadcert/lyapunov/lyapunov_options.h"
+#include "quadcert/lyapunov/subsystems.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -11,8 +11,8 @@
 
 #include <cmath>
 
-#include "core/error.h"
-#include "core/scalar.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

@@ -14,11 +14,11 @@
 #include <algorithm>
 #include <cstddef>
 
-#include "core/error.h"
-#include "core/interval.h"
-#include "core/interval_jet.h"
-#include "core/scalar.h"
-#include "model/fal.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/interval_jet.h"
+#include "quadcert/core/scalar.h"
+#include "quadcert/model/fal.h"
 
 namespace qc {
 

@@ -18,8 +18,8 @@
 #include <array>
 #include <cmath>
 
-#include "model/rotors.h"
-#include "model/vehicle.h"
+#include "quadcert/model/rotors.h"
+#include "quadcert/model/vehicle.h"
 
 namespace qc {
 

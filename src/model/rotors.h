@@ -16,8 +16,8 @@
 #include <cmath>
 #include <type_traits>
 
-#include "core/scalar.h"
-#include "model/vehicle.h"
+#include "quadcert/core/scalar.h"
+#include "quadcert/model/vehicle.h"
 
 namespace qc {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "model/vehicle.h"
+#include "quadcert/model/vehicle.h"
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "reach/arch_quad.h"
+#include "quadcert/reach/arch_quad.h"
 
 #include <algorithm>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
@@ -10,10 +10,10 @@
 #include <random>
 #include <string>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "core/parallel.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/parallel.h"
 
 namespace qc {
 

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "core/verdict.h"
-#include "reach/flowpipe.h"
+#include "quadcert/core/verdict.h"
+#include "quadcert/reach/flowpipe.h"
 
 namespace qc {
 

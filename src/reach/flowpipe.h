@@ -41,11 +41,11 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/interrupt.h"
-#include "core/interval.h"
-#include "core/interval_jet.h"
-#include "reach/taylor_series.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/interval_jet.h"
+#include "quadcert/reach/taylor_series.h"
 
 namespace qc {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "report/atomic_file.h"
+#include "quadcert/report/atomic_file.h"
 
 #include <fstream>
 #include <stdexcept>
 
-#include "core/interrupt.h"
-#include "report/output_folder.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/report/output_folder.h"
 
 namespace qc {
 

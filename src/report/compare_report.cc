@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/compare_report.h"
+#include "quadcert/report/compare_report.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,10 +7,10 @@
 #include <sstream>
 #include <vector>
 
-#include "control/attitude.h"
-#include "control/rate_step_response.h"
-#include "core/format.h"
-#include "report/atomic_file.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/control/rate_step_response.h"
+#include "quadcert/core/format.h"
+#include "quadcert/report/atomic_file.h"
 
 namespace qc {
 

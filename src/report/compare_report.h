@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <string>
 
-#include "report/summary_json.h"
-#include "scenario/scenario.h"
-#include "sim/claims.h"
-#include "sim/closed_loop.h"
+#include "quadcert/report/summary_json.h"
+#include "quadcert/scenario/scenario.h"
+#include "quadcert/sim/claims.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
-#include "report/estimator_bench_report.h"
+#include "quadcert/report/estimator_bench_report.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "control/attitude.h"
-#include "core/format.h"
-#include "report/atomic_file.h"
-#include "report/gnuplot.h"
-#include "report/verdict_json.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/core/format.h"
+#include "quadcert/report/atomic_file.h"
+#include "quadcert/report/gnuplot.h"
+#include "quadcert/report/verdict_json.h"
 
 namespace qc {
 

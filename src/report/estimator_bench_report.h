@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/bench.h"
+#include "quadcert/estimators/bench.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/falsify_report.h"
+#include "quadcert/report/falsify_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,11 +8,11 @@
 #include <sstream>
 #include <vector>
 
-#include "report/atomic_file.h"
-#include "report/gnuplot.h"
-#include "report/trajectory_csv.h"
-#include "scenario/disturbance_csv.h"
-#include "scenario/scenario_toml.h"
+#include "quadcert/report/atomic_file.h"
+#include "quadcert/report/gnuplot.h"
+#include "quadcert/report/trajectory_csv.h"
+#include "quadcert/scenario/disturbance_csv.h"
+#include "quadcert/scenario/scenario_toml.h"
 
 namespace qc {
 

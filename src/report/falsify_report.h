@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "falsify/search.h"
+#include "quadcert/falsify/search.h"
 
 namespace qc {
 

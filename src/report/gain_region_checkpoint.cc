@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/gain_region_checkpoint.h"
+#include "quadcert/report/gain_region_checkpoint.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -13,10 +13,10 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "certify/checkpoint_codec.h"
-#include "core/bytes.h"
-#include "core/error.h"
-#include "core/interrupt.h"
+#include "quadcert/certify/checkpoint_codec.h"
+#include "quadcert/core/bytes.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interrupt.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/gain_region_report.h"
+#include "quadcert/report/gain_region_report.h"
 
 #include <cstdint>
 #include <fstream>
@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "core/bytes.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "report/atomic_file.h"
-#include "report/gnuplot.h"
-#include "report/html.h"
+#include "quadcert/core/bytes.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/report/atomic_file.h"
+#include "quadcert/report/gnuplot.h"
+#include "quadcert/report/html.h"
 
 namespace qc {
 

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "certify/gain_region.h"
+#include "quadcert/certify/gain_region.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/gnuplot.h"
+#include "quadcert/report/gnuplot.h"
 
 #include <fcntl.h>
 #include <pthread.h>
@@ -12,8 +12,8 @@
 #include <sstream>
 #include <vector>
 
-#include "core/interrupt.h"
-#include "report/output_folder.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/report/output_folder.h"
 
 namespace qc {
 

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
-#include "report/lyapunov_report.h"
+#include "quadcert/report/lyapunov_report.h"
 
 #include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
 
-#include "core/format.h"
-#include "report/atomic_file.h"
-#include "report/gnuplot.h"
-#include "report/trajectory_csv.h"
+#include "quadcert/core/format.h"
+#include "quadcert/report/atomic_file.h"
+#include "quadcert/report/gnuplot.h"
+#include "quadcert/report/trajectory_csv.h"
 
 namespace qc {
 

@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "lyapunov/lyapunov_check.h"
-#include "lyapunov/trajectory_sampling.h"
-#include "report/verdict_json.h"
-#include "scenario/scenario.h"
+#include "quadcert/lyapunov/lyapunov_check.h"
+#include "quadcert/lyapunov/trajectory_sampling.h"
+#include "quadcert/report/verdict_json.h"
+#include "quadcert/scenario/scenario.h"
 
 namespace qc {
 

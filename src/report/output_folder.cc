@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/output_folder.h"
+#include "quadcert/report/output_folder.h"
 
 #include <unistd.h>
 
@@ -10,8 +10,8 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "core/error.h"
-#include "core/interrupt.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interrupt.h"
 
 namespace qc {
 

@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: MIT
-#include "report/reach_report.h"
+#include "quadcert/report/reach_report.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "core/format.h"
-#include "report/atomic_file.h"
-#include "report/gnuplot.h"
-#include "report/html.h"
-#include "report/verdict_json.h"
+#include "quadcert/core/format.h"
+#include "quadcert/report/atomic_file.h"
+#include "quadcert/report/gnuplot.h"
+#include "quadcert/report/html.h"
+#include "quadcert/report/verdict_json.h"
 
 namespace qc {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "reach/arch_quad.h"
+#include "quadcert/reach/arch_quad.h"
 
 namespace qc {
 

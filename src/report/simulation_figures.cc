@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
-#include "report/simulation_figures.h"
+#include "quadcert/report/simulation_figures.h"
 
 #include <exception>
 #include <sstream>
 
-#include "control/attitude.h"
-#include "core/error.h"
-#include "core/interrupt.h"
-#include "report/gnuplot.h"
-#include "report/trajectory_csv.h"
-#include "sim/claims.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/report/gnuplot.h"
+#include "quadcert/report/trajectory_csv.h"
+#include "quadcert/sim/claims.h"
 
 namespace qc {
 

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-#include "report/simulation_report.h"
+#include "quadcert/report/simulation_report.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "core/format.h"
-#include "report/atomic_file.h"
-#include "report/simulation_figures.h"
-#include "report/trajectory_csv.h"
+#include "quadcert/core/format.h"
+#include "quadcert/report/atomic_file.h"
+#include "quadcert/report/simulation_figures.h"
+#include "quadcert/report/trajectory_csv.h"
 
 namespace qc {
 

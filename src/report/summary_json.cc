@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "report/summary_json.h"
+#include "quadcert/report/summary_json.h"
 
 #include <cmath>
 
-#include "control/attitude.h"
-#include "scenario/scenario_toml.h"
-#include "sim/run_metrics.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/scenario/scenario_toml.h"
+#include "quadcert/sim/run_metrics.h"
 
 namespace qc {
 

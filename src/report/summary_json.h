@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "report/verdict_json.h"
-#include "scenario/scenario.h"
-#include "sim/claims.h"
-#include "sim/closed_loop.h"
+#include "quadcert/report/verdict_json.h"
+#include "quadcert/scenario/scenario.h"
+#include "quadcert/sim/claims.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/trajectory_csv.h"
+#include "quadcert/report/trajectory_csv.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,11 +7,11 @@
 #include <functional>
 #include <stdexcept>
 
-#include "control/attitude.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "model/plant.h"
-#include "report/output_folder.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/report/output_folder.h"
 
 namespace qc {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/closed_loop.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/verdict_json.h"
+#include "quadcert/report/verdict_json.h"
 
 #include <cmath>
 #include <string>

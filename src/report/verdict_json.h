@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/judgement.h"
+#include "quadcert/core/judgement.h"
 
 namespace qc {
 

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/disturbance_csv.h"
+#include "quadcert/scenario/disturbance_csv.h"
 
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/format.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
 
 namespace qc {
 

@@ -10,7 +10,7 @@
 
 #include <string>
 
-#include "sim/disturbance.h"
+#include "quadcert/sim/disturbance.h"
 
 namespace qc {
 

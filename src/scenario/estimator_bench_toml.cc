@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/estimator_bench_toml.h"
+#include "quadcert/scenario/estimator_bench_toml.h"
 
 #include <toml++/toml.h>
 
@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "control/attitude.h"
-#include "core/error.h"
-#include "scenario/toml_reader.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/core/error.h"
+#include "quadcert/scenario/toml_reader.h"
 
 namespace qc {
 

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "estimators/bench.h"
+#include "quadcert/estimators/bench.h"
 
 namespace qc {
 

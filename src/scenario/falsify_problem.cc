@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/falsify_problem.h"
+#include "quadcert/scenario/falsify_problem.h"
 
 #include <toml++/toml.h>
 
@@ -10,10 +10,10 @@
 #include <functional>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/format.h"
-#include "scenario/scenario_toml.h"
-#include "scenario/toml_reader.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/scenario/scenario_toml.h"
+#include "quadcert/scenario/toml_reader.h"
 
 namespace qc {
 

@@ -26,7 +26,7 @@
 #include <utility>
 #include <vector>
 
-#include "falsify/problem.h"
+#include "quadcert/falsify/problem.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/gain_region_toml.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 #include <toml++/toml.h>
 
@@ -11,11 +11,11 @@
 #include <string_view>
 #include <utility>
 
-#include "core/format.h"
-#include "scenario/scenario.h"
-#include "scenario/scenario_toml.h"
-#include "sim/closed_loop.h"
-#include "sim/run_metrics.h"
+#include "quadcert/core/format.h"
+#include "quadcert/scenario/scenario.h"
+#include "quadcert/scenario/scenario_toml.h"
+#include "quadcert/sim/closed_loop.h"
+#include "quadcert/sim/run_metrics.h"
 
 namespace qc {
 

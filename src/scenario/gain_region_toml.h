@@ -36,8 +36,8 @@
 #include <string>
 #include <vector>
 
-#include "certify/gain_region.h"
-#include "core/error.h"
+#include "quadcert/certify/gain_region.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/reach_spec_toml.h"
+#include "quadcert/scenario/reach_spec_toml.h"
 
 #include <toml++/toml.h>
 

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "reach/arch_quad.h"
-#include "scenario/toml_reader.h"
+#include "quadcert/core/error.h"
+#include "quadcert/reach/arch_quad.h"
+#include "quadcert/scenario/toml_reader.h"
 
 namespace qc {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/scenario.h"
+#include "quadcert/scenario/scenario.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "core/format.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
 
 namespace qc {
 

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/closed_loop.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

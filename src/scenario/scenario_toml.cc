@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/scenario_toml.h"
+#include "quadcert/scenario/scenario_toml.h"
 
 #include <toml++/toml.h>
 
@@ -19,8 +19,8 @@
 #include <system_error>
 #include <utility>
 
-#include "core/format.h"
-#include "scenario/toml_reader.h"
+#include "quadcert/core/format.h"
+#include "quadcert/scenario/toml_reader.h"
 
 namespace qc {
 namespace {

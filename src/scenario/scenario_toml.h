@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "scenario/scenario.h"
+#include "quadcert/core/error.h"
+#include "quadcert/scenario/scenario.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/toml_reader.h"
+#include "quadcert/scenario/toml_reader.h"
 
 namespace qc {
 

@@ -13,7 +13,7 @@
 #include <optional>
 #include <string>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "sim/claims.h"
+#include "quadcert/sim/claims.h"
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "core/format.h"
+#include "quadcert/core/format.h"
 
 namespace qc {
 

@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "core/judgement.h"
-#include "sim/closed_loop.h"
+#include "quadcert/core/judgement.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -1,18 +1,18 @@
 // SPDX-License-Identifier: MIT
-#include "sim/closed_loop.h"
+#include "quadcert/sim/closed_loop.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include "control/flight_controller.h"
-#include "core/angles.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "core/interrupt.h"
-#include "model/plant.h"
-#include "sim/closed_loop_stepper.h"
-#include "sim/integrator.h"
+#include "quadcert/control/flight_controller.h"
+#include "quadcert/core/angles.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/sim/closed_loop_stepper.h"
+#include "quadcert/sim/integrator.h"
 
 namespace qc {
 

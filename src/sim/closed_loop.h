@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
-#include "control/attitude.h"
-#include "control/position_law.h"
-#include "control/target_angles.h"
-#include "model/vehicle.h"
-#include "sim/disturbance.h"
-#include "sim/integrator.h"
-#include "sim/reference.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/control/position_law.h"
+#include "quadcert/control/target_angles.h"
+#include "quadcert/model/vehicle.h"
+#include "quadcert/sim/disturbance.h"
+#include "quadcert/sim/integrator.h"
+#include "quadcert/sim/reference.h"
 
 namespace qc {
 

@@ -33,15 +33,15 @@
 #include <type_traits>
 #include <utility>
 
-#include "control/attitude.h"
-#include "control/flight_controller.h"
-#include "core/error.h"
-#include "model/plant.h"
-#include "model/rotors.h"
-#include "sim/closed_loop.h"
-#include "sim/disturbance.h"
-#include "sim/integrator.h"
-#include "sim/reference.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/control/flight_controller.h"
+#include "quadcert/core/error.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/model/rotors.h"
+#include "quadcert/sim/closed_loop.h"
+#include "quadcert/sim/disturbance.h"
+#include "quadcert/sim/integrator.h"
+#include "quadcert/sim/reference.h"
 
 namespace qc {
 

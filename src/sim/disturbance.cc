@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "sim/disturbance.h"
+#include "quadcert/sim/disturbance.h"
 
 #include <cmath>
 
-#include "core/error.h"
-#include "core/scalar.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 

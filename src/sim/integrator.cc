@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "sim/integrator.h"
+#include "quadcert/sim/integrator.h"
 
 #include <boost/numeric/odeint.hpp>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

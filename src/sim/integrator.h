@@ -12,8 +12,8 @@
 #include <functional>
 #include <string>
 
-#include "model/plant.h"
-#include "sim/disturbance.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/sim/disturbance.h"
 
 namespace qc {
 

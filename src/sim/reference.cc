@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "sim/reference.h"
+#include "quadcert/sim/reference.h"
 
 #include <cmath>
 
-#include "core/angles.h"
-#include "core/error.h"
+#include "quadcert/core/angles.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 

@@ -13,7 +13,7 @@
 
 #include <string>
 
-#include "control/flight_controller.h"
+#include "quadcert/control/flight_controller.h"
 
 namespace qc {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "sim/run_metrics.h"
+#include "quadcert/sim/run_metrics.h"
 
-#include "control/attitude.h"
+#include "quadcert/control/attitude.h"
 
 namespace qc {
 

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "sim/closed_loop.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/box_exchange.h"
+#include "quadcert/certify/box_exchange.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "../support/region_test_util.h"
-#include "certify/conditions.h"
-#include "core/error.h"
+#include "quadcert/certify/conditions.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "certify/checkpoint_codec.h"
+#include "quadcert/certify/checkpoint_codec.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

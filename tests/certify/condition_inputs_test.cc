@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "certify/condition_inputs.h"
+#include "quadcert/certify/condition_inputs.h"
 
 #include <gtest/gtest.h>
 
-#include "core/interval.h"
+#include "quadcert/core/interval.h"
 
 namespace qc {
 namespace {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "certify/condition.h"
+#include "quadcert/certify/condition.h"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

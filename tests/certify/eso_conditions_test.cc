@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "certify/eso_conditions.h"
+#include "quadcert/certify/eso_conditions.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "certify/conditions.h"
-#include "certify/region.h"
-#include "core/error.h"
+#include "quadcert/certify/conditions.h"
+#include "quadcert/certify/region.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "certify/gain_region.h"
+#include "quadcert/certify/gain_region.h"
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/inner_loop_invariant_condition.h"
+#include "quadcert/certify/inner_loop_invariant_condition.h"
 
 #include <gtest/gtest.h>
 
@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "certify/conditions.h"
-#include "certify/gain_region.h"
-#include "certify/region.h"
-#include "core/error.h"
-#include "loops/inner_loop_error_map.h"
-#include "scenario/gain_region_toml.h"
-#include "scenario/scenario_toml.h"
+#include "quadcert/certify/conditions.h"
+#include "quadcert/certify/gain_region.h"
+#include "quadcert/certify/region.h"
+#include "quadcert/core/error.h"
+#include "quadcert/loops/inner_loop_error_map.h"
+#include "quadcert/scenario/gain_region_toml.h"
+#include "quadcert/scenario/scenario_toml.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/mpi_exchange.h"
+#include "quadcert/certify/mpi_exchange.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/performance.h"
+#include "quadcert/certify/performance.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <stdexcept>
 
 #include "../support/performance_test_util.h"
-#include "certify/sampled_region.h"
-#include "core/error.h"
+#include "quadcert/certify/sampled_region.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: MIT
-#include "certify/position_saturation.h"
+#include "quadcert/certify/position_saturation.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "certify/region.h"
-#include "control/position_law.h"
-#include "control/target_angles.h"
-#include "core/error.h"
+#include "quadcert/certify/region.h"
+#include "quadcert/control/position_law.h"
+#include "quadcert/control/target_angles.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

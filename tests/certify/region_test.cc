@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/region.h"
+#include "quadcert/certify/region.h"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,10 @@
 #include <stdexcept>
 
 #include "../support/region_test_util.h"
-#include "certify/checkpoint_codec.h"
-#include "certify/conditions.h"
-#include "core/error.h"
-#include "core/interrupt.h"
+#include "quadcert/certify/checkpoint_codec.h"
+#include "quadcert/certify/conditions.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interrupt.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/sampled_region.h"
+#include "quadcert/certify/sampled_region.h"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <stdexcept>
 
 #include "../support/performance_test_util.h"
-#include "certify/conditions.h"
-#include "certify/performance.h"
-#include "core/error.h"
+#include "quadcert/certify/conditions.h"
+#include "quadcert/certify/performance.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "certify/v1_decrease.h"
+#include "quadcert/certify/v1_decrease.h"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,10 @@
 #include <limits>
 #include <random>
 
-#include "certify/conditions.h"
-#include "certify/region.h"
-#include "core/error.h"
-#include "loops/position_lyapunov.h"
+#include "quadcert/certify/conditions.h"
+#include "quadcert/certify/region.h"
+#include "quadcert/core/error.h"
+#include "quadcert/loops/position_lyapunov.h"
 
 namespace qc {
 namespace {

@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "../support/cli_run.h"
-#include "report/gain_region_checkpoint.h"
-#include "report/gain_region_report.h"
-#include "scenario/gain_region_toml.h"
+#include "quadcert/report/gain_region_checkpoint.h"
+#include "quadcert/report/gain_region_report.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 namespace {
 

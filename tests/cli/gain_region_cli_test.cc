@@ -9,7 +9,7 @@
 #include <string>
 
 #include "../support/cli_run.h"
-#include "scenario/gain_region_toml.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "../support/cli_run.h"
-#include "control/attitude.h"
-#include "core/format.h"
+#include "quadcert/control/attitude.h"
+#include "quadcert/core/format.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "control/attitude.h"
+#include "quadcert/control/attitude.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "control/rate_step_response.h"
+#include "quadcert/control/rate_step_response.h"
 
 namespace qc {
 namespace {

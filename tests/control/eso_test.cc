@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "control/eso.h"
+#include "quadcert/control/eso.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/interval.h"
+#include "quadcert/core/interval.h"
 #include "scalar_test_util.h"
 
 namespace qc {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "control/flight_controller.h"
+#include "quadcert/control/flight_controller.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
-#include "core/autodiff.h"
-#include "core/interval.h"
+#include "quadcert/core/autodiff.h"
+#include "quadcert/core/interval.h"
 #include "scalar_test_util.h"
 
 namespace qc {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "control/nlsef.h"
+#include "quadcert/control/nlsef.h"
 
 #include <gtest/gtest.h>
 

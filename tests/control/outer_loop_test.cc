@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "control/outer_loop.h"
+#include "quadcert/control/outer_loop.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 #include <type_traits>
 
-#include "core/scalar.h"
+#include "quadcert/core/scalar.h"
 #include "scalar_test_util.h"
 
 namespace qc {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "control/position_law.h"
+#include "quadcert/control/position_law.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/autodiff.h"
+#include "quadcert/core/autodiff.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "control/rate_step_response.h"
+#include "quadcert/control/rate_step_response.h"
 
 #include <gtest/gtest.h>
 

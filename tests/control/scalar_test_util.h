@@ -7,8 +7,8 @@
 
 #include <random>
 
-#include "core/autodiff.h"
-#include "core/interval.h"
+#include "quadcert/core/autodiff.h"
+#include "quadcert/core/interval.h"
 
 namespace qc::test {
 

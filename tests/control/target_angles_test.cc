@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "control/target_angles.h"
+#include "quadcert/control/target_angles.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "model/plant.h"
+#include "quadcert/model/plant.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/angles.h"
+#include "quadcert/core/angles.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/autodiff.h"
+#include "quadcert/core/autodiff.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -19,15 +19,15 @@
 #include <vector>
 
 #include "../support/typed_equation.h"
-#include "control/eso.h"
-#include "control/nlsef.h"
-#include "control/outer_loop.h"
-#include "control/position_law.h"
-#include "control/target_angles.h"
-#include "loops/inner_loop_lyapunov.h"
-#include "loops/position_lyapunov.h"
-#include "model/fal.h"
-#include "model/plant.h"
+#include "quadcert/control/eso.h"
+#include "quadcert/control/nlsef.h"
+#include "quadcert/control/outer_loop.h"
+#include "quadcert/control/position_law.h"
+#include "quadcert/control/target_angles.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
+#include "quadcert/loops/position_lyapunov.h"
+#include "quadcert/model/fal.h"
+#include "quadcert/model/plant.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 #include <gtest/gtest.h>
 

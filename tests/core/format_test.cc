@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/format.h"
+#include "quadcert/core/format.h"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "core/interval_jet.h"
+#include "quadcert/core/interval_jet.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -20,8 +20,8 @@
 #include <random>
 #include <string>
 
-#include "core/interval.h"
-#include "model/fal.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/model/fal.h"
 
 namespace qc {
 namespace {

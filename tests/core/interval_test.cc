@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "core/interval.h"
+#include "quadcert/core/interval.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "control/position_law.h"
-#include "loops/position_lyapunov.h"
-#include "model/fal.h"
+#include "quadcert/control/position_law.h"
+#include "quadcert/loops/position_lyapunov.h"
+#include "quadcert/model/fal.h"
 
 namespace qc {
 namespace {

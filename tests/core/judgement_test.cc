@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/judgement.h"
+#include "quadcert/core/judgement.h"
 
 #include <gtest/gtest.h>
 

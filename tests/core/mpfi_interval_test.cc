@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "core/mpfi_interval.h"
+#include "quadcert/core/mpfi_interval.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "model/fal.h"
+#include "quadcert/model/fal.h"
 
 namespace qc {
 namespace {

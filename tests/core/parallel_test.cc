@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/parallel.h"
+#include "quadcert/core/parallel.h"
 
 #include <gtest/gtest.h>
 

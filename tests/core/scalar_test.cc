@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "core/scalar.h"
+#include "quadcert/core/scalar.h"
 
 #include <gtest/gtest.h>
 
-#include "core/interval.h"
+#include "quadcert/core/interval.h"
 
 namespace qc {
 namespace {

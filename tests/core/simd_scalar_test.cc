@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "core/simd_scalar.h"
+#include "quadcert/core/simd_scalar.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "control/position_law.h"
+#include "quadcert/control/position_law.h"
 
 namespace qc {
 namespace {

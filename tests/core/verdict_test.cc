@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "core/verdict.h"
+#include "quadcert/core/verdict.h"
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

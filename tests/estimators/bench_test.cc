@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/bench.h"
+#include "quadcert/estimators/bench.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

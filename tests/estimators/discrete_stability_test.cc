@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/discrete_stability.h"
+#include "quadcert/estimators/discrete_stability.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/estimator.h"
+#include "quadcert/estimators/estimator.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
-#include "core/error.h"
-#include "model/fal.h"
+#include "quadcert/core/error.h"
+#include "quadcert/model/fal.h"
 
 namespace qc {
 namespace {

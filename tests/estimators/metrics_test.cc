@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/metrics.h"
+#include "quadcert/estimators/metrics.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "estimators/test_signals.h"
+#include "quadcert/estimators/test_signals.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -2,17 +2,17 @@
 // The closed-loop system of quadcert falsify: the added series is exactly a force/torque on top
 // of the scenario's, the position law's equilibrium under a constant force, the spec's
 // robustness, the parsers' errors.
-#include "falsify/closed_loop.h"
+#include "quadcert/falsify/closed_loop.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.h"
-#include "falsify/problem.h"
-#include "falsify/search.h"
-#include "model/plant.h"
-#include "sim/run_metrics.h"
+#include "quadcert/core/error.h"
+#include "quadcert/falsify/problem.h"
+#include "quadcert/falsify/search.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/sim/run_metrics.h"
 
 namespace qc {
 namespace {

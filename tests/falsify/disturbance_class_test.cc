@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/disturbance_class.h"
+#include "quadcert/falsify/disturbance_class.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

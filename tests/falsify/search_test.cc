@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/search.h"
+#include "quadcert/falsify/search.h"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <string>
 #include <utility>
 
-#include "core/error.h"
-#include "core/interrupt.h"
-#include "core/scalar.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 namespace {

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/transcription.h"
+#include "quadcert/falsify/transcription.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.h"
-#include "core/scalar.h"
-#include "loops/error_system.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/scalar.h"
+#include "quadcert/loops/error_system.h"
 
 namespace qc {
 namespace {

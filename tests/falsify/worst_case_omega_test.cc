@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-#include "falsify/worst_case_omega.h"
+#include "quadcert/falsify/worst_case_omega.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
-#include "core/error.h"
-#include "lyapunov/lyapunov_check.h"
-#include "scenario/scenario.h"
+#include "quadcert/core/error.h"
+#include "quadcert/lyapunov/lyapunov_check.h"
+#include "quadcert/scenario/scenario.h"
 
 namespace qc {
 namespace {

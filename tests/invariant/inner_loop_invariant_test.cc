@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "invariant/inner_loop_invariant.h"
+#include "quadcert/invariant/inner_loop_invariant.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <random>
 
-#include "core/error.h"
-#include "loops/inner_loop.h"
+#include "quadcert/core/error.h"
+#include "quadcert/loops/inner_loop.h"
 
 namespace qc {
 namespace {

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "loops/inner_loop_error_map.h"
+#include "quadcert/loops/inner_loop_error_map.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/interval.h"
-#include "core/interval_jet.h"
-#include "model/fal_jet.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/interval_jet.h"
+#include "quadcert/model/fal_jet.h"
 
 namespace qc {
 namespace {

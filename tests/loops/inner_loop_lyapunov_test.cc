@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "loops/inner_loop_lyapunov.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
 
 #include <gtest/gtest.h>
 
-#include "core/interval.h"
+#include "quadcert/core/interval.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "loops/inner_loop.h"
+#include "quadcert/loops/inner_loop.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "core/autodiff.h"
-#include "core/interval.h"
+#include "quadcert/core/autodiff.h"
+#include "quadcert/core/interval.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "loops/position_lyapunov.h"
+#include "quadcert/loops/position_lyapunov.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <random>
 
-#include "core/autodiff.h"
-#include "core/interval.h"
+#include "quadcert/core/autodiff.h"
+#include "quadcert/core/interval.h"
 
 namespace qc {
 namespace {

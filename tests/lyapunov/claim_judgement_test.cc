@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/claim_judgement.h"
+#include "quadcert/lyapunov/claim_judgement.h"
 
 #include <gtest/gtest.h>
 

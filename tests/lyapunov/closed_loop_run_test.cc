@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/closed_loop_run.h"
+#include "quadcert/lyapunov/closed_loop_run.h"
 
 #include <gtest/gtest.h>
 

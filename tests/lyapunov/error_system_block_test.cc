@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/error_system_block.h"
+#include "quadcert/lyapunov/error_system_block.h"
 
 #include <gtest/gtest.h>
 

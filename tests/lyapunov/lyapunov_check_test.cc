@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/lyapunov_check.h"
+#include "quadcert/lyapunov/lyapunov_check.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "../support/cli_run.h"
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

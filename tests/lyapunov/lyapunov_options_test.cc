@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/lyapunov_options.h"
+#include "quadcert/lyapunov/lyapunov_options.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/sampling.h"
+#include "quadcert/lyapunov/sampling.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "lyapunov/subsystems.h"
+#include "quadcert/lyapunov/subsystems.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "loops/inner_loop_lyapunov.h"
+#include "quadcert/loops/inner_loop_lyapunov.h"
 
 namespace qc {
 namespace {

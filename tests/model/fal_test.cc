@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "model/fal.h"
+#include "quadcert/model/fal.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/autodiff.h"
+#include "quadcert/core/autodiff.h"
 
 namespace qc {
 namespace {

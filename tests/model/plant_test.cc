@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "model/plant.h"
+#include "quadcert/model/plant.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "core/autodiff.h"
+#include "quadcert/core/autodiff.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "model/vehicle.h"
+#include "quadcert/model/vehicle.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

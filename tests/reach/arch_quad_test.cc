@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "reach/arch_quad.h"
+#include "quadcert/reach/arch_quad.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <random>
 
-#include "core/error.h"
-#include "core/interrupt.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/interrupt.h"
 
 namespace qc {
 namespace {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "reach/taylor_series.h"
+#include "quadcert/reach/taylor_series.h"
 
 #include <gtest/gtest.h>
 
 #include <array>
 
-#include "core/interval.h"
+#include "quadcert/core/interval.h"
 
 namespace qc {
 namespace {

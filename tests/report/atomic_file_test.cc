@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/atomic_file.h"
+#include "quadcert/report/atomic_file.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "report/compare_report.h"
+#include "quadcert/report/compare_report.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 
-#include "core/format.h"
+#include "quadcert/core/format.h"
 
 namespace qc {
 namespace {

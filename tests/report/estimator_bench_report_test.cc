@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/estimator_bench_report.h"
+#include "quadcert/report/estimator_bench_report.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

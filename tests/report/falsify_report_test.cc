@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/falsify_report.h"
+#include "quadcert/report/falsify_report.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/gain_region_checkpoint.h"
+#include "quadcert/report/gain_region_checkpoint.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -11,13 +11,13 @@
 #include <string>
 
 #include "../support/cli_run.h"
-#include "certify/checkpoint_codec.h"
-#include "core/bytes.h"
-#include "core/error.h"
-#include "report/atomic_file.h"
-#include "report/gain_region_report.h"
-#include "report/output_folder.h"
-#include "scenario/gain_region_toml.h"
+#include "quadcert/certify/checkpoint_codec.h"
+#include "quadcert/core/bytes.h"
+#include "quadcert/core/error.h"
+#include "quadcert/report/atomic_file.h"
+#include "quadcert/report/gain_region_report.h"
+#include "quadcert/report/output_folder.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 namespace qc {
 namespace {

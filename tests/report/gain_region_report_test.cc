@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/gain_region_report.h"
+#include "quadcert/report/gain_region_report.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "../support/html_check.h"
-#include "report/gnuplot.h"
-#include "scenario/gain_region_toml.h"
+#include "quadcert/report/gnuplot.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 namespace qc {
 namespace {

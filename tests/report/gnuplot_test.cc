@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/gnuplot.h"
+#include "quadcert/report/gnuplot.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/html.h"
+#include "quadcert/report/html.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/output_folder.h"
+#include "quadcert/report/output_folder.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/error.h"
-#include "report/atomic_file.h"
+#include "quadcert/core/error.h"
+#include "quadcert/report/atomic_file.h"
 
 namespace qc {
 namespace {

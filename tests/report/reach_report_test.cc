@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/reach_report.h"
+#include "quadcert/report/reach_report.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 
 #include "../support/cli_run.h"
 #include "../support/html_check.h"
-#include "report/gnuplot.h"
+#include "quadcert/report/gnuplot.h"
 
 namespace qc {
 namespace {

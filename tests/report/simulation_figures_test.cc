@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: MIT
-#include "report/simulation_figures.h"
+#include "quadcert/report/simulation_figures.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 
-#include "core/error.h"
-#include "model/plant.h"
-#include "report/atomic_file.h"
-#include "report/gnuplot.h"
-#include "report/trajectory_csv.h"
+#include "quadcert/core/error.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/report/atomic_file.h"
+#include "quadcert/report/gnuplot.h"
+#include "quadcert/report/trajectory_csv.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/simulation_report.h"
+#include "quadcert/report/simulation_report.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "report/simulation_figures.h"
+#include "quadcert/report/simulation_figures.h"
 
 namespace qc {
 namespace {

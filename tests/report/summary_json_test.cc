@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/summary_json.h"
+#include "quadcert/report/summary_json.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "report/trajectory_csv.h"
+#include "quadcert/report/trajectory_csv.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "model/plant.h"
+#include "quadcert/model/plant.h"
 
 namespace qc {
 namespace {

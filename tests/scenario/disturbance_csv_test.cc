@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/disturbance_csv.h"
+#include "quadcert/scenario/disturbance_csv.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/estimator_bench_toml.h"
+#include "quadcert/scenario/estimator_bench_toml.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/falsify_problem.h"
+#include "quadcert/scenario/falsify_problem.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/gain_region_toml.h"
+#include "quadcert/scenario/gain_region_toml.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "certify/conditions.h"
-#include "scenario/scenario_toml.h"
+#include "quadcert/certify/conditions.h"
+#include "quadcert/scenario/scenario_toml.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/scenario.h"
+#include "quadcert/scenario/scenario.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
+#include "quadcert/core/error.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "scenario/scenario_toml.h"
+#include "quadcert/scenario/scenario_toml.h"
 
 #include <gtest/gtest.h>
 

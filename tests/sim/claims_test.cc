@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/claims.h"
+#include "quadcert/sim/claims.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/closed_loop_stepper.h"
+#include "quadcert/sim/closed_loop_stepper.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "core/autodiff.h"
-#include "core/interval.h"
+#include "quadcert/core/autodiff.h"
+#include "quadcert/core/interval.h"
 
 namespace qc {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/closed_loop.h"
+#include "quadcert/sim/closed_loop.h"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,10 @@
 #include <limits>
 #include <map>
 
-#include "control/error_systems.h"
-#include "control/position_law.h"
-#include "model/plant.h"
-#include "scenario/scenario.h"
+#include "quadcert/control/error_systems.h"
+#include "quadcert/control/position_law.h"
+#include "quadcert/model/plant.h"
+#include "quadcert/scenario/scenario.h"
 
 namespace qc {
 namespace {

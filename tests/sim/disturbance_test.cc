@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "sim/disturbance.h"
+#include "quadcert/sim/disturbance.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "core/scalar.h"
+#include "quadcert/core/scalar.h"
 
 namespace qc {
 namespace {

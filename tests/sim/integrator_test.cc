@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/integrator.h"
+#include "quadcert/sim/integrator.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/reference.h"
+#include "quadcert/sim/reference.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/run_metrics.h"
+#include "quadcert/sim/run_metrics.h"
 
 #include <gtest/gtest.h>
 

@@ -6,8 +6,8 @@
 #include <map>
 #include <string>
 
-#include "certify/performance.h"
-#include "certify/sampled_region.h"
+#include "quadcert/certify/performance.h"
+#include "quadcert/certify/sampled_region.h"
 
 namespace qc::performance_test {
 

@@ -7,7 +7,7 @@
 
 #include <cstddef>
 
-#include "certify/region.h"
+#include "quadcert/certify/region.h"
 
 namespace qc::region_test {
 

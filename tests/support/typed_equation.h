@@ -56,9 +56,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/autodiff.h"
-#include "core/interval.h"
-#include "core/mpfi_interval.h"
+#include "quadcert/core/autodiff.h"
+#include "quadcert/core/interval.h"
+#include "quadcert/core/mpfi_interval.h"
 
 namespace qc::typed_equation {
 

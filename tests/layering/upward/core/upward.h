@@ -2,4 +2,4 @@
 // Fixture of the layering check (not compiled): core/ including sim/ points up, so
 // `layers.check_rejects_an_upward_include` expects CheckLayers.cmake to fail on this folder.
 #pragma once
-#include "sim/down.h"
+#include "quadcert/sim/down.h"

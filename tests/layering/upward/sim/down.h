@@ -1,4 +1,4 @@
 // SPDX-License-Identifier: MIT
 // Fixture of the layering check (not compiled): sim/ including core/ points down.
 #pragma once
-#include "core/upward.h"
+#include "quadcert/core/upward.h"
