@@ -57,19 +57,26 @@ file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/include/quadcert SYMBOLIC)
 target_include_directories(quadcert_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
                                                $<INSTALL_INTERFACE:include>)
-target_compile_definitions(quadcert_lib PUBLIC
-  QUADCERT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
-  QUADCERT_VERSION="${PROJECT_VERSION}")
+# No source path is compiled in: the scenarios are found at run time (core/data_dir.h).
+target_compile_definitions(quadcert_lib PUBLIC QUADCERT_VERSION="${PROJECT_VERSION}")
+# The installed package's target is quadcert::quadcert (libquadcert.a); the same name in the
+# build tree is an ALIAS, so that code written against the package builds here too.
+# Position-independent, so that it links into shared objects (a user's own shared library).
+set_target_properties(quadcert_lib PROPERTIES OUTPUT_NAME quadcert EXPORT_NAME quadcert
+                                              POSITION_INDEPENDENT_CODE ON)
+add_library(quadcert::quadcert ALIAS quadcert_lib)
 target_link_libraries(quadcert_lib
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
          Threads::Threads qc::mpfi
-  PRIVATE qc_warnings)
+  PRIVATE $<BUILD_INTERFACE:qc_warnings>)
 if(TARGET NLopt::nlopt_cxx)
   target_link_libraries(quadcert_lib PUBLIC NLopt::nlopt_cxx)
 elseif(TARGET NLopt::nlopt)
   target_link_libraries(quadcert_lib PUBLIC NLopt::nlopt)
 endif()
 target_link_libraries(quadcert_lib PUBLIC PkgConfig::IPOPT)
+# dladdr (core/data_dir.cc: the data folder is looked up next to the binary).
+target_link_libraries(quadcert_lib PUBLIC ${CMAKE_DL_LIBS})
 if(QC_HAVE_MPI)
   target_link_libraries(quadcert_lib PUBLIC MPI::MPI_CXX)
   target_compile_definitions(quadcert_lib PUBLIC QUADCERT_WITH_MPI=1)
@@ -84,6 +91,8 @@ endif()
 file(GLOB QC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cc)
 add_executable(quadcert ${QC_CLI_SOURCES})
 target_link_libraries(quadcert PRIVATE quadcert_lib CLI11::CLI11 qc_warnings)
+
+include(Install)
 
 if(QUADCERT_BUILD_TESTS)
   enable_testing()

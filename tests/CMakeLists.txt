@@ -15,7 +15,8 @@ foreach(test_source IN LISTS QC_TEST_SOURCES)
   target_link_libraries(${target} PRIVATE quadcert_lib GTest::gtest GTest::gtest_main qc_warnings)
   target_compile_definitions(${target} PRIVATE
     QUADCERT_BINARY="$<TARGET_FILE:quadcert>"
-    QUADCERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    QUADCERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    QUADCERT_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
   if(QC_HAVE_MPI)
     target_compile_definitions(${target} PRIVATE QUADCERT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   endif()
@@ -55,4 +56,17 @@ if(NOT QUADCERT_SANITIZE)
                        readme.check_detects_an_altered_quote PROPERTIES LABELS readme TIMEOUT 300)
   set_tests_properties(readme.check_detects_an_altered_quote PROPERTIES
                        PASS_REGULAR_EXPRESSION "the altered quote of README line [0-9]+ was detected")
+endif()
+
+# The installed package: `cmake --install` into a temporary prefix, then examples/consumer,
+# copied alone into a clean folder, configured with only that prefix, built, installed and run
+# (scripts/test-installed-consumer.sh). Not in the sanitized build: its archive needs the
+# sanitizer runtimes, which the package does not export (the package is the Release build).
+if(NOT QUADCERT_SANITIZE)
+  add_test(NAME package.consumer_builds_against_the_installed_tree
+           COMMAND ${CMAKE_SOURCE_DIR}/scripts/test-installed-consumer.sh
+                   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(package.consumer_builds_against_the_installed_tree PROPERTIES
+                       LABELS package TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "consumer: the installed package works")
 endif()

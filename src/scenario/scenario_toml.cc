@@ -19,6 +19,7 @@
 #include <system_error>
 #include <utility>
 
+#include "quadcert/core/data_dir.h"
 #include "quadcert/core/format.h"
 #include "quadcert/scenario/toml_reader.h"
 
@@ -657,8 +658,11 @@ std::string resolve_scenario_path(const std::string& name_or_file) {
     return name_or_file;
   }
   if (name_or_file.empty()) throw ScenarioError("empty scenario name");
-  const std::vector<fs::path> folders = {fs::path(QUADCERT_SCENARIO_DIR),
-                                         fs::path(".") / "scenarios"};
+  // The data folder's scenarios (core/data_dir.h: QUADCERT_DATA_DIR, then share/quadcert near
+  // the binary), then ./scenarios.
+  std::vector<fs::path> folders;
+  if (const auto data = find_data_dir()) folders.push_back(*data / "scenarios");
+  folders.push_back(fs::path(".") / "scenarios");
   for (const auto& folder : folders) {
     const fs::path candidate = folder / (name_or_file + suffix);
     if (fs::is_regular_file(fs::status(candidate, ec))) return candidate.string();
@@ -671,9 +675,11 @@ std::string resolve_scenario_path(const std::string& name_or_file) {
   }
   std::string list;
   for (const auto& name : available) list += (list.empty() ? "" : ", ") + name;
-  throw ScenarioError("unknown scenario '" + name_or_file + "': no " +
-                      (folders[0] / (name_or_file + suffix)).string() + " or " +
-                      (folders[1] / (name_or_file + suffix)).string() +
+  std::string tried;
+  for (std::size_t i = 0; i < folders.size(); ++i) {
+    tried += (i == 0 ? "" : " or ") + (folders[i] / (name_or_file + suffix)).string();
+  }
+  throw ScenarioError("unknown scenario '" + name_or_file + "': no " + tried +
                       " (available: " + (list.empty() ? "none" : list) + ")");
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "quadcert/core/data_dir.h"
+
 namespace qc {
 
 /// GoogleTest prints a Scenario as its TOML, not as its bytes (found by ADL in namespace qc).
@@ -570,9 +572,14 @@ TEST(ScenarioTomlTest, OutOfRangeOverrideIsLocatedAtTheOverride) {
 // Scenario files and lookup by name
 // ------------------------------------------------------------------------------------------
 
-TEST(ScenarioFiles, NameResolvesToTheSourceTreeScenariosFolder) {
-  EXPECT_EQ(resolve_scenario_path("paper-sim"),
-            std::string(QUADCERT_SCENARIO_DIR) + "/paper-sim.toml");
+// A name resolves in the data folder's scenarios/ (core/data_dir.h): in the build tree
+// <build>/share/quadcert/scenarios, a symbolic link to the source tree's scenarios/.
+TEST(ScenarioFiles, NameResolvesToTheDataFolderScenarios) {
+  const auto data = find_data_dir();
+  ASSERT_TRUE(data.has_value());
+  EXPECT_EQ(resolve_scenario_path("paper-sim"), (*data / "scenarios" / "paper-sim.toml").string());
+  EXPECT_EQ(std::filesystem::canonical(resolve_scenario_path("paper-sim")),
+            std::filesystem::canonical(std::string(QUADCERT_SCENARIO_DIR) + "/paper-sim.toml"));
   const std::string path = std::string(QUADCERT_SCENARIO_DIR) + "/paper-sim.toml";
   EXPECT_EQ(resolve_scenario_path(path), path);
 }
