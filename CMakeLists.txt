@@ -61,7 +61,8 @@ target_include_directories(quadcert_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_BINAR
 target_compile_definitions(quadcert_lib PUBLIC QUADCERT_VERSION="${PROJECT_VERSION}")
 # The installed package's target is quadcert::quadcert (libquadcert.a); the same name in the
 # build tree is an ALIAS, so that code written against the package builds here too.
-# Position-independent, so that it links into shared objects (a user's own shared library).
+# Position-independent, so that it links into shared objects: the Python module (python/) and a
+# user's own shared library.
 set_target_properties(quadcert_lib PROPERTIES OUTPUT_NAME quadcert EXPORT_NAME quadcert
                                               POSITION_INDEPENDENT_CODE ON)
 add_library(quadcert::quadcert ALIAS quadcert_lib)
@@ -94,8 +95,23 @@ target_link_libraries(quadcert PRIVATE quadcert_lib CLI11::CLI11 qc_warnings)
 
 include(Install)
 
+# The Python module (python/): built when pybind11, Python 3 and NumPy are found (Debian:
+# pybind11-dev python3-dev python3-numpy). Not with the sanitizers or the fuzz harnesses: a
+# sanitized extension needs libasan preloaded into python3, and the fuzz tree builds only its
+# harnesses.
+set(QC_PYTHON_DEFAULT ON)
+if(QUADCERT_SANITIZE OR QUADCERT_FUZZ)
+  set(QC_PYTHON_DEFAULT OFF)
+endif()
+option(QUADCERT_PYTHON "Build the Python module quadcert (pybind11)" ${QC_PYTHON_DEFAULT})
+
 if(QUADCERT_BUILD_TESTS)
   enable_testing()
+endif()
+if(QUADCERT_PYTHON)
+  add_subdirectory(python)
+endif()
+if(QUADCERT_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(proofs)
 endif()

@@ -141,6 +141,13 @@ int trajectory_csv_column(const std::string& name) {
   throw std::out_of_range("trajectory.csv has no column " + name);
 }
 
+std::vector<double> trajectory_row(const SampleRecord& record) {
+  std::vector<double> row;
+  row.reserve(columns().size());
+  for (const auto& c : columns()) row.push_back(c.value(record));
+  return row;
+}
+
 std::string csv_number(double value) {
   return format_significant(value, kCsvSignificantDigits, "nan");
 }

@@ -21,6 +21,9 @@ const std::vector<std::string>& trajectory_csv_columns();
 /// 1-based index of column `name` (for gnuplot `using`). Throws std::out_of_range if unknown.
 int trajectory_csv_column(const std::string& name);
 
+/// The values of one row, in the order of trajectory_csv_columns(), unrounded (the CSV writes
+/// them with csv_number; the Python module returns them as they are).
+std::vector<double> trajectory_row(const SampleRecord& record);
 /// The whole CSV text: the header, then one row per record of `log`.
 std::string trajectory_csv(const std::vector<SampleRecord>& log);
 

@@ -1,0 +1,406 @@
+// SPDX-License-Identifier: MIT
+/// @file
+/// The Python module quadcert._quadcert (pybind11): the library's analyses, called as the
+/// subcommands of src/cli call them, returning the JSON documents the subcommands write
+/// (summary.json, lyapunov.json, estimators.json), built by the same report code
+/// (report/summary_json.h, report/lyapunov_report.h, report/estimator_bench_report.h) and
+/// converted to Python objects by Python's json module (so they equal the files key for key).
+/// The keyword arguments (python/quadcert/__init__.py passes them as a dict) are applied to the
+/// library's default options; an unknown keyword or a value of the wrong type raises ValueError
+/// naming it. qc::InvalidInput becomes ValueError with the same message.
+///
+/// During a computation the GIL is released and SIGINT (in the main thread) records an interrupt
+/// in the library's flag (core/interrupt.h), which its loops poll at their safe points; the
+/// resulting qc::Interrupted becomes KeyboardInterrupt. Python's own SIGINT handler is restored
+/// afterwards. A progress callback (stage, fraction) is called with the GIL held; an exception
+/// it raises stops the computation at the next safe point and is re-raised.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <csignal>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "quadcert/core/data_dir.h"
+#include "quadcert/core/error.h"
+#include "quadcert/core/format.h"
+#include "quadcert/core/interrupt.h"
+#include "quadcert/estimators/bench.h"
+#include "quadcert/lyapunov/lyapunov_check.h"
+#include "quadcert/lyapunov/sampling.h"
+#include "quadcert/report/compare_report.h"
+#include "quadcert/report/estimator_bench_report.h"
+#include "quadcert/report/lyapunov_report.h"
+#include "quadcert/report/summary_json.h"
+#include "quadcert/report/trajectory_csv.h"
+#include "quadcert/scenario/estimator_bench_toml.h"
+#include "quadcert/scenario/scenario_toml.h"
+#include "quadcert/sim/claims.h"
+#include "quadcert/sim/closed_loop.h"
+
+namespace py = pybind11;
+
+namespace {
+
+/// Thrown (inside the computation) when the progress callback raised: the computation stops at
+/// its next safe point and the Python exception is restored.
+struct CallbackFailed {};
+
+/// A Python progress callable shared by the computation's threads.
+class Progress {
+ public:
+  explicit Progress(py::object callable) : callable_(std::move(callable)) {}
+  bool enabled() const { return !callable_.is_none(); }
+  void operator()(const std::string& stage, double fraction) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (failed_) return;
+    py::gil_scoped_acquire gil;
+    try {
+      callable_(stage, fraction);
+    } catch (py::error_already_set& e) {
+      error_ = std::move(e);
+      failed_ = true;
+      qc::set_interrupt_for_testing(SIGINT);  // stops the library at its next safe point
+    }
+  }
+  bool failed() const { return failed_; }
+  void rethrow() {
+    if (error_) {
+      py::error_already_set e = std::move(*error_);
+      error_.reset();
+      throw e;
+    }
+  }
+  ~Progress() {
+    if (error_) {
+      py::gil_scoped_acquire gil;
+      error_.reset();
+    }
+  }
+
+ private:
+  py::object callable_;
+  std::mutex mutex_;
+  bool failed_ = false;
+  std::optional<py::error_already_set> error_;
+};
+
+extern "C" void record_sigint(int signal_number) {
+  // core/interrupt.cc's flag: a lock-free atomic store (async-signal-safe).
+  qc::set_interrupt_for_testing(signal_number);
+}
+
+/// Runs `compute` with the GIL released and SIGINT recorded in the library's interrupt flag;
+/// qc::Interrupted becomes KeyboardInterrupt, a failed progress callback its own exception.
+template <class F>
+auto run_interruptible(Progress& progress, F&& compute) -> decltype(compute()) {
+  qc::set_interrupt_for_testing(0);
+  const bool main_thread = py::module_::import("threading")
+                               .attr("current_thread")()
+                               .is(py::module_::import("threading").attr("main_thread")());
+  struct sigaction python_handler {};
+  if (main_thread) {
+    struct sigaction ours {};
+    ours.sa_handler = record_sigint;
+    sigemptyset(&ours.sa_mask);
+    ::sigaction(SIGINT, &ours, &python_handler);
+  }
+  auto restore = [&] {
+    if (main_thread) ::sigaction(SIGINT, &python_handler, nullptr);
+  };
+  try {
+    std::optional<decltype(compute())> result;
+    {
+      py::gil_scoped_release release;
+      result.emplace(compute());
+    }
+    restore();
+    qc::set_interrupt_for_testing(0);  // a signal after the last safe point: the run is complete
+    progress.rethrow();
+    return std::move(*result);
+  } catch (const qc::Interrupted&) {
+    restore();
+    qc::set_interrupt_for_testing(0);
+    if (progress.failed()) progress.rethrow();
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  } catch (...) {
+    restore();
+    qc::set_interrupt_for_testing(0);
+    throw;
+  }
+}
+
+/// Python's json.loads of the document's text: the same objects as reading the file.
+py::object to_python(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+[[noreturn]] void bad_keyword(const std::string& function, const std::string& key,
+                              const std::string& allowed) {
+  throw qc::InvalidInput(function + ": unknown keyword argument '" + key +
+                         "' (allowed: " + allowed + ")");
+}
+
+/// A keyword's value as T; ValueError naming the keyword, its value and the type asked for.
+template <class T>
+T as(const std::string& function, const std::string& key, py::handle value, const char* what) {
+  // Booleans are ints in Python: refuse them where a number is asked for, and numbers where a
+  // bool is asked for.
+  const bool is_bool = py::isinstance<py::bool_>(value);
+  bool ok = false;
+  if constexpr (std::is_same_v<T, bool>) {
+    ok = is_bool;
+  } else if constexpr (std::is_integral_v<T>) {
+    ok = !is_bool && py::isinstance<py::int_>(value);
+  } else if constexpr (std::is_floating_point_v<T>) {
+    ok = !is_bool && (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value));
+  } else {
+    ok = py::isinstance<py::str>(value);
+  }
+  if (ok) {
+    try {
+      return value.cast<T>();
+    } catch (const py::cast_error&) {
+      ok = false;
+    }
+  }
+  throw qc::InvalidInput(function + ": " + key + " = " + py::repr(value).cast<std::string>() +
+                         ": must be " + what);
+}
+
+/// The --set overrides from a dict {KEY: VALUE} (in order) or a list of "KEY=VALUE" strings.
+std::vector<std::string> overrides_from(const std::string& function, py::handle value) {
+  std::vector<std::string> out;
+  if (value.is_none()) return out;
+  if (py::isinstance<py::dict>(value)) {
+    for (auto item : py::reinterpret_borrow<py::dict>(value)) {
+      const std::string key = as<std::string>(function, "set key", item.first, "a string");
+      py::handle v = item.second;
+      std::string text;
+      if (py::isinstance<py::bool_>(v)) {
+        text = v.cast<bool>() ? "true" : "false";
+      } else if (py::isinstance<py::str>(v)) {
+        text = v.cast<std::string>();
+      } else if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v)) {
+        text = py::repr(v).cast<std::string>();  // shortest text that reads back the same
+      } else {
+        throw qc::InvalidInput(function + ": set['" + key +
+                               "'] = " + py::repr(v).cast<std::string>() +
+                               ": must be a number, a string or a bool");
+      }
+      out.push_back(key + "=" + text);
+    }
+    return out;
+  }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    for (auto item : value) out.push_back(as<std::string>(function, "set", item, "\"KEY=VALUE\""));
+    return out;
+  }
+  throw qc::InvalidInput(function + ": set = " + py::repr(value).cast<std::string>() +
+                         ": must be a dict {KEY: VALUE} or a list of \"KEY=VALUE\" strings");
+}
+
+// ---- simulate ---------------------------------------------------------------------------------
+
+py::tuple simulate(const py::dict& kwargs) {
+  const std::string fn = "simulate";
+  std::string scenario_name = "paper-sim";
+  std::vector<std::string> overrides;
+  std::optional<double> duration_s;
+  py::object progress_callable = py::none();
+  for (auto item : kwargs) {
+    const std::string key = item.first.cast<std::string>();
+    if (key == "scenario") {
+      scenario_name = as<std::string>(fn, key, item.second, "a scenario name or a TOML file");
+    } else if (key == "set") {
+      overrides = overrides_from(fn, item.second);
+    } else if (key == "duration_s") {
+      if (!item.second.is_none()) duration_s = as<double>(fn, key, item.second, "a number [s]");
+    } else if (key == "progress") {
+      progress_callable = py::reinterpret_borrow<py::object>(item.second);
+    } else {
+      bad_keyword(fn, key, "scenario, set, duration_s, progress");
+    }
+  }
+  // As `quadcert simulate` (cli/simulate_command.cc) does with its options.
+  qc::Scenario scenario = qc::load_scenario(scenario_name, overrides);
+  if (duration_s) {
+    qc::require_positive("duration_s", *duration_s);
+    scenario.duration_s = *duration_s;
+    try {
+      scenario.validate();
+    } catch (const qc::InvalidInput& e) {
+      throw qc::InvalidInput("duration_s = " + qc::format_number(*duration_s) + ": " + e.what());
+    }
+  }
+  if (scenario.controller == qc::AttitudeControllerKind::kPid) {
+    scenario.pid = qc::pid_baseline_for(scenario);
+  }
+  scenario.validate();
+  Progress progress(progress_callable);
+  qc::SimulationOptions options;
+  const std::string stage =
+      "simulating " + scenario.name + " (" + qc::to_string(scenario.controller) + ")";
+  if (progress.enabled()) options.progress = [&](double f) { progress(stage, f); };
+  const qc::SimulationResult result =
+      run_interruptible(progress, [&] { return qc::simulate(scenario, options); });
+  if (progress.enabled()) progress(stage, 1.0);
+  progress.rethrow();
+
+  const auto& names = qc::trajectory_csv_columns();
+  py::array_t<double> rows({py::ssize_t(result.log.size()), py::ssize_t(names.size())});
+  auto r = rows.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < result.log.size(); ++i) {
+    const std::vector<double> row = qc::trajectory_row(result.log[i]);
+    for (std::size_t j = 0; j < row.size(); ++j) r(py::ssize_t(i), py::ssize_t(j)) = row[j];
+  }
+  qc::SummaryContext context;
+  context.command_line = "quadcert.simulate(scenario=" + scenario_name + ")";
+  const nlohmann::json summary =
+      qc::summary_json(scenario, result, qc::single_run_claims(result), context);
+  return py::make_tuple(py::cast(names), rows, to_python(summary));
+}
+
+// ---- lyapunov_check ---------------------------------------------------------------------------
+
+py::object lyapunov_check(const py::dict& kwargs) {
+  const std::string fn = "lyapunov_check";
+  const char* allowed =
+      "scenario, set, samples, closed_loop_samples, seed, trajectory, horizon_s, sampler, box, "
+      "zeta0, accel_perturbation, ideal_attitude_tolerance, threads, worst_case, "
+      "worst_case_method, worst_case_budget, invariant, progress";
+  qc::LyapunovInvocation inv;
+  qc::LyapunovCheckOptions o;
+  py::object progress_callable = py::none();
+  for (auto item : kwargs) {
+    const std::string key = item.first.cast<std::string>();
+    const py::handle v = item.second;
+    if (key == "scenario") {
+      inv.scenario = as<std::string>(fn, key, v, "a scenario name or a TOML file");
+    } else if (key == "set") {
+      inv.sets = overrides_from(fn, v);
+    } else if (key == "samples") {
+      o.samples = as<long>(fn, key, v, "an integer");
+    } else if (key == "closed_loop_samples") {
+      o.closed_loop_samples = as<long>(fn, key, v, "an integer");
+    } else if (key == "seed") {
+      o.seed = as<std::uint64_t>(fn, key, v, "an integer in [0, 2^64 - 1]");
+    } else if (key == "trajectory") {
+      o.selection = qc::parse_trajectory_selection(as<std::string>(fn, key, v, "a string"));
+    } else if (key == "horizon_s") {
+      o.set_horizon(as<double>(fn, key, v, "a number [s]"));
+    } else if (key == "sampler") {
+      o.sampler = qc::parse_sampler_kind(as<std::string>(fn, key, v, "a string"));
+    } else if (key == "box") {
+      if (!py::isinstance<py::dict>(v)) {
+        throw qc::InvalidInput(fn + ": box = " + py::repr(v).cast<std::string>() +
+                               ": must be a dict {NAME: (LO, HI)}");
+      }
+      for (auto b : py::reinterpret_borrow<py::dict>(v)) {
+        const std::string name = as<std::string>(fn, "box name", b.first, "a string");
+        const auto lohi = py::reinterpret_borrow<py::sequence>(b.second);
+        if (!py::isinstance<py::sequence>(b.second) || py::len(lohi) != 2) {
+          throw qc::InvalidInput(fn + ": box['" + name + "'] = " +
+                                 py::repr(b.second).cast<std::string>() + ": must be (LO, HI)");
+        }
+        const double lo = as<double>(fn, "box['" + name + "'][0]", lohi[0], "a number");
+        const double hi = as<double>(fn, "box['" + name + "'][1]", lohi[1], "a number");
+        o.boxes.set_from_spec(name + "=" + py::repr(py::float_(lo)).cast<std::string>() + "," +
+                              py::repr(py::float_(hi)).cast<std::string>());
+      }
+    } else if (key == "zeta0") {
+      o.zeta0 = as<double>(fn, key, v, "a number [rad/s]");
+    } else if (key == "accel_perturbation") {
+      o.accel_perturbation = as<double>(fn, key, v, "a number [m/s^2]");
+    } else if (key == "ideal_attitude_tolerance") {
+      o.ideal_attitude_tolerance = as<double>(fn, key, v, "a number");
+    } else if (key == "threads") {
+      o.threads = as<int>(fn, key, v, "an integer (0: all cores)");
+    } else if (key == "worst_case") {
+      o.worst_case.enabled = as<bool>(fn, key, v, "a bool");
+    } else if (key == "worst_case_method") {
+      o.worst_case.method = as<std::string>(fn, key, v, "a string");
+    } else if (key == "worst_case_budget") {
+      o.worst_case.budget = as<long>(fn, key, v, "an integer");
+    } else if (key == "invariant") {
+      o.certify_invariant = as<bool>(fn, key, v, "a bool");
+    } else if (key == "progress") {
+      progress_callable = py::reinterpret_borrow<py::object>(v);
+    } else {
+      bad_keyword(fn, key, allowed);
+    }
+  }
+  o.validate();
+  const qc::Scenario scenario = qc::load_scenario(inv.scenario, inv.sets);
+  Progress progress(progress_callable);
+  qc::LyapunovCheckOptions run_options = o;
+  if (progress.enabled()) {
+    run_options.progress = [&](long done, long count) {
+      progress("trajectories", double(done) / double(count));
+    };
+  }
+  qc::LyapunovCheckResult res =
+      run_interruptible(progress, [&] { return qc::run_lyapunov_check(scenario, run_options); });
+  qc::attach_replay_commands(res, inv, o);
+  return to_python(qc::lyapunov_json(scenario, o, inv, res));
+}
+
+// ---- estimator_bench --------------------------------------------------------------------------
+
+py::object estimator_bench(const py::dict& kwargs) {
+  const std::string fn = "estimator_bench";
+  std::string config;
+  bool quick = false;
+  py::object progress_callable = py::none();
+  for (auto item : kwargs) {
+    const std::string key = item.first.cast<std::string>();
+    if (key == "config") {
+      if (!item.second.is_none()) config = as<std::string>(fn, key, item.second, "a TOML file");
+    } else if (key == "quick") {
+      quick = as<bool>(fn, key, item.second, "a bool");
+    } else if (key == "progress") {
+      progress_callable = py::reinterpret_borrow<py::object>(item.second);
+    } else {
+      bad_keyword(fn, key, "config, quick, progress");
+    }
+  }
+  qc::EstimatorBenchOptions options =
+      config.empty() ? qc::EstimatorBenchOptions{} : qc::load_bench_config(config);
+  if (quick) options = qc::quick_options(options);
+  options.validate();
+  Progress progress(progress_callable);
+  if (progress.enabled()) options.progress = [&](double f) { progress("estimator jobs", f); };
+  const qc::EstimatorBenchResult result =
+      run_interruptible(progress, [&] { return qc::run_estimator_bench(options); });
+  return to_python(qc::bench_to_json(result));
+}
+
+std::string data_dir() {
+  const auto d = qc::find_data_dir();
+  return d ? d->string() : std::string();
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_quadcert, m) {
+  m.doc() = "quadcert's analyses (see python/quadcert/__init__.py)";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const qc::InvalidInput& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const qc::Interrupted&) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+    }
+  });
+  m.def("simulate", &simulate, py::arg("kwargs"));
+  m.def("lyapunov_check", &lyapunov_check, py::arg("kwargs"));
+  m.def("estimator_bench", &estimator_bench, py::arg("kwargs"));
+  m.def("data_dir", &data_dir, "The data folder found at run time ('' when none).");
+  m.attr("__version__") = QUADCERT_VERSION;
+}

@@ -1,0 +1,78 @@
+# SPDX-License-Identifier: MIT
+"""quadcert from Python: the analyses of the ``quadcert`` program, returning what it writes.
+
+Every function takes keyword arguments only (the subcommand's options, named as in
+``quadcert SUBCOMMAND --help`` with ``-`` written ``_``); an unknown keyword or a value of the
+wrong type raises ValueError naming it, and bad input the library refuses raises ValueError with
+the program's message. The GIL is released while the library computes; Ctrl-C raises
+KeyboardInterrupt at the library's next safe point. ``progress=callable(stage, fraction)`` is
+called as the computation advances (an exception it raises stops the computation).
+
+- ``simulate(scenario="paper-sim", set={...}, duration_s=None)`` -> Simulation
+  (``trajectory``: a numpy structured array whose fields are trajectory.csv's columns, unrounded;
+  ``summary``: the dict of summary.json)
+- ``lyapunov_check(...)`` -> the dict of lyapunov.json
+- ``estimator_bench(config=None, quick=False)`` -> the dict of estimators.json
+- ``data_dir()`` -> the data folder found at run time (QUADCERT_DATA_DIR, then share/quadcert
+  near the module)
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _quadcert
+
+__version__ = _quadcert.__version__
+__all__ = ["Simulation", "simulate", "lyapunov_check", "estimator_bench", "data_dir",
+           "VERDICTS"]
+
+# The verdict vocabulary of every JSON document (core/verdict.h).
+VERDICTS = ("holds", "violated", "holds-approximately", "vacuous", "not-judged", "certified",
+            "falsified", "undecided", "holds-on-samples")
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """One closed-loop run: ``trajectory[name]`` is a column of trajectory.csv (one entry per
+    logged sample), ``summary`` equals summary.json (but ``command_line`` and ``plots``: the
+    module renders no plots, so ``plots`` is absent)."""
+    trajectory: np.ndarray
+    summary: dict
+
+    @property
+    def columns(self):
+        return self.trajectory.dtype.names
+
+    @property
+    def diverged(self):
+        return bool(self.summary["diverged"])
+
+
+def simulate(**kwargs):
+    """Runs the closed-loop simulator (``quadcert simulate``): keywords scenario, set,
+    duration_s, progress."""
+    names, rows, summary = _quadcert.simulate(kwargs)
+    trajectory = np.empty(rows.shape[0], dtype=[(n, np.float64) for n in names])
+    for j, n in enumerate(names):
+        trajectory[n] = rows[:, j]
+    return Simulation(trajectory=trajectory, summary=summary)
+
+
+def lyapunov_check(**kwargs):
+    """Checks Theorems 1 and 2 and the ESO condition (``quadcert lyapunov-check``): keywords
+    scenario, set, samples, closed_loop_samples, seed, trajectory, horizon_s, sampler,
+    box={NAME: (LO, HI)}, zeta0, accel_perturbation, ideal_attitude_tolerance, threads,
+    worst_case, worst_case_method, worst_case_budget, invariant (False: --no-invariant),
+    progress. Returns the dict of lyapunov.json."""
+    return _quadcert.lyapunov_check(kwargs)
+
+
+def estimator_bench(**kwargs):
+    """The estimator benchmark (``quadcert estimator-bench``): keywords config, quick, progress.
+    Returns the dict of estimators.json."""
+    return _quadcert.estimator_bench(kwargs)
+
+
+def data_dir():
+    """The data folder the library reads scenarios from ('' when none is found)."""
+    return _quadcert.data_dir()

@@ -1,0 +1,155 @@
+# SPDX-License-Identifier: MIT
+"""The Python module against the program: for the same inputs, the module's results equal the
+files `quadcert` writes in the same test run (every key), bad keywords raise ValueError naming
+them, InvalidInput keeps the program's message, Ctrl-C raises KeyboardInterrupt, progress is
+reported. ctest (python.pytest) sets PYTHONPATH to <build>/python and QUADCERT_BINARY."""
+import json
+import math
+import os
+import signal
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import quadcert
+
+QUADCERT = os.environ.get("QUADCERT_BINARY", "quadcert")
+
+# Keys whose values differ between two runs by nature: measured times, and summary.json's record
+# of how the run was made (the command line; the module renders no plots, so "plots" is absent).
+MEASURED = {"wall_time_s"}
+
+
+def run_cli(args, cwd):
+    return subprocess.run([QUADCERT, *args], cwd=cwd, capture_output=True, text=True)
+
+
+def assert_same(cli, py, path="", skip=frozenset()):
+    """Every key of both documents, recursively; floats equal exactly (the same computation,
+    written by the same serializer), but measured times (MEASURED: only presence and type)."""
+    if isinstance(cli, dict):
+        assert isinstance(py, dict), path
+        assert sorted(set(cli) - skip) == sorted(set(py) - skip), path
+        for k in cli:
+            if k in skip:
+                continue
+            if k in MEASURED:
+                assert type(cli[k]) is type(py[k]), path + "/" + k
+                continue
+            assert_same(cli[k], py[k], path + "/" + k)
+    elif isinstance(cli, list):
+        assert isinstance(py, list) and len(cli) == len(py), path
+        for i, (a, b) in enumerate(zip(cli, py)):
+            assert_same(a, b, f"{path}[{i}]")
+    else:
+        assert cli == py, f"{path}: program {cli!r}, module {py!r}"
+
+
+def test_simulate_equals_the_program(tmp_path):
+    sets = {"attitude.roll.beta1": 1200, "disturbance.seed": 7}
+    out = tmp_path / "sim"
+    r = run_cli(["simulate", "--scenario", "paper-sim", "--set", "attitude.roll.beta1=1200",
+                 "--set", "disturbance.seed=7", "--duration", "2", "--no-plots",
+                 "--out", str(out)], tmp_path)
+    assert r.returncode in (0, 1), r.stderr
+    cli_summary = json.loads((out / "summary.json").read_text())
+    sim = quadcert.simulate(scenario="paper-sim", set=sets, duration_s=2)
+    assert "plots" in cli_summary and "plots" not in sim.summary
+    assert sim.summary["command_line"].startswith("quadcert.simulate(")
+    assert_same(cli_summary, sim.summary, skip={"plots", "command_line"})
+    assert sim.diverged == cli_summary["diverged"]
+    # trajectory.csv holds 10 significant digits ("%.10g"): |csv - exact| <= 5e-10 |exact|.
+    csv = np.genfromtxt(out / "trajectory.csv", delimiter=",", names=True)
+    assert csv.dtype.names == sim.columns
+    assert len(csv) == len(sim.trajectory) > 0
+    for name in sim.columns:
+        np.testing.assert_allclose(csv[name], sim.trajectory[name], rtol=5e-10 * (1 + 1e-6),
+                                   atol=0, equal_nan=True, err_msg=name)
+
+
+def test_lyapunov_check_equals_the_program(tmp_path):
+    # The replay commands inside lyapunov.json name --out: the program is given the module's.
+    r = run_cli(["lyapunov-check", "--samples", "8", "--closed-loop-samples", "1",
+                 "--no-invariant", "--no-plots", "--threads", "2", "--seed", "3",
+                 "--out", "out/lyapunov-check"], tmp_path)
+    assert r.returncode in (0, 1), r.stderr
+    cli = json.loads((tmp_path / "out/lyapunov-check/lyapunov.json").read_text())
+    py = quadcert.lyapunov_check(samples=8, closed_loop_samples=1, invariant=False, threads=2,
+                                 seed=3)
+    assert_same(cli, py)
+    assert len(py["claims"]) > 0
+    for claim in py["claims"]:
+        assert claim["verdict"] in quadcert.VERDICTS
+    # The comparison can fail: another seed samples other trajectories.
+    other = quadcert.lyapunov_check(samples=8, closed_loop_samples=1, invariant=False,
+                                    threads=2, seed=4)
+    with pytest.raises(AssertionError):
+        assert_same(cli, other)
+
+
+def test_estimator_bench_equals_the_program(tmp_path):
+    out = tmp_path / "bench"
+    r = run_cli(["estimator-bench", "--quick", "--no-plots", "--out", str(out)], tmp_path)
+    assert r.returncode in (0, 1), r.stderr
+    cli = json.loads((out / "estimators.json").read_text())
+    py = quadcert.estimator_bench(quick=True)
+    assert_same(cli, py)
+
+
+def test_bad_keywords_raise_value_error_naming_them():
+    with pytest.raises(ValueError, match="'durration_s'"):
+        quadcert.simulate(durration_s=1.0)
+    with pytest.raises(ValueError, match="samples = '8'"):
+        quadcert.lyapunov_check(samples="8")
+    with pytest.raises(ValueError, match="invariant = 1"):
+        quadcert.lyapunov_check(invariant=1)
+    with pytest.raises(ValueError, match="'quik'"):
+        quadcert.estimator_bench(quik=True)
+    with pytest.raises(ValueError, match="duration_s"):
+        quadcert.simulate(duration_s=-1.0)
+
+
+def test_invalid_input_keeps_the_programs_message(tmp_path):
+    r = run_cli(["simulate", "--set", "attitude.roll.beta1=-5", "--out", str(tmp_path / "s")],
+                tmp_path)
+    assert r.returncode == 2
+    prefix = "quadcert: error: "
+    message = r.stderr.strip().splitlines()[-1]
+    assert message.startswith(prefix)
+    with pytest.raises(ValueError) as e:
+        quadcert.simulate(set={"attitude.roll.beta1": -5})
+    assert str(e.value) == message[len(prefix):]
+
+
+def test_progress_is_reported_and_its_exception_stops_the_run():
+    seen = []
+    quadcert.simulate(duration_s=1.0, progress=lambda stage, f: seen.append((stage, f)))
+    assert seen and seen[-1][1] == 1.0 and all(0.0 <= f <= 1.0 for _, f in seen)
+
+    def fail(stage, fraction):
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        quadcert.simulate(duration_s=1.0, progress=fail)
+
+
+def test_ctrl_c_raises_keyboard_interrupt():
+    # 5000 s of simulated time take seconds; SIGINT arrives after 0.3 s.
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            quadcert.simulate(duration_s=5000.0)
+    finally:
+        timer.cancel()
+    # Python's own handler is back, and the library's flag is clear: the next run completes.
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert not quadcert.simulate(duration_s=0.5).diverged
+
+
+def test_data_dir_is_found_without_a_source_path():
+    d = quadcert.data_dir()
+    assert os.path.isfile(os.path.join(d, "scenarios", "paper-sim.toml"))
+    assert math.isfinite(quadcert.simulate(duration_s=0.1).summary["duration_s"])
