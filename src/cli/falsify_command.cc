@@ -18,6 +18,7 @@
 #include "quadcert/core/error.h"
 #include "quadcert/core/format.h"
 #include "quadcert/report/falsify_report.h"
+#include "quadcert/report/falsify_run.h"
 #include "quadcert/report/output_folder.h"
 #include "quadcert/scenario/falsify_problem.h"
 
@@ -35,20 +36,6 @@ struct FalsifyArgs {
   bool no_plots = false;
 };
 
-std::string replay_command(const FalsifySpec& s, long budget, std::uint64_t seed,
-                           const std::string& out) {
-  std::string cmd = "quadcert falsify --system " + shell_quote(s.system);
-  if (!s.axis.empty()) cmd += " --axis " + shell_quote(s.axis);
-  cmd +=
-      " --objective " + shell_quote(s.objective) + " --class " + shell_quote(s.disturbance_class);
-  for (const auto& [k, v] : s.settings) cmd += " --set " + shell_quote(k + "=" + v);
-  cmd += " --method " + shell_quote(s.method) + " --budget " + std::to_string(budget) + " --seed " +
-         std::to_string(seed);
-  if (!s.scenario.empty()) cmd += " --scenario " + shell_quote(s.scenario);
-  cmd += " --out " + shell_quote(out);
-  return cmd;
-}
-
 /// A method's best value for the summary line: "none" without a value, and no number when no
 /// evaluation reached the claim's domain (the objective's "unreached" value is not a value).
 std::string method_best_text(const MethodResult& m) {
@@ -64,41 +51,10 @@ int run_falsify_command(FalsifyArgs a, const CLI::App& sub) {
   for (const auto& s : a.sets) given.settings.push_back(split_falsify_setting(s));
   if (sub.count("--budget") > 0) given.budget = a.budget;
   if (sub.count("--seed") > 0) given.seed = parse_seed(a.seed, "--seed");
-  FalsifySpec spec = a.problem_file.empty()
-                         ? given
-                         : merge_falsify_specs(load_falsify_problem_file(a.problem_file), given);
-  if (spec.method.empty()) spec.method = "all";
-  const FalsifyProblem problem = build_falsify_problem(spec);
-  SearchOptions options;
-  if (spec.budget) options.budget = *spec.budget;
-  if (spec.seed) options.seed = *spec.seed;
-  std::vector<FalsifyMethod> methods;
-  try {
-    options.validate();
-    if (spec.method == "all") {
-      for (FalsifyMethod m : all_falsify_methods())
-        if (method_applies(m, problem)) methods.push_back(m);
-    } else {
-      const FalsifyMethod m = parse_falsify_method(spec.method);
-      if (!method_applies(m, problem)) throw InvalidInput(method_unsupported_reason(m, problem));
-      methods.push_back(m);
-    }
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(at_problem_origin(e, spec));  // budget, method: where the file set them
-  }
-  check_falsify_work(problem, options, methods);
+  const FalsifyPlan plan = plan_falsify(given, a.problem_file);
   check_output_folder_writable(a.out, "--out");
-  const FalsifyResult result = run_falsify(problem, methods, options);
-  FalsifyReportInput in{&problem, &options, spec.method,
-                        replay_command(spec, options.budget, options.seed, a.out), ""};
-  if (problem.system == FalsifySystem::kClosedLoop) {
-    // The replay of a closed-loop search is the simulate run of its best disturbance.
-    in.rerun = in.replay;
-    const std::string dir = a.out;
-    in.replay = "quadcert simulate --scenario " + shell_quote(dir + "/scenario.toml") +
-                " --disturbance-file " + shell_quote(dir + "/disturbance.csv") + " --out " +
-                shell_quote(dir + "/replay") + " --no-plots";
-  }
+  const FalsifyResult result = run_falsify(plan.problem, plan.methods, plan.options);
+  const FalsifyReportInput in = falsify_report_input(plan, a.out);
   const OutputFolder folder(a.out);
   const auto plots = write_falsify_outputs(in, result, a.out, !a.no_plots);
   for (const auto& [name, st] : plots) {
