@@ -34,6 +34,7 @@
 #include "quadcert/lyapunov/sampling.h"
 #include "quadcert/report/compare_report.h"
 #include "quadcert/report/estimator_bench_report.h"
+#include "quadcert/report/falsify_run.h"
 #include "quadcert/report/lyapunov_report.h"
 #include "quadcert/report/summary_json.h"
 #include "quadcert/report/trajectory_csv.h"
@@ -350,6 +351,60 @@ py::object lyapunov_check(const py::dict& kwargs) {
   return to_python(qc::lyapunov_json(scenario, o, inv, res));
 }
 
+// ---- falsify ----------------------------------------------------------------------------------
+
+py::object falsify(const py::dict& kwargs) {
+  const std::string fn = "falsify";
+  qc::FalsifySpec given;
+  std::string problem_file;
+  std::string out = "out/falsify";  // the program's default --out: named by the replay commands
+  py::object progress_callable = py::none();
+  for (auto item : kwargs) {
+    const std::string key = item.first.cast<std::string>();
+    const py::handle v = item.second;
+    if (key == "system") {
+      given.system = as<std::string>(fn, key, v, "a string");
+    } else if (key == "axis") {
+      given.axis = as<std::string>(fn, key, v, "a string");
+    } else if (key == "objective") {
+      given.objective = as<std::string>(fn, key, v, "a string");
+    } else if (key == "disturbance_class") {
+      given.disturbance_class = as<std::string>(fn, key, v, "a string");
+    } else if (key == "set") {
+      for (const auto& s : overrides_from(fn, v)) {
+        given.settings.push_back(qc::split_falsify_setting(s));
+      }
+    } else if (key == "method") {
+      given.method = as<std::string>(fn, key, v, "a string");
+    } else if (key == "budget") {
+      given.budget = as<long>(fn, key, v, "an integer");
+    } else if (key == "seed") {
+      given.seed = as<std::uint64_t>(fn, key, v, "an integer in [0, 2^64 - 1]");
+    } else if (key == "scenario") {
+      given.scenario = as<std::string>(fn, key, v, "a scenario name or a TOML file");
+    } else if (key == "problem") {
+      problem_file = as<std::string>(fn, key, v, "a TOML problem file");
+    } else if (key == "out") {
+      out = as<std::string>(fn, key, v, "a folder name (only named by the replay commands)");
+    } else if (key == "progress") {
+      progress_callable = py::reinterpret_borrow<py::object>(v);
+    } else {
+      bad_keyword(fn, key,
+                  "system, axis, objective, disturbance_class, set, method, budget, seed, "
+                  "scenario, problem, out, progress");
+    }
+  }
+  const qc::FalsifyPlan plan = qc::plan_falsify(given, problem_file);
+  Progress progress(progress_callable);
+  // The search reports no fraction: the stage's start and end.
+  if (progress.enabled()) progress("searching", 0.0);
+  const qc::FalsifyResult result = run_interruptible(
+      progress, [&] { return qc::run_falsify(plan.problem, plan.methods, plan.options); });
+  if (progress.enabled()) progress("searching", 1.0);
+  progress.rethrow();
+  return to_python(qc::falsify_json(qc::falsify_report_input(plan, out), result));
+}
+
 // ---- estimator_bench --------------------------------------------------------------------------
 
 py::object estimator_bench(const py::dict& kwargs) {
@@ -401,6 +456,7 @@ PYBIND11_MODULE(_quadcert, m) {
   m.def("simulate", &simulate, py::arg("kwargs"));
   m.def("lyapunov_check", &lyapunov_check, py::arg("kwargs"));
   m.def("estimator_bench", &estimator_bench, py::arg("kwargs"));
+  m.def("falsify", &falsify, py::arg("kwargs"));
   m.def("data_dir", &data_dir, "The data folder found at run time ('' when none).");
   m.attr("__version__") = QUADCERT_VERSION;
 }

@@ -13,6 +13,9 @@ called as the computation advances (an exception it raises stops the computation
   ``summary``: the dict of summary.json)
 - ``lyapunov_check(...)`` -> the dict of lyapunov.json
 - ``estimator_bench(config=None, quick=False)`` -> the dict of estimators.json
+- ``falsify(system=..., axis=..., objective=..., disturbance_class=..., set={...}, method=...,
+  budget=..., seed=..., scenario=..., problem=FILE, out="out/falsify")`` -> the dict of
+  falsify.json (``out`` only names the folder in its replay commands, nothing is written)
 - ``data_dir()`` -> the data folder found at run time (QUADCERT_DATA_DIR, then share/quadcert
   near the module)
 """
@@ -23,7 +26,7 @@ import numpy as np
 from . import _quadcert
 
 __version__ = _quadcert.__version__
-__all__ = ["Simulation", "simulate", "lyapunov_check", "estimator_bench", "data_dir",
+__all__ = ["Simulation", "simulate", "lyapunov_check", "estimator_bench", "falsify", "data_dir",
            "VERDICTS"]
 
 # The verdict vocabulary of every JSON document (core/verdict.h).
@@ -71,6 +74,14 @@ def estimator_bench(**kwargs):
     """The estimator benchmark (``quadcert estimator-bench``): keywords config, quick, progress.
     Returns the dict of estimators.json."""
     return _quadcert.estimator_bench(kwargs)
+
+
+def falsify(**kwargs):
+    """The worst-case search (``quadcert falsify``): keywords system, axis, objective,
+    disturbance_class (--class), set, method, budget, seed, scenario, problem (--problem FILE),
+    out (the folder the replay commands name; nothing is written), progress. Returns the dict
+    of falsify.json."""
+    return _quadcert.falsify(kwargs)
 
 
 def data_dir():

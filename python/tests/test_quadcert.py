@@ -98,6 +98,33 @@ def test_estimator_bench_equals_the_program(tmp_path):
     assert_same(cli, py)
 
 
+def test_falsify_equals_the_program(tmp_path):
+    args = ["--system", "error-system", "--axis", "x", "--objective", "peak-position-error",
+            "--class", "piecewise-constant", "--method", "random", "--budget", "20",
+            "--set", "bound=1.5"]
+    r = run_cli(["falsify", *args, "--no-plots"], tmp_path)  # --out: the default out/falsify
+    assert r.returncode in (0, 1), r.stderr
+    cli = json.loads((tmp_path / "out/falsify/falsify.json").read_text())
+    py = quadcert.falsify(system="error-system", axis="x", objective="peak-position-error",
+                          disturbance_class="piecewise-constant", method="random", budget=20,
+                          set={"bound": 1.5})
+    assert_same(cli, py)
+
+
+def test_closed_loop_falsify_of_a_problem_file_equals_the_program(tmp_path):
+    # An installed example problem (share/quadcert/falsify-problems), its budget overridden; the
+    # replay commands name the --out folder, given to both.
+    problem = os.path.join(quadcert.data_dir(), "falsify-problems", "closed-loop.toml")
+    out = str(tmp_path / "f")
+    r = run_cli(["falsify", "--problem", problem, "--budget", "4", "--no-plots", "--out", out],
+                tmp_path)
+    assert r.returncode in (0, 1), r.stderr
+    cli = json.loads((tmp_path / "f" / "falsify.json").read_text())
+    py = quadcert.falsify(problem=problem, budget=4, out=out)
+    assert_same(cli, py)
+    assert py["verdict"]["verdict"] in quadcert.VERDICTS
+
+
 def test_bad_keywords_raise_value_error_naming_them():
     with pytest.raises(ValueError, match="'durration_s'"):
         quadcert.simulate(durration_s=1.0)
@@ -105,6 +132,10 @@ def test_bad_keywords_raise_value_error_naming_them():
         quadcert.lyapunov_check(samples="8")
     with pytest.raises(ValueError, match="invariant = 1"):
         quadcert.lyapunov_check(invariant=1)
+    with pytest.raises(ValueError, match="'class_'"):
+        quadcert.falsify(class_="sinusoids")
+    with pytest.raises(ValueError, match="budget = 2.5"):
+        quadcert.falsify(budget=2.5)
     with pytest.raises(ValueError, match="'quik'"):
         quadcert.estimator_bench(quik=True)
     with pytest.raises(ValueError, match="duration_s"):
