@@ -22,6 +22,7 @@
 #include "quadcert/reach/arch_quad.h"
 #include "quadcert/report/output_folder.h"
 #include "quadcert/report/reach_report.h"
+#include "quadcert/report/reach_run.h"
 #include "quadcert/scenario/reach_spec_toml.h"
 
 namespace qc::cli {
@@ -41,61 +42,25 @@ struct ReachArgs {
   bool no_plots = false;
 };
 
-std::string command_text(const ReachArgs& a, const std::vector<double>& deltas,
-                         std::uint64_t seed) {
-  std::string cmd = "quadcert reach --system " + shell_quote(a.system);
-  if (!a.spec.empty()) cmd += " --spec " + shell_quote(a.spec);
-  for (double d : deltas) cmd += " --delta " + format_number(d);
-  cmd += " --step " + format_number(a.step_s) + " --max-pieces " + std::to_string(a.max_pieces) +
-         " --simulations " + std::to_string(a.simulations) + " --seed " + std::to_string(seed) +
-         " --out " + shell_quote(a.out);
-  if (a.no_plots) cmd += " --no-plots";
-  return cmd;
-}
-
 int run_reach_command(const ReachArgs& a) {
   refuse_mpi_launch("reach");
-  if (a.system != "arch-quad") {
-    throw InvalidInput("--system = '" + a.system +
-                       "': not a system quadcert reach knows (known: arch-quad; the paper's "
-                       "closed loop from a scenario is not supported yet)");
-  }
-  const std::vector<double> deltas =
-      a.deltas.empty() ? std::vector<double>(kArchQuadDeltas.begin(), kArchQuadDeltas.end())
-                       : a.deltas;
-  const std::uint64_t seed = parse_seed(a.seed, "--seed");
-  std::optional<ReachSpecFile> spec;
-  if (!a.spec.empty()) spec = load_reach_spec(a.spec);
-  std::vector<ArchQuadRun> runs;
-  for (double d : deltas) {
-    ArchQuadRun run;
-    run.options.delta = d;
-    run.options.flowpipe.step_s = a.step_s;
-    run.options.max_pieces = a.max_pieces;
-    run.options.simulations = a.simulations;
-    run.options.seed = seed;
-    run.options.threads = parse_threads(a.threads);
-    if (spec) run.options.requirements = spec->requirements;
-    try {
-      run.options.validate();
-    } catch (const InvalidInput& e) {
-      if (spec && std::string(e.what()).rfind("requirement[", 0) == 0) {
-        throw spec_range_error(e, *spec);
-      }
-      // Name the command-line option rather than the library key.
-      std::string what = e.what();
-      for (const auto& [key, option] : std::vector<std::pair<std::string, std::string>>{
-               {"reach.delta", "--delta"},
-               {"flowpipe.step_s", "--step"},
-               {"reach.max_pieces", "--max-pieces"},
-               {"reach.simulations", "--simulations"},
-               {"reach.simulation_step_s", "--step"}}) {
-        if (what.rfind(key, 0) == 0) what = option + what.substr(key.size());
-      }
-      throw InvalidInput(what);
-    }
-    runs.push_back(run);
-  }
+  ReachRequest request;
+  request.system = a.system;
+  request.spec = a.spec;
+  request.deltas = a.deltas;
+  request.step_s = a.step_s;
+  request.max_pieces = a.max_pieces;
+  request.simulations = a.simulations;
+  request.seed = parse_seed(a.seed, "--seed");
+  request.threads = parse_threads(a.threads);
+  request.out = a.out;
+  request.no_plots = a.no_plots;
+  std::vector<ArchQuadRun> runs = plan_reach(request, {{"system", "--system"},
+                                                       {"reach.delta", "--delta"},
+                                                       {"flowpipe.step_s", "--step"},
+                                                       {"reach.max_pieces", "--max-pieces"},
+                                                       {"reach.simulations", "--simulations"},
+                                                       {"reach.simulation_step_s", "--step"}});
   check_output_folder_writable(a.out, "--out");
   const auto bar = progress_printer("reach");
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -107,7 +72,7 @@ int run_reach_command(const ReachArgs& a) {
   if (bar) bar("done", 1.0);
   const OutputFolder folder(a.out);
   const ReachOutputs out =
-      write_reach_outputs(runs, command_text(a, deltas, seed), a.out, !a.no_plots);
+      write_reach_outputs(runs, reach_command_text(request, runs), a.out, !a.no_plots);
   for (const auto& e : out.plot_errors) std::cerr << "reach: plot not rendered: " << e << "\n";
   bool all = true;
   double total_s = 0.0;
@@ -173,7 +138,8 @@ void register_reach(CLI::App& app, int& exit_code) {
                   "or at_s; default the benchmark's three requirements on the height)");
   sub->add_option("--delta", args->deltas,
                   "initial box half-width Delta of x1..x6, repeatable (default: 0.1, 0.4, 0.8)");
-  sub->add_option("--step", args->step_s, "flowpipe step [s], in [0.001, 0.1]")->capture_default_str();
+  sub->add_option("--step", args->step_s, "flowpipe step [s], in [0.001, 0.1]")
+      ->capture_default_str();
   sub->add_option("--max-pieces", args->max_pieces,
                   "most pieces the initial box is split into, in [1, 65536]")
       ->capture_default_str();
