@@ -36,6 +36,7 @@
 #include "quadcert/report/estimator_bench_report.h"
 #include "quadcert/report/falsify_run.h"
 #include "quadcert/report/lyapunov_report.h"
+#include "quadcert/report/reach_run.h"
 #include "quadcert/report/summary_json.h"
 #include "quadcert/report/trajectory_csv.h"
 #include "quadcert/scenario/estimator_bench_toml.h"
@@ -405,6 +406,75 @@ py::object falsify(const py::dict& kwargs) {
   return to_python(qc::falsify_json(qc::falsify_report_input(plan, out), result));
 }
 
+// ---- reach ------------------------------------------------------------------------------------
+
+py::object reach(const py::dict& kwargs) {
+  const std::string fn = "reach";
+  qc::ReachRequest request;
+  request.system = "arch-quad";
+  request.no_plots = true;  // the module renders no plots: reach.json records --no-plots
+  py::object progress_callable = py::none();
+  for (auto item : kwargs) {
+    const std::string key = item.first.cast<std::string>();
+    const py::handle v = item.second;
+    if (key == "system") {
+      request.system = as<std::string>(fn, key, v, "a string (arch-quad)");
+    } else if (key == "spec") {
+      if (!v.is_none()) request.spec = as<std::string>(fn, key, v, "a specification file");
+    } else if (key == "delta") {
+      if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) {
+        request.deltas = {as<double>(fn, key, v, "a number or a list of numbers")};
+      } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+        for (auto d : v) request.deltas.push_back(as<double>(fn, key, d, "a number"));
+      } else {
+        throw qc::InvalidInput(fn + ": delta = " + py::repr(v).cast<std::string>() +
+                               ": must be a number or a list of numbers");
+      }
+    } else if (key == "step_s") {
+      request.step_s = as<double>(fn, key, v, "a number [s]");
+    } else if (key == "max_pieces") {
+      request.max_pieces = as<int>(fn, key, v, "an integer");
+    } else if (key == "simulations") {
+      request.simulations = as<int>(fn, key, v, "an integer");
+    } else if (key == "seed") {
+      request.seed = as<std::uint64_t>(fn, key, v, "an integer in [0, 2^64 - 1]");
+    } else if (key == "threads") {
+      request.threads = as<int>(fn, key, v, "an integer (0: all cores)");
+    } else if (key == "out") {
+      request.out = as<std::string>(fn, key, v, "a folder name (only named by the command line)");
+    } else if (key == "progress") {
+      progress_callable = py::reinterpret_borrow<py::object>(v);
+    } else {
+      bad_keyword(fn, key,
+                  "system, spec, delta, step_s, max_pieces, simulations, seed, threads, out, "
+                  "progress");
+    }
+  }
+  std::vector<qc::ArchQuadRun> runs =
+      qc::plan_reach(request, {{"system", "system"},
+                               {"reach.delta", "delta"},
+                               {"flowpipe.step_s", "step_s"},
+                               {"reach.max_pieces", "max_pieces"},
+                               {"reach.simulations", "simulations"},
+                               {"reach.simulation_step_s", "step_s"}});
+  Progress progress(progress_callable);
+  run_interruptible(progress, [&] {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (progress.enabled()) {
+        progress("Delta = " + qc::format_number(runs[i].options.delta),
+                 double(i) / double(runs.size()));
+      }
+      runs[i].result = qc::reach_arch_quad(runs[i].options);
+      qc::throw_if_interrupted();
+    }
+    return 0;
+  });
+  if (progress.enabled()) progress("done", 1.0);
+  progress.rethrow();
+  return py::module_::import("json").attr("loads")(
+      qc::reach_json_text(runs, qc::reach_command_text(request, runs)));
+}
+
 // ---- estimator_bench --------------------------------------------------------------------------
 
 py::object estimator_bench(const py::dict& kwargs) {
@@ -457,6 +527,7 @@ PYBIND11_MODULE(_quadcert, m) {
   m.def("lyapunov_check", &lyapunov_check, py::arg("kwargs"));
   m.def("estimator_bench", &estimator_bench, py::arg("kwargs"));
   m.def("falsify", &falsify, py::arg("kwargs"));
+  m.def("reach", &reach, py::arg("kwargs"));
   m.def("data_dir", &data_dir, "The data folder found at run time ('' when none).");
   m.attr("__version__") = QUADCERT_VERSION;
 }

@@ -16,6 +16,9 @@ called as the computation advances (an exception it raises stops the computation
 - ``falsify(system=..., axis=..., objective=..., disturbance_class=..., set={...}, method=...,
   budget=..., seed=..., scenario=..., problem=FILE, out="out/falsify")`` -> the dict of
   falsify.json (``out`` only names the folder in its replay commands, nothing is written)
+- ``reach(system="arch-quad", spec=None, delta=[...], step_s=..., max_pieces=..., simulations=...,
+  seed=..., threads=..., out="out/reach")`` -> the dict of reach.json (its command line says
+  --no-plots: the module renders none)
 - ``data_dir()`` -> the data folder found at run time (QUADCERT_DATA_DIR, then share/quadcert
   near the module)
 """
@@ -26,7 +29,8 @@ import numpy as np
 from . import _quadcert
 
 __version__ = _quadcert.__version__
-__all__ = ["Simulation", "simulate", "lyapunov_check", "estimator_bench", "falsify", "data_dir",
+__all__ = ["Simulation", "simulate", "lyapunov_check", "estimator_bench", "falsify", "reach",
+           "data_dir",
            "VERDICTS"]
 
 # The verdict vocabulary of every JSON document (core/verdict.h).
@@ -82,6 +86,14 @@ def falsify(**kwargs):
     out (the folder the replay commands name; nothing is written), progress. Returns the dict
     of falsify.json."""
     return _quadcert.falsify(kwargs)
+
+
+def reach(**kwargs):
+    """Validated flowpipes of the ARCH-COMP quadrotor (``quadcert reach``): keywords system,
+    spec, delta (a number or a list), step_s (--step), max_pieces, simulations, seed, threads,
+    out (named by the command line reach.json records), progress. Returns the dict of
+    reach.json."""
+    return _quadcert.reach(kwargs)
 
 
 def data_dir():

@@ -125,6 +125,16 @@ def test_closed_loop_falsify_of_a_problem_file_equals_the_program(tmp_path):
     assert py["verdict"]["verdict"] in quadcert.VERDICTS
 
 
+def test_reach_equals_the_program(tmp_path):
+    # reach.json records the command line: the module's says --no-plots and --out out/reach.
+    r = run_cli(["reach", "--system", "arch-quad", "--delta", "0.1", "--simulations", "20",
+                 "--threads", "2", "--no-plots"], tmp_path)
+    assert r.returncode in (0, 1), r.stderr
+    cli = json.loads((tmp_path / "out/reach/reach.json").read_text())
+    py = quadcert.reach(delta=0.1, simulations=20, threads=2)
+    assert_same(cli, py)
+
+
 def test_bad_keywords_raise_value_error_naming_them():
     with pytest.raises(ValueError, match="'durration_s'"):
         quadcert.simulate(durration_s=1.0)
@@ -136,6 +146,10 @@ def test_bad_keywords_raise_value_error_naming_them():
         quadcert.falsify(class_="sinusoids")
     with pytest.raises(ValueError, match="budget = 2.5"):
         quadcert.falsify(budget=2.5)
+    with pytest.raises(ValueError, match="^step_s = "):
+        quadcert.reach(step_s=5.0)  # the library's message, naming the keyword
+    with pytest.raises(ValueError, match="delta = 'wide'"):
+        quadcert.reach(delta="wide")
     with pytest.raises(ValueError, match="'quik'"):
         quadcert.estimator_bench(quik=True)
     with pytest.raises(ValueError, match="duration_s"):
