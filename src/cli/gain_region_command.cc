@@ -146,19 +146,8 @@ int run_gain_region_command(const GainRegionArgs& a) {
     }
   }
 
-  GainRegionReportContext ctx;
-  ctx.replay_base =
-      "quadcert gain-region " + (a.config.empty() ? "--preset " + shell_quote(a.preset)
-                                                  : "--config " + shell_quote(a.config));
-  ctx.replay_sets = a.sets;
-  ctx.command_line = ctx.replay_base;
-  for (const auto& s : a.sets) ctx.command_line += " --set " + shell_quote(s);
-  // The flags that change what the report holds (the recheck's counts, the maps); --threads,
-  // --checkpoint-interval-s and --restart do not change it.
-  if (a.recheck) ctx.command_line += " --recheck";
-  if (a.no_maps) ctx.command_line += " --no-maps";
-  ctx.command_line += " --out " + shell_quote(a.out);
-  ctx.render_maps = !a.no_maps;
+  const GainRegionReportContext ctx =
+      gain_region_report_context(a.config, a.preset, a.sets, a.recheck, a.no_maps, a.out);
 
   long boxes_before = 0;
   if (resume) {

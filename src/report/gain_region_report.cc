@@ -17,6 +17,25 @@
 
 namespace qc {
 
+GainRegionReportContext gain_region_report_context(const std::string& config,
+                                                   const std::string& preset,
+                                                   const std::vector<std::string>& sets,
+                                                   bool recheck, bool no_maps,
+                                                   const std::string& out) {
+  GainRegionReportContext ctx;
+  ctx.replay_base = "quadcert gain-region " + (config.empty() ? "--preset " + shell_quote(preset)
+                                                              : "--config " + shell_quote(config));
+  ctx.replay_sets = sets;
+  ctx.command_line = ctx.replay_base;
+  for (const auto& s : sets) ctx.command_line += " --set " + shell_quote(s);
+  // The flags that change what the report holds (the recheck's counts, the maps).
+  if (recheck) ctx.command_line += " --recheck";
+  if (no_maps) ctx.command_line += " --no-maps";
+  ctx.command_line += " --out " + shell_quote(out);
+  ctx.render_maps = !no_maps;
+  return ctx;
+}
+
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 

@@ -38,6 +38,16 @@ struct GainRegionReportContext {
   std::vector<std::string> replay_sets{};  ///< the run's --set KEY=VALUE, unquoted, in order
 };
 
+/// The context `quadcert gain-region` records for a run of --config `config` or --preset
+/// `preset` (the other empty) with `sets`, --recheck and --no-maps as given, into `out`: the
+/// replay base and sets, and the command line (--threads, --checkpoint-interval-s and --restart
+/// do not change the report and are not in it). Shared by the program and the Python module.
+GainRegionReportContext gain_region_report_context(const std::string& config,
+                                                   const std::string& preset,
+                                                   const std::vector<std::string>& sets,
+                                                   bool recheck, bool no_maps,
+                                                   const std::string& out);
+
 /// region.json's content (see the file comment).
 nlohmann::ordered_json gain_region_json(const GainRegionResult& result,
                                         const GainRegionReportContext& context);
