@@ -35,11 +35,13 @@
 #include "quadcert/report/compare_report.h"
 #include "quadcert/report/estimator_bench_report.h"
 #include "quadcert/report/falsify_run.h"
+#include "quadcert/report/gain_region_report.h"
 #include "quadcert/report/lyapunov_report.h"
 #include "quadcert/report/reach_run.h"
 #include "quadcert/report/summary_json.h"
 #include "quadcert/report/trajectory_csv.h"
 #include "quadcert/scenario/estimator_bench_toml.h"
+#include "quadcert/scenario/gain_region_toml.h"
 #include "quadcert/scenario/scenario_toml.h"
 #include "quadcert/sim/claims.h"
 #include "quadcert/sim/closed_loop.h"
@@ -475,6 +477,67 @@ py::object reach(const py::dict& kwargs) {
       qc::reach_json_text(runs, qc::reach_command_text(request, runs)));
 }
 
+// ---- gain_region ------------------------------------------------------------------------------
+
+py::object gain_region(const py::dict& kwargs) {
+  const std::string fn = "gain_region";
+  std::string config, preset;
+  std::vector<std::string> sets;
+  std::string out = "out/gain-region";  // the program's default --out: named by the report
+  int threads = 0;
+  bool recheck = false;
+  py::object progress_callable = py::none();
+  for (auto item : kwargs) {
+    const std::string key = item.first.cast<std::string>();
+    const py::handle v = item.second;
+    if (key == "preset") {
+      if (!v.is_none()) preset = as<std::string>(fn, key, v, "a preset name");
+    } else if (key == "config") {
+      if (!v.is_none()) config = as<std::string>(fn, key, v, "a TOML file");
+    } else if (key == "set") {
+      sets = overrides_from(fn, v);
+    } else if (key == "threads") {
+      threads = as<int>(fn, key, v, "an integer (0: all cores)");
+    } else if (key == "recheck") {
+      recheck = as<bool>(fn, key, v, "a bool");
+    } else if (key == "out") {
+      out = as<std::string>(fn, key, v, "a folder name (only named by the report)");
+    } else if (key == "progress") {
+      progress_callable = py::reinterpret_borrow<py::object>(v);
+    } else {
+      bad_keyword(fn, key, "preset, config, set, threads, recheck, out, progress");
+    }
+  }
+  if (config.empty() == preset.empty()) {
+    std::string known;
+    for (const auto& n : qc::gain_region_preset_names()) known += (known.empty() ? "" : ", ") + n;
+    throw qc::InvalidInput(
+        fn + ": give exactly one of config=FILE or preset=NAME (presets: " + known + ")");
+  }
+  qc::GainRegionOptions options = config.empty() ? qc::gain_region_preset(preset, sets)
+                                                 : qc::load_gain_region_config(config, sets);
+  options.threads = threads;
+  options.recheck = recheck;
+  options.validate();
+  // The module renders no maps: the report is the one of --no-maps.
+  const qc::GainRegionReportContext ctx =
+      qc::gain_region_report_context(config, preset, sets, recheck, /*no_maps=*/true, out);
+  Progress progress(progress_callable);
+  qc::GainRegionRunControl control;
+  control.recheck_here = true;
+  if (progress.enabled()) {
+    control.after_chunk = [&](std::size_t index, const std::vector<const qc::RegionState*>& states,
+                              bool) {
+      const qc::RegionState& s = *states.back();
+      progress(options.conditions[index],
+               std::min(1.0, s.certified_volume + s.falsified_volume + s.undecided_volume));
+    };
+  }
+  const qc::GainRegionResult result =
+      run_interruptible(progress, [&] { return qc::run_gain_region(options, control); });
+  return py::module_::import("json").attr("loads")(qc::gain_region_json(result, ctx).dump());
+}
+
 // ---- estimator_bench --------------------------------------------------------------------------
 
 py::object estimator_bench(const py::dict& kwargs) {
@@ -528,6 +591,7 @@ PYBIND11_MODULE(_quadcert, m) {
   m.def("estimator_bench", &estimator_bench, py::arg("kwargs"));
   m.def("falsify", &falsify, py::arg("kwargs"));
   m.def("reach", &reach, py::arg("kwargs"));
+  m.def("gain_region", &gain_region, py::arg("kwargs"));
   m.def("data_dir", &data_dir, "The data folder found at run time ('' when none).");
   m.attr("__version__") = QUADCERT_VERSION;
 }

@@ -19,6 +19,8 @@ called as the computation advances (an exception it raises stops the computation
 - ``reach(system="arch-quad", spec=None, delta=[...], step_s=..., max_pieces=..., simulations=...,
   seed=..., threads=..., out="out/reach")`` -> the dict of reach.json (its command line says
   --no-plots: the module renders none)
+- ``gain_region(preset=NAME or config=FILE, set={...}, threads=0, recheck=False,
+  out="out/gain-region")`` -> the dict of region.json (of a --no-maps run)
 - ``data_dir()`` -> the data folder found at run time (QUADCERT_DATA_DIR, then share/quadcert
   near the module)
 """
@@ -29,7 +31,7 @@ import numpy as np
 from . import _quadcert
 
 __version__ = _quadcert.__version__
-__all__ = ["Simulation", "simulate", "lyapunov_check", "estimator_bench", "falsify", "reach",
+__all__ = ["Simulation", "simulate", "lyapunov_check", "estimator_bench", "falsify", "reach", "gain_region",
            "data_dir",
            "VERDICTS"]
 
@@ -94,6 +96,14 @@ def reach(**kwargs):
     out (named by the command line reach.json records), progress. Returns the dict of
     reach.json."""
     return _quadcert.reach(kwargs)
+
+
+def gain_region(**kwargs):
+    """The gain-region certifier (``quadcert gain-region``): keywords preset or config, set,
+    threads, recheck, out (named by the report's command lines), progress (stage: the
+    condition; fraction: the volume decided). No checkpoints, no MPI. Returns the dict of
+    region.json of a --no-maps run."""
+    return _quadcert.gain_region(kwargs)
 
 
 def data_dir():

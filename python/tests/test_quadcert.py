@@ -19,7 +19,7 @@ QUADCERT = os.environ.get("QUADCERT_BINARY", "quadcert")
 
 # Keys whose values differ between two runs by nature: measured times, and summary.json's record
 # of how the run was made (the command line; the module renders no plots, so "plots" is absent).
-MEASURED = {"wall_time_s"}
+MEASURED = {"wall_time_s", "seconds"}  # seconds: region.json's time per condition
 
 
 def run_cli(args, cwd):
@@ -133,6 +133,20 @@ def test_reach_equals_the_program(tmp_path):
     cli = json.loads((tmp_path / "out/reach/reach.json").read_text())
     py = quadcert.reach(delta=0.1, simulations=20, threads=2)
     assert_same(cli, py)
+
+
+def test_gain_region_equals_the_program(tmp_path):
+    # The module's report is the one of --no-maps into the default out/gain-region.
+    r = run_cli(["gain-region", "--preset", "eso-gains", "--threads", "2", "--no-maps"], tmp_path)
+    assert r.returncode in (0, 1), r.stderr
+    cli = json.loads((tmp_path / "out/gain-region/region.json").read_text())
+    seen = []
+    py = quadcert.gain_region(preset="eso-gains", threads=2,
+                              progress=lambda stage, f: seen.append((stage, f)))
+    assert_same(cli, py)
+    assert seen and all(0.0 <= f <= 1.0 for _, f in seen)
+    with pytest.raises(ValueError, match="exactly one of config=FILE or preset=NAME"):
+        quadcert.gain_region()
 
 
 def test_bad_keywords_raise_value_error_naming_them():
