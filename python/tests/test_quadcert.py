@@ -195,12 +195,12 @@ def test_progress_is_reported_and_its_exception_stops_the_run():
 
 
 def test_ctrl_c_raises_keyboard_interrupt():
-    # 5000 s of simulated time take seconds; SIGINT arrives after 0.3 s.
+    # 2000 s of simulated time take about 3 s here (1000 s: 1.6 s); SIGINT arrives after 0.3 s.
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            quadcert.simulate(duration_s=5000.0)
+            quadcert.simulate(duration_s=2000.0)
     finally:
         timer.cancel()
     # Python's own handler is back, and the library's flag is clear: the next run completes.
