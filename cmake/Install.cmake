@@ -36,9 +36,8 @@ file(CREATE_LINK ${QC_ESTIMATOR_BENCH_CONFIG}
      ${QC_BUILD_DATA_DIR}/configs/estimator-bench/default-config.toml SYMBOLIC)
 install(FILES ${QC_ESTIMATOR_BENCH_CONFIG} DESTINATION ${QC_DATA_SUBDIR}/configs/estimator-bench)
 
-install(TARGETS quadcert_lib EXPORT quadcertTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The include folder is the target's $<INSTALL_INTERFACE:include> (CMakeLists.txt).
+install(TARGETS quadcert_lib EXPORT quadcertTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS quadcert RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quadcert
         FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
