@@ -51,20 +51,33 @@ add_library(quadcert_lib STATIC ${QC_LIB_SOURCES})
 # The AVX2 block of the Lyapunov checker: see the comment at the top of the file.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/lyapunov/error_system_block.cc
                             PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
-target_include_directories(quadcert_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(quadcert_lib PUBLIC
-  QUADCERT_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
-  QUADCERT_VERSION="${PROJECT_VERSION}")
+# Headers are included as "quadcert/<folder>/<file>.h": in the build tree through
+# <build>/include/quadcert, a symbolic link to src/ (src/ keeps its layout).
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/include/quadcert SYMBOLIC)
+target_include_directories(quadcert_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+                                               $<INSTALL_INTERFACE:include>)
+# No source path is compiled in: the scenarios are found at run time (core/data_dir.h).
+target_compile_definitions(quadcert_lib PUBLIC QUADCERT_VERSION="${PROJECT_VERSION}")
+# The installed package's target is quadcert::quadcert (libquadcert.a); the same name in the
+# build tree is an ALIAS, so that code written against the package builds here too.
+# Position-independent, so that it links into shared objects: the Python module (python/) and a
+# user's own shared library.
+set_target_properties(quadcert_lib PROPERTIES OUTPUT_NAME quadcert EXPORT_NAME quadcert
+                                              POSITION_INDEPENDENT_CODE ON)
+add_library(quadcert::quadcert ALIAS quadcert_lib)
 target_link_libraries(quadcert_lib
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
          Threads::Threads qc::mpfi
-  PRIVATE qc_warnings)
+  PRIVATE $<BUILD_INTERFACE:qc_warnings>)
 if(TARGET NLopt::nlopt_cxx)
   target_link_libraries(quadcert_lib PUBLIC NLopt::nlopt_cxx)
 elseif(TARGET NLopt::nlopt)
   target_link_libraries(quadcert_lib PUBLIC NLopt::nlopt)
 endif()
 target_link_libraries(quadcert_lib PUBLIC PkgConfig::IPOPT)
+# dladdr (core/data_dir.cc: the data folder is looked up next to the binary).
+target_link_libraries(quadcert_lib PUBLIC ${CMAKE_DL_LIBS})
 if(QC_HAVE_MPI)
   target_link_libraries(quadcert_lib PUBLIC MPI::MPI_CXX)
   target_compile_definitions(quadcert_lib PUBLIC QUADCERT_WITH_MPI=1)
@@ -80,8 +93,25 @@ file(GLOB QC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*
 add_executable(quadcert ${QC_CLI_SOURCES})
 target_link_libraries(quadcert PRIVATE quadcert_lib CLI11::CLI11 qc_warnings)
 
+include(Install)
+
+# The Python module (python/): built when pybind11, Python 3 and NumPy are found (Debian:
+# pybind11-dev python3-dev python3-numpy). Not with the sanitizers or the fuzz harnesses: a
+# sanitized extension needs libasan preloaded into python3, and the fuzz tree builds only its
+# harnesses.
+set(QC_PYTHON_DEFAULT ON)
+if(QUADCERT_SANITIZE OR QUADCERT_FUZZ)
+  set(QC_PYTHON_DEFAULT OFF)
+endif()
+option(QUADCERT_PYTHON "Build the Python module quadcert (pybind11)" ${QC_PYTHON_DEFAULT})
+
 if(QUADCERT_BUILD_TESTS)
   enable_testing()
+endif()
+if(QUADCERT_PYTHON)
+  add_subdirectory(python)
+endif()
+if(QUADCERT_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(proofs)
 endif()
