@@ -13,8 +13,8 @@
 #include <cstring>
 #include <vector>
 
-#include "quadcert/core/bytes.h"
 #include "fuzz_support.h"
+#include "quadcert/core/bytes.h"
 #include "quadcert/report/gain_region_checkpoint.h"
 #include "quadcert/report/gain_region_report.h"
 #include "quadcert/scenario/gain_region_toml.h"

@@ -2,8 +2,8 @@
 // falsify problem files (`quadcert falsify --problem FILE`): the bytes are written to a file and
 // read by load_falsify_problem_file (it takes a path), then the problem is built and checked as
 // run_falsify_command does before any search: the method, the search options, the work bound.
-#include "quadcert/falsify/search.h"
 #include "fuzz_support.h"
+#include "quadcert/falsify/search.h"
 #include "quadcert/scenario/falsify_problem.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
