@@ -136,6 +136,15 @@ class Parser {
     f_.nodes.push_back(node);
     return int(f_.nodes.size()) - 1;
   }
+  /// The node `left KIND right` of a binary connective read at `column`.
+  int add_binary(StlNode::Kind kind, int left, int right, int column) {
+    StlNode n;
+    n.kind = kind;
+    n.left = left;
+    n.right = right;
+    n.column = column;
+    return add(n);
+  }
   void enter(int depth) const {
     if (depth > o_.max_depth) {
       fail(peek().column, "nested deeper than " + std::to_string(o_.max_depth) + " levels");
@@ -148,12 +157,7 @@ class Parser {
     if (at_symbol("->") || at_word("implies")) {
       const int col = next().column;
       const int r = parse_formula(depth + 1);
-      StlNode n;
-      n.kind = StlNode::Kind::kImplies;
-      n.left = l;
-      n.right = r;
-      n.column = col;
-      return add(n);
+      return add_binary(StlNode::Kind::kImplies, l, r, col);
     }
     return l;
   }
@@ -162,12 +166,7 @@ class Parser {
     while (at_symbol("||") || at_word("or")) {
       const int col = next().column;
       const int r = parse_conj(depth + 1);
-      StlNode n;
-      n.kind = StlNode::Kind::kOr;
-      n.left = l;
-      n.right = r;
-      n.column = col;
-      l = add(n);
+      l = add_binary(StlNode::Kind::kOr, l, r, col);
     }
     return l;
   }
@@ -176,12 +175,7 @@ class Parser {
     while (at_symbol("&&") || at_word("and")) {
       const int col = next().column;
       const int r = parse_until(depth + 1);
-      StlNode n;
-      n.kind = StlNode::Kind::kAnd;
-      n.left = l;
-      n.right = r;
-      n.column = col;
-      l = add(n);
+      l = add_binary(StlNode::Kind::kAnd, l, r, col);
     }
     return l;
   }
