@@ -144,6 +144,13 @@ class AdrcAxisControllerOf {
     outer_.reset();
     eso_.reset(z1, z2);
   }
+  /// Continues a run in the state (ESO z[k] = (z1, z2), previous target ρ[k-1]): a
+  /// set-valued analysis restarts the controller from its own state variables this way
+  /// (reach/sampled_loop.h).
+  void restore(const S& z1, const S& z2, const S& previous_target_rad) {
+    eso_.reset(z1, z2);
+    outer_.restore(previous_target_rad);
+  }
   /// One sample: (24) gives v, then the inner loop.
   AxisCommandOf<S> step(const AxisMeasurementOf<S>& m) {
     const S v = outer_.step(m.target_rad, m.angle_rad, m.rate_rad_s);  // (24)
@@ -172,6 +179,7 @@ class AdrcAxisControllerOf {
   }
   const AdrcAxisParamsOf<S>& params() const { return params_; }
   const NonlinearEsoOf<S>& eso() const { return eso_; }
+  const OuterLoopPdOf<S>& outer() const { return outer_; }
 
  private:
   AdrcAxisParamsOf<S> params_;
@@ -250,6 +258,7 @@ class ThreeAxisOf {
     return std::array{axes_[0].step(m[0]), axes_[1].step(m[1]), axes_[2].step(m[2])};
   }
   const Axis& axis(int i) const { return axes_[std::size_t(i)]; }
+  Axis& axis(int i) { return axes_[std::size_t(i)]; }
 
  private:
   std::array<Axis, 3> axes_;
@@ -278,6 +287,7 @@ class AttitudeControllerOf {
   std::string name() const { return to_string(kind()); }
   /// The ADRC axes, or null for a PID controller.
   const Adrc* adrc() const { return std::get_if<Adrc>(&axes_); }
+  Adrc* adrc() { return std::get_if<Adrc>(&axes_); }
   /// The PID axes, or null for an ADRC controller.
   const Pid* pid() const { return std::get_if<Pid>(&axes_); }
 

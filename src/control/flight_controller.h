@@ -101,6 +101,8 @@ class FlightControllerOf {
   }
   const FlightControllerParams& params() const { return params_; }
   const AttitudeControllerOf<S>& attitude() const { return attitude_; }
+  /// The attitude controller, to restore its state (reach/sampled_loop.h).
+  AttitudeControllerOf<S>& attitude() { return attitude_; }
 
  private:
   FlightControllerParams params_;

@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include "quadcert/control/gain_scalar.h"
+#include "quadcert/core/affine_form.h"
 #include "quadcert/core/angles.h"
 #include "quadcert/core/error.h"
 #include "quadcert/core/format.h"
@@ -80,6 +81,15 @@ S wrap_angle_error(const S& x) {
     if (n == 0.0) return x;
     const Interval count(n);
     return hull(x - count * Interval(two_pi), x - count * (Interval(2.0) * pi_interval()));
+  } else if constexpr (std::is_same_v<S, AffineForm>) {
+    // The same shift decided on the form's range; slope 1 (the form's symbols are kept).
+    const Interval wrapped = wrap_angle_error(x.range());  // throws where the wrap jumps
+    const double two_pi = 2.0 * kPi;
+    const double n = std::nearbyint((x.centre() - wrap_to_pi(x.centre())) / two_pi);
+    (void)wrapped;
+    if (n == 0.0) return x;
+    const Interval count(n);
+    return x - AffineForm(hull(count * Interval(two_pi), count * (Interval(2.0) * pi_interval())));
   } else {
     const double v = value_of(x);
     return S(S(wrap_to_pi(v)) + (x - S(v)));
@@ -116,6 +126,17 @@ class OuterLoopPdOf {
     has_previous_ = true;
     return outer_loop_pd(gains_, error, target_increment, rate_rad_s, sample_period_s_);  // (24)
   }
+  /// Continues a run that has seen target ρ[k-1] = `previous_target_rad` (the next sample
+  /// differentiates the target): a set-valued analysis restarts the loop from its own state
+  /// variables this way (reach/sampled_loop.h).
+  void restore(const S& previous_target_rad) {
+    previous_target_rad_ = previous_target_rad;
+    has_previous_ = true;
+  }
+  /// ρ[k-1], the target of the previous sample (0 before the first) [rad].
+  const S& previous_target_rad() const { return previous_target_rad_; }
+  /// False until the first sample (then ρ' = 0).
+  bool has_previous() const { return has_previous_; }
   const OuterLoopGainsOf<S>& gains() const { return gains_; }
 
  private:

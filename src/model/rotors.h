@@ -16,6 +16,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "quadcert/core/affine_form.h"
 #include "quadcert/core/scalar.h"
 #include "quadcert/model/vehicle.h"
 
@@ -41,15 +42,31 @@ Wrench<S> wrench_from_speed_sq(const RotorParams& r, const std::array<S, 4>& w) 
   return out;
 }
 
+/// The four combinations of the w_i that the wrench fixes, one per component.
+template <class S>
+struct MixingSums {
+  S total{};    ///< Σ w = F / k_f
+  S roll{};     ///< w4 - w2 = M1 / (L k_f)
+  S pitch{};    ///< w3 - w1 = M2 / (L k_f)
+  S yaw_mix{};  ///< -w1 + w2 - w3 + w4 = M3 / k_m
+};
+
+/// The combinations of the w_i that produce `cmd` (the mixing map solved per component).
+template <class S>
+MixingSums<S> mixing_sums_from_wrench(const RotorParams& r, const Wrench<S>& cmd) {
+  return {S(cmd.thrust_N / r.thrust_coeff_N_s2),
+          S(cmd.torque_Nm[0] / (r.arm_length_m * r.thrust_coeff_N_s2)),
+          S(cmd.torque_Nm[1] / (r.arm_length_m * r.thrust_coeff_N_s2)),
+          S(cmd.torque_Nm[2] / r.drag_coeff_N_m_s2)};
+}
+
 /// The exact inverse of wrench_from_speed_sq (no clamping): the w_i that produce `cmd`.
 template <class S>
 std::array<S, 4> speed_sq_from_wrench(const RotorParams& r, const Wrench<S>& cmd) {
-  const S s = cmd.thrust_N / r.thrust_coeff_N_s2;                         // Σ w
-  const S a = cmd.torque_Nm[0] / (r.arm_length_m * r.thrust_coeff_N_s2);  // w4 - w2
-  const S b = cmd.torque_Nm[1] / (r.arm_length_m * r.thrust_coeff_N_s2);  // w3 - w1
-  const S c = cmd.torque_Nm[2] / r.drag_coeff_N_m_s2;                     // -w1+w2-w3+w4
-  const S odd = 0.5 * (s - c);                                            // w1 + w3
-  const S even = 0.5 * (s + c);                                           // w2 + w4
+  const MixingSums<S> m = mixing_sums_from_wrench(r, cmd);
+  const S &s = m.total, &a = m.roll, &b = m.pitch, &c = m.yaw_mix;
+  const S odd = 0.5 * (s - c);   // w1 + w3
+  const S even = 0.5 * (s + c);  // w2 + w4
   return {S(0.5 * (odd - b)), S(0.5 * (even - a)), S(0.5 * (odd + b)), S(0.5 * (even + a))};
 }
 
@@ -66,6 +83,8 @@ struct ClampedSpeedSq {
 ///  - interval: the image of the clamp over the interval, [clamp(lo), clamp(hi)] (the clamp is
 ///    monotone), so an interval straddling 0 or w_max gives the hull of the clamped and the
 ///    unclamped part; `clamped` is "possibly clamped" (some point of w lies outside [0, w_max]);
+///  - qc::AffineForm: the Lipschitz clamp's linearisation (core/affine_form.h clamp);
+///    `clamped` is "possibly clamped";
 ///  - AD: clamped on the value; a clamped result is the bound as a constant (derivative zero),
 ///    an unclamped one keeps its derivatives (at a bound itself, the one-sided derivative of the
 ///    unclamped side).
@@ -75,6 +94,10 @@ ClampedSpeedSq<S> clamp_speed_sq(const S& w, double w_max) {
   if constexpr (std::is_same_v<S, double>) {
     out.value = std::isnan(w) ? w : std::clamp(w, 0.0, w_max);
     out.clamped = out.value != w;
+  } else if constexpr (std::is_same_v<S, AffineForm>) {
+    const Interval range = w.range();
+    out.value = clamp(w, 0.0, w_max);
+    out.clamped = range.lo() < 0.0 || range.hi() > w_max;
   } else if constexpr (IntervalScalar<S>) {
     out.value = min(max(w, S(0.0)), S(w_max));
     out.clamped = certainly_lt(lower_point(w), S(0.0)) || certainly_lt(S(w_max), upper_point(w));
@@ -125,6 +148,21 @@ AllocationOf<S> allocate(const RotorParams& r, const Wrench<S>& cmd) {
   out.applied = wrench_from_speed_sq(r, w);
   const auto& o = out.speed_rad_s;
   out.gyro_speed_rad_s = -o[0] + o[1] - o[2] + o[3];
+  if constexpr (std::is_same_v<S, AffineForm>) {
+    // Affine forms (the set-valued sample map of reach/sampled_loop.h): where no rotor is clamped,
+    // the same real numbers in forms without the dependency problem. The mixing and its inverse
+    // compose to the identity, so the applied wrench is the command; and with Ω_i = sqrt(w_i),
+    //   Ω_r = (Ω2 - Ω1) + (Ω4 - Ω3) = (w2 - w1)/(Ω1 + Ω2) + (w4 - w3)/(Ω3 + Ω4),
+    //   w2 - w1 = (c - a + b)/2, w4 - w3 = (c + a - b)/2
+    // (a, b, c the roll, pitch and yaw sums of the mixing): free of the total Σ w, whose
+    // sensitivity 1/k_f would otherwise not cancel between the four square roots.
+    if (!out.saturated) {
+      const MixingSums<S> m = mixing_sums_from_wrench(r, cmd);
+      out.applied = cmd;
+      out.gyro_speed_rad_s = S(0.5 * (m.yaw_mix - m.roll + m.pitch)) / (o[0] + o[1]) +
+                             S(0.5 * (m.yaw_mix + m.roll - m.pitch)) / (o[2] + o[3]);
+    }
+  }
   return out;
 }
 

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
+#include "quadcert/core/affine_form.h"
 #include "quadcert/core/autodiff.h"
 #include "quadcert/core/interval.h"
 
@@ -20,6 +22,35 @@ TEST(RotorsTest, AllocationInvertsTheMixingMatrix) {
   const auto back = wrench_from_speed_sq(r, w);
   EXPECT_NEAR(back.thrust_N, cmd.thrust_N, 1e-12);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(back.torque_Nm[i], cmd.torque_Nm[i], 1e-14);
+}
+
+// On affine forms (reach/sampled_loop.h) an unclamped allocation applies the command form
+// itself (mixing∘inverse = id on the reals) and Ω_r by the Σw-free identity; at random points of
+// the forms the double allocation's Ω_r lies in the form's range, which stays narrow (the Σw
+// sensitivity 1/k_f ≈ 8e5 does not leak into it).
+TEST(RotorsTest, AllocationOnAffineFormsAppliesTheCommandAndEnclosesTheGyroSpeed) {
+  const RotorParams r{};
+  const std::vector<std::array<double, 4>> g{
+      {0.05, 1e-4, 0.0, 0.0}, {0.0, 2e-4, -1e-4, 0.0}, {0.0, 0.0, 0.0, 1e-5}};
+  const auto form = [&](double c, std::size_t i) { return AffineForm::of(c, g, i); };
+  const Wrench<AffineForm> cmd{form(4.905, 0), {form(0.01, 1), form(-0.02, 2), form(0.001, 3)}};
+  const AllocationOf<AffineForm> a = allocate(r, cmd);
+  ASSERT_FALSE(a.saturated);
+  EXPECT_EQ(a.applied.thrust_N.centre(), cmd.thrust_N.centre());
+  EXPECT_EQ(a.applied.torque_Nm[1].coefficient(2), cmd.torque_Nm[1].coefficient(2));
+  const Interval gyro = a.gyro_speed_rad_s.range();
+  EXPECT_LT(gyro.width(), 1.0);  // the four-square-root form's range is ~100 rad/s wide
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int k = 0; k < 1000; ++k) {
+    const std::array<double, 3> e{unit(rng), unit(rng), unit(rng)};
+    const auto at = [&](double c, std::size_t i) {
+      return c + g[0][i] * e[0] + g[1][i] * e[1] + g[2][i] * e[2];
+    };
+    const Allocation d =
+        allocate(r, Wrench<double>{at(4.905, 0), {at(0.01, 1), at(-0.02, 2), at(0.001, 3)}});
+    EXPECT_TRUE(gyro.contains(d.gyro_speed_rad_s)) << d.gyro_speed_rad_s;
+  }
 }
 
 TEST(RotorsTest, MixingMatrixRowsAreThePlusLayout) {

@@ -153,6 +153,41 @@ TEST(FlowpipeTest, FiniteEscapeStopsTheFlowpipe) {
   for (const auto& s : fp.steps) EXPECT_TRUE(s.at_end[0].contains(1.0 / (1.0 - s.t1)));
 }
 
+/// x' = -x: with an input |w| <= ε the reachable set from [a, b] at t is
+/// [a·e^-t - ε(1 - e^-t), b·e^-t + ε(1 - e^-t)] (the extremes are w = ∓ε held).
+struct LinearDecay {
+  template <class S>
+  std::array<S, 1> operator()(const std::array<S, 1>& x) const {
+    return {-x[0]};
+  }
+};
+
+// The differential inclusion x' = -x + w, |w| <= ε: flowpipe_step's enclosure contains the exact
+// reachable set at every step and is within 1 % of its width (the Gronwall bound of the input
+// uses C = max(0, -1) = 0, so each step adds h·ε plus an O(h²) tail, against the exact
+// ε·(1 - e^-h)). Without the input bound the exact set is not contained.
+TEST(FlowpipeTest, InputBoundEnclosesTheExactReachableSetOfALinearInclusion) {
+  const double eps = 0.05, h = 0.01;
+  FlowpipeOptions o;
+  o.step_s = h;
+  const auto with_input = FlowStepConstants<1, 4>::make(h, {eps});
+  const auto without = FlowStepConstants<1, 4>::make(h);
+  Zonotope<1> z = Zonotope<1>::of_box({Interval(0.9, 1.1)});
+  Zonotope<1> z0 = z;
+  for (int k = 1; k <= 200; ++k) {
+    std::array<Interval, 1> over;
+    ASSERT_EQ((flowpipe_step<1, 4>(LinearDecay{}, z, with_input, o, (k - 1) * h, over)), "");
+    ASSERT_EQ((flowpipe_step<1, 4>(LinearDecay{}, z0, without, o, (k - 1) * h, over)), "");
+    const double t = k * h, d = std::exp(-t);
+    const double lo = 0.9 * d - eps * (1.0 - d), hi = 1.1 * d + eps * (1.0 - d);
+    const Interval box = z.hull()[0];
+    EXPECT_LE(box.lo(), lo) << t;
+    EXPECT_GE(box.hi(), hi) << t;
+    EXPECT_LE(box.width(), (hi - lo) * 1.01) << t;
+    EXPECT_FALSE(z0.hull()[0].lo() <= lo && z0.hull()[0].hi() >= hi) << t;
+  }
+}
+
 TEST(FlowpipeTest, BadOptionsNameTheKey) {
   FlowpipeOptions o;
   o.step_s = 0.0;
