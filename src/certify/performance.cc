@@ -7,6 +7,7 @@
 #include "quadcert/certify/condition_inputs.h"
 #include "quadcert/core/error.h"
 #include "quadcert/core/format.h"
+#include "quadcert/sim/run_metrics.h"
 
 namespace qc {
 
@@ -93,6 +94,49 @@ void PerformanceSettings::validate(std::size_t dims) const {
 
 std::unique_ptr<Condition> make_performance_condition(const PerformanceSettings& settings) {
   return std::make_unique<PerformanceCondition>(settings);
+}
+
+PerformanceSettings user_controller_performance(
+    const ClosedLoopSetup& setup, const std::string& controller_name, UserControllerAtGains factory,
+    std::vector<std::string> keys, const std::string& metric, double bound, bool at_most) {
+  if (!factory) {
+    throw InvalidInput("user_controller_performance: the factory of \"" + controller_name +
+                       "\" is empty");
+  }
+  if (keys.empty()) {
+    throw InvalidInput("user_controller_performance: no keys (the box's gains of \"" +
+                       controller_name + "\")");
+  }
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (keys[i] == keys[j]) {
+        throw InvalidInput("user_controller_performance: key \"" + keys[i] + "\" given twice");
+      }
+    }
+  }
+  PerformanceSettings p;
+  p.metric = metric;
+  p.bound = bound;
+  p.at_most = at_most;
+  p.keys = std::move(keys);
+  ClosedLoopSetup base = setup;
+  base.controller = AttitudeControllerKind::kAdrc;  // replaced at each point below
+  base.user_controller = {};
+  base.validate();
+  p.simulate = [base, controller_name, factory](const std::map<std::string, double>& values) {
+    ClosedLoopSetup s = base;
+    set_user_controller(s, UserControllerFactory(controller_name, [&values, &factory](double T) {
+                          return factory(values, T);
+                        }));
+    SimulationOptions so;
+    so.keep_log = false;
+    const SimulationResult r = simulate(s, so);
+    std::map<std::string, double> out;
+    for (const auto& [name, value] : run_metrics(r)) out[name] = value;
+    out["diverged"] = r.diverged ? 1.0 : 0.0;
+    return out;
+  };
+  return p;
 }
 
 }  // namespace qc

@@ -22,6 +22,8 @@
 #include <vector>
 
 #include "quadcert/certify/condition.h"
+#include "quadcert/control/user_attitude.h"
+#include "quadcert/sim/closed_loop.h"
 
 namespace qc {
 
@@ -46,5 +48,26 @@ struct PerformanceSettings {
 
 /// The performance condition under `settings` (checked when its values are: check_values).
 std::unique_ptr<Condition> make_performance_condition(const PerformanceSettings& settings);
+
+/// A user's attitude controller at one point of a gain-region box: `gains` holds the box's
+/// keys (the user's own names, e.g. "ladrc.controller_bandwidth_rad_s") and the point's
+/// values, `sample_period_s` the set-up's T [s]. Must be safe to call from several threads
+/// (gain-region samples on every core); may throw InvalidInput naming a key.
+using UserControllerAtGains = std::function<std::unique_ptr<UserAttitudeController>(
+    const std::map<std::string, double>& gains, double sample_period_s)>;
+
+/// The performance condition on a user's attitude controller (control/user_attitude.h),
+/// decided by a program of the user's through the library (`quadcert gain-region` reads
+/// only config files and loads no code): settings whose `simulate` runs `setup` with the
+/// controller `factory(point, T)` in place of its own attitude controller (everything else is
+/// `setup`'s) and returns the run's metrics (sim/run_metrics.h) and "diverged". `keys` are
+/// the box's keys in its order (passed to `factory`, none of them a scenario key);
+/// `controller_name` labels the runs' summaries. Put the settings in
+/// GainRegionOptions::settings.performance with conditions = {"performance"} and the box in
+/// GainRegionOptions::parameters, then qc::run_gain_region (certify/gain_region.h). Throws
+/// InvalidInput for an empty factory, no keys, or a key given twice.
+PerformanceSettings user_controller_performance(
+    const ClosedLoopSetup& setup, const std::string& controller_name, UserControllerAtGains factory,
+    std::vector<std::string> keys, const std::string& metric, double bound, bool at_most = true);
 
 }  // namespace qc

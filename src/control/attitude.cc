@@ -93,7 +93,15 @@ AttitudeControllerKind parse_attitude_controller_kind(const std::string& name) {
 }
 
 std::string to_string(AttitudeControllerKind kind) {
-  return kind == AttitudeControllerKind::kAdrc ? "adrc" : "pid";
+  switch (kind) {
+    case AttitudeControllerKind::kAdrc:
+      return "adrc";
+    case AttitudeControllerKind::kPid:
+      return "pid";
+    case AttitudeControllerKind::kUser:
+      return "user";
+  }
+  return "adrc";  // unreachable: every enumerator is handled above
 }
 
 AttitudeController make_adrc_attitude(const std::array<AdrcAxisParams, 3>& p,

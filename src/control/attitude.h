@@ -15,9 +15,11 @@
 #include <utility>
 #include <variant>
 
+#include "quadcert/control/axis_io.h"
 #include "quadcert/control/eso.h"
 #include "quadcert/control/nlsef.h"
 #include "quadcert/control/outer_loop.h"
+#include "quadcert/control/user_attitude.h"
 #include "quadcert/model/vehicle.h"
 
 namespace qc {
@@ -88,25 +90,6 @@ std::array<double, 3> adrc_rate_rise_times_s(const VehicleParams& vehicle = {});
 /// (24) with Table 2's p, d; rate gains tuned on `vehicle` so that the undisturbed rate-step
 /// rise time matches the ADRC inner loop's (adrc_rate_rise_times_s, notes §3).
 std::array<PidAxisParams, 3> default_pid_params(const VehicleParams& vehicle = {});
-
-/// One axis's measurement and target.
-template <class S>
-struct AxisMeasurementOf {
-  S target_rad{};  ///< ρ: target angle [rad]
-  S angle_rad{};   ///< measured angle [rad]
-  S rate_rad_s{};  ///< measured angle rate (x1 of (13)) [rad/s]
-};
-using AxisMeasurement = AxisMeasurementOf<double>;
-
-/// One axis's command and telemetry.
-template <class S>
-struct AxisCommandOf {
-  S torque_Nm{};       ///< u of (20), the commanded torque [N·m]
-  S rate_ref_rad_s{};  ///< v of (24) [rad/s]
-  S z1{};              ///< ESO z1[k] used for this command (NaN for PID) [rad/s]
-  S z2{};              ///< ESO z2[k] used for this command (NaN for PID) [rad/s²]
-};
-using AxisCommand = AxisCommandOf<double>;
 
 /// The value of a telemetry field that has no value (the PID baseline's ESO state z1, z2): NaN
 /// on `double` and AD; on an interval scalar, which cannot hold NaN, the whole line [-∞, +∞]
@@ -230,7 +213,9 @@ class PidAxisControllerOf {
 };
 using PidAxisController = PidAxisControllerOf<double>;
 
-enum class AttitudeControllerKind { kAdrc, kPid };
+/// The attitude controller of a set-up: the paper's ADRC, the PID baseline, or a user's own
+/// (control/user_attitude.h: `double` only, never read from a scenario file).
+enum class AttitudeControllerKind { kAdrc, kPid, kUser };
 AttitudeControllerKind parse_attitude_controller_kind(const std::string& name);
 std::string to_string(AttitudeControllerKind kind);
 
@@ -256,14 +241,20 @@ class ThreeAxisOf {
 };
 
 /// The attitude controller: three ADRC axes or three PID axes, a closed set (std::variant) on
-/// scalar `S`, so that the loop around it can be generic and no virtual call is needed.
+/// scalar `S`, so that the loop around it can be generic and no virtual call is needed. On
+/// `double` only, a third alternative holds a user's controller (control/user_attitude.h,
+/// qc::UserAttitude): one virtual call per sample; the ADRC and PID alternatives run as on
+/// every other scalar.
 template <class S>
 class AttitudeControllerOf {
  public:
+  static constexpr bool kIsDouble = std::is_same_v<S, double>;
   using Adrc = ThreeAxisOf<AdrcAxisControllerOf<S>, AdrcAxisParamsOf<S>>;
   using Pid = ThreeAxisOf<PidAxisControllerOf<S>, PidAxisParamsOf<S>>;
   explicit AttitudeControllerOf(Adrc adrc) : axes_(std::move(adrc)) {}
   explicit AttitudeControllerOf(Pid pid) : axes_(std::move(pid)) {}
+  /// A user's controller (`double` only).
+  explicit AttitudeControllerOf(UserAttitude user) requires kIsDouble : axes_(std::move(user)) {}
   /// Every axis back to its initial state.
   void reset() {
     std::visit([](auto& a) { a.reset(); }, axes_);
@@ -273,16 +264,32 @@ class AttitudeControllerOf {
     return std::visit([&m](auto& a) { return a.step(m); }, axes_);
   }
   AttitudeControllerKind kind() const {
-    return axes_.index() == 0 ? AttitudeControllerKind::kAdrc : AttitudeControllerKind::kPid;
+    switch (axes_.index()) {
+      case 0:
+        return AttitudeControllerKind::kAdrc;
+      case 1:
+        return AttitudeControllerKind::kPid;
+      default:
+        return AttitudeControllerKind::kUser;
+    }
   }
-  std::string name() const { return to_string(kind()); }
+  /// "adrc", "pid", or the user controller's own name().
+  std::string name() const {
+    if constexpr (kIsDouble) {
+      if (const UserAttitude* u = user()) return u->name();
+    }
+    return to_string(kind());
+  }
   /// The ADRC axes, or null for a PID controller.
   const Adrc* adrc() const { return std::get_if<Adrc>(&axes_); }
   /// The PID axes, or null for an ADRC controller.
   const Pid* pid() const { return std::get_if<Pid>(&axes_); }
+  /// The user's controller, or null for a built-in one (`double` only).
+  const UserAttitude* user() const requires kIsDouble { return std::get_if<UserAttitude>(&axes_); }
 
  private:
-  std::variant<Adrc, Pid> axes_;
+  std::conditional_t<kIsDouble, std::variant<Adrc, Pid, UserAttitude>, std::variant<Adrc, Pid>>
+      axes_;
 };
 using AttitudeController = AttitudeControllerOf<double>;
 

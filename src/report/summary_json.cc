@@ -41,6 +41,9 @@ Json summary_json(const Scenario& scenario, const SimulationResult& result,
   Json j;
   j["scenario"] = scenario.name;
   j["controller"] = to_string(scenario.controller);
+  if (scenario.controller == AttitudeControllerKind::kUser) {
+    j["user_controller"] = scenario.user_controller.name();  // its factory's name
+  }
   j["seed"] = scenario.disturbance.seed;
   j["sample_period_s"] = scenario.sample_period_s;
   j["duration_s"] = scenario.duration_s;  // as requested

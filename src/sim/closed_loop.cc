@@ -280,6 +280,22 @@ void ClosedLoopSetup::validate() const {
   disturbance.validate("disturbance");
   bounds.validate("bounds");
   output.validate("output");
+  if (controller == AttitudeControllerKind::kUser && !user_controller) {
+    throw InvalidInput(
+        "attitude.controller = \"user\": no user controller factory (ClosedLoopSetup::"
+        "user_controller, qc::set_user_controller; a scenario file cannot give one)");
+  }
+  if (controller != AttitudeControllerKind::kUser && user_controller) {
+    throw InvalidInput("attitude.controller = \"" + to_string(controller) +
+                       "\": a user controller (\"" + user_controller.name() +
+                       "\") is set but not selected (qc::set_user_controller selects it)");
+  }
+}
+
+void set_user_controller(ClosedLoopSetup& setup, UserControllerFactory factory) {
+  if (!factory) throw InvalidInput("set_user_controller: the factory is empty");
+  setup.controller = AttitudeControllerKind::kUser;
+  setup.user_controller = std::move(factory);
 }
 
 double tilt_rad(double roll, double pitch) {
@@ -370,7 +386,10 @@ SimulationResult simulate(const ClosedLoopSetup& scenario, const SimulationOptio
     result.log.reserve(static_cast<std::size_t>(n_samples / scenario.output.decimation + 2));
   }
   MetricsAccumulator metrics(T, scenario.vehicle.gravity_m_s2);
-  const bool has_observer = scenario.controller == AttitudeControllerKind::kAdrc;
+  // A user controller's z1, z2 are checked when it says they are an observer's.
+  const bool has_observer = scenario.controller == AttitudeControllerKind::kAdrc ||
+                            (loop.controller().attitude().user() != nullptr &&
+                             loop.controller().attitude().user()->has_observer());
   const double cos_max_tilt = std::cos(scenario.bounds.max_tilt_deg / kRadToDeg);
   const long progress_every = std::max(1L, n_samples / 100);
   const auto stop = [&result](const SampleRecord& r, long k, Divergence d, bool keep) {

@@ -21,6 +21,7 @@
 #include "quadcert/control/attitude.h"
 #include "quadcert/control/position_law.h"
 #include "quadcert/control/target_angles.h"
+#include "quadcert/control/user_attitude.h"
 #include "quadcert/model/vehicle.h"
 #include "quadcert/sim/disturbance.h"
 #include "quadcert/sim/integrator.h"
@@ -96,12 +97,23 @@ struct ClosedLoopSetup {
   DisturbanceParams disturbance{};
   DivergenceBounds bounds{};
   OutputOptions output{};
+  /// The user's attitude controller when `controller` is kUser (control/user_attitude.h; set
+  /// both with qc::set_user_controller). Not a scenario key: a scenario file cannot name C++
+  /// code, so a set-up read from a file never has one.
+  UserControllerFactory user_controller{};
 
-  /// Throws InvalidInput naming the scenario key, its value and the allowed range.
+  /// Throws InvalidInput naming the scenario key, its value and the allowed range (and when
+  /// `controller` is kUser without a user_controller, or a user_controller is set for another
+  /// controller).
   void validate() const;
   /// Field-by-field equality (used by the scenario round-trip tests).
   bool operator==(const ClosedLoopSetup&) const = default;
 };
+
+/// Makes `setup` run the user's controller: controller = kUser and user_controller =
+/// `factory` (throws InvalidInput when `factory` is empty). Everything else (the position
+/// laws, target angles, plant, disturbances, bounds) stays `setup`'s.
+void set_user_controller(ClosedLoopSetup& setup, UserControllerFactory factory);
 
 /// The paper's §5.1 simulation set-up (the defaults: ClosedLoopSetup{}).
 ClosedLoopSetup paper_sim_setup();

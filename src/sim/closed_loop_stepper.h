@@ -77,10 +77,20 @@ inline PlantState<double> initial_plant_state(const InitialState& initial) {
 }
 
 /// The attitude controller of `setup` on scalar `S` (the scenario's gains as constants of `S`,
-/// the sample period as S(T)).
+/// the sample period as S(T)). A user controller (`setup.controller` kUser) is made by its
+/// factory on `double`; on any other scalar it throws InvalidInput.
 template <class S>
 AttitudeControllerOf<S> make_attitude_of(const ClosedLoopSetup& setup) {
   using Controller = AttitudeControllerOf<S>;
+  if (setup.controller == AttitudeControllerKind::kUser) {
+    if constexpr (std::is_same_v<S, double>) {
+      return Controller(setup.user_controller.make(setup.sample_period_s));
+    } else {
+      throw InvalidInput("attitude.controller = \"user\": a user controller (\"" +
+                         setup.user_controller.name() +
+                         "\") runs on double only, not on the scalar of this analysis");
+    }
+  }
   const S period(setup.sample_period_s);
   if (setup.controller == AttitudeControllerKind::kAdrc) {
     std::array<AdrcAxisParamsOf<S>, 3> p{};
