@@ -20,8 +20,11 @@
 
 #include <csignal>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -209,6 +212,213 @@ std::vector<std::string> overrides_from(const std::string& function, py::handle 
                          ": must be a dict {KEY: VALUE} or a list of \"KEY=VALUE\" strings");
 }
 
+// ---- a controller written in Python -----------------------------------------------------------
+
+/// What a Python controller shares with its copies (every run's controller, the clones): the
+/// callable, and the first failure it had (its exception, or the message of a result of the
+/// wrong shape), which stops the computation and is raised once it returns.
+struct PythonControllerState {
+  py::object callable;
+  py::object reset;  ///< callable.reset, or None
+  std::string name;
+  std::mutex mutex;
+  bool failed = false;
+  std::optional<py::error_already_set> error;  ///< the callable's exception (GIL held to drop)
+  std::string invalid;                         ///< a result of the wrong shape
+  ~PythonControllerState() {
+    py::gil_scoped_acquire gil;
+    error.reset();
+    reset = py::object();
+    callable = py::object();
+  }
+};
+
+/// Thrown inside the computation when the Python controller failed (see PythonControllerState).
+struct PythonControllerFailed : std::runtime_error {
+  PythonControllerFailed() : std::runtime_error("the Python controller failed") {}
+};
+
+/// A Python callable as a qc::UserAttitudeController: per sample, with the GIL held, it is
+/// called with ((target_rad, angle_rad, rate_rad_s) of roll, pitch, yaw) and returns three
+/// torques [N·m], or three (torque_Nm, rate_ref_rad_s, z1, z2). `reset(sample_period_s)`, when
+/// the object has it, is called before every run (and by reset()).
+class PythonController final : public qc::UserAttitudeController {
+ public:
+  PythonController(std::shared_ptr<PythonControllerState> state, double sample_period_s)
+      : state_(std::move(state)), sample_period_s_(sample_period_s) {}
+  void reset() override {
+    py::gil_scoped_acquire gil;
+    check_not_failed();
+    if (state_->reset.is_none()) return;
+    try {
+      state_->reset(sample_period_s_);
+    } catch (py::error_already_set& e) {
+      fail(std::move(e));
+    }
+  }
+  std::array<qc::AxisCommand, 3> step(const std::array<qc::AxisMeasurement, 3>& m) override {
+    py::gil_scoped_acquire gil;
+    check_not_failed();
+    std::array<qc::AxisCommand, 3> c{};
+    try {
+      const py::tuple arg =
+          py::make_tuple(py::make_tuple(m[0].target_rad, m[0].angle_rad, m[0].rate_rad_s),
+                         py::make_tuple(m[1].target_rad, m[1].angle_rad, m[1].rate_rad_s),
+                         py::make_tuple(m[2].target_rad, m[2].angle_rad, m[2].rate_rad_s));
+      const py::object r = state_->callable(arg);
+      if (!read_command(r, c)) {
+        invalid("returned " + short_repr(r) +
+                ": must be 3 torques [N.m] (roll, pitch, yaw) or 3 (torque_Nm, rate_ref_rad_s, "
+                "z1, z2)");
+      }
+    } catch (py::error_already_set& e) {
+      fail(std::move(e));
+    }
+    return c;
+  }
+  std::string name() const override { return state_->name; }
+  std::unique_ptr<qc::UserAttitudeController> clone() const override {
+    return std::make_unique<PythonController>(*this);  // the same Python object
+  }
+
+ private:
+  /// A number as double (a Python float or int, a numpy scalar); false for anything else.
+  static bool number(PyObject* o, double& out) {
+    if (PyUnicode_Check(o) || PySequence_Check(o)) return false;
+    out = PyFloat_AsDouble(o);
+    if (out == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      return false;
+    }
+    return true;
+  }
+  static bool read_command(const py::object& r, std::array<qc::AxisCommand, 3>& c) {
+    PyObject* seq = r.ptr();
+    if (PyUnicode_Check(seq) || !PySequence_Check(seq) || PySequence_Size(seq) != 3) {
+      PyErr_Clear();
+      return false;
+    }
+    for (Py_ssize_t i = 0; i < 3; ++i) {
+      const py::object e = py::reinterpret_steal<py::object>(PySequence_GetItem(seq, i));
+      if (!e) {
+        PyErr_Clear();
+        return false;
+      }
+      qc::AxisCommand& a = c[std::size_t(i)];
+      if (number(e.ptr(), a.torque_Nm)) {
+        a.rate_ref_rad_s = a.z1 = a.z2 = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
+      if (PyUnicode_Check(e.ptr()) || !PySequence_Check(e.ptr()) || PySequence_Size(e.ptr()) != 4) {
+        PyErr_Clear();
+        return false;
+      }
+      double v[4];
+      for (Py_ssize_t j = 0; j < 4; ++j) {
+        const py::object x = py::reinterpret_steal<py::object>(PySequence_GetItem(e.ptr(), j));
+        if (!x || !number(x.ptr(), v[j])) {
+          PyErr_Clear();
+          return false;
+        }
+      }
+      a = {v[0], v[1], v[2], v[3]};
+    }
+    return true;
+  }
+  static std::string short_repr(const py::handle& h) {
+    std::string text = py::repr(h).cast<std::string>();
+    if (text.size() > 80) text = text.substr(0, 77) + "...";
+    return text;
+  }
+  void check_not_failed() const {
+    if (state_->failed) throw PythonControllerFailed();
+  }
+  /// Records the first failure, asks the library to stop at its next safe point (a search
+  /// catches an evaluation's exception) and throws.
+  [[noreturn]] void fail(py::error_already_set&& e) {
+    {
+      std::lock_guard<std::mutex> lock(state_->mutex);
+      if (!state_->failed) {
+        state_->error = std::move(e);
+        state_->failed = true;
+      }
+    }
+    qc::set_interrupt_for_testing(SIGINT);
+    throw PythonControllerFailed();
+  }
+  [[noreturn]] void invalid(const std::string& message) {
+    {
+      std::lock_guard<std::mutex> lock(state_->mutex);
+      if (!state_->failed) {
+        state_->invalid = "controller: " + message;
+        state_->failed = true;
+      }
+    }
+    qc::set_interrupt_for_testing(SIGINT);
+    throw PythonControllerFailed();
+  }
+
+  std::shared_ptr<PythonControllerState> state_;
+  double sample_period_s_;
+};
+
+/// The `controller=` keyword: a Python callable (see PythonController).
+std::shared_ptr<PythonControllerState> python_controller(const std::string& function,
+                                                         py::handle value) {
+  if (!PyCallable_Check(value.ptr())) {
+    throw qc::InvalidInput(function + ": controller = " + py::repr(value).cast<std::string>() +
+                           ": must be a callable (measurements) -> 3 torques");
+  }
+  auto state = std::make_shared<PythonControllerState>();
+  state->callable = py::reinterpret_borrow<py::object>(value);
+  state->reset = py::getattr(value, "reset", py::none());
+  if (!state->reset.is_none() && !PyCallable_Check(state->reset.ptr())) {
+    throw qc::InvalidInput(function +
+                           ": controller.reset = " + py::repr(state->reset).cast<std::string>() +
+                           ": must be a method reset(sample_period_s)");
+  }
+  const py::object name = py::getattr(value, "__name__", py::none());
+  state->name =
+      "python:" + (name.is_none() ? py::str(py::type::of(value).attr("__name__")) : py::str(name))
+                      .cast<std::string>();
+  return state;
+}
+
+/// The factory a set-up takes: a PythonController per run, reset with the run's T.
+qc::UserControllerFactory python_controller_factory(std::shared_ptr<PythonControllerState> state) {
+  const std::string name = state->name;
+  return {name, [state](double sample_period_s) {
+            auto c = std::make_unique<PythonController>(state, sample_period_s);
+            c->reset();
+            return c;
+          }};
+}
+
+/// Runs `compute` (through run_interruptible) and raises the Python controller's failure when
+/// it had one (its exception, or ValueError for a result of the wrong shape), even when the
+/// library caught the exception it threw (a search records an evaluation's error).
+template <class F>
+auto run_with_controller(Progress& progress, PythonControllerState* state, F&& compute)
+    -> decltype(compute()) {
+  if (state == nullptr) return run_interruptible(progress, std::forward<F>(compute));
+  std::optional<decltype(compute())> result;
+  try {
+    result.emplace(run_interruptible(progress, std::forward<F>(compute)));
+  } catch (...) {
+    if (!state->failed) throw;
+  }
+  if (state->failed) {
+    qc::set_interrupt_for_testing(0);
+    if (state->error) {
+      py::error_already_set e = std::move(*state->error);
+      state->error.reset();
+      throw e;
+    }
+    throw qc::InvalidInput(state->invalid);
+  }
+  return std::move(*result);
+}
+
 // ---- simulate ---------------------------------------------------------------------------------
 
 py::tuple simulate(const py::dict& kwargs) {
@@ -217,6 +427,7 @@ py::tuple simulate(const py::dict& kwargs) {
   std::vector<std::string> overrides;
   std::optional<double> duration_s;
   py::object progress_callable = py::none();
+  std::shared_ptr<PythonControllerState> controller;
   for (auto item : kwargs) {
     const std::string key = item.first.cast<std::string>();
     if (key == "scenario") {
@@ -227,8 +438,10 @@ py::tuple simulate(const py::dict& kwargs) {
       if (!item.second.is_none()) duration_s = as<double>(fn, key, item.second, "a number [s]");
     } else if (key == "progress") {
       progress_callable = py::reinterpret_borrow<py::object>(item.second);
+    } else if (key == "controller") {
+      if (!item.second.is_none()) controller = python_controller(fn, item.second);
     } else {
-      bad_keyword(fn, key, "scenario, set, duration_s, progress");
+      bad_keyword(fn, key, "scenario, set, duration_s, controller, progress");
     }
   }
   // As `quadcert simulate` (cli/simulate_command.cc) does with its options.
@@ -245,14 +458,16 @@ py::tuple simulate(const py::dict& kwargs) {
   if (scenario.controller == qc::AttitudeControllerKind::kPid) {
     scenario.pid = qc::pid_baseline_for(scenario);
   }
+  if (controller) qc::set_user_controller(scenario, python_controller_factory(controller));
   scenario.validate();
   Progress progress(progress_callable);
   qc::SimulationOptions options;
-  const std::string stage =
-      "simulating " + scenario.name + " (" + qc::to_string(scenario.controller) + ")";
+  const std::string stage = "simulating " + scenario.name + " (" +
+                            (controller ? controller->name : qc::to_string(scenario.controller)) +
+                            ")";
   if (progress.enabled()) options.progress = [&](double f) { progress(stage, f); };
-  const qc::SimulationResult result =
-      run_interruptible(progress, [&] { return qc::simulate(scenario, options); });
+  const qc::SimulationResult result = run_with_controller(
+      progress, controller.get(), [&] { return qc::simulate(scenario, options); });
   if (progress.enabled()) progress(stage, 1.0);
   progress.rethrow();
 
@@ -363,6 +578,7 @@ py::object falsify(const py::dict& kwargs) {
   std::string problem_file;
   std::string out = "out/falsify";  // the program's default --out: named by the replay commands
   py::object progress_callable = py::none();
+  std::shared_ptr<PythonControllerState> controller;
   for (auto item : kwargs) {
     const std::string key = item.first.cast<std::string>();
     const py::handle v = item.second;
@@ -396,18 +612,32 @@ py::object falsify(const py::dict& kwargs) {
       base.stop_at_counterexample = as<bool>(fn, key, v, "True or False");
     } else if (key == "progress") {
       progress_callable = py::reinterpret_borrow<py::object>(v);
+    } else if (key == "controller") {
+      if (!v.is_none()) controller = python_controller(fn, v);
     } else {
       bad_keyword(fn, key,
                   "system, axis, objective, disturbance_class, set, method, budget, seed, "
-                  "scenario, problem, threads, stop_at_counterexample, out, progress");
+                  "scenario, problem, threads, stop_at_counterexample, out, controller, progress");
     }
   }
-  const qc::FalsifyPlan plan = qc::plan_falsify(given, problem_file, base);
+  qc::FalsifyPlan plan = qc::plan_falsify(given, problem_file, base);
+  if (controller) {
+    if (plan.problem.system != qc::FalsifySystem::kClosedLoop) {
+      throw qc::InvalidInput(fn + ": controller: only for system = \"closed-loop\" (the system " +
+                             "is \"" + qc::to_string(plan.problem.system) + "\")");
+    }
+    qc::set_user_controller(plan.problem.closed.scenario, python_controller_factory(controller));
+    plan.problem.closed.validate();
+    // One Python object serves every simulation: one at a time (the GIL would serialise them
+    // anyway, and the object's state must not be shared by two runs at once).
+    plan.options.threads = 1;
+  }
   Progress progress(progress_callable);
   // The search reports no fraction: the stage's start and end.
   if (progress.enabled()) progress("searching", 0.0);
-  const qc::FalsifyResult result = run_interruptible(
-      progress, [&] { return qc::run_falsify(plan.problem, plan.methods, plan.options); });
+  const qc::FalsifyResult result = run_with_controller(progress, controller.get(), [&] {
+    return qc::run_falsify(plan.problem, plan.methods, plan.options);
+  });
   if (progress.enabled()) progress("searching", 1.0);
   progress.rethrow();
   return to_python(qc::falsify_json(qc::falsify_report_input(plan, out), result));
@@ -421,6 +651,7 @@ py::object reach(const py::dict& kwargs) {
   request.system = "arch-quad";
   request.no_plots = true;  // the module renders no plots: reach.json records --no-plots
   py::object progress_callable = py::none();
+  std::shared_ptr<PythonControllerState> controller;
   for (auto item : kwargs) {
     const std::string key = item.first.cast<std::string>();
     const py::handle v = item.second;

@@ -13,12 +13,13 @@
 # pybind11-dev, python3-dev, python3-numpy: the Python module quadcert (python/, pybind11 and
 # the headers of Python and NumPy); python3-pytest runs its tests from ctest (python.pytest);
 # python3-matplotlib draws the figure of examples/python/check_and_plot.py (python.example_*).
+# doxygen: the API reference from the headers' comments (docs/Doxyfile, ctest docs.api_reference_builds).
 set -eu
 PACKAGES="build-essential cmake ninja-build pkg-config libeigen3-dev libboost-dev \
 libnlopt-cxx-dev coinor-libipopt-dev liblapack-dev libblas-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev \
 libtomlplusplus-dev nlohmann-json3-dev libginac-dev libmpfi-dev gnuplot-nox fonts-dejavu-core chromium \
 libopenmpi-dev openmpi-bin clang-14 libclang-rt-14-dev \
-pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
+pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib doxygen"
 missing=""
 for p in $PACKAGES; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

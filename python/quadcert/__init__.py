@@ -8,7 +8,7 @@ the program's message. The GIL is released while the library computes; Ctrl-C ra
 KeyboardInterrupt at the library's next safe point. ``progress=callable(stage, fraction)`` is
 called as the computation advances (an exception it raises stops the computation).
 
-- ``simulate(scenario="paper-sim", set={...}, duration_s=None)`` -> Simulation
+- ``simulate(scenario="paper-sim", set={...}, duration_s=None, controller=None)`` -> Simulation
   (``trajectory``: a numpy structured array whose fields are trajectory.csv's columns, unrounded;
   ``summary``: the dict of summary.json)
 - ``lyapunov_check(...)`` -> the dict of lyapunov.json
@@ -21,6 +21,14 @@ called as the computation advances (an exception it raises stops the computation
   --no-plots: the module renders none)
 - ``gain_region(preset=NAME or config=FILE, set={...}, threads=0, recheck=False,
   out="out/gain-region")`` -> the dict of region.json (of a --no-maps run)
+- ``controller=`` (simulate, and falsify with system="closed-loop"): a controller written in
+  Python in place of the scenario's attitude controller. Called once per sample with
+  ``((target_rad, angle_rad, rate_rad_s) of roll, pitch, yaw)``; returns three torques [N.m]
+  or three ``(torque_Nm, rate_ref_rad_s, z1, z2)`` (telemetry for the trajectory; NaN when
+  only torques are returned). ``controller.reset(sample_period_s)``, if it has one, is called
+  before every simulation. The GIL is held while it runs (the library releases it between
+  samples); falsify then runs its simulations one at a time (threads=1). A result of another
+  shape raises ValueError; an exception it raises stops the run and is re-raised.
 - ``data_dir()`` -> the data folder found at run time (QUADCERT_DATA_DIR, then share/quadcert
   near the module)
 """
@@ -59,7 +67,7 @@ class Simulation:
 
 def simulate(**kwargs):
     """Runs the closed-loop simulator (``quadcert simulate``): keywords scenario, set,
-    duration_s, progress."""
+    duration_s, controller (a Python attitude controller, see the module's doc), progress."""
     names, rows, summary = _quadcert.simulate(kwargs)
     trajectory = np.empty(rows.shape[0], dtype=[(n, np.float64) for n in names])
     for j, n in enumerate(names):
@@ -85,8 +93,10 @@ def estimator_bench(**kwargs):
 def falsify(**kwargs):
     """The worst-case search (``quadcert falsify``): keywords system, axis, objective,
     disturbance_class (--class), set, method, budget, seed, scenario, problem (--problem FILE),
-    out (the folder the replay commands name; nothing is written), progress. Returns the dict
-    of falsify.json."""
+    out (the folder the replay commands name; nothing is written), threads,
+    stop_at_counterexample, controller (closed-loop only: a Python attitude controller, see the
+    module's doc; the replay commands in falsify.json rerun the scenario's own controller),
+    progress. Returns the dict of falsify.json."""
     return _quadcert.falsify(kwargs)
 
 
