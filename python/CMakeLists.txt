@@ -39,7 +39,13 @@ if(QUADCERT_BUILD_TESTS)
   add_test(NAME python.example_check_and_plot
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/check_and_plot.py
                    --out ${PROJECT_BINARY_DIR}/python-example)
-  set_tests_properties(python.pytest python.example_check_and_plot PROPERTIES
+  # The paper's ADRC in plain Python (examples/python/python_controller.py): its trajectory
+  # equals the built-in one to the last bit (exit 1 otherwise), and its cost per sample.
+  add_test(NAME python.example_python_controller
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/python_controller.py
+                   --repeat 1)
+  set_tests_properties(python.pytest python.example_check_and_plot
+                       python.example_python_controller PROPERTIES
     LABELS python TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${QC_PYTHON_BUILD_DIR};QUADCERT_BINARY=$<TARGET_FILE:quadcert>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
   set_tests_properties(python.example_check_and_plot PROPERTIES

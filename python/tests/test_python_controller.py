@@ -1,74 +1,21 @@
 # SPDX-License-Identifier: MIT
 """A controller written in Python (``controller=`` of simulate and closed-loop falsify): the
-paper's ADRC re-implemented here in plain Python from the paper's equations gives the built-in
-ADRC's trajectory bit for bit; bad keywords and results of the wrong shape raise ValueError
+paper's ADRC re-implemented in plain Python from the paper's equations (PaperAdrc of
+examples/python/python_controller.py) gives the built-in ADRC's trajectory bit for bit; bad
+keywords and results of the wrong shape raise ValueError
 naming them; an exception of the controller reaches the caller."""
-import math
+import os
+import sys
 
 import numpy as np
 import pytest
 
 import quadcert
 
-# Table 2 (roll, pitch, yaw) and shared/paper-notes.md's defaults (the scenario paper-sim's).
-TABLE2 = [
-    dict(beta1=1400.0, beta2=29000.0, alpha1=15.0, kp=1.0, td=0.1),
-    dict(beta1=1400.0, beta2=30000.0, alpha1=15.0, kp=1.0, td=0.1),
-    dict(beta1=1300.0, beta2=5000.0, alpha1=3.0, kp=10.0, td=0.1),
-]
-B0 = 500.0
-ESO_ALPHA, DELTA1 = 0.5, 0.01  # fal of (17)
-SIGMA1, DELTA2 = 0.5, 0.01     # fal of (20)
-
-
-def fal(e, alpha, delta):
-    """Han's fal (the paper's Notations); alpha = 1/2 through sqrt, as the library evaluates it
-    (sqrt is correctly rounded in C and in Python, so both give the same double)."""
-    assert alpha == 0.5
-    if abs(e) <= delta:
-        return e / math.sqrt(delta)
-    return math.sqrt(abs(e)) * (1.0 if e > 0.0 else (-1.0 if e < 0.0 else 0.0))
-
-
-def wrap_to_pi(a):
-    """(-pi, pi], as core/angles.h: IEEE remainder (math.remainder is C's remainder)."""
-    if -math.pi < a <= math.pi:
-        return a
-    a = math.remainder(a, 2.0 * math.pi)
-    if a <= -math.pi:
-        a += 2.0 * math.pi
-    return a
-
-
-class PaperAdrc:
-    """Per axis the PD outer loop (24), the NLSEF (20) and the ESO (16)-(17) by forward Euler,
-    in the order of the paper-notes' sampled-data timing: the command from z[k], then z[k+1]."""
-
-    def reset(self, sample_period_s):
-        self.T = sample_period_s
-        self.z = [[0.0, 0.0] for _ in range(3)]
-        self.previous_target = [None] * 3
-
-    def __call__(self, measurements):
-        out = []
-        for i, (target, angle, rate) in enumerate(measurements):
-            g = TABLE2[i]
-            error = target - angle
-            prev = self.previous_target[i]
-            increment = 0.0 if prev is None else target - prev
-            if i == 2:  # yaw: wrapped
-                error = wrap_to_pi(error)
-                increment = wrap_to_pi(increment)
-            self.previous_target[i] = target
-            v = g["kp"] * (error + g["td"] * (increment / self.T - rate))  # (24)
-            z1, z2 = self.z[i]
-            u = (g["alpha1"] * fal(v - z1, SIGMA1, DELTA2) - z2) / B0  # (20)
-            e1 = z1 - rate  # (16)-(17)
-            dz1 = z2 - g["beta1"] * e1 + B0 * u
-            dz2 = -g["beta2"] * fal(e1, ESO_ALPHA, DELTA1)
-            self.z[i] = [z1 + self.T * dz1, z2 + self.T * dz2]
-            out.append((u, v, z1, z2))
-        return out
+# The paper's ADRC in plain Python (examples/python/python_controller.py, the example script).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples",
+                                "python"))
+from python_controller import TABLE2, PaperAdrc  # noqa: E402
 
 
 def test_python_adrc_equals_the_built_in_adrc_bit_for_bit():
