@@ -9,7 +9,9 @@
 #    QUADCERT_DATA_DIR unset (the data folder is found next to the program, PREFIX/share/quadcert):
 #    gains that meet beta2 > 3/4 beta1^2 on every axis must pass (exit 0), Table 2's gains, which
 #    do not, must not (exit 1), an unknown scenario is bad input (exit 2) naming the installed
-#    data folder; then the installed quadcert program runs a short simulation.
+#    data folder; ladrc_circle (a user's own attitude controller) runs simulate, falsify and
+#    gain-region's performance condition with it; then the installed quadcert program runs a
+#    short simulation.
 set -eu
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -54,6 +56,13 @@ if [ "$status" != 2 ] || ! grep -q "$prefix/share/quadcert/scenarios/no-such-sce
   cat "$work/unknown.err" >&2
   exit 1
 fi
+# The user's own controller (linear_adrc.h): its paper-sim run does not diverge (exit 0), and
+# the three analyses report it by name.
+"$prefix/bin/ladrc_circle" paper-sim > "$work/ladrc.log" || { cat "$work/ladrc.log"; exit 1; }
+for line in "linear-adrc  diverged no" "falsify max_tilt_deg<=1:" "performance rms_position_error_after_10s_m"; do
+  grep -q -F -e "$line" "$work/ladrc.log" || {
+    echo "consumer: ladrc_circle's output lacks '$line':" >&2; cat "$work/ladrc.log" >&2; exit 1; }
+done
 "$prefix/bin/quadcert" simulate --scenario paper-sim --duration 0.5 --no-plots --out "$work/sim" \
   > "$work/sim.log"
 echo "consumer: the installed package works ($prefix)"

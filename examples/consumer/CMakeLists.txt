@@ -12,4 +12,9 @@ message(STATUS "quadcert ${quadcert_VERSION} from ${quadcert_DIR}, data in ${qua
 add_executable(check_gains check_gains.cc)
 target_link_libraries(check_gains PRIVATE quadcert::quadcert)
 target_compile_options(check_gains PRIVATE -Wall -Wextra -Werror)
-install(TARGETS check_gains RUNTIME DESTINATION bin)
+# A user's own attitude controller (linear_adrc.h) in simulate, falsify and gain-region's
+# performance condition, through the library's extension point (quadcert/control/user_attitude.h).
+add_executable(ladrc_circle ladrc_circle.cc)
+target_link_libraries(ladrc_circle PRIVATE quadcert::quadcert)
+target_compile_options(ladrc_circle PRIVATE -Wall -Wextra -Werror)
+install(TARGETS check_gains ladrc_circle RUNTIME DESTINATION bin)
