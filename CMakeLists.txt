@@ -122,17 +122,25 @@ endif()
 # The API reference from the headers' `///` comments (docs/Doxyfile): `ninja doc` writes
 # <build>/api/html; ctest docs.api_reference_builds builds it into a temporary folder and checks
 # the page of the user-controller extension point (scripts/test-api-docs.sh, about 3 s).
+# Required where the suite is built (its ctest); elsewhere (the fuzz tree) only the doc target
+# needs it.
 find_program(QC_DOXYGEN doxygen)
-if(NOT QC_DOXYGEN)
+set(QC_DOCS_TEST OFF)
+if(QUADCERT_BUILD_TESTS AND NOT QUADCERT_FUZZ)
+  set(QC_DOCS_TEST ON)
+endif()
+if(NOT QC_DOXYGEN AND QC_DOCS_TEST)
   message(FATAL_ERROR "doxygen not found: install the Debian package doxygen "
                       "(scripts/install-deps.sh)")
 endif()
-add_custom_target(doc
-  COMMAND sh -c "{ cat docs/Doxyfile; echo 'OUTPUT_DIRECTORY = ${CMAKE_BINARY_DIR}/api'; } | ${QC_DOXYGEN} -"
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  COMMENT "API reference into ${CMAKE_BINARY_DIR}/api/html"
-  VERBATIM)
-if(QUADCERT_BUILD_TESTS AND NOT QUADCERT_FUZZ)
+if(QC_DOXYGEN)
+  add_custom_target(doc
+    COMMAND sh -c "{ cat docs/Doxyfile; echo 'OUTPUT_DIRECTORY = ${CMAKE_BINARY_DIR}/api'; } | ${QC_DOXYGEN} -"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMENT "API reference into ${CMAKE_BINARY_DIR}/api/html"
+    VERBATIM)
+endif()
+if(QC_DOCS_TEST)
   add_test(NAME docs.api_reference_builds
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test-api-docs.sh ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(docs.api_reference_builds PROPERTIES LABELS docs TIMEOUT 120)
