@@ -479,7 +479,8 @@ py::tuple simulate(const py::dict& kwargs) {
     for (std::size_t j = 0; j < row.size(); ++j) r(py::ssize_t(i), py::ssize_t(j)) = row[j];
   }
   qc::SummaryContext context;
-  context.command_line = "quadcert.simulate(scenario=" + scenario_name + ")";
+  context.command_line = "quadcert.simulate(scenario=" + scenario_name +
+                         (controller ? ", controller=" + controller->name : std::string()) + ")";
   const nlohmann::json summary =
       qc::summary_json(scenario, result, qc::single_run_claims(result), context);
   return py::make_tuple(py::cast(names), rows, to_python(summary));

@@ -24,8 +24,8 @@ called as the computation advances (an exception it raises stops the computation
 - ``controller=`` (simulate, and falsify with system="closed-loop"): a controller written in
   Python in place of the scenario's attitude controller. Called once per sample with
   ``((target_rad, angle_rad, rate_rad_s) of roll, pitch, yaw)``; returns three torques [N.m]
-  or three ``(torque_Nm, rate_ref_rad_s, z1, z2)`` (telemetry for the trajectory; NaN when
-  only torques are returned). ``controller.reset(sample_period_s)``, if it has one, is called
+  or three ``(torque_Nm, rate_ref_rad_s, z1, z2)`` (telemetry for the trajectory, not checked
+  against the observer bounds; NaN when only torques are returned). ``controller.reset(sample_period_s)``, if it has one, is called
   before every simulation. The GIL is held while it runs (the library releases it between
   samples); falsify then runs its simulations one at a time (threads=1). A result of another
   shape raises ValueError; an exception it raises stops the run and is re-raised.

@@ -23,6 +23,8 @@ def test_python_adrc_equals_the_built_in_adrc_bit_for_bit():
     python = quadcert.simulate(scenario="paper-sim", duration_s=2.0, controller=PaperAdrc())
     assert python.summary["controller"] == "user"
     assert python.summary["user_controller"] == "python:PaperAdrc"
+    assert python.summary["command_line"] == \
+        "quadcert.simulate(scenario=paper-sim, controller=python:PaperAdrc)"
     assert builtin.trajectory.shape == python.trajectory.shape == (200,)
     for name in builtin.columns:
         np.testing.assert_array_equal(python.trajectory[name], builtin.trajectory[name], err_msg=name)
