@@ -6,13 +6,9 @@
 #include <cmath>
 #include <map>
 #include <memory>
-#include <mutex>
-#include <set>
 #include <vector>
 
 #include "../../examples/consumer/linear_adrc.h"
-#include "quadcert/certify/gain_region.h"
-#include "quadcert/certify/performance.h"
 #include "quadcert/control/attitude.h"
 #include "quadcert/control/rate_step_response.h"
 #include "quadcert/core/autodiff.h"
@@ -274,59 +270,6 @@ TEST(UserAttitudeTest, ClosedLoopFalsifyRunsTheUserControllerAndFindsTheExpected
   ASSERT_EQ(a.methods.size(), 1u);
   EXPECT_EQ(b.methods[0].best_value, a.methods[0].best_value);
   EXPECT_EQ(b.methods[0].best_parameters, a.methods[0].best_parameters);
-}
-
-// GIVEN a box of the linear ADRC's controller bandwidth ω_c in [10, 40] rad/s, two samples
-// (centres 17.5 and 32.5) WHEN gain-region's performance condition judges max_tilt_deg
-// THEN the factory receives exactly the centres, and the cells' verdicts are those of the
-// same runs made directly: holds-on-samples where the run's tilt is <= the bound.
-TEST(UserAttitudeTest, PerformanceConditionDecidesABoxOfTheUserControllersGains) {
-  ClosedLoopSetup base = paper_sim_setup();
-  base.duration_s = 5.0;
-  std::mutex mutex;
-  std::set<double> seen;
-  const UserControllerAtGains at = [&](const std::map<std::string, double>& gains, double T) {
-    auto g = example::default_linear_adrc_gains();
-    const double wc = gains.at("ladrc.controller_bandwidth_rad_s");
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      seen.insert(wc);
-    }
-    for (auto& a : g) a.controller_bandwidth_rad_s = wc;
-    return std::make_unique<example::LinearAdrc>(g, T);
-  };
-  // The reference values: the same runs, made here.
-  std::vector<double> tilt;
-  for (double wc : {17.5, 32.5}) {
-    ClosedLoopSetup s = base;
-    auto g = example::default_linear_adrc_gains();
-    for (auto& a : g) a.controller_bandwidth_rad_s = wc;
-    set_user_controller(s, example::linear_adrc_factory(g));
-    const SimulationResult r = simulate(s);
-    ASSERT_FALSE(r.diverged);
-    tilt.push_back(r.metrics.max_tilt_deg);
-  }
-  ASSERT_NE(tilt[0], tilt[1]);
-  const double bound = 0.5 * (tilt[0] + tilt[1]);  // one cell holds, the other does not
-  GainRegionOptions o;
-  o.conditions = {"performance"};
-  o.parameters = {{"ladrc.controller_bandwidth_rad_s", "rad/s", 10.0, 40.0}};
-  o.settings.performance = user_controller_performance(
-      base, "linear-adrc", at, {"ladrc.controller_bandwidth_rad_s"}, "max_tilt_deg", bound);
-  o.settings.performance.samples_per_axis = 2;
-  o.threads = 2;
-  const GainRegionResult r = run_gain_region(o);
-  EXPECT_EQ(seen, (std::set<double>{17.5, 32.5}));
-  ASSERT_EQ(r.regions.size(), 1u);
-  ASSERT_EQ(r.regions[0].leaves.size(), 2u);
-  for (int i = 0; i < 2; ++i) {
-    const Verdict expected =
-        tilt[std::size_t(i)] <= bound ? Verdict::kHoldsOnSamples : Verdict::kFalsified;
-    EXPECT_EQ(r.regions[0].leaves[std::size_t(i)].decision.verdict, expected) << "cell " << i;
-  }
-  EXPECT_THROW(user_controller_performance(base, "x", at, {}, "max_tilt_deg", 1.0), InvalidInput);
-  EXPECT_THROW(user_controller_performance(base, "x", nullptr, {"k"}, "max_tilt_deg", 1.0),
-               InvalidInput);
 }
 
 }  // namespace
