@@ -121,11 +121,52 @@ void for_each_grid_cell(const Vec3& h, int m, long bits, Visit visit) {
   }
 }
 
+/// The gains that can be variables of the jets (the mean-value form in the gains): the ESO's
+/// β1, β2, b0, the NLSEF's α1, the plant's b and the period T. The breakpoints δ1, δ2 stay
+/// interval constants (model/fal_jet.h's fal has no derivative in δ) and the exponents are
+/// fixed values.
+enum GainSlot { kGainBeta1 = 0, kGainBeta2, kGainB0, kGainAlpha1, kGainB, kGainPeriod, kGainSlots };
+/// At most this many gains of a box are variables (the widest, relative to their midpoint);
+/// the others stay interval constants, which is sound, only wider.
+constexpr std::size_t kGainVariables = 4;
+constexpr std::size_t kGainJetSize = kGainVariables + 1;  // the gains and the re-seeded torque
+constexpr std::size_t kGainTorqueVariable = kGainVariables;
+// The refutation's sensitivity jet: 3 errors, the gains and the torque (inputs are points).
+constexpr std::size_t kSensJetSize = 3 + kGainVariables + 1;
+constexpr std::size_t kSensTorqueVariable = 3 + kGainVariables;
+
+template <class S>
+S& gain_of(AdrcAxisParamsOf<S>& g, S& b, S& T, int slot) {
+  switch (slot) {
+    case kGainBeta1:
+      return g.eso.beta1;
+    case kGainBeta2:
+      return g.eso.beta2;
+    case kGainB0:
+      return g.eso.b0;
+    case kGainAlpha1:
+      return g.nlsef.alpha1;
+    case kGainB:
+      return b;
+    default:
+      return T;
+  }
+}
+
 /// The loop with its gains as intervals (points here; boxes for a region certifier).
 template <class I>
 struct Loop {
   AdrcAxisParamsOf<I> params;
   I b_true, period;
+  /// The mean-value form in the gains: gain_slot[q] (a GainSlot, or -1) is variable q of the
+  /// gain jets, over its box value in params/b_true/period; the centre's gains are the box's
+  /// with each variable at its midpoint θ̂_q (a double, exact on every I), and dtheta[q] =
+  /// Θ_q − θ̂_q. n_gains = 0 at a point.
+  std::array<int, kGainVariables> gain_slot{-1, -1, -1, -1};
+  std::size_t n_gains = 0;
+  AdrcAxisParamsOf<I> centre_params;
+  I centre_b_true, centre_period;
+  std::array<I, kGainVariables> dtheta{};
   double omega_bound = 0.0, v_dot_bound = 0.0, f_bound = 0.0;
   long bits = MpfiInterval::kDoublePrecisionBits;  ///< precision of MPFI intervals made here
   double period_hi() const { return period.hi(); }
@@ -174,6 +215,61 @@ Jacobian<I> jacobian(const Loop<I>& loop, const Vec3Of<I>& X, const InputsOf<I>&
 template <class I>
 Vec3Of<I> image(const Loop<I>& loop, const Vec3Of<I>& X, const InputsOf<I>& P) {
   return inner_loop_error_map<I>(loop.params, loop.b_true, loop.period, X, P);
+}
+
+/// F at the gains' centre θ̂ (the box's other gains as they are).
+template <class I>
+Vec3Of<I> centre_image(const Loop<I>& loop, const Vec3Of<I>& X, const InputsOf<I>& P) {
+  return inner_loop_error_map<I>(loop.centre_params, loop.centre_b_true, loop.centre_period, X, P);
+}
+
+/// F(x̂, p) over the gain box and its derivative in the gain variables there, for a point
+/// (or thin) x̂ and p: value = the plain interval enclosure of F(x̂, p, Θ), d[i][q] ⊇
+/// ∂F_i/∂θ_q over Θ (the torque re-seeded as in jacobian()).
+template <class I>
+struct GainJet {
+  Vec3Of<I> value;
+  std::array<std::array<I, kGainVariables>, 3> d{};
+};
+
+template <class I>
+GainJet<I> gain_jet(const Loop<I>& loop, const Vec3Of<I>& x, const InputsOf<I>& p) {
+  using Jet = IntervalJet<kGainJetSize, I>;
+  AdrcAxisParamsOf<Jet> g = loop.params.template cast<Jet>();
+  Jet b(loop.b_true), T(loop.period);
+  for (std::size_t q = 0; q < loop.n_gains; ++q) {
+    Jet& v = gain_of(g, b, T, loop.gain_slot[q]);
+    v = Jet::variable(v.value(), q);
+  }
+  InnerLoopErrorStepOf<Jet> step(g, b, T, {Jet(x[0]), Jet(x[1]), Jet(x[2])},
+                                 {Jet(p[0]), Jet(p[1]), Jet(p[2]), Jet(p[3])});
+  const Jet u = step.torque();
+  const InnerLoopErrorsOf<Jet> y = step.finish(Jet::variable(u.value(), kGainTorqueVariable));
+  GainJet<I> r;
+  for (int i = 0; i < 3; ++i) {
+    r.value[i] = y[i].value();
+    const I dF_du = y[i].derivative(kGainTorqueVariable);
+    for (std::size_t q = 0; q < loop.n_gains; ++q) {
+      r.d[i][q] = y[i].derivative(q) + dF_du * u.derivative(q);
+    }
+  }
+  return r;
+}
+
+/// The enclosure of {row·F(x̂, p, θ) : θ ∈ Θ} by the mean-value form in the gains,
+/// row·F(x̂, p, θ̂) + Σ_q (row·∂F/∂θ_q)(x̂, p, Θ)·(Θ_q − θ̂_q), intersected with the plain
+/// enclosure row·F(x̂, p, Θ) (both contain the set; at a point they coincide).
+template <class I>
+I centre_row(const Loop<I>& loop, const Vec3Of<I>& row, const Vec3Of<I>& Fc, const GainJet<I>& gj) {
+  const I plain = dot(row, gj.value);
+  if (loop.n_gains == 0) return plain;
+  I mv = dot(row, Fc);
+  for (std::size_t q = 0; q < loop.n_gains; ++q) {
+    mv += (row[0] * gj.d[0][q] + row[1] * gj.d[1][q] + row[2] * gj.d[2][q]) * loop.dtheta[q];
+  }
+  const double lo = std::max(plain.lo(), mv.lo()), hi = std::min(plain.hi(), mv.hi());
+  if (!(lo <= hi)) return mv;  // cannot happen in exact arithmetic; either is an enclosure
+  return make_interval<I>(lo, hi, loop.bits);
 }
 
 /// ∫_0^T |a + b·τ| dτ (upper bound) in interval type I (abs_linear_integral_upper's body).
@@ -355,8 +451,12 @@ Pass image_pass(const Context<I>& c, const Radii& Q) {
       // Eigen-coordinates: y' ∈ H F(x̂) + (H J(X) H^-1)(Y - ŷ) + inputs, x̂ = H^-1 ŷ.
       const Vec3Of<I> yc = midpoints(Y);
       const Vec3Of<I> dY{Y[0] - yc[0], Y[1] - yc[1], Y[2] - yc[2]};
+      // The centre's image over the gain box: H·F(x̂, 0, θ̂) + (H·∂F/∂θ(x̂, 0, Θ))·(Θ − θ̂)
+      // (centre_row), then the errors' and inputs' part with J over X × P × Θ.
       const Jacobian<I> J = jacobian(c.loop, X, P);
-      const Vec3Of<I> HFc = mul(c.coords.H_i, image(c.loop, mul(c.coords.H_inv, yc), P0));
+      const Vec3Of<I> xc = mul(c.coords.H_inv, yc);
+      const Vec3Of<I> Fc = centre_image(c.loop, xc, P0);
+      const GainJet<I> gj = gain_jet(c.loop, xc, P0);
       const Mat3Of<I> M = mul(mul(c.coords.H_i, J.x), c.coords.H_inv);
       for (int i = 0; i < 3; ++i) {
         std::array<I, 4> hp;
@@ -364,16 +464,21 @@ Pass image_pass(const Context<I>& c, const Radii& Q) {
           hp[k] = c.coords.H_i[i][0] * J.p[0][k] + c.coords.H_i[i][1] * J.p[1][k] +
                   c.coords.H_i[i][2] * J.p[2][k];
         }
-        out.radii[i] = std::max(out.radii[i], row_bound(HFc[i], dot(M[i], dY), hp, P, T, W));
+        const I HFc = centre_row(c.loop, c.coords.H_i[i], Fc, gj);
+        out.radii[i] = std::max(out.radii[i], row_bound(HFc, dot(M[i], dY), hp, P, T, W));
       }
-      // The errors themselves: x' ∈ F(x̂b) + J(Xb)(Xb - x̂b) + inputs, x̂b the centre of Xb.
+      // The errors themselves: x' ∈ F(x̂b, Θ) + J(Xb)(Xb - x̂b) + inputs, x̂b the centre of Xb.
       const Vec3Of<I> xcb = midpoints(Xb);
       const Vec3Of<I> dXb{Xb[0] - xcb[0], Xb[1] - xcb[1], Xb[2] - xcb[2]};
       const Jacobian<I> Jb = jacobian(c.loop, Xb, P);
-      const Vec3Of<I> Fb = image(c.loop, xcb, P0);
+      const Vec3Of<I> Fb = centre_image(c.loop, xcb, P0);
+      const GainJet<I> gjb = gain_jet(c.loop, xcb, P0);
       for (int i = 0; i < 3; ++i) {
+        Vec3Of<I> e{I(0.0), I(0.0), I(0.0)};
+        e[i] = I(1.0);
+        const I Fbi = centre_row(c.loop, e, Fb, gjb);
         out.radii[3 + i] =
-            std::max(out.radii[3 + i], row_bound(Fb[i], dot(Jb.x[i], dXb), Jb.p[i], P, T, W));
+            std::max(out.radii[3 + i], row_bound(Fbi, dot(Jb.x[i], dXb), Jb.p[i], P, T, W));
       }
     });
   } catch (const NumericalFailure&) {
@@ -402,10 +507,13 @@ Pass remainder_pass(const Context<Interval>& c, const Radii& Q) {
       const IVec3 xc = midpoints(X);
       const IVec3 dX{X[0] - xc[0], X[1] - xc[1], X[2] - xc[2]};
       const Jacobian<Interval> J = jacobian(c.loop, X, P);
-      const IVec3 Fc = image(c.loop, xc, P0);
+      const IVec3 Fp = centre_image(c.loop, xc, P0);
+      const GainJet<Interval> gj = gain_jet(c.loop, xc, P0);
       const IVec3 AXc = mul(Ai, xc);
       for (int i = 0; i < 3; ++i) {
-        Interval phi = Fc[i] - AXc[i];
+        IVec3 e{Interval(0.0), Interval(0.0), Interval(0.0)};
+        e[i] = Interval(1.0);
+        Interval phi = centre_row(c.loop, e, Fp, gj) - AXc[i];
         for (int j = 0; j < 3; ++j) phi += (J.x[i][j] - Interval(c.A_mid[i][j])) * dX[j];
         for (int k = 0; k < 4; ++k) phi += (J.p[i][k] - Interval(c.G_mid[i][k])) * P[k];
         out.remainder[i] = std::max(out.remainder[i], phi.mag());
@@ -546,19 +654,74 @@ AdrcAxisParams centre_params(const AdrcAxisParamsOf<Interval>& p) {
   return g;
 }
 
-/// The inputs of sample k of a refutation trajectory (refute_inner_loop_bound's header): none
-/// (kind 0), or ω = +W and v' = +V' held from 0 (kind 1) with ω = 0 from the first sample
-/// after which |f| would exceed D when f matters (b ≠ b0). `f` is f[k], updated here.
-std::array<double, 4> refutation_inputs(int kind, const Loop<Interval>& L, bool f_matters,
-                                        double& f) {
-  if (kind == 0) return {0.0, 0.0, 0.0, 0.0};
-  const double T = L.period.mid();
-  const double dv = L.v_dot_bound * T;
-  double df = L.omega_bound * T, di = 0.5 * L.omega_bound * T * T;
-  if (f_matters && !(f + df <= L.f_bound)) df = di = 0.0;
-  const std::array<double, 4> p{f, dv, df, di};
-  f += df;
+/// The inputs of sample k of a refutation trajectory (refute_inner_loop_bound's header) as
+/// functions of the period T, p = (c_f·T, c_v·T, c_w·T, c_w·T²/2): none (kind 0), or ω = +W
+/// and v' = +V' held from 0 (kind 1) with ω = 0 from the first sample after which |f| would
+/// exceed D when f matters (b ≠ b0), decided at the box's largest T so that |f| <= D for every
+/// T of the box (f[k] = c_f·T, c_f = W·(samples with ω = W so far)). The inputs are those of an
+/// admissible disturbance for every T of the box, the same schedule in the double run and in
+/// the enclosures. `held` counts the samples with ω = W so far, updated here.
+struct RefutationInputs {
+  Interval c_f{0.0};  ///< W·held, enclosed (f[k] = W·T·held exactly for the disturbance)
+  double c_v = 0.0, c_w = 0.0;
+  /// On an interval scalar or a jet: enclosures of the exact inputs.
+  template <class S>
+  std::array<S, 4> at(const S& T) const {
+    return {S(S(c_f) * T), S(S(c_v) * T), S(S(c_w) * T), S(S(0.5 * c_w) * T * T)};
+  }
+  /// In double (the run that finds the exit sample; not part of the proof).
+  std::array<double, 4> at(double T) const {
+    return {c_f.mid() * T, c_v * T, c_w * T, 0.5 * c_w * T * T};
+  }
+};
+
+RefutationInputs refutation_inputs(int kind, const Loop<Interval>& L, bool f_matters, long& held) {
+  if (kind == 0) return {};
+  const double W = L.omega_bound;
+  const Interval T_hi(L.period.hi());
+  bool hold = true;
+  if (f_matters) {
+    // |f[k+1]| = (held + 1)·W·T <= D for every T <= T_hi, else ω = 0 from here on.
+    hold = (Interval(double(held + 1)) * Interval(W) * T_hi).hi() <= L.f_bound;
+  }
+  RefutationInputs p;
+  p.c_f = Interval(double(held)) * Interval(W);
+  p.c_v = L.v_dot_bound;
+  p.c_w = hold ? W : 0.0;
+  if (hold) ++held;
   return p;
+}
+
+/// The Jacobians of F in the errors and in the gain variables over X × {p} × Θ (p a point),
+/// for the refutation's sensitivity (the torque re-seeded as in jacobian()).
+struct SensitivityJacobian {
+  IMat3 x;
+  std::array<std::array<Interval, kGainVariables>, 3> g{};
+};
+
+SensitivityJacobian sensitivity_jacobian(const Loop<Interval>& loop, const IVec3& X,
+                                         const RefutationInputs& inputs) {
+  using Jet = IntervalJet<kSensJetSize, Interval>;
+  AdrcAxisParamsOf<Jet> g = loop.params.template cast<Jet>();
+  Jet b(loop.b_true), T(loop.period);
+  for (std::size_t q = 0; q < loop.n_gains; ++q) {
+    Jet& v = gain_of(g, b, T, loop.gain_slot[q]);
+    v = Jet::variable(v.value(), 3 + q);
+  }
+  InnerLoopErrorStepOf<Jet> step(
+      g, b, T, {Jet::variable(X[0], 0), Jet::variable(X[1], 1), Jet::variable(X[2], 2)},
+      inputs.at(T));  // the inputs' dependence on T included
+  const Jet u = step.torque();
+  const InnerLoopErrorsOf<Jet> y = step.finish(Jet::variable(u.value(), kSensTorqueVariable));
+  SensitivityJacobian J;
+  for (int i = 0; i < 3; ++i) {
+    const Interval dF_du = y[i].derivative(kSensTorqueVariable);
+    for (int j = 0; j < 3; ++j) J.x[i][j] = y[i].derivative(j) + dF_du * u.derivative(j);
+    for (std::size_t q = 0; q < loop.n_gains; ++q) {
+      J.g[i][q] = y[i].derivative(3 + q) + dF_du * u.derivative(3 + q);
+    }
+  }
+  return J;
 }
 
 /// Step 6: the refutation trajectories of refute_inner_loop_bound (kinds 0 and 1), each
@@ -567,6 +730,12 @@ std::array<double, 4> refutation_inputs(int kind, const Loop<Interval>& L, bool 
 bool refute(const InnerLoopInvariantOptions& o, const Context<Interval>& c,
             InnerLoopInvariantResult& r) {
   const Loop<Interval>& L = c.loop;
+  // The context at the gains' centre θ̂ (same coordinates): the point trajectory below.
+  Context<Interval> centre = c;
+  centre.loop.params = L.centre_params;
+  centre.loop.b_true = L.centre_b_true;
+  centre.loop.period = L.centre_period;
+  centre.loop.n_gains = 0;
   const AdrcAxisParams g = centre_params(L.params);
   const double b_mid = L.b_true.mid(), T_mid = L.period.mid();
   const bool f_matters = L.f_bound > 0.0;
@@ -575,36 +744,75 @@ bool refute(const InnerLoopInvariantOptions& o, const Context<Interval>& c,
     const Vec3 x0{0.0, kind == 0 ? 1e-2 * o.basin_half_widths[1] : 0.0, 0.0};
     InnerLoopErrorsOf<double> x{x0[0], x0[1], x0[2]};
     long exit_k = -1;
-    double f = 0.0;
+    long held = 0;
     for (long k = 1; k <= o.max_refutation_samples && exit_k < 0; ++k) {
-      const auto p = refutation_inputs(kind, L, f_matters, f);
-      x = inner_loop_error_map<double>(g, b_mid, T_mid, x, {p[0], p[1], p[2], p[3]});
+      const auto p = refutation_inputs(kind, L, f_matters, held).at(T_mid);
+      x = inner_loop_error_map<double>(g, b_mid, T_mid, x, p);
       for (int i = 0; i < 3; ++i) {
         if (!(std::fabs(x[i]) <= o.divergence_bound[i])) exit_k = k;
       }
       if (!std::isfinite(x[0] + x[1] + x[2])) break;
     }
     if (exit_k < 0) continue;
-    // The same trajectory enclosed over the box: the point x0 in eigen-coordinates,
-    // propagated by the mean-value form (plain interval evaluation would widen by the
-    // dependency problem each sample), with the same point inputs.
+    // The same trajectory enclosed over the box by the mean-value form in the gains:
+    // x_k(θ) ∈ x_k(θ̂) + D_k·(Θ − θ̂), in eigen-coordinates. y_k(θ̂) = H·x_k(θ̂) is the point
+    // gains' trajectory from the point x0, propagated by the mean-value form in the errors
+    // (plain interval evaluation would widen by the dependency problem each sample), and
+    // D_k ⊇ H·∂x_k/∂θ over Θ by the chain rule D_{k+1} = (H J_x H^-1)·D_k + H·J_θ, with J_x,
+    // J_θ enclosed over the enclosure X_k of x_k(Θ) and over Θ (D_0 = 0: x0 is a point). The
+    // verdict needs, at some sample from exit_k on, the enclosure wholly outside the bound; it
+    // is checked up to `extra` samples after exit_k (the point trajectory's margin beyond the
+    // bound grows while the sensitivity's share of the enclosure grows too).
+    const long extra = std::min<long>(exit_k, 2000);
     IVec3 Y = mul(c.coords.H_i, IVec3{Interval(x0[0]), Interval(x0[1]), Interval(x0[2])});
-    f = 0.0;
+    std::array<std::array<Interval, kGainVariables>, 3> D{};
+    for (auto& row : D) row.fill(Interval(0.0));
+    const auto spread = [&](const IVec3& y) {
+      IVec3 yb = y;
+      for (int i = 0; i < 3; ++i) {
+        for (std::size_t q = 0; q < L.n_gains; ++q) yb[i] += D[i][q] * L.dtheta[q];
+      }
+      return yb;
+    };
+    held = 0;
+    long found = -1;
+    IVec3 X_found;
     try {
-      for (long k = 1; k <= exit_k; ++k) {
-        const auto p = refutation_inputs(kind, L, f_matters, f);
-        Y = propagate_box(c, Y, {Interval(p[0]), Interval(p[1]), Interval(p[2]), Interval(p[3])});
+      for (long k = 1; k <= exit_k + extra && found < 0; ++k) {
+        const RefutationInputs pk = refutation_inputs(kind, L, f_matters, held);
+        const IInputs p = pk.at(centre.loop.period);
+        if (L.n_gains > 0) {
+          const SensitivityJacobian S = sensitivity_jacobian(L, mul(c.coords.H_inv, spread(Y)), pk);
+          const IMat3 M = mul(mul(c.coords.H_i, S.x), c.coords.H_inv);
+          std::array<std::array<Interval, kGainVariables>, 3> Dn{};
+          for (int i = 0; i < 3; ++i) {
+            for (std::size_t q = 0; q < L.n_gains; ++q) {
+              Interval v = c.coords.H_i[i][0] * S.g[0][q] + c.coords.H_i[i][1] * S.g[1][q] +
+                           c.coords.H_i[i][2] * S.g[2][q];
+              for (int j = 0; j < 3; ++j) v += M[i][j] * D[j][q];
+              Dn[i][q] = v;
+            }
+          }
+          D = Dn;
+        }
+        Y = propagate_box(centre, Y, p);
+        if (k < exit_k) continue;
+        const IVec3 X = mul(c.coords.H_inv, spread(Y));
+        bool finite = true;
+        for (int i = 0; i < 3; ++i) finite = finite && std::isfinite(X[i].lo() + X[i].hi());
+        if (!finite) break;
+        for (int i = 0; i < 3; ++i) {
+          if (mig(X[i]) > o.divergence_bound[i]) found = k;
+        }
+        if (found > 0) X_found = X;
       }
     } catch (const NumericalFailure&) {
       continue;
     }
-    const IVec3 X = mul(c.coords.H_inv, Y);
-    bool outside = false;
-    for (int i = 0; i < 3; ++i) outside = outside || mig(X[i]) > o.divergence_bound[i];
-    if (!outside) continue;
-    for (int i = 0; i < 3; ++i) r.divergence_reached_lo[i] = mig(X[i]);
+    if (found < 0) continue;
+    for (int i = 0; i < 3; ++i) r.divergence_reached_lo[i] = mig(X_found[i]);
     r.divergence_start = x0;
-    r.divergence_samples = exit_k;
+    r.divergence_samples = found;
     r.divergence_driven = kind == 1;
     return true;
   }
@@ -660,6 +868,31 @@ Loop<I> loop_of(const InnerLoopInvariantOptions& o, const InnerLoopGainBox& box,
       {conv(p.outer.kp), conv(p.outer.td)}};
   L.b_true = conv(box.b_true);
   L.period = conv(box.sample_period_s);
+  // The gain variables: the widest non-degenerate gains relative to their midpoints (the same
+  // choice for every I: it is made on the Interval box). θ̂ = the Interval box's midpoint.
+  {
+    AdrcAxisParamsOf<Interval> pb = box.params;
+    Interval bb = box.b_true, Tb = box.sample_period_s;
+    std::vector<std::pair<double, int>> widths;
+    for (int slot = 0; slot < kGainSlots; ++slot) {
+      const Interval& v = gain_of(pb, bb, Tb, slot);
+      if (!v.degenerate()) widths.push_back({(v.hi() - v.lo()) / std::fabs(v.mid()), slot});
+    }
+    std::stable_sort(widths.begin(), widths.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    L.centre_params = L.params;
+    L.centre_b_true = L.b_true;
+    L.centre_period = L.period;
+    L.n_gains = o.gain_mean_value ? std::min(widths.size(), kGainVariables) : 0;
+    for (std::size_t q = 0; q < L.n_gains; ++q) {
+      const int slot = widths[q].second;
+      L.gain_slot[q] = slot;
+      const double mid = gain_of(pb, bb, Tb, slot).mid();
+      I& c = gain_of(L.centre_params, L.centre_b_true, L.centre_period, slot);
+      c = make_interval<I>(mid, mid, bits);
+      L.dtheta[q] = gain_of(L.params, L.b_true, L.period, slot) - c;
+    }
+  }
   L.omega_bound = o.omega_bound;
   L.v_dot_bound = o.v_dot_bound;
   // With b = b0 (one fixed value), F does not depend on f: the point f = 0 stands for every f.
@@ -680,9 +913,15 @@ Context<Interval> context_of(const InnerLoopInvariantOptions& o, const InnerLoop
   const IInputs P0{Interval(0.0), Interval(0.0), Interval(0.0), Interval(0.0)};
   const Jacobian<Interval> J0 = jacobian(c.loop, origin, P0);
   A_enclosure = J0.x;
+  // H (and A_c, G_c of the ultimate bound) from the linear part at the gains' centre θ̂.
+  Loop<Interval> centre = c.loop;
+  centre.params = c.loop.centre_params;
+  centre.b_true = c.loop.centre_b_true;
+  centre.period = c.loop.centre_period;
+  const Jacobian<Interval> Jc = jacobian(centre, origin, P0);
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) c.A_mid[i][j] = J0.x[i][j].mid();
-    for (int k = 0; k < 4; ++k) c.G_mid[i][k] = J0.p[i][k].mid();
+    for (int j = 0; j < 3; ++j) c.A_mid[i][j] = Jc.x[i][j].mid();
+    for (int k = 0; k < 4; ++k) c.G_mid[i][k] = Jc.p[i][k].mid();
   }
   r.linear_map = c.A_mid;
   c.coords = eigen_coordinates(c.A_mid, r.eigenvalues_re, r.eigenvalues_im);

@@ -87,6 +87,10 @@ struct InnerLoopInvariantOptions {
   bool stop_at_first_invariant = false;
   /// Most samples a refutation trajectory is followed (step 6).
   long max_refutation_samples = 200000;
+  /// The mean-value form in the gains (step 2 and 6 of the file comment): a box's widest gains
+  /// are variables of the jets. false: every gain is an interval constant (the form before it,
+  /// kept for comparison; both are sound).
+  bool gain_mean_value = true;
   /// Throws InvalidInput naming the key and the allowed range.
   void validate() const;
 };
