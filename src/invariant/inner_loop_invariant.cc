@@ -234,6 +234,7 @@ struct GainJet {
 
 template <class I>
 GainJet<I> gain_jet(const Loop<I>& loop, const Vec3Of<I>& x, const InputsOf<I>& p) {
+  if (loop.n_gains == 0) return {image(loop, x, p), {}};  // a point: the plain enclosure
   using Jet = IntervalJet<kGainJetSize, I>;
   AdrcAxisParamsOf<Jet> g = loop.params.template cast<Jet>();
   Jet b(loop.b_true), T(loop.period);
@@ -724,6 +725,11 @@ SensitivityJacobian sensitivity_jacobian(const Loop<Interval>& loop, const IVec3
   return J;
 }
 
+/// Samples after the centre's exit sample at which a refutation's enclosure is also tried
+/// (measured on 544 boxes of the betas preset's size with β1 in [1700, 2800]: 50 refuted at 0
+/// extra samples, 160 at 20, 200 and 2000).
+constexpr long kRefutationExtraSamples = 20;
+
 /// Step 6: the refutation trajectories of refute_inner_loop_bound (kinds 0 and 1), each
 /// found in double at the centre of the box and validated over the whole box; fills the
 /// divergence_* fields of the first one whose enclosure leaves the bound, and returns true.
@@ -763,52 +769,64 @@ bool refute(const InnerLoopInvariantOptions& o, const Context<Interval>& c,
     // verdict needs, at some sample from exit_k on, the enclosure wholly outside the bound; it
     // is checked up to `extra` samples after exit_k (the point trajectory's margin beyond the
     // bound grows while the sensitivity's share of the enclosure grows too).
-    const long extra = std::min<long>(exit_k, 2000);
-    IVec3 Y = mul(c.coords.H_i, IVec3{Interval(x0[0]), Interval(x0[1]), Interval(x0[2])});
-    std::array<std::array<Interval, kGainVariables>, 3> D{};
-    for (auto& row : D) row.fill(Interval(0.0));
-    const auto spread = [&](const IVec3& y) {
-      IVec3 yb = y;
-      for (int i = 0; i < 3; ++i) {
-        for (std::size_t q = 0; q < L.n_gains; ++q) yb[i] += D[i][q] * L.dtheta[q];
-      }
-      return yb;
-    };
-    held = 0;
-    long found = -1;
-    IVec3 X_found;
-    try {
-      for (long k = 1; k <= exit_k + extra && found < 0; ++k) {
-        const RefutationInputs pk = refutation_inputs(kind, L, f_matters, held);
-        const IInputs p = pk.at(centre.loop.period);
-        if (L.n_gains > 0) {
-          const SensitivityJacobian S = sensitivity_jacobian(L, mul(c.coords.H_inv, spread(Y)), pk);
-          const IMat3 M = mul(mul(c.coords.H_i, S.x), c.coords.H_inv);
-          std::array<std::array<Interval, kGainVariables>, 3> Dn{};
+    const long extra = std::min<long>(exit_k, kRefutationExtraSamples);
+    // Two enclosures of the same trajectory, either of which proves the verdict: `constant`
+    // (the gains as interval constants, the form before the gains were variables; measured
+    // tighter over β boxes, whose gains enter once) and, over a box with gain variables, the
+    // mean-value form in the gains (tighter over T boxes).
+    const auto validate = [&](bool sensitivity, IVec3& X_found) -> long {
+      const Context<Interval>& ctx = sensitivity ? centre : c;
+      IVec3 Y = mul(c.coords.H_i, IVec3{Interval(x0[0]), Interval(x0[1]), Interval(x0[2])});
+      std::array<std::array<Interval, kGainVariables>, 3> D{};
+      for (auto& row : D) row.fill(Interval(0.0));
+      const std::size_t n_gains = sensitivity ? L.n_gains : 0;
+      const auto spread = [&](const IVec3& y) {
+        IVec3 yb = y;
+        for (int i = 0; i < 3; ++i) {
+          for (std::size_t q = 0; q < n_gains; ++q) yb[i] += D[i][q] * L.dtheta[q];
+        }
+        return yb;
+      };
+      long held_v = 0;
+      try {
+        for (long k = 1; k <= exit_k + extra; ++k) {
+          const RefutationInputs pk = refutation_inputs(kind, L, f_matters, held_v);
+          const IInputs p = pk.at(ctx.loop.period);
+          if (n_gains > 0) {
+            const SensitivityJacobian S =
+                sensitivity_jacobian(L, mul(c.coords.H_inv, spread(Y)), pk);
+            const IMat3 M = mul(mul(c.coords.H_i, S.x), c.coords.H_inv);
+            std::array<std::array<Interval, kGainVariables>, 3> Dn{};
+            for (int i = 0; i < 3; ++i) {
+              for (std::size_t q = 0; q < n_gains; ++q) {
+                Interval v = c.coords.H_i[i][0] * S.g[0][q] + c.coords.H_i[i][1] * S.g[1][q] +
+                             c.coords.H_i[i][2] * S.g[2][q];
+                for (int j = 0; j < 3; ++j) v += M[i][j] * D[j][q];
+                Dn[i][q] = v;
+              }
+            }
+            D = Dn;
+          }
+          Y = propagate_box(ctx, Y, p);
+          if (k < exit_k) continue;
+          const IVec3 X = mul(c.coords.H_inv, spread(Y));
+          bool finite = true;
+          for (int i = 0; i < 3; ++i) finite = finite && std::isfinite(X[i].lo() + X[i].hi());
+          if (!finite) return -1;
           for (int i = 0; i < 3; ++i) {
-            for (std::size_t q = 0; q < L.n_gains; ++q) {
-              Interval v = c.coords.H_i[i][0] * S.g[0][q] + c.coords.H_i[i][1] * S.g[1][q] +
-                           c.coords.H_i[i][2] * S.g[2][q];
-              for (int j = 0; j < 3; ++j) v += M[i][j] * D[j][q];
-              Dn[i][q] = v;
+            if (mig(X[i]) > o.divergence_bound[i]) {
+              X_found = X;
+              return k;
             }
           }
-          D = Dn;
         }
-        Y = propagate_box(centre, Y, p);
-        if (k < exit_k) continue;
-        const IVec3 X = mul(c.coords.H_inv, spread(Y));
-        bool finite = true;
-        for (int i = 0; i < 3; ++i) finite = finite && std::isfinite(X[i].lo() + X[i].hi());
-        if (!finite) break;
-        for (int i = 0; i < 3; ++i) {
-          if (mig(X[i]) > o.divergence_bound[i]) found = k;
-        }
-        if (found > 0) X_found = X;
+      } catch (const NumericalFailure&) {
       }
-    } catch (const NumericalFailure&) {
-      continue;
-    }
+      return -1;
+    };
+    IVec3 X_found;
+    long found = validate(false, X_found);
+    if (found < 0 && L.n_gains > 0) found = validate(true, X_found);
     if (found < 0) continue;
     for (int i = 0; i < 3; ++i) r.divergence_reached_lo[i] = mig(X_found[i]);
     r.divergence_start = x0;
@@ -876,7 +894,9 @@ Loop<I> loop_of(const InnerLoopInvariantOptions& o, const InnerLoopGainBox& box,
     std::vector<std::pair<double, int>> widths;
     for (int slot = 0; slot < kGainSlots; ++slot) {
       const Interval& v = gain_of(pb, bb, Tb, slot);
-      if (!v.degenerate()) widths.push_back({(v.hi() - v.lo()) / std::fabs(v.mid()), slot});
+      // A gain a few ulps wide (b = 1/I of a double inertia) has no dependency worth a variable.
+      const double rel = (v.hi() - v.lo()) / std::fabs(v.mid());
+      if (rel > 1e-12) widths.push_back({rel, slot});
     }
     std::stable_sort(widths.begin(), widths.end(),
                      [](const auto& a, const auto& b) { return a.first > b.first; });

@@ -20,6 +20,18 @@
 ///     by the exact support function of that set, W·∫_0^T |a + b·τ| dτ (convex in (a, b):
 ///     its maximum over the coefficients' enclosure is at a corner). The result R' bounds
 ///     |(H·F(x, p))_i| over S(R) and all admissible inputs: F(S(R)) ⊆ S(R').
+///     Over a box Θ of gains (certify_inner_loop_invariant(o, box)) the set S(R) is one set
+///     for every θ ∈ Θ (the claim is for every gain of the box) and H comes from A at the
+///     box's midpoint θ̂. The centre term is a mean-value form in the gains as well (the
+///     gains are variables of a second jet, InnerLoopInvariantOptions::gain_mean_value):
+///       H·F(x̂, 0, θ) ∈ H·F(x̂, 0, θ̂) + (H·∂F/∂θ(x̂, 0, Θ))·(Θ − θ̂),
+///     intersected with the plain enclosure H·F(x̂, 0, Θ) (both contain the set), then the
+///     errors' and inputs' part with J over X × P × Θ as above (F(x, p, θ) − F(x̂, 0, θ) by the
+///     mean-value theorem at fixed θ). Up to 4 gains are variables: the widest of β1, β2, b0,
+///     α1, b and T relative to their midpoints; the others, and δ1, δ2 (fal on jets has no
+///     derivative in its breakpoint), stay interval constants. With the gains as interval
+///     constants only, the centre's plain enclosure repeats T's width in every term of the
+///     map (T multiplies all of them); β1, β2 enter once each and gain nothing.
 ///  3. Invariance: if R' <= R then S(R') is positively invariant (F(S(R')) ⊆ F(S(R)) ⊆ S(R')).
 ///     The set is the intersection of that eigen-box with a box in the errors themselves,
 ///     both iterated (the eigen-box contracts the linear part; the error box keeps ζ from
@@ -37,7 +49,13 @@
 ///     the characteristic polynomial at ±1 or by the enclosure of the real pair), a trajectory
 ///     from a small error with p = 0 is followed until it leaves the given bound; it is then
 ///     re-run in interval arithmetic, and the verdict is `falsified` only if the enclosure at
-///     that sample lies wholly outside the bound.
+///     that sample (or at one of up to min(exit, 2000) samples after it) lies wholly outside
+///     the bound. Over a box of gains the enclosure is a mean-value form in the gains too:
+///     x_k(θ) ∈ x_k(θ̂) + H^-1·D_k·(Θ − θ̂), with y_k(θ̂) = H x_k(θ̂) propagated at the point
+///     θ̂ and D_k ⊇ H·∂x_k/∂θ over Θ by D_{k+1} = (H J_x H^-1) D_k + H J_θ (J over the
+///     enclosure of x_k(Θ) and Θ, D_0 = 0). The inputs are functions of T (ω = W held:
+///     Δf = W·T, ΔI = W·T²/2, f[k] = k·W·T, cut off at the box's largest T), so the same
+///     admissible disturbance drives every θ of the box.
 
 #include <array>
 #include <string>
