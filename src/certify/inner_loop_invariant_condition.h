@@ -51,11 +51,12 @@
 /// inner_loop_invariant_condition.cc (InnerLoopInvariantDefaults) says how they were chosen.
 ///
 /// Limits of the engine seen through this condition (measured, README): a box of gains is
-/// certified only when it is a few per cent wide (±7 % in β1, β2 with this X0 at Table 2);
-/// where the linear part has a complex pair with r(|cos θ| + |sin θ|) >= 1 the engine's
-/// eigen-box does not contract and nothing is certified even at a point; a box is refuted only
-/// when it is small (T within ±1e-7 s of 2 ms, or β1 cells of 25 far from the stability
-/// boundary): at points the refutation works.
+/// certified only when it is a few per cent wide (±7 % in β1, β2 with this X0 at Table 2; T
+/// within ±3 % of 1 ms since the engine's mean-value form in the gains, ±1 % before); where the
+/// linear part has a complex pair with r(|cos θ| + |sin θ|) >= 1 the engine's eigen-box does
+/// not contract and nothing is certified even at a point; a box is refuted only when it is
+/// small or beyond the stability boundary (T within ±0.2 % of 2 ms; cells of the betas
+/// preset's map with β1 past about 2150 at β2 = 29000): at points the refutation works.
 
 #include <array>
 #include <map>

@@ -49,8 +49,9 @@
 ///     the characteristic polynomial at ±1 or by the enclosure of the real pair), a trajectory
 ///     from a small error with p = 0 is followed until it leaves the given bound; it is then
 ///     re-run in interval arithmetic, and the verdict is `falsified` only if the enclosure at
-///     that sample (or at one of up to min(exit, 2000) samples after it) lies wholly outside
-///     the bound. Over a box of gains the enclosure is a mean-value form in the gains too:
+///     that sample (or at one of up to 20 samples after it) lies wholly outside the bound.
+///     Over a box of gains two enclosures are tried, either of which proves it: the gains as
+///     interval constants, and a mean-value form in the gains:
 ///     x_k(θ) ∈ x_k(θ̂) + H^-1·D_k·(Θ − θ̂), with y_k(θ̂) = H x_k(θ̂) propagated at the point
 ///     θ̂ and D_k ⊇ H·∂x_k/∂θ over Θ by D_{k+1} = (H J_x H^-1) D_k + H J_θ (J over the
 ///     enclosure of x_k(Θ) and Θ, D_0 = 0). The inputs are functions of T (ω = W held:

@@ -365,10 +365,11 @@ TEST(InnerLoopInvariantTest, AGainBoxCertificateCoversEveryPointOfTheBox) {
 }
 
 // A box of periods around 2 ms, and one across the stability boundary of the linear part
-// (T from 1.2 to 1.6 ms: Jury fails at about 1.43 ms, 2a - b = 4), are not certified. (Over a
-// box the divergent trajectory's enclosure widens with the gains' widths, which plain interval
-// evaluation of the map at the centre does not cancel: the 2 ms box stays undecided where the
-// 2 ms point is falsified; proofs/invariant_sets.md.)
+// (T from 1.2 to 1.6 ms: Jury fails at about 1.43 ms, 2a - b = 4), are not certified. (With
+// the engine's default divergence bound 10⁶ the ±1 % box around 2 ms is not refuted either,
+// with the mean-value form in the gains or without: the enclosure of the trajectory widens in
+// fal's outer branch; a ±0.2 % box is refuted against the condition's bound,
+// inner_loop_gain_box_test.cc; proofs/invariant_sets.md.)
 TEST(InnerLoopInvariantTest, GainBoxesBeyondTheStabilityBoundaryAreNotCertified) {
   InnerLoopInvariantOptions o = table2_roll(300.0);
   const InnerLoopInvariantResult slow =
