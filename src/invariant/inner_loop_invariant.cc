@@ -442,11 +442,21 @@ Pass image_pass(const Context<I>& c, const Radii& Q) {
     for_each_grid_cell<I>({Q[0], Q[1], Q[2]}, m, bits, [&](const Vec3Of<I>& Y) {
       const Vec3Of<I> X = mul(c.coords.H_inv, Y);
       // The cell's part of S: X ∩ B (empty: no state of S in this cell).
+      // When B contains X (its outward-rounded bounds inside B's), Xb is X itself and the
+      // error rows below reuse the eigen rows' Jacobian over X.
       Vec3Of<I> Xb;
+      bool clipped = false;
       for (int i = 0; i < 3; ++i) {
-        auto x = intersect_of(X[i], Bbox[i], bits);
-        if (!x) return;
-        Xb[i] = std::move(*x);
+        clipped = clipped || X[i].lo() < Bbox[i].lo() || X[i].hi() > Bbox[i].hi();
+      }
+      if (!clipped) {
+        Xb = X;
+      } else {
+        for (int i = 0; i < 3; ++i) {
+          auto x = intersect_of(X[i], Bbox[i], bits);
+          if (!x) return;
+          Xb[i] = std::move(*x);
+        }
       }
       ++out.cells;
       // Eigen-coordinates: y' ∈ H F(x̂) + (H J(X) H^-1)(Y - ŷ) + inputs, x̂ = H^-1 ŷ.
@@ -468,12 +478,14 @@ Pass image_pass(const Context<I>& c, const Radii& Q) {
         const I HFc = centre_row(c.loop, c.coords.H_i[i], Fc, gj);
         out.radii[i] = std::max(out.radii[i], row_bound(HFc, dot(M[i], dY), hp, P, T, W));
       }
-      // The errors themselves: x' ∈ F(x̂b, Θ) + J(Xb)(Xb - x̂b) + inputs, x̂b the centre of Xb.
-      const Vec3Of<I> xcb = midpoints(Xb);
+      // The errors themselves: x' ∈ F(x̂b, Θ) + J(Xb)(Xb - x̂b) + inputs, x̂b the centre of Xb
+      // (any point of the convex Xb will do: unclipped, the eigen rows' x̂ = H^-1 ŷ, which lies
+      // in X, and its images are reused).
+      const Vec3Of<I> xcb = clipped ? midpoints(Xb) : xc;
       const Vec3Of<I> dXb{Xb[0] - xcb[0], Xb[1] - xcb[1], Xb[2] - xcb[2]};
-      const Jacobian<I> Jb = jacobian(c.loop, Xb, P);
-      const Vec3Of<I> Fb = centre_image(c.loop, xcb, P0);
-      const GainJet<I> gjb = gain_jet(c.loop, xcb, P0);
+      const Jacobian<I> Jb = clipped ? jacobian(c.loop, Xb, P) : J;
+      const Vec3Of<I> Fb = clipped ? centre_image(c.loop, xcb, P0) : Fc;
+      const GainJet<I> gjb = clipped ? gain_jet(c.loop, xcb, P0) : gj;
       for (int i = 0; i < 3; ++i) {
         Vec3Of<I> e{I(0.0), I(0.0), I(0.0)};
         e[i] = I(1.0);
