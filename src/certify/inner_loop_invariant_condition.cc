@@ -50,7 +50,8 @@ constexpr long kMaxRefutationSamples = 20000;
 /// Most image enclosures of the basin iteration (the engine's default is 3000). A box whose
 /// enclosures never nest runs until this budget is spent, which dominated the run time; the
 /// certified boxes of the (β1, β2) preset nest within it: its map is the same leaf for leaf
-/// at 60 and at 120 (3935 boxes, 54.93 % certified; 94.5 s against 250 s), while 40 loses a
+/// at 60 and at 120 (engine of a60b970: 3935 boxes, 54.93 % certified; 94.5 s against 250 s; the
+/// mean-value form in the gains certifies the same 54.93 %), while 40 loses a
 /// few (54.74 %). Points near the stability boundary need more (52 at β1 = 2100), where the
 /// reach exceeds B anyway.
 constexpr int kMaxIterations = 60;
