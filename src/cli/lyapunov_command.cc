@@ -54,28 +54,13 @@ struct LyapunovCli {
   long worst_case_budget = 200;
 };
 
-/// Bounds on the sizes that multiply work and memory (bad input above them, exit status 2).
-/// 10,000 idealised x trajectories take 5-7 s on 2 cores (README, Benchmarks), so 10^5 samples
-/// (6·10^5 trajectories) take about 10 minutes.
-constexpr long kMaxSamples = 100000;
-/// One full closed-loop trajectory takes 8-10 ms: 10^4 of them about a minute on 2 cores.
-constexpr long kMaxClosedLoopSamples = 10000;
-/// A horizon of 1000 s is 10^6 RK4 steps of 1 ms per trajectory (the defaults: 5-20 s).
-constexpr double kMaxHorizonS = 1000.0;
-/// Most RK4 steps of one check in total, (3·samples·(error + inner horizon) + closed·closed
-/// horizon) / T: 10^10 steps are about 10 minutes on 2 cores (3·10^7 steps/s, lyapunov_bench).
-constexpr double kMaxTotalSteps = 1e10;
-
-/// Throws InvalidInput when the check would take more than kMaxTotalSteps RK4 steps.
-void check_total_work(const LyapunovCheckOptions& o, const Scenario& sc) {
-  const double h = o.error_step_s > 0.0 ? o.error_step_s : sc.sample_period_s;
-  const double steps = (3.0 * double(o.samples) * (o.error_horizon_s + o.inner_horizon_s) +
-                        double(o.closed_loop_samples) * o.closed_horizon_s) /
-                       h;
-  require(steps <= kMaxTotalSteps, "--samples x --horizon", format_significant(steps, 3) + " steps",
-          "at most " + format_significant(kMaxTotalSteps, 3) +
-              " RK4 steps in total ((3 samples (error horizon + inner horizon) + closed-loop "
-              "samples x closed horizon) / T; about 10 minutes on 2 cores)");
+/// The program's option names in the messages of the bounds (lyapunov/lyapunov_options.h).
+const LyapunovOptionNames& cli_option_names() {
+  static const LyapunovOptionNames names{{"samples", "--samples"},
+                                         {"closed_loop_samples", "--closed-loop-samples"},
+                                         {"horizon", "--horizon"},
+                                         {"total", "--samples x --horizon"}};
+  return names;
 }
 
 /// The methods --worst-case-method accepts, "random | isres | ...": one search per axis and
@@ -101,19 +86,11 @@ LyapunovCheckOptions to_options(const LyapunovCli& c) {
   o.samples = c.samples;
   o.closed_loop_samples = c.closed_samples;
   o.seed = parse_seed(c.seed, "--seed");
-  require(c.samples <= kMaxSamples, "--samples", c.samples,
-          "at most " + std::to_string(kMaxSamples) +
-              " (6 idealised trajectories per sample: about 10 minutes on 2 cores, and the heat "
-              "map keeps about 2.4 kB per sample)");
-  require(c.closed_samples <= kMaxClosedLoopSamples, "--closed-loop-samples", c.closed_samples,
-          "at most " + std::to_string(kMaxClosedLoopSamples) +
-              " (one 10 s closed-loop run takes about 10 ms: 10^4 runs about a minute)");
+  check_lyapunov_sample_counts(c.samples, c.closed_samples, cli_option_names());
   o.sampler = parse_sampler_kind(c.sampler);
   o.selection = parse_trajectory_selection(c.trajectory);
   if (c.horizon_given) {
-    require(!(c.horizon > kMaxHorizonS), "--horizon", c.horizon,
-            "at most " + format_number(kMaxHorizonS) +
-                " s (10^6 steps of 1 ms per trajectory; the default horizons are 5-20 s)");
+    check_lyapunov_horizon(c.horizon, cli_option_names());
     o.set_horizon(c.horizon);
   }
   o.zeta0 = c.zeta0;
@@ -143,10 +120,11 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
   sub->add_option("--set", cli->sets, "override a scenario key: KEY=VALUE (repeatable)");
   sub->add_option("--samples", cli->samples,
                   "idealised trajectories per axis and subsystem (at most " +
-                      std::to_string(kMaxSamples) + ")")
+                      std::to_string(kLyapunovMaxSamples) + ")")
       ->capture_default_str();
-  sub->add_option("--closed-loop-samples", cli->closed_samples,
-                  "full closed-loop runs (at most " + std::to_string(kMaxClosedLoopSamples) + ")")
+  sub->add_option(
+         "--closed-loop-samples", cli->closed_samples,
+         "full closed-loop runs (at most " + std::to_string(kLyapunovMaxClosedLoopSamples) + ")")
       ->capture_default_str();
   sub->add_option("--seed", cli->seed,
                   "seed of the random sampler and of the disturbances, in [0, 2^64 - 1]")
@@ -203,7 +181,7 @@ void register_lyapunov_check(CLI::App& app, int& exit_code) {
     // Validate everything before anything is written.
     LyapunovCheckOptions options = to_options(*cli);
     const Scenario scenario = load_scenario(cli->scenario, cli->sets);
-    check_total_work(options, scenario);
+    check_lyapunov_total_work(options, scenario.sample_period_s, cli_option_names());
     const fs::path dir(cli->out);
     check_output_folder_writable(cli->out, "--out");
     if (options.worst_case.enabled) {

@@ -124,6 +124,46 @@ void LyapunovCheckOptions::validate() const {
   boxes.validate();
 }
 
+namespace {
+
+const std::string& option_name(const LyapunovOptionNames& names, const std::string& key) {
+  const auto it = names.find(key);
+  return it == names.end() ? key : it->second;
+}
+
+}  // namespace
+
+void check_lyapunov_sample_counts(long samples, long closed_loop_samples,
+                                  const LyapunovOptionNames& names) {
+  require(samples <= kLyapunovMaxSamples, option_name(names, "samples"), samples,
+          "at most " + std::to_string(kLyapunovMaxSamples) +
+              " (6 idealised trajectories per sample: about 10 minutes on 2 cores, and the heat "
+              "map keeps about 2.4 kB per sample)");
+  require(closed_loop_samples <= kLyapunovMaxClosedLoopSamples,
+          option_name(names, "closed_loop_samples"), closed_loop_samples,
+          "at most " + std::to_string(kLyapunovMaxClosedLoopSamples) +
+              " (one 10 s closed-loop run takes about 10 ms: 10^4 runs about a minute)");
+}
+
+void check_lyapunov_horizon(double horizon_s, const LyapunovOptionNames& names) {
+  require(!(horizon_s > kLyapunovMaxHorizonS), option_name(names, "horizon"), horizon_s,
+          "at most " + format_number(kLyapunovMaxHorizonS) +
+              " s (10^6 steps of 1 ms per trajectory; the default horizons are 5-20 s)");
+}
+
+void check_lyapunov_total_work(const LyapunovCheckOptions& o, double sample_period_s,
+                               const LyapunovOptionNames& names) {
+  const double h = o.error_step_s > 0.0 ? o.error_step_s : sample_period_s;
+  const double steps = (3.0 * double(o.samples) * (o.error_horizon_s + o.inner_horizon_s) +
+                        double(o.closed_loop_samples) * o.closed_horizon_s) /
+                       h;
+  require(steps <= kLyapunovMaxTotalSteps, option_name(names, "total"),
+          format_significant(steps, 3) + " steps",
+          "at most " + format_significant(kLyapunovMaxTotalSteps, 3) +
+              " RK4 steps in total ((3 samples (error horizon + inner horizon) + closed-loop "
+              "samples x closed horizon) / T; about 10 minutes on 2 cores)");
+}
+
 void LyapunovCheckOptions::set_horizon(double horizon_s) {
   require_positive("--horizon", horizon_s);
   error_horizon_s = inner_horizon_s = closed_horizon_s = horizon_s;

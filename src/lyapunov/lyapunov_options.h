@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -124,6 +125,36 @@ struct LyapunovCheckOptions {
   /// each is capped at half of it. Throws InvalidInput for a non-positive or non-finite horizon.
   void set_horizon(double horizon_s);
 };
+
+/// Bounds on the sizes that multiply work and memory (bad input above them). 10,000 idealised
+/// x trajectories take 5-7 s on 2 cores (README, Benchmarks), so 10^5 samples (6·10^5
+/// trajectories) take about 10 minutes.
+inline constexpr long kLyapunovMaxSamples = 100000;
+/// One full closed-loop trajectory takes 8-10 ms: 10^4 of them about a minute on 2 cores.
+inline constexpr long kLyapunovMaxClosedLoopSamples = 10000;
+/// A horizon of 1000 s is 10^6 RK4 steps of 1 ms per trajectory (the defaults: 5-20 s).
+inline constexpr double kLyapunovMaxHorizonS = 1000.0;
+/// Most RK4 steps of one check in total, (3·samples·(error + inner horizon) + closed·closed
+/// horizon) / T: 10^10 steps are about 10 minutes on 2 cores (3·10^7 steps/s, lyapunov_bench).
+inline constexpr double kLyapunovMaxTotalSteps = 1e10;
+
+/// The name of each bounded size in the messages of the check_lyapunov_* functions, by key
+/// ("samples", "closed_loop_samples", "horizon", "total": the work of samples x horizon): the
+/// program's options ("--samples", ...) or the Python module's keywords. A key not in the map
+/// is named by itself.
+using LyapunovOptionNames = std::map<std::string, std::string>;
+
+/// Throws InvalidInput naming `samples` or `closed_loop_samples` when above
+/// kLyapunovMaxSamples or kLyapunovMaxClosedLoopSamples.
+void check_lyapunov_sample_counts(long samples, long closed_loop_samples,
+                                  const LyapunovOptionNames& names);
+/// Throws InvalidInput naming `horizon` when a common horizon is above kLyapunovMaxHorizonS (a
+/// NaN passes here and is refused by set_horizon).
+void check_lyapunov_horizon(double horizon_s, const LyapunovOptionNames& names);
+/// Throws InvalidInput naming `total` when the check would take more than
+/// kLyapunovMaxTotalSteps RK4 steps (the step: o.error_step_s, or `sample_period_s` when 0).
+void check_lyapunov_total_work(const LyapunovCheckOptions& o, double sample_period_s,
+                               const LyapunovOptionNames& names);
 
 /// What a replay command needs beyond the options: how the scenario was named and overridden
 /// on the command line, and the output folder.
