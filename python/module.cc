@@ -43,6 +43,7 @@
 #include "quadcert/report/reach_run.h"
 #include "quadcert/report/summary_json.h"
 #include "quadcert/report/trajectory_csv.h"
+#include "quadcert/scenario/disturbance_csv.h"
 #include "quadcert/scenario/estimator_bench_toml.h"
 #include "quadcert/scenario/gain_region_toml.h"
 #include "quadcert/scenario/scenario_toml.h"
@@ -421,11 +422,51 @@ auto run_with_controller(Progress& progress, PythonControllerState* state, F&& c
 
 // ---- simulate ---------------------------------------------------------------------------------
 
+/// One run of `scenario` as the module returns it: the result, the rows of trajectory.csv
+/// (unrounded; columns qc::trajectory_csv_columns()) and summary.json (made by the report code,
+/// without plots). `added`: the --disturbance-file series (nullptr: none).
+struct SimulateRun {
+  qc::SimulationResult result;
+  py::array_t<double> rows;
+  nlohmann::json summary;
+};
+
+SimulateRun simulate_run(const qc::Scenario& scenario, const qc::DisturbanceSeries* added,
+                         PythonControllerState* controller, py::object progress_callable,
+                         const std::string& command_line) {
+  Progress progress(std::move(progress_callable));
+  qc::SimulationOptions options;
+  options.added_disturbance = added;
+  const std::string stage = "simulating " + scenario.name + " (" +
+                            (controller ? controller->name : qc::to_string(scenario.controller)) +
+                            ")";
+  if (progress.enabled()) options.progress = [&](double f) { progress(stage, f); };
+  const qc::SimulationResult result =
+      run_with_controller(progress, controller, [&] { return qc::simulate(scenario, options); });
+  if (progress.enabled()) progress(stage, 1.0);
+  progress.rethrow();
+
+  const auto& names = qc::trajectory_csv_columns();
+  py::array_t<double> rows({py::ssize_t(result.log.size()), py::ssize_t(names.size())});
+  auto r = rows.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < result.log.size(); ++i) {
+    const std::vector<double> row = qc::trajectory_row(result.log[i]);
+    for (std::size_t j = 0; j < row.size(); ++j) r(py::ssize_t(i), py::ssize_t(j)) = row[j];
+  }
+  qc::SummaryContext context;
+  context.command_line = command_line;
+  nlohmann::json summary =
+      qc::summary_json(scenario, result, qc::single_run_claims(result), context);
+  return SimulateRun{result, rows, std::move(summary)};
+}
+
 py::tuple simulate(const py::dict& kwargs) {
   const std::string fn = "simulate";
   std::string scenario_name = "paper-sim";
   std::vector<std::string> overrides;
   std::optional<double> duration_s;
+  std::string disturbance_file;  // empty: none
+  bool compare = false;
   py::object progress_callable = py::none();
   std::shared_ptr<PythonControllerState> controller;
   for (auto item : kwargs) {
@@ -436,13 +477,28 @@ py::tuple simulate(const py::dict& kwargs) {
       overrides = overrides_from(fn, item.second);
     } else if (key == "duration_s") {
       if (!item.second.is_none()) duration_s = as<double>(fn, key, item.second, "a number [s]");
+    } else if (key == "disturbance_file") {
+      if (!item.second.is_none()) {
+        disturbance_file = as<std::string>(fn, key, item.second, "a CSV file name");
+        if (disturbance_file.empty()) {
+          throw qc::InvalidInput(fn + ": disturbance_file = '': must name a CSV file (or None)");
+        }
+      }
+    } else if (key == "compare") {
+      compare = as<bool>(fn, key, item.second, "a bool");
     } else if (key == "progress") {
       progress_callable = py::reinterpret_borrow<py::object>(item.second);
     } else if (key == "controller") {
       if (!item.second.is_none()) controller = python_controller(fn, item.second);
     } else {
-      bad_keyword(fn, key, "scenario, set, duration_s, controller, progress");
+      bad_keyword(fn, key,
+                  "scenario, set, duration_s, disturbance_file, compare, controller, progress");
     }
+  }
+  if (compare && controller) {
+    throw qc::InvalidInput(fn +
+                           ": compare = True with a controller: the comparison runs the "
+                           "scenario's ADRC and the PID baseline (give one of the two)");
   }
   // As `quadcert simulate` (cli/simulate_command.cc) does with its options.
   qc::Scenario scenario = qc::load_scenario(scenario_name, overrides);
@@ -455,38 +511,63 @@ py::tuple simulate(const py::dict& kwargs) {
       throw qc::InvalidInput("duration_s = " + qc::format_number(*duration_s) + ": " + e.what());
     }
   }
-  if (scenario.controller == qc::AttitudeControllerKind::kPid) {
+  if (compare || scenario.controller == qc::AttitudeControllerKind::kPid) {
     scenario.pid = qc::pid_baseline_for(scenario);
   }
   if (controller) qc::set_user_controller(scenario, python_controller_factory(controller));
   scenario.validate();
-  Progress progress(progress_callable);
-  qc::SimulationOptions options;
-  const std::string stage = "simulating " + scenario.name + " (" +
-                            (controller ? controller->name : qc::to_string(scenario.controller)) +
-                            ")";
-  if (progress.enabled()) options.progress = [&](double f) { progress(stage, f); };
-  const qc::SimulationResult result = run_with_controller(
-      progress, controller.get(), [&] { return qc::simulate(scenario, options); });
-  if (progress.enabled()) progress(stage, 1.0);
-  progress.rethrow();
-
-  const auto& names = qc::trajectory_csv_columns();
-  py::array_t<double> rows({py::ssize_t(result.log.size()), py::ssize_t(names.size())});
-  auto r = rows.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < result.log.size(); ++i) {
-    const std::vector<double> row = qc::trajectory_row(result.log[i]);
-    for (std::size_t j = 0; j < row.size(); ++j) r(py::ssize_t(i), py::ssize_t(j)) = row[j];
+  std::optional<qc::DisturbanceSeries> added;
+  if (!disturbance_file.empty()) {
+    try {
+      added = qc::load_disturbance_series_csv(disturbance_file, scenario.sample_period_s);
+    } catch (const qc::InvalidInput& e) {
+      // The loader names the file (its parse errors by FILE:LINE, an unreadable one as
+      // "--disturbance-file FILE"): the keyword instead of the program's option.
+      const std::string what = e.what();
+      const std::string option = "--disturbance-file ";
+      if (what.rfind(option, 0) == 0) {
+        throw qc::InvalidInput("disturbance_file = " + what.substr(option.size()));
+      }
+      if (what.find(disturbance_file) != std::string::npos) throw;
+      throw qc::InvalidInput("disturbance_file = " + disturbance_file + ": " + what);
+    }
   }
-  qc::SummaryContext context;
-  context.command_line = "quadcert.simulate(scenario=" + scenario_name +
-                         (controller ? ", controller=" + controller->name : std::string()) + ")";
-  const nlohmann::json summary =
-      qc::summary_json(scenario, result, qc::single_run_claims(result), context);
-  return py::make_tuple(py::cast(names), rows, to_python(summary));
+  const qc::DisturbanceSeries* added_ptr = added ? &*added : nullptr;
+  std::string command_line = "quadcert.simulate(scenario=" + scenario_name;
+  if (controller) command_line += ", controller=" + controller->name;
+  if (!disturbance_file.empty()) command_line += ", disturbance_file=" + disturbance_file;
+  if (compare) command_line += ", compare=True";
+  command_line += ")";
+  if (!compare) {
+    const SimulateRun run =
+        simulate_run(scenario, added_ptr, controller.get(), progress_callable, command_line);
+    return py::make_tuple(py::cast(qc::trajectory_csv_columns()), run.rows, to_python(run.summary));
+  }
+  qc::Scenario adrc = scenario;
+  adrc.controller = qc::AttitudeControllerKind::kAdrc;
+  qc::Scenario pid = scenario;
+  pid.controller = qc::AttitudeControllerKind::kPid;
+  adrc.validate();
+  pid.validate();
+  const SimulateRun a = simulate_run(adrc, added_ptr, nullptr, progress_callable, command_line);
+  const SimulateRun p = simulate_run(pid, added_ptr, nullptr, progress_callable, command_line);
+  const qc::CompareReport cmp =
+      qc::make_compare_report(scenario, a.result, p.result, a.summary, p.summary);
+  // The tuple of one run, then the PID run's rows and summary and compare.json.
+  return py::make_tuple(py::cast(qc::trajectory_csv_columns()), a.rows, to_python(a.summary),
+                        p.rows, to_python(p.summary), to_python(cmp.json));
 }
 
 // ---- lyapunov_check ---------------------------------------------------------------------------
+
+/// The module's keywords in the messages of lyapunov-check's bounds (lyapunov_options.h).
+const qc::LyapunovOptionNames& lyapunov_keyword_names() {
+  static const qc::LyapunovOptionNames names{{"samples", "samples"},
+                                             {"closed_loop_samples", "closed_loop_samples"},
+                                             {"horizon", "horizon_s"},
+                                             {"total", "samples x horizon_s"}};
+  return names;
+}
 
 py::object lyapunov_check(const py::dict& kwargs) {
   const std::string fn = "lyapunov_check";
@@ -513,7 +594,9 @@ py::object lyapunov_check(const py::dict& kwargs) {
     } else if (key == "trajectory") {
       o.selection = qc::parse_trajectory_selection(as<std::string>(fn, key, v, "a string"));
     } else if (key == "horizon_s") {
-      o.set_horizon(as<double>(fn, key, v, "a number [s]"));
+      const double horizon_s = as<double>(fn, key, v, "a number [s]");
+      qc::check_lyapunov_horizon(horizon_s, lyapunov_keyword_names());
+      o.set_horizon(horizon_s);
     } else if (key == "sampler") {
       o.sampler = qc::parse_sampler_kind(as<std::string>(fn, key, v, "a string"));
     } else if (key == "box") {
@@ -555,8 +638,11 @@ py::object lyapunov_check(const py::dict& kwargs) {
       bad_keyword(fn, key, allowed);
     }
   }
+  // The program's bounds on the work, before any (named by the keywords).
+  qc::check_lyapunov_sample_counts(o.samples, o.closed_loop_samples, lyapunov_keyword_names());
   o.validate();
   const qc::Scenario scenario = qc::load_scenario(inv.scenario, inv.sets);
+  qc::check_lyapunov_total_work(o, scenario.sample_period_s, lyapunov_keyword_names());
   Progress progress(progress_callable);
   qc::LyapunovCheckOptions run_options = o;
   if (progress.enabled()) {

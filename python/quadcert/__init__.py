@@ -8,9 +8,11 @@ the program's message. The GIL is released while the library computes; Ctrl-C ra
 KeyboardInterrupt at the library's next safe point. ``progress=callable(stage, fraction)`` is
 called as the computation advances (an exception it raises stops the computation).
 
-- ``simulate(scenario="paper-sim", set={...}, duration_s=None, controller=None)`` -> Simulation
-  (``trajectory``: a numpy structured array whose fields are trajectory.csv's columns, unrounded;
-  ``summary``: the dict of summary.json)
+- ``simulate(scenario="paper-sim", set={...}, duration_s=None, disturbance_file=None,
+  controller=None)`` -> Simulation (``trajectory``: a numpy structured array whose fields are
+  trajectory.csv's columns, unrounded; ``summary``: the dict of summary.json);
+  ``simulate(..., compare=True)`` -> Comparison (``adrc``, ``pid``: Simulations; ``report``: the
+  dict of compare.json)
 - ``lyapunov_check(...)`` -> the dict of lyapunov.json
 - ``estimator_bench(config=None, quick=False)`` -> the dict of estimators.json
 - ``falsify(system=..., axis=..., objective=..., disturbance_class=..., set={...}, method=...,
@@ -20,7 +22,8 @@ called as the computation advances (an exception it raises stops the computation
   seed=..., threads=..., out="out/reach")`` -> the dict of reach.json (its command line says
   --no-plots: the module renders none)
 - ``gain_region(preset=NAME or config=FILE, set={...}, threads=0, recheck=False,
-  out="out/gain-region")`` -> the dict of region.json (of a --no-maps run)
+  out="out/gain-region")`` -> the dict of region.json (of a --no-maps run; no checkpoints, no
+  MPI: use ``mpirun quadcert gain-region``)
 - ``controller=`` (simulate, and falsify with system="closed-loop"): a controller written in
   Python in place of the scenario's attitude controller. Called once per sample with
   ``((target_rad, angle_rad, rate_rad_s) of roll, pitch, yaw)``; returns three torques [N.m]
@@ -39,7 +42,7 @@ import numpy as np
 from . import _quadcert
 
 __version__ = _quadcert.__version__
-__all__ = ["Simulation", "simulate", "lyapunov_check", "estimator_bench", "falsify", "reach", "gain_region",
+__all__ = ["Simulation", "Comparison", "simulate", "lyapunov_check", "estimator_bench", "falsify", "reach", "gain_region",
            "data_dir",
            "VERDICTS"]
 
@@ -65,14 +68,35 @@ class Simulation:
         return bool(self.summary["diverged"])
 
 
-def simulate(**kwargs):
-    """Runs the closed-loop simulator (``quadcert simulate``): keywords scenario, set,
-    duration_s, controller (a Python attitude controller, see the module's doc), progress."""
-    names, rows, summary = _quadcert.simulate(kwargs)
+@dataclass(frozen=True)
+class Comparison:
+    """``simulate(compare=True)`` (``quadcert simulate --compare``): the ADRC run and the PID
+    baseline's run on the same scenario and disturbances (each as DIR/adrc and DIR/pid hold it),
+    and ``report``, the dict of compare.json (both summaries and the comparison claim)."""
+    adrc: Simulation
+    pid: Simulation
+    report: dict
+
+
+def _simulation(names, rows, summary):
     trajectory = np.empty(rows.shape[0], dtype=[(n, np.float64) for n in names])
     for j, n in enumerate(names):
         trajectory[n] = rows[:, j]
     return Simulation(trajectory=trajectory, summary=summary)
+
+
+def simulate(**kwargs):
+    """Runs the closed-loop simulator (``quadcert simulate``): keywords scenario, set,
+    duration_s, disturbance_file (--disturbance-file: a CSV of an added force/torque series),
+    compare (--compare: returns a Comparison of ADRC and the PID baseline instead of a
+    Simulation), controller (a Python attitude controller, see the module's doc; not with
+    compare), progress."""
+    r = _quadcert.simulate(kwargs)
+    if len(r) == 3:
+        return _simulation(*r)
+    names, adrc_rows, adrc_summary, pid_rows, pid_summary, report = r
+    return Comparison(adrc=_simulation(names, adrc_rows, adrc_summary),
+                      pid=_simulation(names, pid_rows, pid_summary), report=report)
 
 
 def lyapunov_check(**kwargs):
@@ -111,8 +135,9 @@ def reach(**kwargs):
 def gain_region(**kwargs):
     """The gain-region certifier (``quadcert gain-region``): keywords preset or config, set,
     threads, recheck, out (named by the report's command lines), progress (stage: the
-    condition; fraction: the volume decided). No checkpoints, no MPI. Returns the dict of
-    region.json of a --no-maps run."""
+    condition; fraction: the volume decided). No checkpoints (--checkpoint-interval-s,
+    --restart). No MPI: a Python call runs in one process; use ``mpirun quadcert gain-region``
+    to share the boxes between ranks. Returns the dict of region.json of a --no-maps run."""
     return _quadcert.gain_region(kwargs)
 
 

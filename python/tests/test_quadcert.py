@@ -212,3 +212,106 @@ def test_data_dir_is_found_without_a_source_path():
     d = quadcert.data_dir()
     assert os.path.isfile(os.path.join(d, "scenarios", "paper-sim.toml"))
     assert math.isfinite(quadcert.simulate(duration_s=0.1).summary["duration_s"])
+
+
+def cli_error(r):
+    """The message of a refused `quadcert` run (exit status 2), without its prefix."""
+    assert r.returncode == 2, r.stdout + r.stderr
+    prefix = "quadcert: error: "
+    message = r.stderr.strip().splitlines()[-1]
+    assert message.startswith(prefix), r.stderr
+    return message[len(prefix):]
+
+
+# lyapunov-check's bounds on the work (lyapunov_options.h): the program's message, naming the
+# keyword instead of the option, before any work is done.
+@pytest.mark.parametrize("args,kwargs,option,keyword", [
+    (["--samples", "100001"], dict(samples=100001), "--samples", "samples"),
+    (["--closed-loop-samples", "10001"], dict(closed_loop_samples=10001),
+     "--closed-loop-samples", "closed_loop_samples"),
+    (["--horizon", "1000.5"], dict(horizon_s=1000.5), "--horizon", "horizon_s"),
+    # Each within its own bound; together 6e11 RK4 steps (T = 1 ms) of at most 1e10.
+    (["--samples", "100000", "--horizon", "1000"], dict(samples=100000, horizon_s=1000),
+     "--samples x --horizon", "samples x horizon_s"),
+])
+def test_lyapunov_check_bounds_the_work_as_the_program(tmp_path, args, kwargs, option, keyword):
+    message = cli_error(run_cli(["lyapunov-check", *args, "--no-plots",
+                                 "--out", str(tmp_path / "l")], tmp_path))
+    assert message.startswith(option + " = "), message
+    with pytest.raises(ValueError) as e:
+        quadcert.lyapunov_check(**kwargs)
+    assert str(e.value) == keyword + message[len(option):]
+    assert not (tmp_path / "l").exists()
+
+
+def strip_run_record(summary):
+    """A summary without how its run was made (command_line; plots: the module renders none)."""
+    return {k: v for k, v in summary.items() if k not in ("command_line", "plots")}
+
+
+def assert_trajectory_equals_csv(csv_path, sim):
+    csv = np.genfromtxt(csv_path, delimiter=",", names=True)
+    assert csv.dtype.names == sim.columns
+    assert len(csv) == len(sim.trajectory) > 0
+    for name in sim.columns:
+        np.testing.assert_allclose(csv[name], sim.trajectory[name], rtol=5e-10 * (1 + 1e-6),
+                                   atol=0, equal_nan=True, err_msg=name)
+
+
+def test_simulate_compare_equals_the_program(tmp_path):
+    out = tmp_path / "cmp"
+    r = run_cli(["simulate", "--compare", "--set", "disturbance.seed=5", "--duration", "1.5",
+                 "--no-plots", "--out", str(out)], tmp_path)
+    assert r.returncode in (0, 1), r.stderr
+    cli = json.loads((out / "compare.json").read_text())
+    py = quadcert.simulate(compare=True, set={"disturbance.seed": 5}, duration_s=1.5)
+    assert isinstance(py, quadcert.Comparison)
+    assert sorted(cli) == sorted(py.report)
+    assert_same({k: v for k, v in cli.items() if k not in ("adrc", "pid")},
+                {k: v for k, v in py.report.items() if k not in ("adrc", "pid")})
+    for run in ("adrc", "pid"):
+        cli_summary = json.loads((out / run / "summary.json").read_text())
+        assert strip_run_record(cli[run]) == strip_run_record(cli_summary)
+        assert_same(strip_run_record(cli[run]), strip_run_record(py.report[run]))
+        assert py.report[run] == getattr(py, run).summary
+        assert_trajectory_equals_csv(out / run / "trajectory.csv", getattr(py, run))
+    assert py.adrc.summary["controller"] != py.pid.summary["controller"]
+    with pytest.raises(ValueError, match="compare"):
+        quadcert.simulate(compare=True, controller=lambda x: (0.0, 0.0, 0.0), duration_s=0.1)
+
+
+def write_disturbance_csv(path, rows, period_s=0.001):
+    lines = ["t_s,force_x_N,force_y_N,force_z_N,torque_roll_Nm,torque_pitch_Nm,torque_yaw_Nm"]
+    for k in range(rows):
+        lines.append(f"{k * period_s:.6f},0.5,0,0,{0.02 if k < rows // 2 else -0.01},0,0.003")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_simulate_disturbance_file_equals_the_program(tmp_path):
+    f = tmp_path / "disturbance.csv"
+    write_disturbance_csv(f, 600)
+    out = tmp_path / "sim"
+    r = run_cli(["simulate", "--disturbance-file", str(f), "--duration", "1", "--no-plots",
+                 "--out", str(out)], tmp_path)
+    assert r.returncode in (0, 1), r.stderr
+    cli_summary = json.loads((out / "summary.json").read_text())
+    py = quadcert.simulate(disturbance_file=str(f), duration_s=1)
+    assert_same(strip_run_record(cli_summary), strip_run_record(py.summary))
+    assert_trajectory_equals_csv(out / "trajectory.csv", py)
+    # The series is applied: the run differs from the one without it.
+    plain = quadcert.simulate(duration_s=1)
+    assert not np.array_equal(plain.trajectory["roll_rad"], py.trajectory["roll_rad"])
+
+
+def test_a_bad_disturbance_file_raises_value_error_naming_it(tmp_path):
+    bad = tmp_path / "bad.csv"
+    write_disturbance_csv(bad, 10, period_s=0.002)  # written for another sample period
+    message = cli_error(run_cli(["simulate", "--disturbance-file", str(bad), "--no-plots",
+                                 "--out", str(tmp_path / "s")], tmp_path))
+    with pytest.raises(ValueError) as e:
+        quadcert.simulate(disturbance_file=str(bad), duration_s=0.1)
+    assert str(e.value) == message and str(bad) in message
+    missing = tmp_path / "missing.csv"
+    with pytest.raises(ValueError) as e:
+        quadcert.simulate(disturbance_file=str(missing))
+    assert str(e.value) == f"disturbance_file = {missing}: cannot be read"
