@@ -89,6 +89,42 @@ TEST(LyapunovOptionsTest, ReplayCommandCarriesEverythingThatChangesATrajectory) 
   EXPECT_FALSE(contains(plain, "--zeta0")) << plain;
 }
 
+/// The message of check(), which must throw InvalidInput.
+template <class F>
+std::string refusal(F check) {
+  try {
+    check();
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InvalidInput";
+  return "";
+}
+
+TEST(LyapunovOptionsTest, WorkBoundsNameTheSizeByTheCallersNames) {
+  const LyapunovOptionNames names{
+      {"samples", "S"}, {"closed_loop_samples", "C"}, {"horizon", "H"}, {"total", "S x H"}};
+  EXPECT_NO_THROW(
+      check_lyapunov_sample_counts(kLyapunovMaxSamples, kLyapunovMaxClosedLoopSamples, names));
+  EXPECT_TRUE(contains(refusal([&] { check_lyapunov_sample_counts(100001, 1, names); }),
+                       "S = 100001: must be at most 100000"));
+  EXPECT_TRUE(contains(refusal([&] { check_lyapunov_sample_counts(1, 10001, names); }),
+                       "C = 10001: must be at most 10000"));
+  EXPECT_NO_THROW(check_lyapunov_horizon(kLyapunovMaxHorizonS, names));
+  EXPECT_TRUE(contains(refusal([&] { check_lyapunov_horizon(1000.5, names); }),
+                       "H = 1000.5: must be at most 1000 s"));
+  LyapunovCheckOptions o;
+  o.samples = 100000;
+  o.set_horizon(1000.0);
+  // (3 * 1e5 * 2000 + 4 * 1000) / 1e-3 = 6e11 steps.
+  EXPECT_TRUE(contains(refusal([&] { check_lyapunov_total_work(o, 1e-3, names); }),
+                       "S x H = 6e+11 steps: must be at most 1e+10 RK4 steps"));
+  EXPECT_NO_THROW(check_lyapunov_total_work(o, 1.0, names));  // 6e8 steps with T = 1 s
+  // A key the map does not hold is named by itself.
+  EXPECT_TRUE(
+      contains(refusal([] { check_lyapunov_sample_counts(100001, 1, {}); }), "samples = 100001"));
+}
+
 TEST(LyapunovOptionsTest, BadOptionsNameTheOption) {
   LyapunovCheckOptions o;
   o.ideal_attitude_tolerance = 0.0;
