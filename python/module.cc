@@ -18,7 +18,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
+#include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -38,6 +41,7 @@
 #include "quadcert/report/compare_report.h"
 #include "quadcert/report/estimator_bench_report.h"
 #include "quadcert/report/falsify_run.h"
+#include "quadcert/report/gain_region_checkpoint.h"
 #include "quadcert/report/gain_region_report.h"
 #include "quadcert/report/lyapunov_report.h"
 #include "quadcert/report/reach_run.h"
@@ -809,11 +813,20 @@ py::object gain_region(const py::dict& kwargs) {
   std::string out = "out/gain-region";  // the program's default --out: named by the report
   int threads = 0;
   bool recheck = false;
+  std::string checkpoint_dir;          // empty: no checkpoints
+  double checkpoint_interval_s = 5.0;  // the program's default --checkpoint-interval-s
+  bool restart = false;
   py::object progress_callable = py::none();
   for (auto item : kwargs) {
     const std::string key = item.first.cast<std::string>();
     const py::handle v = item.second;
-    if (key == "preset") {
+    if (key == "checkpoint_dir") {
+      if (!v.is_none()) checkpoint_dir = as<std::string>(fn, key, v, "a folder name");
+    } else if (key == "checkpoint_interval_s") {
+      checkpoint_interval_s = as<double>(fn, key, v, "a number [s]");
+    } else if (key == "restart") {
+      restart = as<bool>(fn, key, v, "a bool");
+    } else if (key == "preset") {
       if (!v.is_none()) preset = as<std::string>(fn, key, v, "a preset name");
     } else if (key == "config") {
       if (!v.is_none()) config = as<std::string>(fn, key, v, "a TOML file");
@@ -828,7 +841,9 @@ py::object gain_region(const py::dict& kwargs) {
     } else if (key == "progress") {
       progress_callable = py::reinterpret_borrow<py::object>(v);
     } else {
-      bad_keyword(fn, key, "preset, config, set, threads, recheck, out, progress");
+      bad_keyword(fn, key,
+                  "preset, config, set, threads, recheck, out, checkpoint_dir, "
+                  "checkpoint_interval_s, restart, progress");
     }
   }
   if (config.empty() == preset.empty()) {
@@ -842,22 +857,46 @@ py::object gain_region(const py::dict& kwargs) {
   options.threads = threads;
   options.recheck = recheck;
   options.validate();
+  qc::require(std::isfinite(checkpoint_interval_s) && checkpoint_interval_s >= 0.0,
+              "checkpoint_interval_s", checkpoint_interval_s, ">= 0 (0: after every chunk)");
+  // Checkpoints as `quadcert gain-region --out DIR` keeps them (cli/gain_region_command.cc):
+  // resumed from unless restart (one of another configuration is refused before any work),
+  // written after a chunk at most every checkpoint_interval_s and when the run stops, removed
+  // once it is complete.
+  const std::string hash = qc::gain_region_config_hash(options);
+  std::optional<qc::GainRegionState> resume;
+  if (!checkpoint_dir.empty()) {
+    if (!restart) resume = qc::read_gain_region_checkpoint(checkpoint_dir, options, hash);
+    std::filesystem::create_directories(checkpoint_dir);
+    qc::remove_stale_checkpoint_temporaries(checkpoint_dir);
+  }
   // The module renders no maps: the report is the one of --no-maps.
   const qc::GainRegionReportContext ctx =
       qc::gain_region_report_context(config, preset, sets, recheck, /*no_maps=*/true, out);
   Progress progress(progress_callable);
   qc::GainRegionRunControl control;
   control.recheck_here = true;
-  if (progress.enabled()) {
+  control.resume = resume ? &*resume : nullptr;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  if (progress.enabled() || !checkpoint_dir.empty()) {
     control.after_chunk = [&](std::size_t index, const std::vector<const qc::RegionState*>& states,
-                              bool) {
-      const qc::RegionState& s = *states.back();
-      progress(options.conditions[index],
-               std::min(1.0, s.certified_volume + s.falsified_volume + s.undecided_volume));
+                              bool stopping) {
+      if (progress.enabled()) {
+        const qc::RegionState& s = *states.back();
+        progress(options.conditions[index],
+                 std::min(1.0, s.certified_volume + s.falsified_volume + s.undecided_volume));
+      }
+      if (checkpoint_dir.empty()) return;
+      const std::chrono::duration<double> since =
+          std::chrono::steady_clock::now() - last_checkpoint;
+      if (!stopping && since.count() < checkpoint_interval_s) return;
+      qc::write_gain_region_checkpoint(checkpoint_dir, hash, states);
+      last_checkpoint = std::chrono::steady_clock::now();
     };
   }
   const qc::GainRegionResult result =
       run_interruptible(progress, [&] { return qc::run_gain_region(options, control); });
+  if (!checkpoint_dir.empty()) qc::remove_gain_region_checkpoint(checkpoint_dir);
   return py::module_::import("json").attr("loads")(qc::gain_region_json(result, ctx).dump());
 }
 

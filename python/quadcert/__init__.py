@@ -22,8 +22,8 @@ called as the computation advances (an exception it raises stops the computation
   seed=..., threads=..., out="out/reach")`` -> the dict of reach.json (its command line says
   --no-plots: the module renders none)
 - ``gain_region(preset=NAME or config=FILE, set={...}, threads=0, recheck=False,
-  out="out/gain-region")`` -> the dict of region.json (of a --no-maps run; no checkpoints, no
-  MPI: use ``mpirun quadcert gain-region``)
+  out="out/gain-region", checkpoint_dir=None, checkpoint_interval_s=5, restart=False)`` -> the
+  dict of region.json (of a --no-maps run; no MPI: use ``mpirun quadcert gain-region``)
 - ``controller=`` (simulate, and falsify with system="closed-loop"): a controller written in
   Python in place of the scenario's attitude controller. Called once per sample with
   ``((target_rad, angle_rad, rate_rad_s) of roll, pitch, yaw)``; returns three torques [N.m]
@@ -135,9 +135,13 @@ def reach(**kwargs):
 def gain_region(**kwargs):
     """The gain-region certifier (``quadcert gain-region``): keywords preset or config, set,
     threads, recheck, out (named by the report's command lines), progress (stage: the
-    condition; fraction: the volume decided). No checkpoints (--checkpoint-interval-s,
-    --restart). No MPI: a Python call runs in one process; use ``mpirun quadcert gain-region``
-    to share the boxes between ranks. Returns the dict of region.json of a --no-maps run."""
+    condition; fraction: the volume decided), checkpoint_dir (None: no checkpoints; a folder:
+    checkpoints as ``quadcert gain-region --out DIR`` keeps DIR/gain-region.checkpoint: resumed
+    from, one of another configuration refused, written after a chunk at most every
+    checkpoint_interval_s (default 5) and when the run stops, removed once it is complete),
+    checkpoint_interval_s, restart (--restart: ignore the checkpoint). No MPI: a Python call runs
+    in one process; use ``mpirun quadcert gain-region`` to share the boxes between ranks.
+    Returns the dict of region.json of a --no-maps run."""
     return _quadcert.gain_region(kwargs)
 
 

@@ -315,3 +315,48 @@ def test_a_bad_disturbance_file_raises_value_error_naming_it(tmp_path):
     with pytest.raises(ValueError) as e:
         quadcert.simulate(disturbance_file=str(missing))
     assert str(e.value) == f"disturbance_file = {missing}: cannot be read"
+
+
+def test_gain_region_resumes_from_its_checkpoint_to_the_programs_region(tmp_path):
+    r = run_cli(["gain-region", "--preset", "eso-gains", "--threads", "2", "--no-maps"], tmp_path)
+    assert r.returncode in (0, 1), r.stderr
+    cli = json.loads((tmp_path / "out/gain-region/region.json").read_text())
+    ck = tmp_path / "ck"
+    checkpoint = ck / "gain-region.checkpoint"
+
+    calls = []
+
+    def stop(stage, fraction):  # raises at its third call (a run from the start: 0, 0, 0, ...)
+        calls.append((stage, fraction))
+        if len(calls) >= 3:
+            raise RuntimeError("stopped after the first chunk")
+
+    # Stopped by its progress callback: the checkpoint written when the run stops stays.
+    with pytest.raises(RuntimeError, match="stopped after the first chunk"):
+        quadcert.gain_region(preset="eso-gains", threads=2, checkpoint_dir=str(ck),
+                             progress=stop)
+    assert checkpoint.is_file()
+    seen = []
+    resumed = quadcert.gain_region(preset="eso-gains", threads=2, checkpoint_dir=str(ck),
+                                   progress=lambda stage, f: seen.append((stage, f)))
+    assert_same(cli, resumed)
+    assert calls[0][1] == 0.0
+    assert not checkpoint.exists()  # the run is complete: nothing to resume
+    # A checkpoint of another configuration is refused, naming the file.
+    with pytest.raises(RuntimeError):
+        quadcert.gain_region(preset="eso-gains", threads=2, checkpoint_dir=str(ck), progress=stop)
+    with pytest.raises(ValueError, match="gain-region.checkpoint"):
+        quadcert.gain_region(preset="eso-gains", set={"max_depth": 20},
+                             checkpoint_dir=str(ck))
+    fresh_seen = []
+    fresh = quadcert.gain_region(preset="eso-gains", threads=2, checkpoint_dir=str(ck),
+                                 restart=True,
+                                 progress=lambda stage, f: fresh_seen.append((stage, f)))
+    assert_same(cli, fresh)
+    # The resumed run went on from the checkpoint: it began with volume decided and had fewer
+    # chunks to go than the run from the start (restart=True ignores the checkpoint).
+    assert fresh_seen[0] == calls[0]
+    assert seen[0][1] > 0.0 and len(seen) < len(fresh_seen), (seen[:3], len(fresh_seen))
+    with pytest.raises(ValueError, match="checkpoint_interval_s = -1"):
+        quadcert.gain_region(preset="eso-gains", checkpoint_dir=str(ck),
+                             checkpoint_interval_s=-1)
