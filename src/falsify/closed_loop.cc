@@ -194,7 +194,7 @@ const std::vector<std::pair<std::string, SignalFn>>& signal_table() {
     c.push_back({"tilt_rad", [](const SampleRecord& r) {
                    return tilt_rad(r.state[std::size_t(kPhi)], r.state[std::size_t(kTheta)]);
                  }});
-    c.push_back({"tilt_deg", [kDegPerRad](const SampleRecord& r) {
+    c.push_back({"tilt_deg", [](const SampleRecord& r) {
                    return tilt_rad(r.state[std::size_t(kPhi)], r.state[std::size_t(kTheta)]) *
                           kDegPerRad;
                  }});

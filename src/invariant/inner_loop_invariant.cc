@@ -885,6 +885,7 @@ Loop<I> loop_of(const InnerLoopInvariantOptions& o, const InnerLoopGainBox& box,
                 long bits) {
   Loop<I> L;
   const auto conv = [bits](const Interval& x) -> I {
+    (void)bits;  // used by the MPFI instantiation only
     if constexpr (std::is_same_v<I, MpfiInterval>) {
       return MpfiInterval(x, bits);
     } else {
