@@ -632,6 +632,7 @@ py::object lyapunov_check(const py::dict& kwargs) {
       o.worst_case.enabled = as<bool>(fn, key, v, "a bool");
     } else if (key == "worst_case_method") {
       o.worst_case.method = as<std::string>(fn, key, v, "a string");
+      qc::require_one_falsify_method(key, o.worst_case.method);
     } else if (key == "worst_case_budget") {
       o.worst_case.budget = as<long>(fn, key, v, "an integer");
     } else if (key == "invariant") {

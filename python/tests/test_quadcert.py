@@ -223,8 +223,9 @@ def cli_error(r):
     return message[len(prefix):]
 
 
-# lyapunov-check's bounds on the work (lyapunov_options.h): the program's message, naming the
-# keyword instead of the option, before any work is done.
+# lyapunov-check's bounds on the work (lyapunov_options.h) and its worst-case method
+# (falsify/search.h require_one_falsify_method): the program's message, naming the keyword
+# instead of the option, before any work is done.
 @pytest.mark.parametrize("args,kwargs,option,keyword", [
     (["--samples", "100001"], dict(samples=100001), "--samples", "samples"),
     (["--closed-loop-samples", "10001"], dict(closed_loop_samples=10001),
@@ -233,6 +234,9 @@ def cli_error(r):
     # Each within its own bound; together 6e11 RK4 steps (T = 1 ms) of at most 1e10.
     (["--samples", "100000", "--horizon", "1000"], dict(samples=100000, horizon_s=1000),
      "--samples x --horizon", "samples x horizon_s"),
+    # The worst case's method: one method of falsify ("all" is not one).
+    (["--worst-case", "--worst-case-method", "all"], dict(worst_case=True, worst_case_method="all"),
+     "--worst-case-method", "worst_case_method"),
 ])
 def test_lyapunov_check_bounds_the_work_as_the_program(tmp_path, args, kwargs, option, keyword):
     message = cli_error(run_cli(["lyapunov-check", *args, "--no-plots",

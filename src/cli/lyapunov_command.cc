@@ -72,15 +72,6 @@ std::string worst_case_methods(const char* separator) {
   return s;
 }
 
-/// Throws InvalidInput naming --worst-case-method, its value and the methods allowed.
-void check_worst_case_method(const std::string& method) {
-  for (FalsifyMethod m : all_falsify_methods()) {
-    if (method == to_string(m)) return;
-  }
-  throw InvalidInput("--worst-case-method = " + method + ": must be one of " +
-                     worst_case_methods(", ") + " (one method per search)");
-}
-
 LyapunovCheckOptions to_options(const LyapunovCli& c) {
   LyapunovCheckOptions o;
   o.samples = c.samples;
@@ -101,7 +92,7 @@ LyapunovCheckOptions to_options(const LyapunovCli& c) {
   o.certify_invariant = !c.no_invariant;
   o.worst_case.method = c.worst_case_method;
   o.worst_case.budget = c.worst_case_budget;
-  check_worst_case_method(c.worst_case_method);  // bad input before any work
+  require_one_falsify_method("--worst-case-method", c.worst_case_method);  // before any work
   for (const auto& b : c.boxes) o.boxes.set_from_spec(b);
   o.validate();
   return o;

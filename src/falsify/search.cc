@@ -399,6 +399,16 @@ std::vector<FalsifyMethod> all_falsify_methods() {
           FalsifyMethod::kIpopt,   FalsifyMethod::kCmaes};
 }
 
+void require_one_falsify_method(const std::string& key, const std::string& method) {
+  std::string list;
+  for (FalsifyMethod m : all_falsify_methods()) {
+    if (method == to_string(m)) return;
+    list += (list.empty() ? "" : ", ") + std::string(to_string(m));
+  }
+  throw InvalidInput(key + " = " + method + ": must be one of " + list +
+                     " (one method per search)");
+}
+
 FalsifyMethod parse_falsify_method(const std::string& w) {
   for (auto m : all_falsify_methods()) {
     if (w == to_string(m)) return m;

@@ -47,6 +47,10 @@ const char* to_string(FalsifyMethod m);                    ///< "random", "isres
 FalsifyMethod parse_falsify_method(const std::string& w);  ///< throws InvalidInput
 /// Every method, in the order `--method all` runs them.
 std::vector<FalsifyMethod> all_falsify_methods();
+/// Throws InvalidInput "KEY = METHOD: must be one of random, isres, ... (one method per
+/// search)" unless `method` names one method ("all" is not one): the check of an option or
+/// keyword `key` that selects the method of a single search (lyapunov-check's worst case).
+void require_one_falsify_method(const std::string& key, const std::string& method);
 /// Whether `m` can run on `problem` (ipopt: when ipopt_unsupported_reason() of
 /// falsify/transcription.h is empty).
 bool method_applies(FalsifyMethod m, const FalsifyProblem& problem);

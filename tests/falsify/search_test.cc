@@ -389,3 +389,27 @@ TEST(FalsifySearchTest, EveryMethodButRandomFindsTheAnalyticWorstEsoErrorsOfTheI
 
 }  // namespace
 }  // namespace qc
+
+namespace qc {
+namespace {
+
+// One method's name passes; "all" and an unknown name are refused with the key, the value and
+// every method listed.
+TEST(FalsifySearchTest, RequireOneMethodNamesTheKeyAndTheMethods) {
+  for (FalsifyMethod m : all_falsify_methods()) {
+    EXPECT_NO_THROW(require_one_falsify_method("k", to_string(m)));
+  }
+  for (const std::string bad : {"all", "bogus", ""}) {
+    try {
+      require_one_falsify_method("worst_case_method", bad);
+      FAIL() << bad;
+    } catch (const InvalidInput& e) {
+      const std::string w = e.what();
+      EXPECT_EQ(w.rfind("worst_case_method = " + bad + ": must be one of random, ", 0), 0u) << w;
+      EXPECT_NE(w.find("cmaes (one method per search)"), std::string::npos) << w;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace qc
